@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.20)
+project(farm_cosim VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FARM_BUILD_TESTS "Build the test suite" ON)
+option(FARM_BUILD_BENCH "Build the benchmarks" ON)
+
+# Warnings are errors of design: the tree builds clean with -Wall -Wextra.
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+pkg_check_modules(XXHASH REQUIRED IMPORTED_TARGET libxxhash)
+
+# The version string that goes into every manifest.json.
+set(FARM_VERSION "${PROJECT_VERSION}")
+execute_process(COMMAND git -C ${CMAKE_SOURCE_DIR} describe --always --dirty
+                OUTPUT_VARIABLE FARM_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(FARM_GIT_DESCRIBE)
+  set(FARM_VERSION "${PROJECT_VERSION}+${FARM_GIT_DESCRIBE}")
+endif()
+
+add_subdirectory(core)
+add_subdirectory(plant)
+add_subdirectory(turbine_agent)
+add_subdirectory(farmsim)
+
+if(FARM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(FARM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,7 @@
+find_package(benchmark REQUIRED)
+file(GLOB FARM_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+if(FARM_BENCH_SOURCES)
+  add_executable(farm_bench ${FARM_BENCH_SOURCES})
+  target_link_libraries(farm_bench PRIVATE farm_sim farm_plant farm_control farm_core benchmark::benchmark)
+  target_compile_definitions(farm_bench PRIVATE FARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()

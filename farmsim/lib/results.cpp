@@ -1,0 +1,79 @@
+#include "farmsim/lib/results.h"
+
+#include <spdlog/spdlog.h>
+#include <xxhash.h>
+
+#include <cstdlib>
+#include <fstream>
+
+#ifndef FARM_VERSION
+#define FARM_VERSION "unknown"
+#endif
+
+namespace farm::sim {
+
+namespace fs = std::filesystem;
+
+fs::path plot_script_path() {
+  if (const char* env = std::getenv("FARM_PLOT_SCRIPT")) return env;
+#ifdef FARM_SOURCE_DIR
+  return fs::path(FARM_SOURCE_DIR) / "scripts" / "plot_results.py";
+#else
+  return "scripts/plot_results.py";
+#endif
+}
+
+namespace {
+void write_json(const fs::path& file, const nlohmann::json& j) {
+  std::ofstream out(file);
+  out << j.dump(2) << "\n";
+  if (!out) throw std::runtime_error("cannot write " + file.string());
+}
+
+bool make_plots(const fs::path& dir) {
+  const fs::path script = plot_script_path();
+  if (!fs::exists(script)) {
+    spdlog::warn("plots skipped: {} not found", script.string());
+    return false;
+  }
+  const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + dir.string() + "'";
+  if (std::system(cmd.c_str()) != 0) {
+    spdlog::warn("plots failed: {}", cmd);
+    return false;
+  }
+  return true;
+}
+}  // namespace
+
+fs::path write_results(const fs::path& out_dir, const Scenario& s, const RunResult& r,
+                       const WriteOptions& options) {
+  const fs::path partial = out_dir.string() + ".partial";
+  fs::remove_all(partial);
+  fs::create_directories(partial);
+
+  r.series.write_csv(partial / "timeseries.csv");
+  write_json(partial / "summary.json", r.summary);
+  nlohmann::json m;
+  m["scenario"] = {{"name", s.name},
+                   {"file", fs::absolute(s.file).string()},
+                   {"xxh3_64", hex64(XXH3_64bits(s.text.data(), s.text.size()))},
+                   {"text", s.text}};
+  m["version"] = FARM_VERSION;
+  m["seed"] = s.seed;
+  m["transport"] = options.transport;
+  m["processes"] = nlohmann::json::array(
+      {{{"role", "farmsim"}, {"transport", options.transport}, {"vendor", nullptr}}});
+  m["control_step_s"] = s.control_step_s;
+  m["steps"] = s.steps;
+  m["channels"] = r.series.names();
+  m["output_hash"] = hex64(r.series.hash());
+  m["complete"] = true;
+  write_json(partial / "manifest.json", m);
+  if (options.plots) make_plots(partial);
+
+  fs::remove_all(out_dir);
+  fs::rename(partial, out_dir);
+  return out_dir;
+}
+
+}  // namespace farm::sim

@@ -1,0 +1,30 @@
+#pragma once
+// The results folder of a run (DESIGN.md "Results"):
+//   manifest.json    scenario (name, file, text hash), version, seed, transport, output_hash,
+//                    complete: true
+//   timeseries.csv   one column per channel, units in the names
+//   summary.json     metrics
+//   *.png            plots (scripts/plot_results.py, Debian's matplotlib)
+// The folder is written as DIR.partial and renamed to DIR only when everything is in it, so a
+// folder named DIR always holds a complete run; a failed run leaves no DIR behind.
+#include <filesystem>
+#include <string>
+
+#include "farmsim/lib/scenario.h"
+#include "farmsim/lib/simulation.h"
+
+namespace farm::sim {
+
+struct WriteOptions {
+  bool plots = true;
+  std::string transport = "inproc";
+};
+
+// Returns the final folder.
+std::filesystem::path write_results(const std::filesystem::path& out_dir, const Scenario& scenario,
+                                    const RunResult& result, const WriteOptions& options);
+
+// Path of the plotting script (FARM_PLOT_SCRIPT overrides the one in the source tree).
+std::filesystem::path plot_script_path();
+
+}  // namespace farm::sim

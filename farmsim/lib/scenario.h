@@ -1,0 +1,40 @@
+#pragma once
+// Scenario: one single-turbine run, read from configs/scenarios/NAME.yaml.
+//
+//   name: dtu10mw_step
+//   turbine: ../turbines/dtu10mw.yaml          # paths relative to the scenario file
+//   controller: ../controllers/dtu10mw.yaml
+//   duration_s: 400
+//   control_step_s: 0.05
+//   output_every: 1          # write every n-th control step (default 1)
+//   seed: 1                  # explicit: every random draw of the run derives from it
+//   wind: <signal>           # see core/signals/signal.h and plant/inflow/wind_factory.h
+//
+// Everything is validated at load time, before any output is written.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+
+#include "core/signals/signal.h"
+#include "core/turbine/turbine_config.h"
+#include "turbine_agent/control/controller_config.h"
+
+namespace farm::sim {
+
+struct Scenario {
+  std::string name;
+  std::filesystem::path file;
+  std::string text;  // the file's bytes, for the manifest and its hash
+  core::TurbineConfig turbine;
+  control::ControllerConfig controller;
+  double duration_s = 0;
+  double control_step_s = 0;
+  long steps = 0;  // duration / control step, exactly
+  int output_every = 1;
+  std::uint64_t seed = 0;
+  core::SignalPtr wind;
+};
+
+Scenario load_scenario(const std::filesystem::path& file);
+
+}  // namespace farm::sim

@@ -1,0 +1,138 @@
+// Bad configs: `farmsim run` exits with code 2, names the file and the key, writes no results.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <regex>
+
+#include "paths.h"
+
+namespace fs = std::filesystem;
+using namespace farm;
+
+namespace {
+struct Outcome {
+  int exit_code = -1;
+  std::string output;
+};
+
+Outcome run_farmsim(const std::string& args) {
+  const std::string cmd = std::string(FARMSIM_EXE) + " " + args + " 2>&1";
+  Outcome o;
+  FILE* p = popen(cmd.c_str(), "r");
+  char buf[512];
+  while (std::fgets(buf, sizeof buf, p)) o.output += buf;
+  const int status = pclose(p);
+  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return o;
+}
+
+class ConfigErrors : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = test::temp_dir(::testing::UnitTest::GetInstance()->current_test_info()->name());
+    // Local copies of the turbine and controller, so each test can break one of them.
+    std::string turbine = test::read_file(test::config("turbines/dtu10mw.yaml"));
+    turbine = std::regex_replace(turbine, std::regex("performance_table: (.*)"),
+                                 "performance_table: " + test::config("turbines/").string() + "$1");
+    test::write_file(dir_ / "turbine.yaml", turbine);
+    test::write_file(dir_ / "controller.yaml", test::read_file(test::config("controllers/dtu10mw.yaml")));
+    std::string scenario = test::read_file(test::config("scenarios/dtu10mw_quick.yaml"));
+    scenario = std::regex_replace(scenario, std::regex("turbine: .*"), "turbine: turbine.yaml");
+    scenario = std::regex_replace(scenario, std::regex("controller: .*"), "controller: controller.yaml");
+    test::write_file(dir_ / "scenario.yaml", scenario);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  void edit(const std::string& file, const std::string& pattern, const std::string& replacement) {
+    const std::string text = test::read_file(dir_ / file);
+    const std::string edited = std::regex_replace(text, std::regex(pattern), replacement);
+    ASSERT_NE(text, edited) << "pattern " << pattern << " not found in " << file;
+    test::write_file(dir_ / file, edited);
+  }
+
+  // Runs the scenario and checks the error contract.
+  void expect_error(const std::string& file, const std::string& key, const std::string& what) {
+    const fs::path out = dir_ / "results";
+    const Outcome o = run_farmsim("run " + (dir_ / "scenario.yaml").string() + " --quiet --no-plots --out " +
+                                  out.string());
+    EXPECT_EQ(o.exit_code, 2) << o.output;
+    EXPECT_NE(o.output.find(file), std::string::npos) << "no file name in: " << o.output;
+    EXPECT_NE(o.output.find(key), std::string::npos) << "no key '" << key << "' in: " << o.output;
+    EXPECT_NE(o.output.find(what), std::string::npos) << "no '" << what << "' in: " << o.output;
+    EXPECT_FALSE(fs::exists(out)) << "a results folder was written";
+    EXPECT_FALSE(fs::exists(out.string() + ".partial"));
+  }
+
+  fs::path dir_;
+};
+}  // namespace
+
+TEST_F(ConfigErrors, TheUnbrokenCopyRuns) {
+  const fs::path out = dir_ / "results";
+  const Outcome o = run_farmsim("run " + (dir_ / "scenario.yaml").string() +
+                                " --quiet --no-plots --out " + out.string());
+  EXPECT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_TRUE(fs::exists(out / "manifest.json"));
+  EXPECT_NE(test::read_file(out / "manifest.json").find("\"complete\": true"), std::string::npos);
+}
+
+TEST_F(ConfigErrors, MissingScenarioKey) {
+  edit("scenario.yaml", "duration_s: .*\n", "");
+  expect_error("scenario.yaml", "duration_s", "missing required key");
+}
+
+TEST_F(ConfigErrors, UnknownScenarioKey) {
+  edit("scenario.yaml", "duration_s:", "durashun_s: 5\nduration_s:");
+  expect_error("scenario.yaml", "durashun_s", "unknown key");
+}
+
+TEST_F(ConfigErrors, DurationNotAWholeNumberOfSteps) {
+  edit("scenario.yaml", "duration_s: .*", "duration_s: 10.025");
+  expect_error("scenario.yaml", "duration_s", "whole number of control steps");
+}
+
+TEST_F(ConfigErrors, NegativeSeed) {
+  edit("scenario.yaml", "seed: .*", "seed: -3");
+  expect_error("scenario.yaml", "seed", "non-negative integer");
+}
+
+TEST_F(ConfigErrors, NegativeRotorRadius) {
+  edit("turbine.yaml", "radius_m: .*", "radius_m: -89.2");
+  expect_error("turbine.yaml", "rotor.radius_m", "expected a finite number > 0");
+}
+
+TEST_F(ConfigErrors, NonNumericTowerFrequency) {
+  edit("turbine.yaml", "fore_aft_frequency_hz: .*", "fore_aft_frequency_hz: fast");
+  expect_error("turbine.yaml", "tower.fore_aft_frequency_hz", "got 'fast'");
+}
+
+TEST_F(ConfigErrors, MissingTowerBlock) {
+  edit("turbine.yaml", "tower:\n(  .*\n)+", "");
+  expect_error("turbine.yaml", "tower", "missing required key");
+}
+
+TEST_F(ConfigErrors, EfficiencyAboveOne) {
+  edit("turbine.yaml", "generator_efficiency: .*", "generator_efficiency: 1.2");
+  expect_error("turbine.yaml", "drivetrain.generator_efficiency", "<= 1");
+}
+
+TEST_F(ConfigErrors, MissingPerformanceTable) {
+  edit("turbine.yaml", "performance_table: .*", "performance_table: no_such_table.csv");
+  expect_error("no_such_table.csv", "file", "does not exist");
+}
+
+TEST_F(ConfigErrors, GainScheduleLengthMismatch) {
+  edit("controller.yaml", "kp_s: \\[[^,]*, ", "kp_s: [");
+  expect_error("controller.yaml", "pitch.gain_schedule.kp_s", "as many values as pitch_rad");
+}
+
+TEST_F(ConfigErrors, FinePitchOutsideActuatorRange) {
+  edit("controller.yaml", "fine_pitch_deg: .*", "fine_pitch_deg: -20");
+  expect_error("controller.yaml", "pitch.fine_pitch_deg", ">= -1");
+}
+
+TEST_F(ConfigErrors, YamlSyntaxError) {
+  edit("scenario.yaml", "seed: .*", "seed: [1, 2");
+  expect_error("scenario.yaml", "line", "YAML syntax error");
+}

@@ -1,0 +1,4 @@
+# farm_control: the controller blocks. No bus, no I/O: only core.
+file(GLOB_RECURSE FARM_CONTROL_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/control/*.cpp)
+add_library(farm_control STATIC ${FARM_CONTROL_SOURCES})
+target_link_libraries(farm_control PUBLIC farm_core)

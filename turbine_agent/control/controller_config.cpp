@@ -1,0 +1,87 @@
+#include "turbine_agent/control/controller_config.h"
+
+#include <numbers>
+
+#include "core/config/yaml_reader.h"
+
+namespace farm::control {
+
+using core::Range;
+using core::YamlMap;
+
+namespace {
+constexpr double kDegToRad = std::numbers::pi / 180.0;
+
+void require_ascending(const YamlMap& m, const std::string& key, const std::vector<double>& v) {
+  for (std::size_t i = 1; i < v.size(); ++i) {
+    if (!(v[i] > v[i - 1])) m.fail(key + "[" + std::to_string(i) + "]", "expected strictly ascending values");
+  }
+}
+}  // namespace
+
+ControllerConfig load_controller_config(const std::filesystem::path& file,
+                                        const core::TurbineConfig& turbine) {
+  YamlMap top(core::load_yaml_file(file), file);
+  ControllerConfig c;
+  c.file = file;
+  c.name = top.string("name");
+  top.string_or("source", "");
+
+  const YamlMap f = top.map("speed_filter");
+  c.speed_filter.corner_frequency_rad_s = f.number("corner_frequency_rad_s", {0.01, 100.0});
+  c.speed_filter.damping_ratio = f.number("damping_ratio", {0.0, 5.0});
+  f.finish();
+
+  const YamlMap t = top.map("torque");
+  c.torque.region2_gain_n_m_s2 = t.number("region2_gain_n_m_s2", Range::positive());
+  c.torque.cut_in_generator_speed_rad_s =
+      t.number("cut_in_generator_speed_rad_s", Range::non_negative());
+  c.torque.region2_generator_speed_rad_s =
+      t.number("region2_generator_speed_rad_s", Range::positive());
+  c.torque.rated_speed_fraction = t.number_or("rated_speed_fraction", 0.99, {0.9, 1.0});
+  c.torque.slip = t.number_or("region25_slip", 0.10, {0.01, 0.5});
+  t.finish();
+  if (c.torque.region2_generator_speed_rad_s <= c.torque.cut_in_generator_speed_rad_s) {
+    top.fail("torque.region2_generator_speed_rad_s", "expected a speed above cut_in_generator_speed_rad_s");
+  }
+  if (c.torque.region2_generator_speed_rad_s >= turbine.generator.rated_generator_speed_rad_s) {
+    top.fail("torque.region2_generator_speed_rad_s",
+             "expected a speed below the turbine's rated generator speed");
+  }
+
+  const YamlMap p = top.map("pitch");
+  const auto& act = turbine.pitch;
+  const double act_min_deg = act.min_pitch_rad / kDegToRad, act_max_deg = act.max_pitch_rad / kDegToRad;
+  c.pitch.fine_pitch_rad = p.number("fine_pitch_deg", {act_min_deg, act_max_deg}) * kDegToRad;
+  c.pitch.switch_pitch_rad = p.number("switch_pitch_deg", {0.0, 10.0}) * kDegToRad;
+  c.pitch.max_pitch_rad = p.number("max_pitch_deg", {act_min_deg, act_max_deg}) * kDegToRad;
+  c.pitch.max_rate_rad_s = p.number("max_rate_deg_s", {0.0, 50.0, true, false}) * kDegToRad;
+  c.pitch.setpoint_generator_speed_rad_s =
+      p.number("setpoint_generator_speed_rad_s", Range::positive());
+  const YamlMap gs = p.map("gain_schedule");
+  c.pitch.schedule_pitch_rad = gs.numbers("pitch_rad", {-0.2, 1.6});
+  c.pitch.kp_s = gs.numbers("kp_s");
+  c.pitch.ki = gs.numbers("ki");
+  gs.finish();
+  p.finish();
+  require_ascending(gs, "pitch_rad", c.pitch.schedule_pitch_rad);
+  if (c.pitch.kp_s.size() != c.pitch.schedule_pitch_rad.size()) {
+    gs.fail("kp_s", "expected as many values as pitch_rad (" +
+                        std::to_string(c.pitch.schedule_pitch_rad.size()) + ")");
+  }
+  if (c.pitch.ki.size() != c.pitch.schedule_pitch_rad.size()) {
+    gs.fail("ki", "expected as many values as pitch_rad (" +
+                      std::to_string(c.pitch.schedule_pitch_rad.size()) + ")");
+  }
+  if (c.pitch.max_pitch_rad <= c.pitch.fine_pitch_rad) {
+    top.fail("pitch.max_pitch_deg", "expected a maximum pitch above fine_pitch_deg");
+  }
+  if (c.pitch.max_rate_rad_s > act.max_rate_rad_s * (1 + 1e-9)) {
+    top.fail("pitch.max_rate_deg_s", "expected at most the actuator's max_rate_deg_s in " +
+                                         turbine.file.string());
+  }
+  top.finish();
+  return c;
+}
+
+}  // namespace farm::control

@@ -1,0 +1,52 @@
+#pragma once
+// ControllerConfig: gains and limits of a turbine's controllers (configs/controllers/NAME.yaml).
+//
+// The baseline part mirrors the ROSCO DISCON quantities it comes from (names in the comments of
+// the YAML files). Generator limits (maximum torque and torque rate, rated power and speed) are
+// the turbine's and come from its TurbineConfig, so they are not repeated here.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/turbine/turbine_config.h"
+
+namespace farm::control {
+
+struct SpeedFilterConfig {
+  double corner_frequency_rad_s = 0;  // ROSCO F_LPFCornerFreq
+  double damping_ratio = 0;           // ROSCO F_LPFDamping (second-order filter)
+};
+
+struct TorqueControlConfig {
+  double region2_gain_n_m_s2 = 0;            // VS_Rgn2K
+  double cut_in_generator_speed_rad_s = 0;   // Jonkman VS_CtInSp
+  double region2_generator_speed_rad_s = 0;  // Jonkman VS_Rgn2Sp (= turbine minimum speed)
+  double rated_speed_fraction = 0.99;        // VS_RtGnSp / rated
+  double slip = 0.10;                        // VS_SlPc / 100
+};
+
+struct PitchControlConfig {
+  double fine_pitch_rad = 0;        // PC_FinePit
+  double switch_pitch_rad = 0;      // PC_Switch: above fine + switch the torque law is region 3
+  double max_pitch_rad = 0;         // PC_MaxPit
+  double max_rate_rad_s = 0;        // PC_MaxRat
+  double setpoint_generator_speed_rad_s = 0;  // PC_RefSpd
+  std::vector<double> schedule_pitch_rad;     // PC_GS_angles
+  std::vector<double> kp_s;                   // PC_GS_KP
+  std::vector<double> ki;                     // PC_GS_KI
+};
+
+struct ControllerConfig {
+  std::string name;
+  std::filesystem::path file;
+  SpeedFilterConfig speed_filter;
+  TorqueControlConfig torque;
+  PitchControlConfig pitch;
+};
+
+// Reads and validates the file against the turbine it will control (e.g. fine pitch inside the
+// actuator's range). Errors are core::ConfigError naming the file and key.
+ControllerConfig load_controller_config(const std::filesystem::path& file,
+                                        const core::TurbineConfig& turbine);
+
+}  // namespace farm::control
