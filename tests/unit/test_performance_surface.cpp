@@ -67,8 +67,8 @@ TEST(PerformanceSurface, ExactAtEveryNodeOfTheRealTables) {
 // check of the cell algebra, the cell lookup (O(1) and binary search) and the top-edge cells.
 TEST(PerformanceSurface, ReproducesBilinearFunctionsOnUniformAndNonUniformGrids) {
   const auto f = [](double p, double l) { return 0.3 + 0.2 * p - 0.05 * l + 0.7 * p * l; };
-  const std::vector<std::vector<double>> pitch_grids = {
-      {0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3}, {-0.1, -0.05, 0.02, 0.1, 0.25, 0.4}};
+  const std::vector<std::vector<double>> pitch_grids = {{0.0, 0.05, 0.1, 0.15, 0.2, 0.25, 0.3},
+                                                        {-0.1, -0.05, 0.02, 0.1, 0.25, 0.4}};
   const std::vector<std::vector<double>> tsr_grids = {{2, 3, 4, 5, 6, 7, 8, 9, 10},
                                                       {1.5, 2, 3.5, 4, 7, 12}};
   for (std::size_t g = 0; g < pitch_grids.size(); ++g) {
@@ -81,7 +81,8 @@ TEST(PerformanceSurface, ReproducesBilinearFunctionsOnUniformAndNonUniformGrids)
     t.cp.resize(nt, np);
     for (Eigen::Index i = 0; i < nt; ++i) {
       for (Eigen::Index j = 0; j < np; ++j) {
-        t.cp(i, j) = f(t.pitch_rad[static_cast<std::size_t>(j)], t.tsr[static_cast<std::size_t>(i)]);
+        t.cp(i, j) =
+            f(t.pitch_rad[static_cast<std::size_t>(j)], t.tsr[static_cast<std::size_t>(i)]);
       }
     }
     t.ct = t.cp;
@@ -190,8 +191,8 @@ TEST(PerformanceSurface, NoOvershootAlongGridLines) {
         for (int q = 1; q < 10; ++q) {
           const double p = t.pitch_rad[j] + q / 10.0 * (t.pitch_rad[j + 1] - t.pitch_rad[j]);
           const double v = (s.*c.sample)(p, t.tsr[i]).value;
-          ASSERT_TRUE(within(v, a, b)) << v << " not in [" << a << ", " << b << "] at tsr row "
-                                       << i << ", pitch cell " << j;
+          ASSERT_TRUE(within(v, a, b))
+              << v << " not in [" << a << ", " << b << "] at tsr row " << i << ", pitch cell " << j;
         }
       }
     }
@@ -226,7 +227,8 @@ TEST(PerformanceSurface, ClampsOutsideTheTableRange) {
   for (const Coefficient& c : kSampled) {
     SCOPED_TRACE(c.name);
     // Beyond a pitch edge: the edge value, zero pitch gradient, the edge's TSR gradient.
-    for (const auto& [outside, edge] : {std::pair{p_lo - 0.05, p_lo}, std::pair{p_hi + 1.0, p_hi}}) {
+    for (const auto& [outside, edge] :
+         {std::pair{p_lo - 0.05, p_lo}, std::pair{p_hi + 1.0, p_hi}}) {
       const SurfaceSample e = (s.*c.sample)(edge, l_mid);
       const SurfaceSample o = (s.*c.sample)(outside, l_mid);
       EXPECT_TRUE(e.inside);
@@ -237,7 +239,8 @@ TEST(PerformanceSurface, ClampsOutsideTheTableRange) {
       EXPECT_NE(e.d_dtsr, 0.0);
     }
     // Beyond a TSR edge.
-    for (const auto& [outside, edge] : {std::pair{l_lo - 2.5, l_lo}, std::pair{l_hi + 0.01, l_hi}}) {
+    for (const auto& [outside, edge] :
+         {std::pair{l_lo - 2.5, l_lo}, std::pair{l_hi + 0.01, l_hi}}) {
       const SurfaceSample e = (s.*c.sample)(p_mid, edge);
       const SurfaceSample o = (s.*c.sample)(p_mid, outside);
       EXPECT_TRUE(e.inside);
@@ -275,9 +278,9 @@ TEST(PerformanceSurface, CpMaxIsTheBestTableNode) {
     const char* turbine;
     double cp, pitch_deg, tsr;
   };
-  for (const Expected& e : {Expected{"DTU10MW", 0.470403, 0.75, 8.0},
-                            Expected{"NREL5MW", 0.465861, 0.0, 7.5},
-                            Expected{"IEA15MW", 0.47036, -1.0, 8.5}}) {
+  for (const Expected& e :
+       {Expected{"DTU10MW", 0.470403, 0.75, 8.0}, Expected{"NREL5MW", 0.465861, 0.0, 7.5},
+        Expected{"IEA15MW", 0.47036, -1.0, 8.5}}) {
     SCOPED_TRACE(e.turbine);
     const PerformanceSurface s(rosco(e.turbine));
     const PerformanceSurface::Optimum best = s.cp_max();

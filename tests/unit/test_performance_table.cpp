@@ -94,7 +94,9 @@ ConfigError csv_error(const fs::path& file) {
   return expect_config_error([](const fs::path& f) { read_performance_csv(f); }, file);
 }
 
-std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
+std::uint64_t bits(double v) {
+  return std::bit_cast<std::uint64_t>(v);
+}
 
 void expect_bit_equal(const std::vector<double>& a, const std::vector<double>& b) {
   ASSERT_EQ(a.size(), b.size());
@@ -238,6 +240,26 @@ TEST(PerformanceTableCsv, RoscoToCsvRoundTripIsBitExact) {
     original.source = back.source;
     expect_bit_equal(original, back);
   }
+}
+
+// The ROSCO values have 6 decimals, which any 15-digit format would keep; full-precision doubles
+// need all 17 digits.
+TEST(PerformanceTableCsv, FullPrecisionValuesRoundTripBitExact) {
+  const fs::path dir = scratch_dir();
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  PerformanceTable t;
+  for (int j = 0; j < 7; ++j) t.pitch_rad.push_back(pitch_deg_to_rad(-3.0 + 4.1 * j + u(rng)));
+  for (int i = 0; i < 5; ++i) t.tsr.push_back(1.0 / 3.0 + 1.7 * i + 0.1 * u(rng));
+  t.reference_wind_m_s = 11.4 / 3.0;
+  t.cp = Eigen::MatrixXd::NullaryExpr(5, 7, [&] { return u(rng) / 7.0; });
+  t.ct = Eigen::MatrixXd::NullaryExpr(5, 7, [&] { return 1e-300 * u(rng); });
+  t.cq = Eigen::MatrixXd::NullaryExpr(5, 7, [&] { return 1e300 * u(rng); });
+  t.cq(0, 0) = -0.0;
+  t.source = "synthetic: 17 digits, tiny and huge values, -0";
+  const fs::path csv = dir / "synthetic.csv";
+  write_performance_csv(t, csv);
+  expect_bit_equal(t, read_performance_csv(csv));
 }
 
 TEST(PerformanceTableCsv, WriteReadWriteGivesTheSameBytes) {
