@@ -14,6 +14,8 @@ option(FARM_BUILD_BENCH "Build the benchmarks" ON)
 
 # Warnings are errors of design: the tree builds clean with -Wall -Wextra.
 add_compile_options(-Wall -Wextra -Wpedantic)
+# Bit-identical results whatever the optimisation flags: no fused multiply-add contraction.
+add_compile_options(-ffp-contract=off)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS 6 REQUIRED)

@@ -22,3 +22,22 @@ pitch:
     pitch_rad: [0.076651, 0.104597, 0.12658, 0.145538, 0.162607, 0.178351, 0.193067, 0.206924, 0.22017, 0.232969, 0.245214, 0.257052, 0.268731, 0.279797, 0.290953, 0.301452, 0.312171, 0.32221, 0.332433, 0.342284, 0.351964, 0.361902, 0.371025, 0.38035, 0.389927, 0.398615, 0.407506]   # PC_GS_angles
     kp_s: [-0.028157, -0.024262, -0.021126, -0.018547, -0.016389, -0.014557, -0.012981, -0.011612, -0.010412, -0.00935, -0.008405, -0.007558, -0.006794, -0.006102, -0.005473, -0.004898, -0.00437, -0.003883, -0.003434, -0.003018, -0.002631, -0.002271, -0.001935, -0.00162, -0.001324, -0.001047, -0.000785]            # PC_GS_KP
     ki: [-0.005563, -0.004963, -0.004479, -0.004081, -0.003748, -0.003466, -0.003223, -0.003011, -0.002826, -0.002662, -0.002517, -0.002386, -0.002268, -0.002161, -0.002064, -0.001976, -0.001894, -0.001819, -0.00175, -0.001686, -0.001626, -0.001571, -0.001519, -0.00147, -0.001424, -0.001382, -0.001341]              # PC_GS_KI
+
+# --- Seed-paper controller (not from DISCON; kept by hand when the part above is regenerated) ---
+wind_speed_estimator:
+  # I&I with integral correction (Liu et al. 2022). Tuning rule: the linearised estimation error
+  # obeys s^2 + (gamma k_v/J) s + beta k_v/J = 0, k_v = d(tau_a)/dv on the greedy curve; choose
+  # w and zeta there: gamma = 2 zeta w J / k_v, beta = w^2 J / k_v (`farmsim tune-estimator`).
+  gamma_m_rad: 40
+  beta_m_rad_s: 10
+thrust_control:
+  calibration: 1.0            # F_hat scale (paper's Remark on a bias); 1 = the Ct table as is
+  model: identified           # design K(s) on: identified (our plant) | paper
+  identified:                 # farmsim identify (3 -> 4 MW demanded-power step at 9 m/s)
+    a_n_per_w_s: 0.067625
+    b_per_s: 0.625
+  paper:                      # seed paper: A = 0.067625 N/(W s), B = 0.625 1/s
+    a_n_per_w_s: 0.067625
+    b_per_s: 0.625
+  damping_ratio: 0.7          # zeta; K_P = 0, w_n = B/(2 zeta), K_I = w_n^2/A
+  min_demanded_power_w: 1.0e6  # P_dem floor (anti-windup bound of the thrust loop)

@@ -22,3 +22,22 @@ pitch:
     pitch_rad: [0.057, 0.084, 0.106, 0.124, 0.141, 0.156, 0.17, 0.183, 0.196, 0.208, 0.22, 0.232, 0.243, 0.253, 0.264, 0.274, 0.284, 0.294, 0.304, 0.314, 0.323, 0.332, 0.341, 0.35, 0.359, 0.368, 0.377, 0.385, 0.394, 0.402]   # PC_GS_angles
     kp_s: [-0.02075, -0.01823, -0.01619, -0.0145, -0.01308, -0.01187, -0.01082, -0.009913, -0.009113, -0.008404, -0.007772, -0.007204, -0.006692, -0.006227, -0.005803, -0.005415, -0.005059, -0.004731, -0.004427, -0.004146, -0.003884, -0.00364, -0.003411, -0.003198, -0.002997, -0.002809, -0.002631, -0.002463, -0.002305, -0.002155]            # PC_GS_KP
     ki: [-0.008417, -0.007536, -0.006822, -0.006232, -0.005735, -0.005312, -0.004947, -0.004629, -0.00435, -0.004102, -0.003881, -0.003682, -0.003503, -0.003341, -0.003192, -0.003057, -0.002932, -0.002818, -0.002712, -0.002613, -0.002522, -0.002436, -0.002357, -0.002282, -0.002212, -0.002146, -0.002084, -0.002025, -0.00197, -0.001917]              # PC_GS_KI
+
+# --- Seed-paper controller (not from DISCON; kept by hand when the part above is regenerated) ---
+wind_speed_estimator:
+  # I&I with integral correction (Liu et al. 2022). Tuning rule: the linearised estimation error
+  # obeys s^2 + (gamma k_v/J) s + beta k_v/J = 0, k_v = d(tau_a)/dv on the greedy curve; choose
+  # w and zeta there: gamma = 2 zeta w J / k_v, beta = w^2 J / k_v (`farmsim tune-estimator`).
+  gamma_m_rad: 20
+  beta_m_rad_s: 5
+thrust_control:
+  calibration: 1.0            # F_hat scale (paper's Remark on a bias); 1 = the Ct table as is
+  model: identified           # design K(s) on: identified (our plant) | paper
+  identified:                 # farmsim identify (3 -> 4 MW demanded-power step at 9 m/s)
+    a_n_per_w_s: 0.067625
+    b_per_s: 0.625
+  paper:                      # seed paper: A = 0.067625 N/(W s), B = 0.625 1/s
+    a_n_per_w_s: 0.067625
+    b_per_s: 0.625
+  damping_ratio: 0.7          # zeta; K_P = 0, w_n = B/(2 zeta), K_I = w_n^2/A
+  min_demanded_power_w: 0.5e6  # P_dem floor (anti-windup bound of the thrust loop)

@@ -17,10 +17,14 @@
 // - Exact at the table nodes: a node is the (t, u) = (0, 0) corner of its cell, where the value is
 //   the coefficient a_00 = the table value, bit for bit.
 // - No overshoot where the data turns sharply (stall, the Cp ridge): PCHIP slopes are zero at a
-//   local extremum of the data and limited next to it, where a natural or not-a-knot spline rings.
-// - Local: a cell depends on its 4 corners' data only, so the coefficients are precomputed per cell
-//   and one evaluation is ~40 flops after an O(1) cell lookup (uniform grids, detected at
-//   construction) or a binary search (non-uniform grids).
+//   local extremum of the data and limited next to it, so along every grid line each cell stays
+//   between its two node values, where a natural or not-a-knot spline rings. (Inside a cell the
+//   tensor product is not strictly bounded by its corners, but it inherits the limited slopes.)
+// - Local: a cell is fixed by its 4 corners (values and slopes), so its 16 coefficients are
+//   precomputed and one evaluation is ~30 flops for the value (~60 with the gradient) after an
+//   O(1) cell lookup (uniform grids, detected at construction) or a binary search. Measured
+//   on the DTU table (Release, shared 2-core EPYC): 15-40 ns per value, 22-55 ns with the
+//   gradient; a non-uniform grid's binary search brings the value to about 50 ns.
 //
 // Outside the table: each argument is clamped to its axis range. The value is held at the edge
 // value, the gradient along a clamped axis is zero (along the other axis it is the edge's), and

@@ -73,6 +73,9 @@ std::vector<std::string> read_lines(const std::filesystem::path& file) {
   if (!std::filesystem::exists(file, ec)) {
     throw ConfigError(file.string(), "file", "does not exist");
   }
+  if (std::filesystem::is_directory(file, ec)) {
+    throw ConfigError(file.string(), "file", "is a directory, expected a table file");
+  }
   std::ifstream in(file, std::ios::binary);
   if (!in) throw ConfigError(file.string(), "file", "cannot be opened for reading");
   std::vector<std::string> lines;
@@ -433,7 +436,8 @@ PerformanceTable read_performance_csv(const std::filesystem::path& file) {
   std::size_t n = 1;
 
   // Header: '#' lines up to the column row. Keys are recognised only here; other comments pass.
-  static const std::regex kSizeLine(R"(pitch:\s*(\d+)\s+values,\s*deg;\s*tsr:\s*(\d+)\s+values)");
+  static const std::regex kSizeLine(
+      R"(pitch:\s*(\d{1,9})\s+values,\s*deg;\s*tsr:\s*(\d{1,9})\s+values)");
   for (; n < lines.size(); ++n) {
     const int line = static_cast<int>(n) + 1;
     const std::string_view text = trim(lines[n]);
@@ -471,6 +475,11 @@ PerformanceTable read_performance_csv(const std::filesystem::path& file) {
       np = std::stoul(m[1].str());
       nt = std::stoul(m[2].str());
       if (np < 2 || nt < 2) fail(line, "expected at least 2 pitch and 2 TSR values");
+      // Checked before anything is sized from these counts, so a typo cannot ask for terabytes.
+      if (np * nt > lines.size()) {
+        fail(line, "expected at most " + std::to_string(lines.size()) + " nodes (one per line of " +
+                       "this file), got " + std::to_string(np) + " x " + std::to_string(nt));
+      }
     }
   }
 

@@ -4,13 +4,13 @@
 //
 //   Cp(theta, lambda) = P_aero / (0.5 rho pi R^2 v^3)
 //   Ct(theta, lambda) = F_thrust / (0.5 rho pi R^2 v^2)
-//   Cq(theta, lambda) = Q_aero / (0.5 rho pi R^3 v^2)   (so Cq = Cp / lambda up to the tool's
-//   rounding) lambda = omega_r R / v
+//   Cq(theta, lambda) = Q_aero / (0.5 rho pi R^3 v^2)   (Cq = Cp / lambda, up to rounding)
+//   lambda = omega_r R / v
 //
 // Files:
-// - ROSCO text (`Cp_Ct_Cq.*.txt`, what the ROSCO toolbox writes for any turbine): read only. Pitch
-// is
-//   in degrees there; it is converted to radians here, at the edge, with pitch_deg_to_rad.
+// - ROSCO text (`Cp_Ct_Cq.*.txt`, what the ROSCO toolbox writes for any turbine): read only.
+//   Pitch is in degrees there; it is converted to radians here, at the edge, with
+//   pitch_deg_to_rad.
 // - The project's CSV (`configs/turbines/NAME_performance.csv`), read and written, v1:
 //
 //     # farm-cosim rotor performance table v1
@@ -18,7 +18,7 @@
 //     # reference_wind_m_s: 11.4
 //     # pitch: 104 values, deg; tsr: 48 values
 //     pitch_deg,tsr,cp,ct,cq
-//     -1,3,0.090725000000000003,0.19366700000000001,0.030270999999999999
+//     -1,3,0.090725,0.19366700000000001,0.030270999999999999
 //     ...
 //
 //   One row per grid node in TSR-major order: all pitch values (ascending) for the first TSR, then

@@ -35,6 +35,12 @@ Scenario load_scenario(const std::filesystem::path& file) {
   s.controller = control::load_controller_config(top.path("controller"), s.turbine);
   s.wind = plant::parse_wind(top, "wind",
                              {s.turbine.rotor.radius_m, s.duration_s, s.control_step_s, s.seed});
+  s.power_reference_w = core::make_constant(s.turbine.generator.rated_power_w);
+  if (const auto refs = top.optional_map("references")) {
+    if (refs->has("power_w")) s.power_reference_w = core::parse_signal(*refs, "power_w");
+    if (refs->has("thrust_limit_n")) s.thrust_limit_n = core::parse_signal(*refs, "thrust_limit_n");
+    refs->finish();
+  }
   top.finish();
   return s;
 }

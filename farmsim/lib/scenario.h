@@ -9,6 +9,9 @@
 //   output_every: 1          # write every n-th control step (default 1)
 //   seed: 1                  # explicit: every random draw of the run derives from it
 //   wind: <signal>           # see core/signals/signal.h and plant/inflow/wind_factory.h
+//   references:              # optional; what the turbine controller is asked for
+//     power_w: <signal>      # P_ref (default: the rated power, i.e. greedy operation)
+//     thrust_limit_n: <signal>  # F_ref, the fore-aft thrust limit (default: none)
 //
 // Everything is validated at load time, before any output is written.
 #include <cstdint>
@@ -33,6 +36,8 @@ struct Scenario {
   int output_every = 1;
   std::uint64_t seed = 0;
   core::SignalPtr wind;
+  core::SignalPtr power_reference_w;
+  core::SignalPtr thrust_limit_n;  // nullptr: no limit
 };
 
 Scenario load_scenario(const std::filesystem::path& file);

@@ -1,6 +1,9 @@
 #include "farmsim/lib/simulation.h"
 
+#include <spdlog/spdlog.h>
+
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "farmsim/lib/summary.h"
@@ -12,61 +15,100 @@ namespace {
 constexpr double kRadSToRpm = 30.0 / std::numbers::pi;
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
-const std::vector<std::string> kChannels = {
-    "Time_s",       "Wind_m_s",      "RotSpeed_rpm", "GenSpeed_rpm", "GenPwr_kW",
-    "RotThrust_kN", "BldPitch_deg",  "BldPitchC_deg", "GenTq_kNm",  "GenTqC_kNm",
-    "RotTorq_kNm",  "TwrBsMyt_kNm",  "TTDspFA_m",    "TTVelFA_m_s", "RtTSR",
-    "RtAeroCp",     "RtAeroCt",      "Region"};
+std::vector<std::string> channel_names(bool with_limit) {
+  std::vector<std::string> c = {
+      "Time_s",       "Wind_m_s",     "WindEst_m_s",   "RotSpeed_rpm", "GenSpeed_rpm",
+      "GenPwr_kW",    "PwrRef_kW",    "PwrDem_kW",     "PwrAvail_kW",  "u_kW",
+      "RotThrust_kN", "ThrustEst_kN", "BldPitch_deg",  "BldPitchC_deg", "GenTq_kNm",
+      "GenTqC_kNm",   "RotTorq_kNm",  "TwrBsMyt_kNm",  "TTDspFA_m",    "TTVelFA_m_s",
+      "RtTSR",        "RtAeroCp",     "RtAeroCt",      "Mode",         "Greedy",
+      "Region"};
+  if (with_limit) c.push_back("ThrustLim_kN");
+  return c;
+}
 }  // namespace
 
-plant::OperatingLaw baseline_operating_law(const control::BaselineController& controller) {
-  const control::TorqueLaw& law = controller.torque_law();
+plant::OperatingLaw operating_law(const control::PowerDownRegulator& reg, double p_dem) {
   plant::OperatingLaw op;
-  op.fine_pitch_rad = controller.config().pitch.fine_pitch_rad;
-  op.pitch_setpoint_generator_speed_rad_s = controller.config().pitch.setpoint_generator_speed_rad_s;
-  op.torque_n_m = [&law](double w) { return law.below_rated(w); };
-  op.pitching_torque_n_m = [&law](double w) { return law.constant_power(w); };
+  op.fine_pitch_rad = reg.config().pitch.fine_pitch_rad;
+  op.torque_n_m = [&reg](double w) { return reg.torque_law().below_rated(w); };
+  if (p_dem < reg.rated_power_w()) {
+    op.pitch_setpoint_generator_speed_rad_s = reg.speed_reference_rad_s(p_dem);
+    op.pitching_torque_n_m = [&reg, p_dem](double w) { return reg.tracking_torque_n_m(w, p_dem); };
+  } else {
+    op.pitch_setpoint_generator_speed_rad_s = reg.config().pitch.setpoint_generator_speed_rad_s;
+    op.pitching_torque_n_m = [&reg](double w) { return reg.torque_law().constant_power(w); };
+  }
   return op;
+}
+
+plant::OperatingLaw baseline_operating_law(const control::BaselineController& controller) {
+  return operating_law(controller.regulator(), std::numeric_limits<double>::infinity());
 }
 
 RunResult run_scenario(const Scenario& s, const ProgressCallback& progress) {
   const double dt = s.control_step_s;
-  control::BaselineController controller(s.controller, s.turbine, dt);
+  control::TurbineController controller(s.controller, s.turbine, dt);
 
   std::vector<plant::TurbineDynamics> turbines{plant::TurbineDynamics(s.turbine)};
   plant::FarmPlant plant(std::move(turbines), {s.wind});
-  const plant::SteadyState trim =
-      plant::trim(plant.turbine(0), baseline_operating_law(controller), s.wind->at(0.0));
+  const double wind0 = s.wind->at(0.0);
+  // Start in the steady state of the initial power reference with the thrust loop open.
+  const plant::SteadyState trim = plant::trim(
+      plant.turbine(0), operating_law(controller.regulator(), s.power_reference_w->at(0.0)), wind0);
   plant.reset(0.0, {trim.x.begin(), trim.x.end()});
-  controller.initialise(trim.outputs.generator_speed_rad_s, trim.inputs.pitch_command_rad,
-                        trim.inputs.torque_command_n_m);
+  const auto measure = [&plant]() {
+    const plant::TurbineOutputs y = plant.outputs(0);
+    return std::pair{y, control::TurbineMeasurement{y.rotor_speed_rad_s, y.generator_speed_rad_s,
+                                                    y.generator_torque_n_m, y.pitch_rad,
+                                                    y.electrical_power_w}};
+  };
+  controller.initialise(measure().second, wind0);
 
-  TimeSeries series(kChannels);
+  const bool with_limit = static_cast<bool>(s.thrust_limit_n);
+  TimeSeries series(channel_names(with_limit));
+  std::vector<double> row;
   for (long k = 0; k <= s.steps; ++k) {
     const double t = static_cast<double>(k) * dt;
-    const plant::TurbineOutputs y = plant.outputs(0);
-    const control::BaselineOutputs u = controller.step({y.generator_speed_rad_s});
+    const auto [y, m] = measure();
+    const control::TurbineReferences ref{
+        s.power_reference_w->at(t),
+        with_limit ? s.thrust_limit_n->at(t) : std::numeric_limits<double>::infinity()};
+    const control::TurbineControllerOutputs u = controller.step(m, ref);
+    for (const auto& e : controller.take_events()) {
+      spdlog::warn("turbine 1, step {}: rejected {} (got {})", e.step, e.what, e.value);
+    }
     plant.set_commands(0, u.pitch_command_rad, u.torque_command_n_m);
     if (k % s.output_every == 0) {
       const auto& x = plant.state();
-      series.append({t,
-                     plant.wind_m_s(0),
-                     y.rotor_speed_rad_s * kRadSToRpm,
-                     y.generator_speed_rad_s * kRadSToRpm,
-                     y.electrical_power_w * 1e-3,
-                     y.aero.thrust_n * 1e-3,
-                     y.pitch_rad * kRadToDeg,
-                     u.pitch_command_rad * kRadToDeg,
-                     y.generator_torque_n_m * 1e-3,
-                     u.torque_command_n_m * 1e-3,
-                     y.aero.aero_torque_n_m * 1e-3,
-                     y.tower_base_moment_n_m * 1e-3,
-                     y.tower_top_displacement_m,
-                     x[plant::TurbineState::kTowerTopVel],
-                     y.aero.tip_speed_ratio,
-                     y.aero.cp,
-                     y.aero.ct,
-                     u.region});
+      row = {t,
+             plant.wind_m_s(0),
+             u.wind_estimate_m_s,
+             y.rotor_speed_rad_s * kRadSToRpm,
+             y.generator_speed_rad_s * kRadSToRpm,
+             y.electrical_power_w * 1e-3,
+             u.power_reference_w * 1e-3,
+             u.demanded_power_w * 1e-3,
+             u.available_power_w * 1e-3,
+             u.u_w * 1e-3,
+             y.aero.thrust_n * 1e-3,
+             u.thrust_estimate_n * 1e-3,
+             y.pitch_rad * kRadToDeg,
+             u.pitch_command_rad * kRadToDeg,
+             y.generator_torque_n_m * 1e-3,
+             u.torque_command_n_m * 1e-3,
+             y.aero.aero_torque_n_m * 1e-3,
+             y.tower_base_moment_n_m * 1e-3,
+             y.tower_top_displacement_m,
+             x[plant::TurbineState::kTowerTopVel],
+             y.aero.tip_speed_ratio,
+             y.aero.cp,
+             y.aero.ct,
+             static_cast<double>(u.mode),
+             u.greedy ? 1.0 : 0.0,
+             u.region};
+      if (with_limit) row.push_back(u.thrust_limit_n * 1e-3);
+      series.append(row);
     }
     if (k < s.steps) plant.advance_to(static_cast<double>(k + 1) * dt);
     if (progress) progress(k, s.steps);
@@ -74,7 +116,16 @@ RunResult run_scenario(const Scenario& s, const ProgressCallback& progress) {
 
   RunResult r{std::move(series), {}, trim};
   r.summary = summarise(s, r.series);
-  r.summary["controller"]["rejected_inputs"] = controller.state().rejected_inputs;
+  auto& t = r.summary["turbines"][0];
+  t["mode_switches"] = controller.mode_switches();
+  t["rejected_references"] = controller.rejected_references();
+  t["rejected_measurements"] = controller.rejected_measurements();
+  r.summary["thrust_controller"] = {{"model", s.controller.thrust.model},
+                                    {"ki_W_per_N_s", controller.design().ki_w_per_n_s},
+                                    {"kp_W_per_N", controller.design().kp_w_per_n},
+                                    {"natural_frequency_rad_s",
+                                     controller.design().natural_frequency_rad_s},
+                                    {"damping_ratio", controller.design().damping_ratio}};
   r.summary["solver"] = {{"rhs_evaluations", plant.integrator().rhs_evaluations()},
                          {"internal_steps", plant.integrator().internal_steps()}};
   return r;

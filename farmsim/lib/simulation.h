@@ -1,8 +1,9 @@
 #pragma once
-// In-process simulation of one turbine: trimmed plant, baseline controller, lock-step sampling.
+// In-process simulation of one turbine: trimmed plant and the paper's TurbineController.
 //
 // Step k (t_k = k dt, computed from the integer k so time never accumulates rounding):
-//   measure the plant at t_k -> controller step -> hold the commands -> integrate to t_{k+1}.
+//   measure the plant at t_k -> controller step with the references at t_k -> hold the
+//   commands -> integrate to t_{k+1}.
 // Row k of the time series is the plant at t_k with the commands computed from it.
 #include <functional>
 
@@ -12,6 +13,7 @@
 #include "farmsim/lib/time_series.h"
 #include "plant/trim/steady_state.h"
 #include "turbine_agent/control/baseline_controller.h"
+#include "turbine_agent/control/turbine_controller.h"
 
 namespace farm::sim {
 
@@ -23,7 +25,10 @@ struct RunResult {
 
 using ProgressCallback = std::function<void(long step, long total_steps)>;
 
-// The baseline controller's steady behaviour, for the trim.
+// The steady behaviour of the down-regulator (greedy, i.e. the baseline, when the demanded
+// power is at or above rated), for the trim.
+plant::OperatingLaw operating_law(const control::PowerDownRegulator& regulator,
+                                  double demanded_power_w);
 plant::OperatingLaw baseline_operating_law(const control::BaselineController& controller);
 
 RunResult run_scenario(const Scenario& scenario, const ProgressCallback& progress = {});

@@ -90,6 +90,27 @@ nlohmann::json summarise(const Scenario& s, const TimeSeries& ts) {
   t["tower_base_DEL_kNm"] = damage_equivalent_load(moment, 4.0, s.duration_s);
   t["tower_base_DEL_wohler_exponent"] = 4.0;
   t["max_pitch_rate_deg_s"] = max_rate;
+  t["max_true_thrust_kN"] = t["max_thrust_kN"];
+  const auto& thrust_est = ts.column("ThrustEst_kN");
+  t["max_est_thrust_kN"] = *std::max_element(thrust_est.begin(), thrust_est.end());
+  const auto& wind = ts.column("Wind_m_s");
+  const auto& wind_est = ts.column("WindEst_m_s");
+  double sq = 0;
+  for (std::size_t i = 0; i < wind.size(); ++i) sq += (wind_est[i] - wind[i]) * (wind_est[i] - wind[i]);
+  t["wind_estimate_rmse_m_s"] = std::sqrt(sq / static_cast<double>(wind.size()));
+  const auto& names = ts.names();
+  if (std::find(names.begin(), names.end(), "ThrustLim_kN") != names.end()) {
+    const auto& lim = ts.column("ThrustLim_kN");
+    // Time with the true thrust more than 2 % above the limit.
+    double above = 0;
+    for (std::size_t i = 0; i < lim.size(); ++i)
+      if (thrust[i] > 1.02 * lim[i]) above += dt_out;
+    t["thrust_limit_kN"] = *std::min_element(lim.begin(), lim.end());
+    t["time_above_limit_s"] = above;
+  } else {
+    t["thrust_limit_kN"] = nullptr;
+    t["time_above_limit_s"] = 0.0;
+  }
   j["turbines"] = nlohmann::json::array({t});
   j["duration_s"] = s.duration_s;
   j["control_step_s"] = s.control_step_s;

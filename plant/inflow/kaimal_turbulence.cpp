@@ -2,6 +2,7 @@
 
 #include <fftw3.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <memory>
@@ -85,9 +86,8 @@ double portable_cbrt(double y) {
 }
 
 // F(kappa) = int_0^2 exp(-kappa s) p(s) ds with s = 2 sin(phi), which makes the integrand
-// analytic (p has a (2 - s)^(3/2) end point):
-//   F = (16/pi) int_0^(pi/2) sin(phi) cos(phi) (pi/2 - phi - sin(phi) cos(phi)) exp(-2 kappa
-//   sin(phi)) dphi.
+// analytic (p has a (2 - s)^(3/2) end point). With sn = sin(phi), cs = cos(phi):
+//   F = (16/pi) int_0^(pi/2) sn cs (pi/2 - phi - sn cs) exp(-2 kappa sn) dphi.
 double disk_average_exponential(double kappa) {
   if (kappa >= kAsymptoticKappa) {
     // Watson's lemma on p(s) = 2 s - (4/pi) s^2 + (4/pi)(s^4/24 + s^6/640 + s^8/7168 +

@@ -30,7 +30,8 @@ fs::path rosco_file(const std::string& turbine) {
 // A fresh folder per test, so tests can run in parallel (ctest -j) without sharing files.
 fs::path scratch_dir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::temp_directory_path() / ("farm_perf_table_" + std::string(info->name()));
+  const fs::path dir = fs::temp_directory_path() /
+                       ("farm_perf_" + std::string(info->test_suite_name()) + "_" + info->name());
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -320,6 +321,13 @@ TEST(PerformanceTableRoscoErrors, MissingFile) {
   EXPECT_THAT(e.what(), HasSubstr("does not exist"));
 }
 
+TEST(PerformanceTableRoscoErrors, DirectoryInsteadOfFile) {
+  const fs::path dir = scratch_dir();
+  const ConfigError e = rosco_error(dir);
+  EXPECT_EQ(e.where(), "file");
+  EXPECT_THAT(e.what(), HasSubstr("is a directory"));
+}
+
 TEST(PerformanceTableRoscoErrors, MissingThrustBlockIsNamed) {
   const fs::path dir = scratch_dir();
   std::vector<std::string> lines = read_lines(rosco_file("DTU10MW"));
@@ -577,6 +585,15 @@ TEST(PerformanceTableCsvErrors, NegativeTsr) {
   const ConfigError e = csv_error(write_csv(dir, lines));
   EXPECT_EQ(e.where(), "line 6");
   EXPECT_THAT(e.what(), HasSubstr("expected tsr > 0, got -3"));
+}
+
+TEST(PerformanceTableCsvErrors, NodeCountLargerThanTheFile) {
+  const fs::path dir = scratch_dir();
+  std::vector<std::string> lines = dtu_csv_lines(dir);
+  lines[3] = "# pitch: 104 values, deg; tsr: 999999999 values";
+  const ConfigError e = csv_error(write_csv(dir, lines));
+  EXPECT_EQ(e.where(), "line 4");
+  EXPECT_THAT(e.what(), HasSubstr("expected at most 4997 nodes"));
 }
 
 TEST(PerformanceTableCsvErrors, WrongColumnHeader) {

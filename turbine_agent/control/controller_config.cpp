@@ -80,6 +80,30 @@ ControllerConfig load_controller_config(const std::filesystem::path& file,
     top.fail("pitch.max_rate_deg_s", "expected at most the actuator's max_rate_deg_s in " +
                                          turbine.file.string());
   }
+  const YamlMap we = top.map("wind_speed_estimator");
+  c.wind_estimator.gamma_m_rad = we.number("gamma_m_rad", Range::non_negative());
+  c.wind_estimator.beta_m_rad_s = we.number("beta_m_rad_s", Range::positive());
+  we.finish();
+
+  const YamlMap th = top.map("thrust_control");
+  c.thrust.calibration = th.number_or("calibration", 1.0, {0.5, 1.5});
+  c.thrust.model = th.choice("model", {"identified", "paper"});
+  auto read_model = [&](const std::string& key) {
+    const YamlMap m = th.map(key);
+    FirstOrderModel g;
+    g.a_n_per_w_s = m.number("a_n_per_w_s", Range::positive());
+    g.b_per_s = m.number("b_per_s", Range::positive());
+    m.finish();
+    return g;
+  };
+  c.thrust.identified = read_model("identified");
+  c.thrust.paper = read_model("paper");
+  c.thrust.damping_ratio = th.number("damping_ratio", {0.0, 5.0, true, false});
+  c.thrust.min_demanded_power_w = th.number_or("min_demanded_power_w", 0.0, Range::non_negative());
+  th.finish();
+  if (c.thrust.min_demanded_power_w >= turbine.generator.rated_power_w) {
+    top.fail("thrust_control.min_demanded_power_w", "expected a power below the turbine's rated power");
+  }
   top.finish();
   return c;
 }

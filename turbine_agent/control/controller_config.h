@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "core/turbine/turbine_config.h"
+#include "turbine_agent/control/thrust_loop_design.h"
 
 namespace farm::control {
 
@@ -36,12 +37,32 @@ struct PitchControlConfig {
   std::vector<double> ki;                     // PC_GS_KI
 };
 
+// I&I estimator gains (see ii_wind_speed_estimator.h for the tuning rule).
+struct WindEstimatorConfig {
+  double gamma_m_rad = 0;
+  double beta_m_rad_s = 0;
+};
+
+// Thrust estimation and the switching thrust controller of the seed paper.
+struct ThrustControlConfig {
+  double calibration = 1.0;            // F_hat scale (paper's Remark on bias)
+  std::string model = "identified";    // which G(s) the PI is designed on: identified | paper
+  FirstOrderModel identified;          // from `farmsim identify` on our plant
+  FirstOrderModel paper;               // the seed paper's A = 0.067625, B = 0.625
+  double damping_ratio = 0.7;          // zeta of the designed closed loop
+  double min_demanded_power_w = 0;     // P_dem never goes below this (anti-windup bound)
+
+  const FirstOrderModel& design_model() const { return model == "paper" ? paper : identified; }
+};
+
 struct ControllerConfig {
   std::string name;
   std::filesystem::path file;
   SpeedFilterConfig speed_filter;
   TorqueControlConfig torque;
   PitchControlConfig pitch;
+  WindEstimatorConfig wind_estimator;
+  ThrustControlConfig thrust;
 };
 
 // Reads and validates the file against the turbine it will control (e.g. fine pitch inside the

@@ -1,0 +1,124 @@
+#include "turbine_agent/control/power_down_regulator.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace farm::control {
+
+TorqueLaw make_torque_law(const ControllerConfig& c, const core::TurbineConfig& t) {
+  TorqueLaw::Parameters p;
+  p.region2_gain_n_m_s2 = c.torque.region2_gain_n_m_s2;
+  p.cut_in_generator_speed_rad_s = c.torque.cut_in_generator_speed_rad_s;
+  p.region2_generator_speed_rad_s = c.torque.region2_generator_speed_rad_s;
+  p.rated_generator_speed_rad_s = t.generator.rated_generator_speed_rad_s;
+  p.rated_speed_fraction = c.torque.rated_speed_fraction;
+  p.slip = c.torque.slip;
+  p.rated_power_w = t.generator.rated_power_w;
+  p.generator_efficiency = t.drivetrain.generator_efficiency;
+  p.max_torque_n_m = t.generator.max_torque_n_m;
+  return TorqueLaw(p);
+}
+
+namespace {
+constexpr int kTablePoints = 2001;
+
+GainScheduledPi::Parameters pitch_parameters(const ControllerConfig& c, double dt) {
+  return {c.pitch.schedule_pitch_rad, c.pitch.kp_s,           c.pitch.ki,
+          c.pitch.fine_pitch_rad,     c.pitch.max_pitch_rad, dt};
+}
+}  // namespace
+
+PowerDownRegulator::PowerDownRegulator(const ControllerConfig& config,
+                                       const core::TurbineConfig& turbine, double dt_s)
+    : config_(config),
+      dt_s_(dt_s),
+      rated_power_w_(turbine.generator.rated_power_w),
+      efficiency_(turbine.drivetrain.generator_efficiency),
+      max_torque_n_m_(turbine.generator.max_torque_n_m),
+      max_torque_step_n_m_(turbine.generator.max_torque_rate_n_m_s * dt_s),
+      torque_law_(make_torque_law(config, turbine)),
+      speed_filter_({config.speed_filter.corner_frequency_rad_s, config.speed_filter.damping_ratio,
+                     dt_s}),
+      pitch_pi_(pitch_parameters(config, dt_s)) {
+  // P(omega) is strictly increasing from cut-in up to region 3, so sampling it gives the inverse.
+  const double w0 = torque_law_.parameters().cut_in_generator_speed_rad_s;
+  const double w1 = torque_law_.region3_speed_rad_s();
+  for (int i = 0; i < kTablePoints; ++i) {
+    const double w = w0 + (w1 - w0) * i / (kTablePoints - 1.0);
+    table_speed_rad_s_.push_back(w);
+    table_power_w_.push_back(i + 1 == kTablePoints ? rated_power_w_ : law_power_w(w));
+  }
+}
+
+double PowerDownRegulator::law_power_w(double w) const {
+  return efficiency_ * w * torque_law_.below_rated(w);
+}
+
+double PowerDownRegulator::speed_reference_rad_s(double p) const {
+  const double rated_setpoint = config_.pitch.setpoint_generator_speed_rad_s;
+  if (p >= rated_power_w_) return rated_setpoint;
+  if (p <= 0) return table_speed_rad_s_.front();
+  const auto it = std::upper_bound(table_power_w_.begin(), table_power_w_.end(), p);
+  const std::size_t i = static_cast<std::size_t>(it - table_power_w_.begin());
+  const double f = (p - table_power_w_[i - 1]) / (table_power_w_[i] - table_power_w_[i - 1]);
+  const double w = table_speed_rad_s_[i - 1] + f * (table_speed_rad_s_[i] - table_speed_rad_s_[i - 1]);
+  return std::min(w, rated_setpoint);
+}
+
+double PowerDownRegulator::tracking_torque_n_m(double w, double p) const {
+  const double w_safe = std::max(w, torque_law_.parameters().cut_in_generator_speed_rad_s + 1e-3);
+  return std::min(p / (efficiency_ * w_safe), torque_law_.below_rated(w));
+}
+
+void PowerDownRegulator::initialise(double generator_speed_rad_s, double pitch_rad,
+                                    double torque_n_m) {
+  speed_filter_.reset(generator_speed_rad_s);
+  pitch_pi_.reset(std::clamp(pitch_rad, config_.pitch.fine_pitch_rad, config_.pitch.max_pitch_rad));
+  state_.last_pitch_rad = pitch_rad;
+  state_.last_torque_n_m = torque_n_m;
+  state_.last_valid_speed_rad_s = generator_speed_rad_s;
+}
+
+PowerDownRegulator::Outputs PowerDownRegulator::step(const Inputs& in) {
+  double speed = in.generator_speed_rad_s;
+  if (!std::isfinite(speed)) {
+    ++state_.rejected_inputs;
+    speed = state_.last_valid_speed_rad_s;
+  }
+  state_.last_valid_speed_rad_s = speed;
+
+  Outputs out;
+  out.filtered_generator_speed_rad_s = speed_filter_.step(speed);
+  const double w = out.filtered_generator_speed_rad_s;
+  const bool pitching =
+      state_.last_pitch_rad >= config_.pitch.fine_pitch_rad + config_.pitch.switch_pitch_rad;
+  const double p_dem = in.demanded_power_w;
+  const bool below_rated_demand = p_dem < rated_power_w_;
+  const double w_ref = below_rated_demand ? speed_reference_rad_s(p_dem)
+                                          : config_.pitch.setpoint_generator_speed_rad_s;
+  out.greedy = !below_rated_demand || (w < w_ref && !pitching);
+
+  double tau;
+  if (out.greedy) {
+    out.speed_reference_rad_s = config_.pitch.setpoint_generator_speed_rad_s;
+    tau = torque_law_.torque(w, pitching);
+  } else {
+    out.speed_reference_rad_s = w_ref;
+    tau = tracking_torque_n_m(w, p_dem);
+  }
+  tau = std::clamp(tau, 0.0, max_torque_n_m_);
+  out.torque_command_n_m = std::clamp(tau, state_.last_torque_n_m - max_torque_step_n_m_,
+                                      state_.last_torque_n_m + max_torque_step_n_m_);
+
+  const double theta = pitch_pi_.step(out.speed_reference_rad_s - w, state_.last_pitch_rad);
+  const double max_pitch_step = config_.pitch.max_rate_rad_s * dt_s_;
+  out.pitch_command_rad = std::clamp(theta, state_.last_pitch_rad - max_pitch_step,
+                                     state_.last_pitch_rad + max_pitch_step);
+  out.region = out.greedy ? torque_law_.region(w, pitching) : 0.0;
+
+  state_.last_pitch_rad = out.pitch_command_rad;
+  state_.last_torque_n_m = out.torque_command_n_m;
+  return out;
+}
+
+}  // namespace farm::control

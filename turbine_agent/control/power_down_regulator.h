@@ -1,0 +1,83 @@
+#pragma once
+// PowerDownRegulator: APC-pitch power tracking (Aho et al. 2016; Kim et al. 2018; seed paper
+// sec. II-D, eqs. pitchlaw and torquelaw) switched with the conventional controller.
+//
+//   omega_ref(P_dem) = P^-1(P_dem),  P(omega) = eta omega tau_conv(omega)   (inverse of the
+//                      baseline torque law, clamped to the rated set-point)
+//   greedy  = P_dem >= P_rated  or  (omega_f < omega_ref(P_dem) and theta_{k-1} < theta_fine + theta_sw)
+//   greedy:    theta_c = PI_GS(omega_rated - omega_f),   tau_c = tau_conv(omega_f)   (baseline)
+//   tracking:  theta_c = PI_GS(omega_ref - omega_f),     tau_c = min(P_dem / (eta omega_f), tau_conv(omega_f))
+//   then rate limits on both, as in the baseline.
+// The greedy test is the exact complement of the paper's tracking condition ("P_dem below rated
+// and the speed above its reference or the pitch above the switch angle"). Both modes share one
+// speed filter, one pitch PI integrator and the last commands, so switching is bumpless in both
+// directions by construction. The min() in the torque law (the authors' code, their mode 2)
+// keeps the torque from stalling the rotor when P_dem exceeds what the wind gives.
+// With P_dem = +infinity this block is the baseline controller, bit for bit.
+#include <vector>
+
+#include "turbine_agent/control/controller_config.h"
+#include "turbine_agent/control/gain_scheduled_pi.h"
+#include "turbine_agent/control/low_pass_filter.h"
+#include "turbine_agent/control/torque_law.h"
+
+namespace farm::control {
+
+class PowerDownRegulator {
+ public:
+  struct Inputs {
+    double generator_speed_rad_s = 0;
+    double demanded_power_w = 0;
+  };
+  struct Outputs {
+    double pitch_command_rad = 0;
+    double torque_command_n_m = 0;
+    double filtered_generator_speed_rad_s = 0;
+    double speed_reference_rad_s = 0;  // the pitch loop's set-point this step
+    bool greedy = true;
+    double region = 0;  // torque-law region (1, 1.5, 2, 2.5, 3) when greedy; 0 while down-regulated
+  };
+  struct State {
+    double last_pitch_rad = 0;
+    double last_torque_n_m = 0;
+    double last_valid_speed_rad_s = 0;
+    long rejected_inputs = 0;
+  };
+
+  PowerDownRegulator(const ControllerConfig& config, const core::TurbineConfig& turbine,
+                     double dt_s);
+  void initialise(double generator_speed_rad_s, double pitch_rad, double torque_n_m);
+  Outputs step(const Inputs& in);
+
+  // Generator-speed reference of the tracking mode for a demanded power (rated set-point at and
+  // above rated power).
+  double speed_reference_rad_s(double demanded_power_w) const;
+  // P(omega) of the baseline torque law; its inverse is speed_reference_rad_s.
+  double law_power_w(double generator_speed_rad_s) const;
+  // Tracking-mode torque at a speed for a demanded power.
+  double tracking_torque_n_m(double generator_speed_rad_s, double demanded_power_w) const;
+
+  const TorqueLaw& torque_law() const { return torque_law_; }
+  const ControllerConfig& config() const { return config_; }
+  const State& state() const { return state_; }
+  double rated_power_w() const { return rated_power_w_; }
+  double generator_efficiency() const { return efficiency_; }
+
+ private:
+  ControllerConfig config_;
+  double dt_s_;
+  double rated_power_w_;
+  double efficiency_;
+  double max_torque_n_m_;
+  double max_torque_step_n_m_;
+  TorqueLaw torque_law_;
+  SecondOrderLowPass speed_filter_;
+  GainScheduledPi pitch_pi_;
+  std::vector<double> table_speed_rad_s_;  // P(omega) sampled for the inverse
+  std::vector<double> table_power_w_;
+  State state_;
+};
+
+TorqueLaw make_torque_law(const ControllerConfig& config, const core::TurbineConfig& turbine);
+
+}  // namespace farm::control

@@ -1,0 +1,102 @@
+#include "turbine_agent/control/turbine_controller.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace farm::control {
+
+namespace {
+constexpr std::size_t kMaxBufferedEvents = 1000;
+
+double cp_max_at(const core::PerformanceSurface& s, double pitch) {
+  double best = 0;
+  const int n = 2000;
+  for (int i = 0; i <= n; ++i) {
+    best = std::max(best, s.cp(pitch, s.tsr_min() + (s.tsr_max() - s.tsr_min()) * i / n));
+  }
+  return best;
+}
+}  // namespace
+
+TurbineController::TurbineController(const ControllerConfig& config,
+                                     const core::TurbineConfig& turbine, double dt_s)
+    : config_(config),
+      half_rho_area_eta_cp_(0.5 * turbine.air_density_kg_m3 * turbine.rotor_area_m2() *
+                            turbine.drivetrain.generator_efficiency *
+                            cp_max_at(*turbine.performance, config.pitch.fine_pitch_rad)),
+      rated_power_w_(turbine.generator.rated_power_w),
+      design_(design_thrust_loop(config.thrust.design_model(), config.thrust.damping_ratio)),
+      estimator_({config.wind_estimator.gamma_m_rad, config.wind_estimator.beta_m_rad_s,
+                  turbine.rotor.radius_m, turbine.air_density_kg_m3,
+                  turbine.drivetrain_inertia_kg_m2(), turbine.drivetrain.gearbox_ratio, dt_s, 50.0,
+                  turbine.performance}),
+      thrust_estimator_({turbine.rotor.radius_m, turbine.air_density_kg_m3,
+                         config.thrust.calibration, turbine.performance}),
+      thrust_controller_({design_.kp_w_per_n, design_.ki_w_per_n_s,
+                          config.thrust.min_demanded_power_w, dt_s}),
+      regulator_(config, turbine, dt_s) {}
+
+double TurbineController::available_power_w(double v) const {
+  return std::min(rated_power_w_, half_rho_area_eta_cp_ * v * v * v);
+}
+
+void TurbineController::initialise(const TurbineMeasurement& m, double wind_m_s) {
+  estimator_.initialise(wind_m_s, m.rotor_speed_rad_s);
+  thrust_controller_.reset();
+  regulator_.initialise(m.generator_speed_rad_s, m.pitch_rad, m.generator_torque_n_m);
+}
+
+void TurbineController::reject(const std::string& what, double value) {
+  ++rejected_references_;
+  if (events_.size() < kMaxBufferedEvents) events_.push_back({step_, what, value});
+}
+
+std::vector<ControllerEvent> TurbineController::take_events() {
+  std::vector<ControllerEvent> out;
+  out.swap(events_);
+  return out;
+}
+
+TurbineControllerOutputs TurbineController::step(const TurbineMeasurement& m,
+                                                 const TurbineReferences& r) {
+  TurbineReferences ref = have_valid_ ? last_valid_ : TurbineReferences{rated_power_w_,
+                                                                        std::numeric_limits<double>::infinity()};
+  if (std::isfinite(r.power_w) && r.power_w >= 0) {
+    ref.power_w = r.power_w;
+  } else {
+    reject("power reference must be finite and >= 0 W", r.power_w);
+  }
+  if (!std::isnan(r.thrust_limit_n) && r.thrust_limit_n > 0) {
+    ref.thrust_limit_n = r.thrust_limit_n;
+  } else {
+    reject("thrust limit must be > 0 N (or +inf for none)", r.thrust_limit_n);
+  }
+  last_valid_ = ref;
+  have_valid_ = true;
+
+  TurbineControllerOutputs out;
+  out.power_reference_w = ref.power_w;
+  out.thrust_limit_n = ref.thrust_limit_n;
+  out.wind_estimate_m_s = estimator_.step({m.rotor_speed_rad_s, m.generator_torque_n_m, m.pitch_rad});
+  out.thrust_estimate_n =
+      thrust_estimator_.thrust_n(out.wind_estimate_m_s, m.rotor_speed_rad_s, m.pitch_rad);
+  out.available_power_w = available_power_w(out.wind_estimate_m_s);
+
+  const auto t = thrust_controller_.step(
+      {ref.power_w, ref.thrust_limit_n, out.thrust_estimate_n, out.available_power_w});
+  out.demanded_power_w = t.demanded_power_w;
+  out.u_w = t.u_w;
+  out.mode = t.mode;
+
+  const auto d = regulator_.step({m.generator_speed_rad_s, out.demanded_power_w});
+  out.pitch_command_rad = d.pitch_command_rad;
+  out.torque_command_n_m = d.torque_command_n_m;
+  out.greedy = d.greedy;
+  out.region = d.region;
+  ++step_;
+  return out;
+}
+
+}  // namespace farm::control
