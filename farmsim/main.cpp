@@ -1,7 +1,7 @@
 // farmsim: the command-line front end (run, import tools, trim).
-#include <CLI/CLI.hpp>
 #include <spdlog/spdlog.h>
 #include <unistd.h>
+#include <CLI/CLI.hpp>
 
 #include <chrono>
 #include <cstdio>
@@ -12,8 +12,10 @@
 #include "core/config/config_error.h"
 #include "core/performance/performance_table.h"
 #include "core/signals/signal.h"
+#include "farmsim/lib/identification.h"
 #include "farmsim/lib/results.h"
 #include "farmsim/lib/simulation.h"
+#include "farmsim/lib/study_table2.h"
 
 namespace fs = std::filesystem;
 using namespace farm;
@@ -55,9 +57,10 @@ int run_command(const fs::path& scenario_file, fs::path out_dir, bool plots, boo
     const auto& t = result.summary["turbines"][0];
     std::printf("%s: %.0f s simulated in %.2f s (%.0fx real time)\n", scenario.name.c_str(),
                 scenario.duration_s, wall_s, scenario.duration_s / wall_s);
-    std::printf("  mean power %.3f MW, energy %.4f MWh, max thrust %.1f kN, tower-base DEL %.0f kNm\n",
-                t["mean_power_MW"].get<double>(), t["energy_MWh"].get<double>(),
-                t["max_thrust_kN"].get<double>(), t["tower_base_DEL_kNm"].get<double>());
+    std::printf(
+        "  mean power %.3f MW, energy %.4f MWh, max thrust %.1f kN, tower-base DEL %.0f kNm\n",
+        t["mean_power_MW"].get<double>(), t["energy_MWh"].get<double>(),
+        t["max_thrust_kN"].get<double>(), t["tower_base_DEL_kNm"].get<double>());
   }
   std::printf("results: %s\n", fs::absolute(out_dir).string().c_str());
   return 0;
@@ -67,8 +70,8 @@ int trim_command(const fs::path& scenario_file, const std::vector<double>& winds
   const sim::Scenario s = sim::load_scenario(scenario_file);
   control::BaselineController controller(s.controller, s.turbine, s.control_step_s);
   const plant::TurbineDynamics turbine(s.turbine);
-  std::printf("%8s %10s %10s %10s %10s %10s %8s\n", "wind_m_s", "rotor_rpm", "pitch_deg", "power_kW",
-              "thrust_kN", "tsr", "region");
+  std::printf("%8s %10s %10s %10s %10s %10s %8s\n", "wind_m_s", "rotor_rpm", "pitch_deg",
+              "power_kW", "thrust_kN", "tsr", "region");
   for (double v : winds) {
     const auto st = plant::trim(turbine, sim::baseline_operating_law(controller), v);
     std::printf("%8.2f %10.4f %10.4f %10.1f %10.1f %10.4f %8s\n", v,
@@ -77,6 +80,92 @@ int trim_command(const fs::path& scenario_file, const std::vector<double>& winds
                 st.outputs.aero.thrust_n / 1e3, st.outputs.aero.tip_speed_ratio,
                 st.pitching ? "pitch" : "torque");
   }
+  return 0;
+}
+
+int identify_command(const fs::path& turbine_file, const fs::path& controller_file,
+                     const sim::IdentificationSetup& setup, const fs::path& csv) {
+  const auto turbine = core::load_turbine_config(turbine_file);
+  const auto controller = control::load_controller_config(controller_file, turbine);
+  const auto r = sim::identify_thrust_model(turbine, controller, setup);
+  std::printf("identification: %s, %.1f m/s, P_dem step %.2f -> %.2f MW at t = %.1f s\n",
+              turbine.name.c_str(), setup.wind_m_s, setup.power_from_w / 1e6,
+              setup.power_to_w / 1e6, setup.step_time_s);
+  std::printf("  thrust %.1f -> %.1f kN; fit R^2 = %.5f\n", r.initial_thrust_n / 1e3,
+              r.final_thrust_n / 1e3, r.r_squared);
+  auto report = [](const char* label, const control::FirstOrderModel& g, double zeta) {
+    const auto d = control::design_thrust_loop(g, zeta);
+    const auto m = control::loop_margins(g, d);
+    std::printf("  %-10s A = %.6g N/(W s)  B = %.6g 1/s  (DC gain %.1f kN/MW, tau %.2f s)\n", label,
+                g.a_n_per_w_s, g.b_per_s, g.a_n_per_w_s / g.b_per_s * 1e3, 1.0 / g.b_per_s);
+    std::printf(
+        "  %-10s zeta = %.2f: w_n = %.4f rad/s, K_P = 0, K_I = %.4f W/(N s); "
+        "L = K G: crossover %.4f rad/s (%.4f Hz), phase margin %.2f deg, gain margin inf\n",
+        "", zeta, d.natural_frequency_rad_s, d.ki_w_per_n_s, m.crossover_rad_s,
+        m.crossover_rad_s / (2 * std::numbers::pi), m.phase_margin_deg);
+  };
+  report("identified", r.model, controller.thrust.damping_ratio);
+  report("paper", controller.thrust.paper, controller.thrust.damping_ratio);
+  if (!csv.empty()) {
+    std::FILE* f = std::fopen(csv.c_str(), "w");
+    if (!f) throw std::runtime_error("cannot write " + csv.string());
+    std::fprintf(f, "Time_s,PwrDem_kW,RotThrust_kN,ThrustEst_kN,ModelThrust_kN\n");
+    for (std::size_t k = 0; k < r.time_s.size(); ++k) {
+      std::fprintf(f, "%.3f,%.6g,%.8g,%.8g,%.8g\n", r.time_s[k], r.demanded_power_w[k] / 1e3,
+                   r.true_thrust_n[k] / 1e3, r.estimated_thrust_n[k] / 1e3,
+                   r.model_thrust_n[k] / 1e3);
+    }
+    std::fclose(f);
+    std::printf("  response written to %s\n", csv.string().c_str());
+  }
+  return 0;
+}
+
+int table2_command(bool turbulent, const fs::path& out_dir, bool plots) {
+  const fs::path scenario_file =
+      sim::data_path("configs/scenarios") /
+      (turbulent ? "paper_turbulent_9ms.yaml" : "paper_uniform_9ms.yaml");
+  const sim::Scenario s = sim::load_scenario(scenario_file);
+  const auto rows = sim::run_table2(s, {500e3, 475e3, 450e3, 425e3}, out_dir, plots);
+  std::printf("Table II (%s): this plant | paper (SOWFA, max thrust about 512 kN unconstrained)\n",
+              s.name.c_str());
+  std::printf("%8s %10s %9s %11s %9s | %9s %11s %9s\n", "F_ref", "F_max", "dF %", "dP_max MW",
+              "dP %", "dF %", "dP_max MW", "dP %");
+  for (const auto& r : rows) {
+    const sim::PaperTable2Row* p = nullptr;
+    for (const auto& q : sim::paper_table2())
+      if (q.thrust_ref_kN == r.thrust_ref_kN) p = &q;
+    if (std::isnan(r.thrust_ref_kN)) {
+      std::printf("%8s %10.1f %9s %11s %9s |\n", "none", r.max_thrust_kN, "-", "-", "-");
+    } else {
+      std::printf("%8.0f %10.1f %9.2f %11.4f %9.2f | %9.2f %11.4f %9.1f\n", r.thrust_ref_kN,
+                  r.max_thrust_kN, r.thrust_reduction_pct, r.max_power_loss_MW,
+                  r.power_reduction_pct, p->thrust_reduction_pct, p->max_power_loss_MW,
+                  p->power_reduction_pct);
+    }
+  }
+  std::printf("results: %s\n", fs::absolute(out_dir / "table2.csv").string().c_str());
+  return 0;
+}
+
+int tune_estimator_command(const fs::path& scenario_file, double wind, double w_n, double zeta) {
+  const sim::Scenario s = sim::load_scenario(scenario_file);
+  control::TurbineController c(s.controller, s.turbine, s.control_step_s);
+  const plant::TurbineDynamics turbine(s.turbine);
+  const auto st = plant::trim(
+      turbine, sim::operating_law(c.regulator(), s.turbine.generator.rated_power_w), wind);
+  const double kv = c.estimator().torque_sensitivity_n_m_per_m_s(wind, st.outputs.rotor_speed_rad_s,
+                                                                 st.outputs.pitch_rad);
+  const double j = s.turbine.drivetrain_inertia_kg_m2();
+  std::printf(
+      "I&I tuning at %.1f m/s (greedy): k_v = %.4g N m/(m/s), J = %.4g kg m^2, J/k_v = %.1f s\n",
+      wind, kv, j, j / kv);
+  std::printf("  for w = %.3f rad/s, zeta = %.2f: gamma_m_rad = %.4g, beta_m_rad_s = %.4g\n", w_n,
+              zeta, 2 * zeta * w_n * j / kv, w_n * w_n * j / kv);
+  const double g = s.controller.wind_estimator.gamma_m_rad,
+               b = s.controller.wind_estimator.beta_m_rad_s;
+  std::printf("  configured gamma = %g, beta = %g: w = %.3f rad/s, zeta = %.2f\n", g, b,
+              std::sqrt(b * kv / j), g * kv / j / (2 * std::sqrt(b * kv / j)));
   return 0;
 }
 
@@ -99,12 +188,14 @@ int main(int argc, char** argv) {
   auto* imp = app.add_subcommand("import-rosco-performance",
                                  "convert a ROSCO Cp_Ct_Cq table to the project's CSV format");
   imp->add_option("file", rosco_file, "ROSCO Cp_Ct_Cq.*.txt")->required();
-  imp->add_option("--out", perf_out, "output CSV (configs/turbines/NAME_performance.csv)")->required();
+  imp->add_option("--out", perf_out, "output CSV (configs/turbines/NAME_performance.csv)")
+      ->required();
   imp->add_option("--source", source_note, "provenance note written into the header");
 
   fs::path sig_file, sig_out;
   std::string time_col = "time_s", value_col;
-  auto* isig = app.add_subcommand("import-signal", "convert a time-series CSV into configs/signals/");
+  auto* isig =
+      app.add_subcommand("import-signal", "convert a time-series CSV into configs/signals/");
   isig->add_option("file", sig_file, "input CSV")->required();
   isig->add_option("--out", sig_out, "output CSV")->required();
   isig->add_option("--time-column", time_col, "time column name (default time_s)");
@@ -112,16 +203,50 @@ int main(int argc, char** argv) {
   isig->add_option("--source", source_note, "provenance note written into the header");
 
   std::vector<double> winds;
-  auto* trim = app.add_subcommand("trim", "print the steady operating points of a scenario's turbine");
+  auto* trim =
+      app.add_subcommand("trim", "print the steady operating points of a scenario's turbine");
   trim->add_option("scenario", scenario_file, "scenario YAML")->required();
   trim->add_option("--wind-speed", winds, "wind speeds, m/s")->required();
+
+  fs::path id_turbine = "configs/turbines/dtu10mw.yaml",
+           id_controller = "configs/controllers/dtu10mw.yaml", id_csv;
+  sim::IdentificationSetup id_setup;
+  auto* ident = app.add_subcommand(
+      "identify", "identify G(s) = A/(s+B) from a demanded-power step and design K(s)");
+  ident->add_option("--turbine", id_turbine, "turbine YAML (default DTU 10 MW)");
+  ident->add_option("--controller", id_controller, "controller YAML (default DTU 10 MW)");
+  ident->add_option("--wind-speed", id_setup.wind_m_s, "uniform wind, m/s (default 9)");
+  ident->add_option("--from-w", id_setup.power_from_w,
+                    "demanded power before the step, W (default 3e6)");
+  ident->add_option("--to-w", id_setup.power_to_w,
+                    "demanded power after the step, W (default 4e6)");
+  ident->add_option("--csv", id_csv, "write the response and the fitted model to this CSV");
+  ident->add_flag("--estimated", id_setup.use_estimated_thrust,
+                  "fit the estimated thrust F_hat instead of the true thrust");
+
+  double tune_wind = 9.0, tune_wn = 0.39, tune_zeta = 0.78;
+  auto* tune =
+      app.add_subcommand("tune-estimator", "I&I gains for a target error dynamics at a wind speed");
+  tune->add_option("scenario", scenario_file, "scenario YAML")->required();
+  tune->add_option("--wind-speed", tune_wind, "m/s (default 9)");
+  tune->add_option("--natural-frequency", tune_wn, "rad/s (default 0.39)");
+  tune->add_option("--damping", tune_zeta, "(default 0.78)");
+
+  auto* study = app.add_subcommand("study", "parameter studies");
+  study->require_subcommand(1);
+  bool turbulent = false;
+  fs::path study_out;
+  auto* table2 = study->add_subcommand("table2", "the seed paper's Table II on this plant");
+  table2->add_flag("--turbulent", turbulent,
+                   "use paper_turbulent_9ms (TI 5 %) instead of uniform 9 m/s");
+  table2->add_option("--out", study_out, "output folder")->required();
+  table2->add_flag("--no-plots", no_plots, "skip the PNG plots");
 
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run) return run_command(scenario_file, out_dir, !no_plots, quiet);
     if (*imp) {
-      core::import_rosco_performance(rosco_file, perf_out,
-                                     source_note.empty() ? rosco_file.string() : source_note);
+      core::import_rosco_performance(rosco_file, perf_out, source_note);
       std::printf("wrote %s\n", perf_out.string().c_str());
       return 0;
     }
@@ -135,6 +260,9 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*trim) return trim_command(scenario_file, winds);
+    if (*ident) return identify_command(id_turbine, id_controller, id_setup, id_csv);
+    if (*table2) return table2_command(turbulent, study_out, !no_plots);
+    if (*tune) return tune_estimator_command(scenario_file, tune_wind, tune_wn, tune_zeta);
   } catch (const core::ConfigError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return core::kConfigErrorExitCode;

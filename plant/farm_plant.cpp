@@ -13,9 +13,12 @@ IntegratorOptions FarmPlant::options_for(const std::vector<TurbineDynamics>& tur
     const double tau_rated = c.generator.rated_power_w / c.generator.rated_generator_speed_rad_s;
     const double x_ref = 1e6 / c.tower.stiffness_n_m();  // deflection under 1 MN
     // Absolute tolerances: a millionth of each state's working range.
-    const double atol[TurbineState::kSize] = {
-        1e-6 * c.rated_rotor_speed_rad_s(), 1e-7, 1e-7, 1e-6 * tau_rated, 1e-6 * x_ref,
-        1e-6 * x_ref * 2.0 * 3.14159 * c.tower.frequency_hz};
+    const double atol[TurbineState::kSize] = {1e-6 * c.rated_rotor_speed_rad_s(),
+                                              1e-7,
+                                              1e-7,
+                                              1e-6 * tau_rated,
+                                              1e-6 * x_ref,
+                                              1e-6 * x_ref * 2.0 * 3.14159 * c.tower.frequency_hz};
     o.absolute_tolerances.insert(o.absolute_tolerances.end(), atol, atol + TurbineState::kSize);
   }
   return o;
@@ -26,15 +29,18 @@ FarmPlant::FarmPlant(std::vector<TurbineDynamics> turbines, std::vector<core::Si
     : turbines_(std::move(turbines)),
       winds_(std::move(winds)),
       inputs_(turbines_.size()),
-      integrator_(static_cast<int>(turbines_.size()) * TurbineState::kSize,
-                  [this](double t, const double* x, double* xdot) { rhs(t, x, xdot); },
-                  options_for(turbines_, relative_tolerance)) {
+      integrator_(
+          static_cast<int>(turbines_.size()) * TurbineState::kSize,
+          [this](double t, const double* x, double* xdot) { rhs(t, x, xdot); },
+          options_for(turbines_, relative_tolerance)) {
   if (winds_.size() != turbines_.size()) {
     throw std::invalid_argument("FarmPlant: one wind signal per turbine expected");
   }
 }
 
-void FarmPlant::reset(double t_s, const std::vector<double>& x) { integrator_.reset(t_s, x); }
+void FarmPlant::reset(double t_s, const std::vector<double>& x) {
+  integrator_.reset(t_s, x);
+}
 
 void FarmPlant::set_commands(int i, double pitch_command_rad, double torque_command_n_m) {
   inputs_.at(i).pitch_command_rad = pitch_command_rad;
@@ -50,7 +56,9 @@ void FarmPlant::rhs(double t, const double* x, double* xdot) const {
   }
 }
 
-void FarmPlant::advance_to(double t_next_s) { integrator_.advance_to(t_next_s); }
+void FarmPlant::advance_to(double t_next_s) {
+  integrator_.advance_to(t_next_s);
+}
 
 TurbineOutputs FarmPlant::outputs(int i) const {
   TurbineInputs u = inputs_.at(i);

@@ -34,6 +34,7 @@ PANELS = [
     ("Blade pitch", [("BldPitch_deg", "pitch"), ("BldPitchC_deg", "command")], "deg"),
     ("Power", [("GenPwr_kW", "generated"), ("PwrRef_kW", "reference"), ("PwrDem_kW", "demanded")], "kW"),
     ("Thrust", [("RotThrust_kN", "true"), ("ThrustEst_kN", "estimated"), ("ThrustLim_kN", "limit")], "kN"),
+    ("Controller mode (1 = thrust tracking)", [("Mode", "mode")], "-"),
     ("Tower-base fore-aft moment", [("TwrBsMyt_kNm", "moment")], "kN m"),
 ]
 

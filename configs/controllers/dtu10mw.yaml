@@ -24,6 +24,9 @@ pitch:
     ki: [-0.005563, -0.004963, -0.004479, -0.004081, -0.003748, -0.003466, -0.003223, -0.003011, -0.002826, -0.002662, -0.002517, -0.002386, -0.002268, -0.002161, -0.002064, -0.001976, -0.001894, -0.001819, -0.00175, -0.001686, -0.001626, -0.001571, -0.001519, -0.00147, -0.001424, -0.001382, -0.001341]              # PC_GS_KI
 
 # --- Seed-paper controller (not from DISCON; kept by hand when the part above is regenerated) ---
+down_regulator:
+  # LPF of the APC speed reference omega_ref(P_dem) (ROSCO F_VSRefSpdCornerFreq, 1/30 Hz)
+  speed_reference_corner_frequency_rad_s: 0.20944
 wind_speed_estimator:
   # I&I with integral correction (Liu et al. 2022). Tuning rule: the linearised estimation error
   # obeys s^2 + (gamma k_v/J) s + beta k_v/J = 0, k_v = d(tau_a)/dv on the greedy curve; choose
@@ -34,8 +37,8 @@ thrust_control:
   calibration: 1.0            # F_hat scale (paper's Remark on a bias); 1 = the Ct table as is
   model: identified           # design K(s) on: identified (our plant) | paper
   identified:                 # farmsim identify (3 -> 4 MW demanded-power step at 9 m/s)
-    a_n_per_w_s: 0.067625
-    b_per_s: 0.625
+    a_n_per_w_s: 0.0937318    # DC gain A/B = 174.3 kN/MW (BEM steady slope ~170)
+    b_per_s: 0.537809         # tau = 1.86 s (paper: 1.6 s)
   paper:                      # seed paper: A = 0.067625 N/(W s), B = 0.625 1/s
     a_n_per_w_s: 0.067625
     b_per_s: 0.625

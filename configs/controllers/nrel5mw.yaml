@@ -24,6 +24,9 @@ pitch:
     ki: [-0.008417, -0.007536, -0.006822, -0.006232, -0.005735, -0.005312, -0.004947, -0.004629, -0.00435, -0.004102, -0.003881, -0.003682, -0.003503, -0.003341, -0.003192, -0.003057, -0.002932, -0.002818, -0.002712, -0.002613, -0.002522, -0.002436, -0.002357, -0.002282, -0.002212, -0.002146, -0.002084, -0.002025, -0.00197, -0.001917]              # PC_GS_KI
 
 # --- Seed-paper controller (not from DISCON; kept by hand when the part above is regenerated) ---
+down_regulator:
+  # LPF of the APC speed reference omega_ref(P_dem) (ROSCO F_VSRefSpdCornerFreq, 1/30 Hz)
+  speed_reference_corner_frequency_rad_s: 0.20944
 wind_speed_estimator:
   # I&I with integral correction (Liu et al. 2022). Tuning rule: the linearised estimation error
   # obeys s^2 + (gamma k_v/J) s + beta k_v/J = 0, k_v = d(tau_a)/dv on the greedy curve; choose

@@ -51,7 +51,9 @@ void YamlMap::fail(const std::string& key, const std::string& expected) const {
   throw ConfigError(file_.string(), key_path(key), expected);
 }
 
-bool YamlMap::has(const std::string& key) const { return static_cast<bool>(node_[key]); }
+bool YamlMap::has(const std::string& key) const {
+  return static_cast<bool>(node_[key]);
+}
 
 YAML::Node YamlMap::required(const std::string& key) const {
   YAML::Node n = node_[key];
@@ -188,7 +190,9 @@ std::optional<YamlMap> YamlMap::optional_map(const std::string& key) const {
   return map(key);
 }
 
-YAML::Node YamlMap::node(const std::string& key) const { return required(key); }
+YAML::Node YamlMap::node(const std::string& key) const {
+  return required(key);
+}
 
 std::vector<YamlMap> YamlMap::list_of_maps(const std::string& key) const {
   YAML::Node n = required(key);

@@ -54,9 +54,9 @@ TurbineConfig load_turbine_config(const std::filesystem::path& file) {
 
   const YamlMap dt = top.map("drivetrain");
   c.drivetrain.gearbox_ratio = dt.number("gearbox_ratio", Range::closed(1.0, 1000.0));
-  c.drivetrain.generator_inertia_kg_m2 = dt.number("generator_inertia_kg_m2", Range::non_negative());
-  c.drivetrain.generator_efficiency =
-      dt.number("generator_efficiency", {0.5, 1.0, false, false});
+  c.drivetrain.generator_inertia_kg_m2 =
+      dt.number("generator_inertia_kg_m2", Range::non_negative());
+  c.drivetrain.generator_efficiency = dt.number("generator_efficiency", {0.5, 1.0, false, false});
   dt.finish();
 
   const YamlMap gen = top.map("generator");

@@ -21,9 +21,9 @@ struct RotorParameters {
 };
 
 struct DrivetrainParameters {
-  double gearbox_ratio = 1;             // N: generator speed / rotor speed
-  double generator_inertia_kg_m2 = 0;   // on the high-speed shaft
-  double generator_efficiency = 1;      // eta: P_el = eta * tau_g * omega_g
+  double gearbox_ratio = 1;            // N: generator speed / rotor speed
+  double generator_inertia_kg_m2 = 0;  // on the high-speed shaft
+  double generator_efficiency = 1;     // eta: P_el = eta * tau_g * omega_g
 };
 
 struct GeneratorParameters {
@@ -32,7 +32,7 @@ struct GeneratorParameters {
   double min_generator_speed_rad_s = 0;    // HSS, lower end of variable-speed operation
   double max_torque_n_m = 0;               // HSS
   double max_torque_rate_n_m_s = 0;
-  double torque_time_constant_s = 0;       // first-order lag of the converter
+  double torque_time_constant_s = 0;  // first-order lag of the converter
 };
 
 struct PitchActuatorParameters {

@@ -23,6 +23,14 @@ fs::path plot_script_path() {
 #endif
 }
 
+fs::path data_path(const std::string& relative) {
+#ifdef FARM_SOURCE_DIR
+  return fs::path(FARM_SOURCE_DIR) / relative;
+#else
+  return relative;
+#endif
+}
+
 namespace {
 void write_json(const fs::path& file, const nlohmann::json& j) {
   std::ofstream out(file);

@@ -26,5 +26,7 @@ std::filesystem::path write_results(const std::filesystem::path& out_dir, const 
 
 // Path of the plotting script (FARM_PLOT_SCRIPT overrides the one in the source tree).
 std::filesystem::path plot_script_path();
+// A path inside the project's source tree (configs, scripts), for defaults of the tools.
+std::filesystem::path data_path(const std::string& relative);
 
 }  // namespace farm::sim

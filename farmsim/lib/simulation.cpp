@@ -8,6 +8,7 @@
 
 #include "farmsim/lib/summary.h"
 #include "plant/farm_plant.h"
+#include "plant/trim/root_solver.h"
 
 namespace farm::sim {
 
@@ -16,13 +17,13 @@ constexpr double kRadSToRpm = 30.0 / std::numbers::pi;
 constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 
 std::vector<std::string> channel_names(bool with_limit) {
-  std::vector<std::string> c = {
-      "Time_s",       "Wind_m_s",     "WindEst_m_s",   "RotSpeed_rpm", "GenSpeed_rpm",
-      "GenPwr_kW",    "PwrRef_kW",    "PwrDem_kW",     "PwrAvail_kW",  "u_kW",
-      "RotThrust_kN", "ThrustEst_kN", "BldPitch_deg",  "BldPitchC_deg", "GenTq_kNm",
-      "GenTqC_kNm",   "RotTorq_kNm",  "TwrBsMyt_kNm",  "TTDspFA_m",    "TTVelFA_m_s",
-      "RtTSR",        "RtAeroCp",     "RtAeroCt",      "Mode",         "Greedy",
-      "Region"};
+  std::vector<std::string> c = {"Time_s",       "Wind_m_s",      "WindEst_m_s",  "RotSpeed_rpm",
+                                "GenSpeed_rpm", "GenPwr_kW",     "PwrRef_kW",    "PwrDem_kW",
+                                "PwrAvail_kW",  "u_kW",          "RotThrust_kN", "ThrustEst_kN",
+                                "BldPitch_deg", "BldPitchC_deg", "GenTq_kNm",    "GenTqC_kNm",
+                                "RotTorq_kNm",  "TwrBsMyt_kNm",  "TTDspFA_m",    "TTVelFA_m_s",
+                                "RtTSR",        "RtAeroCp",      "RtAeroCt",     "Mode",
+                                "Greedy",       "Region"};
   if (with_limit) c.push_back("ThrustLim_kN");
   return c;
 }
@@ -46,6 +47,24 @@ plant::OperatingLaw baseline_operating_law(const control::BaselineController& co
   return operating_law(controller.regulator(), std::numeric_limits<double>::infinity());
 }
 
+ClosedLoopTrim trim_closed_loop(const plant::TurbineDynamics& turbine,
+                                const control::TurbineController& controller, double wind,
+                                double p_ref, double f_ref) {
+  const auto& reg = controller.regulator();
+  ClosedLoopTrim c{plant::trim(turbine, operating_law(reg, p_ref), wind), p_ref, 0.0};
+  if (!(c.state.outputs.aero.thrust_n > f_ref)) return c;
+  auto thrust_margin = [&](double p) {
+    return f_ref - plant::trim(turbine, operating_law(reg, p), wind).outputs.aero.thrust_n;
+  };
+  const double p_min = controller.minimum_demanded_power_w();
+  const auto bracket = plant::scan_for_descending_root(thrust_margin, p_min, p_ref, 40);
+  if (!bracket) return c;  // the limit cannot be met in steady state: start at P_ref
+  c.demanded_power_w = plant::refine_root(thrust_margin, *bracket, f_ref);
+  c.u_w = p_ref - c.demanded_power_w;
+  c.state = plant::trim(turbine, operating_law(reg, c.demanded_power_w), wind);
+  return c;
+}
+
 RunResult run_scenario(const Scenario& s, const ProgressCallback& progress) {
   const double dt = s.control_step_s;
   control::TurbineController controller(s.controller, s.turbine, dt);
@@ -53,19 +72,20 @@ RunResult run_scenario(const Scenario& s, const ProgressCallback& progress) {
   std::vector<plant::TurbineDynamics> turbines{plant::TurbineDynamics(s.turbine)};
   plant::FarmPlant plant(std::move(turbines), {s.wind});
   const double wind0 = s.wind->at(0.0);
-  // Start in the steady state of the initial power reference with the thrust loop open.
-  const plant::SteadyState trim = plant::trim(
-      plant.turbine(0), operating_law(controller.regulator(), s.power_reference_w->at(0.0)), wind0);
+  const bool with_limit = static_cast<bool>(s.thrust_limit_n);
+  const ClosedLoopTrim start = trim_closed_loop(
+      plant.turbine(0), controller, wind0, s.power_reference_w->at(0.0),
+      with_limit ? s.thrust_limit_n->at(0.0) : std::numeric_limits<double>::infinity());
+  const plant::SteadyState& trim = start.state;
   plant.reset(0.0, {trim.x.begin(), trim.x.end()});
   const auto measure = [&plant]() {
     const plant::TurbineOutputs y = plant.outputs(0);
-    return std::pair{y, control::TurbineMeasurement{y.rotor_speed_rad_s, y.generator_speed_rad_s,
-                                                    y.generator_torque_n_m, y.pitch_rad,
-                                                    y.electrical_power_w}};
+    return std::pair{
+        y, control::TurbineMeasurement{y.rotor_speed_rad_s, y.generator_speed_rad_s,
+                                       y.generator_torque_n_m, y.pitch_rad, y.electrical_power_w}};
   };
-  controller.initialise(measure().second, wind0);
+  controller.initialise(measure().second, wind0, start.u_w);
 
-  const bool with_limit = static_cast<bool>(s.thrust_limit_n);
   TimeSeries series(channel_names(with_limit));
   std::vector<double> row;
   for (long k = 0; k <= s.steps; ++k) {
@@ -120,12 +140,12 @@ RunResult run_scenario(const Scenario& s, const ProgressCallback& progress) {
   t["mode_switches"] = controller.mode_switches();
   t["rejected_references"] = controller.rejected_references();
   t["rejected_measurements"] = controller.rejected_measurements();
-  r.summary["thrust_controller"] = {{"model", s.controller.thrust.model},
-                                    {"ki_W_per_N_s", controller.design().ki_w_per_n_s},
-                                    {"kp_W_per_N", controller.design().kp_w_per_n},
-                                    {"natural_frequency_rad_s",
-                                     controller.design().natural_frequency_rad_s},
-                                    {"damping_ratio", controller.design().damping_ratio}};
+  r.summary["thrust_controller"] = {
+      {"model", s.controller.thrust.model},
+      {"ki_W_per_N_s", controller.design().ki_w_per_n_s},
+      {"kp_W_per_N", controller.design().kp_w_per_n},
+      {"natural_frequency_rad_s", controller.design().natural_frequency_rad_s},
+      {"damping_ratio", controller.design().damping_ratio}};
   r.summary["solver"] = {{"rhs_evaluations", plant.integrator().rhs_evaluations()},
                          {"internal_steps", plant.integrator().internal_steps()}};
   return r;

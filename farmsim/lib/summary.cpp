@@ -96,7 +96,8 @@ nlohmann::json summarise(const Scenario& s, const TimeSeries& ts) {
   const auto& wind = ts.column("Wind_m_s");
   const auto& wind_est = ts.column("WindEst_m_s");
   double sq = 0;
-  for (std::size_t i = 0; i < wind.size(); ++i) sq += (wind_est[i] - wind[i]) * (wind_est[i] - wind[i]);
+  for (std::size_t i = 0; i < wind.size(); ++i)
+    sq += (wind_est[i] - wind[i]) * (wind_est[i] - wind[i]);
   t["wind_estimate_rmse_m_s"] = std::sqrt(sq / static_cast<double>(wind.size()));
   const auto& names = ts.names();
   if (std::find(names.begin(), names.end(), "ThrustLim_kN") != names.end()) {

@@ -36,7 +36,8 @@ std::uint64_t TimeSeries::hash() const {
 void TimeSeries::write_csv(const std::filesystem::path& file) const {
   std::FILE* f = std::fopen(file.c_str(), "w");
   if (!f) throw std::runtime_error("cannot write " + file.string());
-  for (std::size_t i = 0; i < names_.size(); ++i) std::fprintf(f, "%s%s", i ? "," : "", names_[i].c_str());
+  for (std::size_t i = 0; i < names_.size(); ++i)
+    std::fprintf(f, "%s%s", i ? "," : "", names_[i].c_str());
   std::fputc('\n', f);
   for (std::size_t r = 0; r < rows(); ++r) {
     for (std::size_t i = 0; i < columns_.size(); ++i) {

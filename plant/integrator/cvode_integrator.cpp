@@ -32,8 +32,9 @@ struct CvodeIntegrator::Impl {
   }
 
   void check(int flag, const char* what) const {
-    if (flag < 0) throw std::runtime_error(std::string("CVODE ") + what + " failed, flag " +
-                                           std::to_string(flag));
+    if (flag < 0)
+      throw std::runtime_error(std::string("CVODE ") + what + " failed, flag " +
+                               std::to_string(flag));
   }
 };
 
@@ -84,7 +85,8 @@ void CvodeIntegrator::advance_to(double t_next_s) {
     m.check(CVodeSVtolerances(m.cvode, m.options.relative_tolerance, m.abstol), "tolerances");
     m.check(CVodeSetLinearSolver(m.cvode, m.ls, m.jac), "CVodeSetLinearSolver");
     m.check(CVodeSetMaxNumSteps(m.cvode, m.options.max_steps_per_advance), "CVodeSetMaxNumSteps");
-    if (m.options.max_step_s > 0) m.check(CVodeSetMaxStep(m.cvode, m.options.max_step_s), "max step");
+    if (m.options.max_step_s > 0)
+      m.check(CVodeSetMaxStep(m.cvode, m.options.max_step_s), "max step");
     m.initialised = true;
   } else {
     m.check(CVodeReInit(m.cvode, t_s_, m.y), "CVodeReInit");
@@ -103,8 +105,12 @@ void CvodeIntegrator::advance_to(double t_next_s) {
   t_s_ = t_next_s;  // CVODE stops exactly at the stop time
 }
 
-long CvodeIntegrator::rhs_evaluations() const { return impl_->rhs_count; }
+long CvodeIntegrator::rhs_evaluations() const {
+  return impl_->rhs_count;
+}
 
-long CvodeIntegrator::internal_steps() const { return impl_->step_count; }
+long CvodeIntegrator::internal_steps() const {
+  return impl_->step_count;
+}
 
 }  // namespace farm::plant

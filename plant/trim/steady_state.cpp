@@ -31,7 +31,8 @@ SteadyState make_state(const TurbineDynamics& t, double omega_r, double pitch, d
 SteadyState trim(const TurbineDynamics& turbine, const OperatingLaw& law, double wind_m_s) {
   const auto& c = turbine.config();
   const double n = c.drivetrain.gearbox_ratio;
-  const double torque_scale = c.generator.rated_power_w / c.generator.rated_generator_speed_rad_s * n;
+  const double torque_scale =
+      c.generator.rated_power_w / c.generator.rated_generator_speed_rad_s * n;
 
   // Speed balance at fine pitch.
   auto speed_residual = [&](double omega_r) {
@@ -45,8 +46,8 @@ SteadyState trim(const TurbineDynamics& turbine, const OperatingLaw& law, double
   if (speed_bracket) {
     const double omega_r = refine_root(speed_residual, *speed_bracket, torque_scale);
     if (omega_r <= omega_set_r) {
-      return make_state(turbine, omega_r, law.fine_pitch_rad, law.torque_n_m(n * omega_r),
-                        wind_m_s, false);
+      return make_state(turbine, omega_r, law.fine_pitch_rad, law.torque_n_m(n * omega_r), wind_m_s,
+                        false);
     }
   }
 

@@ -26,8 +26,8 @@ struct OperatingLaw {
 
 struct SteadyState {
   std::array<double, TurbineState::kSize> x{};
-  TurbineInputs inputs;  // the commands that hold it there
-  bool pitching = false; // true when the pitch loop is active (above rated, or derated)
+  TurbineInputs inputs;   // the commands that hold it there
+  bool pitching = false;  // true when the pitch loop is active (above rated, or derated)
   TurbineOutputs outputs;
 };
 

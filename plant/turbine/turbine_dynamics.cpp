@@ -44,7 +44,8 @@ void TurbineDynamics::derivatives(const double* x, const TurbineInputs& u, doubl
   const auto& p = config_.pitch;
   const double theta_c = std::clamp(u.pitch_command_rad, p.min_pitch_rad, p.max_pitch_rad);
   const double wa = p.natural_frequency_rad_s;
-  double theta_ddot = wa * wa * (theta_c - x[S::kPitch]) - 2.0 * p.damping_ratio * wa * x[S::kPitchRate];
+  double theta_ddot =
+      wa * wa * (theta_c - x[S::kPitch]) - 2.0 * p.damping_ratio * wa * x[S::kPitchRate];
   double theta_dot = x[S::kPitchRate];
   if ((theta_dot >= p.max_rate_rad_s && theta_ddot > 0) ||
       (theta_dot <= -p.max_rate_rad_s && theta_ddot < 0)) {
@@ -63,9 +64,9 @@ void TurbineDynamics::derivatives(const double* x, const TurbineInputs& u, doubl
   xdot[S::kGenTorque] = (tau_c - x[S::kGenTorque]) / config_.generator.torque_time_constant_s;
 
   xdot[S::kTowerTopDisp] = x[S::kTowerTopVel];
-  xdot[S::kTowerTopVel] = (a.thrust_n - damping_n_s_m_ * x[S::kTowerTopVel] -
-                           stiffness_n_m_ * x[S::kTowerTopDisp]) /
-                          config_.tower.modal_mass_kg;
+  xdot[S::kTowerTopVel] =
+      (a.thrust_n - damping_n_s_m_ * x[S::kTowerTopVel] - stiffness_n_m_ * x[S::kTowerTopDisp]) /
+      config_.tower.modal_mass_kg;
 }
 
 TurbineOutputs TurbineDynamics::outputs(const double* x, const TurbineInputs& u) const {
@@ -86,13 +87,13 @@ TurbineOutputs TurbineDynamics::outputs(const double* x, const TurbineInputs& u)
 
 std::array<double, TurbineState::kSize> TurbineDynamics::derivative_scales() const {
   const double omega_rated = config_.rated_rotor_speed_rad_s();
-  const double tau_rated = config_.generator.rated_power_w /
-                           (config_.drivetrain.generator_efficiency *
-                            config_.generator.rated_generator_speed_rad_s);
+  const double tau_rated =
+      config_.generator.rated_power_w /
+      (config_.drivetrain.generator_efficiency * config_.generator.rated_generator_speed_rad_s);
   const double w_t = 2.0 * M_PI * config_.tower.frequency_hz;
   // Tower scale: the static deflection under a thrust of the rated torque's order, per period.
-  const double x_ref = tau_rated * config_.drivetrain.gearbox_ratio / config_.rotor.radius_m /
-                       stiffness_n_m_;
+  const double x_ref =
+      tau_rated * config_.drivetrain.gearbox_ratio / config_.rotor.radius_m / stiffness_n_m_;
   return {omega_rated,
           config_.pitch.max_rate_rad_s,
           config_.pitch.max_rate_rad_s * config_.pitch.natural_frequency_rad_s,

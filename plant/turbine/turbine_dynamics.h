@@ -17,11 +17,12 @@
 //     with |theta_dot| <= rate_max (acceleration cut at the rate limit) and theta held inside
 //     [theta_min, theta_max] (velocity cut at the position stops);
 //   generator torque lag:        d(tau_g)/dt = (sat(tau_c) - tau_g) / T_g;
-//   tower fore-aft mode:         m x_ddot + c x_dot + k x = F_T,  k = m (2 pi f)^2, c = 2 zeta m 2 pi f.
-//   The tower-top velocity enters v_rel, which gives the rotor's aerodynamic damping of the tower.
+//   tower fore-aft mode:         m x_ddot + c x_dot + k x = F_T,  k = m (2 pi f)^2, c = 2 zeta m 2
+//   pi f. The tower-top velocity enters v_rel, which gives the rotor's aerodynamic damping of the
+//   tower.
 // Outputs: electrical power P = eta tau_g N omega_r; tower-base fore-aft moment
-//   M_yt = k x_t h_hub (the elastic shear at the tower top times the hub height; equals F_T h_hub at
-//   steady state; gravity and the mass of the tower itself are left out).
+//   M_yt = k x_t h_hub (the elastic shear at the tower top times the hub height; equals F_T h_hub
+//   at steady state; gravity and the mass of the tower itself are left out).
 #include <array>
 
 #include "core/turbine/turbine_config.h"
@@ -34,7 +35,7 @@ struct TurbineState {
 };
 
 struct TurbineInputs {
-  double wind_m_s = 0;          // rotor-effective wind at the rotor (free stream, before x_dot)
+  double wind_m_s = 0;  // rotor-effective wind at the rotor (free stream, before x_dot)
   double pitch_command_rad = 0;
   double torque_command_n_m = 0;  // HSS
 };

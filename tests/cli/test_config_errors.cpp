@@ -36,10 +36,12 @@ class ConfigErrors : public ::testing::Test {
     turbine = std::regex_replace(turbine, std::regex("performance_table: (.*)"),
                                  "performance_table: " + test::config("turbines/").string() + "$1");
     test::write_file(dir_ / "turbine.yaml", turbine);
-    test::write_file(dir_ / "controller.yaml", test::read_file(test::config("controllers/dtu10mw.yaml")));
+    test::write_file(dir_ / "controller.yaml",
+                     test::read_file(test::config("controllers/dtu10mw.yaml")));
     std::string scenario = test::read_file(test::config("scenarios/dtu10mw_quick.yaml"));
     scenario = std::regex_replace(scenario, std::regex("turbine: .*"), "turbine: turbine.yaml");
-    scenario = std::regex_replace(scenario, std::regex("controller: .*"), "controller: controller.yaml");
+    scenario =
+        std::regex_replace(scenario, std::regex("controller: .*"), "controller: controller.yaml");
     test::write_file(dir_ / "scenario.yaml", scenario);
   }
   void TearDown() override { fs::remove_all(dir_); }
@@ -54,8 +56,8 @@ class ConfigErrors : public ::testing::Test {
   // Runs the scenario and checks the error contract.
   void expect_error(const std::string& file, const std::string& key, const std::string& what) {
     const fs::path out = dir_ / "results";
-    const Outcome o = run_farmsim("run " + (dir_ / "scenario.yaml").string() + " --quiet --no-plots --out " +
-                                  out.string());
+    const Outcome o = run_farmsim("run " + (dir_ / "scenario.yaml").string() +
+                                  " --quiet --no-plots --out " + out.string());
     EXPECT_EQ(o.exit_code, 2) << o.output;
     EXPECT_NE(o.output.find(file), std::string::npos) << "no file name in: " << o.output;
     EXPECT_NE(o.output.find(key), std::string::npos) << "no key '" << key << "' in: " << o.output;

@@ -81,7 +81,8 @@ TEST(BaselineStep, BelowRatedPowerFollowsTheTrim) {
   // At the end of the 9 m/s level the closed loop has settled on the trimmed operating point.
   const auto s = sim::load_scenario(test::config("scenarios/dtu10mw_step.yaml"));
   control::BaselineController c(s.controller, s.turbine, s.control_step_s);
-  const auto st = plant::trim(plant::TurbineDynamics(s.turbine), sim::baseline_operating_law(c), 9.0);
+  const auto st =
+      plant::trim(plant::TurbineDynamics(s.turbine), sim::baseline_operating_law(c), 9.0);
   const auto& ts = step_run().series;
   const std::size_t i = static_cast<std::size_t>(std::lround(239.95 / s.control_step_s));
   EXPECT_NEAR(ts.column("Time_s")[i], 239.95, 1e-9);

@@ -47,7 +47,8 @@ TEST_P(TowerMode, ThrustStepRingsAtConfiguredFrequency) {
   }
   // Remove the slow drift of the rotor (its speed rises under frozen torque) with a centred
   // moving average over about one period, which cancels the ring itself.
-  const std::size_t w = static_cast<std::size_t>(std::lround(0.5 / turbine.tower.frequency_hz / 0.025));
+  const std::size_t w =
+      static_cast<std::size_t>(std::lround(0.5 / turbine.tower.frequency_hz / 0.025));
   std::vector<double> detrended(x.size());
   for (std::size_t i = 0; i < x.size(); ++i) {
     const std::size_t lo = i >= w ? i - w : 0, hi = std::min(x.size() - 1, i + w);

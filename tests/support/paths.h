@@ -9,8 +9,12 @@
 
 namespace farm::test {
 
-inline std::filesystem::path source_dir() { return FARM_SOURCE_DIR; }
-inline std::filesystem::path config(const std::string& rel) { return source_dir() / "configs" / rel; }
+inline std::filesystem::path source_dir() {
+  return FARM_SOURCE_DIR;
+}
+inline std::filesystem::path config(const std::string& rel) {
+  return source_dir() / "configs" / rel;
+}
 
 inline std::string read_file(const std::filesystem::path& p) {
   std::ifstream in(p);
@@ -26,8 +30,8 @@ inline void write_file(const std::filesystem::path& p, const std::string& text) 
 
 // A fresh, empty temporary folder for one test.
 inline std::filesystem::path temp_dir(const std::string& name) {
-  auto d = std::filesystem::temp_directory_path() / ("farm_test_" + name + "_" +
-                                                     std::to_string(::getpid()));
+  auto d = std::filesystem::temp_directory_path() /
+           ("farm_test_" + name + "_" + std::to_string(::getpid()));
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;
@@ -39,7 +43,8 @@ namespace farm::test {
 
 // Copies a shipped scenario into `dir`, with its relative config paths made absolute, so a
 // test can edit it without touching the source tree.
-inline std::filesystem::path scenario_copy(const std::string& scenario, const std::filesystem::path& dir,
+inline std::filesystem::path scenario_copy(const std::string& scenario,
+                                           const std::filesystem::path& dir,
                                            const std::string& file_name) {
   std::string text = read_file(config("scenarios/" + scenario));
   const std::string abs = (source_dir() / "configs").string() + "/";

@@ -54,12 +54,13 @@ TEST(Trim, RegionTwoRunsAtTheTargetTipSpeedRatio) {
     cp_max = std::max(cp_max, perf.cp(fine, tsr));
   const double r = d.turbine.rotor.radius_m, n = d.turbine.drivetrain.gearbox_ratio;
   const double k = d.controller_cfg.torque.region2_gain_n_m_s2;
-  const double lambda_target =
-      std::cbrt(0.5 * d.turbine.air_density_kg_m3 * M_PI * std::pow(r, 5) * cp_max / (k * n * n * n));
+  const double lambda_target = std::cbrt(0.5 * d.turbine.air_density_kg_m3 * M_PI * std::pow(r, 5) *
+                                         cp_max / (k * n * n * n));
   EXPECT_FALSE(st.pitching);
   EXPECT_NEAR(st.outputs.aero.tip_speed_ratio, lambda_target, 0.3);
   const double p_expected = 0.5 * d.turbine.air_density_kg_m3 * M_PI * r * r * v * v * v *
-                            perf.cp(fine, lambda_target) * d.turbine.drivetrain.generator_efficiency;
+                            perf.cp(fine, lambda_target) *
+                            d.turbine.drivetrain.generator_efficiency;
   EXPECT_NEAR(st.outputs.electrical_power_w / p_expected, 1.0, 0.03);
 }
 
@@ -67,8 +68,8 @@ TEST(Trim, AboveRatedHoldsRatedSpeedAndPower) {
   Dtu d;
   const auto st = plant::trim(d.dynamics, sim::baseline_operating_law(d.controller), 16.0);
   EXPECT_TRUE(st.pitching);
-  EXPECT_NEAR(st.outputs.generator_speed_rad_s, d.controller_cfg.pitch.setpoint_generator_speed_rad_s,
-              1e-9);
+  EXPECT_NEAR(st.outputs.generator_speed_rad_s,
+              d.controller_cfg.pitch.setpoint_generator_speed_rad_s, 1e-9);
   EXPECT_NEAR(st.outputs.electrical_power_w, d.turbine.generator.rated_power_w, 1.0);
   EXPECT_GT(st.outputs.pitch_rad, d.controller_cfg.pitch.fine_pitch_rad + 0.05);
 }

@@ -14,7 +14,8 @@ constexpr double kDegToRad = std::numbers::pi / 180.0;
 
 void require_ascending(const YamlMap& m, const std::string& key, const std::vector<double>& v) {
   for (std::size_t i = 1; i < v.size(); ++i) {
-    if (!(v[i] > v[i - 1])) m.fail(key + "[" + std::to_string(i) + "]", "expected strictly ascending values");
+    if (!(v[i] > v[i - 1]))
+      m.fail(key + "[" + std::to_string(i) + "]", "expected strictly ascending values");
   }
 }
 }  // namespace
@@ -42,7 +43,8 @@ ControllerConfig load_controller_config(const std::filesystem::path& file,
   c.torque.slip = t.number_or("region25_slip", 0.10, {0.01, 0.5});
   t.finish();
   if (c.torque.region2_generator_speed_rad_s <= c.torque.cut_in_generator_speed_rad_s) {
-    top.fail("torque.region2_generator_speed_rad_s", "expected a speed above cut_in_generator_speed_rad_s");
+    top.fail("torque.region2_generator_speed_rad_s",
+             "expected a speed above cut_in_generator_speed_rad_s");
   }
   if (c.torque.region2_generator_speed_rad_s >= turbine.generator.rated_generator_speed_rad_s) {
     top.fail("torque.region2_generator_speed_rad_s",
@@ -51,7 +53,8 @@ ControllerConfig load_controller_config(const std::filesystem::path& file,
 
   const YamlMap p = top.map("pitch");
   const auto& act = turbine.pitch;
-  const double act_min_deg = act.min_pitch_rad / kDegToRad, act_max_deg = act.max_pitch_rad / kDegToRad;
+  const double act_min_deg = act.min_pitch_rad / kDegToRad,
+               act_max_deg = act.max_pitch_rad / kDegToRad;
   c.pitch.fine_pitch_rad = p.number("fine_pitch_deg", {act_min_deg, act_max_deg}) * kDegToRad;
   c.pitch.switch_pitch_rad = p.number("switch_pitch_deg", {0.0, 10.0}) * kDegToRad;
   c.pitch.max_pitch_rad = p.number("max_pitch_deg", {act_min_deg, act_max_deg}) * kDegToRad;
@@ -77,9 +80,14 @@ ControllerConfig load_controller_config(const std::filesystem::path& file,
     top.fail("pitch.max_pitch_deg", "expected a maximum pitch above fine_pitch_deg");
   }
   if (c.pitch.max_rate_rad_s > act.max_rate_rad_s * (1 + 1e-9)) {
-    top.fail("pitch.max_rate_deg_s", "expected at most the actuator's max_rate_deg_s in " +
-                                         turbine.file.string());
+    top.fail("pitch.max_rate_deg_s",
+             "expected at most the actuator's max_rate_deg_s in " + turbine.file.string());
   }
+  const YamlMap dr = top.map("down_regulator");
+  c.down_regulator.speed_reference_corner_frequency_rad_s =
+      dr.number("speed_reference_corner_frequency_rad_s", {0.001, 100.0});
+  dr.finish();
+
   const YamlMap we = top.map("wind_speed_estimator");
   c.wind_estimator.gamma_m_rad = we.number("gamma_m_rad", Range::non_negative());
   c.wind_estimator.beta_m_rad_s = we.number("beta_m_rad_s", Range::positive());
@@ -102,7 +110,8 @@ ControllerConfig load_controller_config(const std::filesystem::path& file,
   c.thrust.min_demanded_power_w = th.number_or("min_demanded_power_w", 0.0, Range::non_negative());
   th.finish();
   if (c.thrust.min_demanded_power_w >= turbine.generator.rated_power_w) {
-    top.fail("thrust_control.min_demanded_power_w", "expected a power below the turbine's rated power");
+    top.fail("thrust_control.min_demanded_power_w",
+             "expected a power below the turbine's rated power");
   }
   top.finish();
   return c;

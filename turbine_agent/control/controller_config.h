@@ -27,14 +27,19 @@ struct TorqueControlConfig {
 };
 
 struct PitchControlConfig {
-  double fine_pitch_rad = 0;        // PC_FinePit
-  double switch_pitch_rad = 0;      // PC_Switch: above fine + switch the torque law is region 3
-  double max_pitch_rad = 0;         // PC_MaxPit
-  double max_rate_rad_s = 0;        // PC_MaxRat
+  double fine_pitch_rad = 0;    // PC_FinePit
+  double switch_pitch_rad = 0;  // PC_Switch: above fine + switch the torque law is region 3
+  double max_pitch_rad = 0;     // PC_MaxPit
+  double max_rate_rad_s = 0;    // PC_MaxRat
   double setpoint_generator_speed_rad_s = 0;  // PC_RefSpd
   std::vector<double> schedule_pitch_rad;     // PC_GS_angles
   std::vector<double> kp_s;                   // PC_GS_KP
   std::vector<double> ki;                     // PC_GS_KI
+};
+
+// APC-pitch down-regulator.
+struct DownRegulatorConfig {
+  double speed_reference_corner_frequency_rad_s = 0;  // LPF of omega_ref(P_dem)
 };
 
 // I&I estimator gains (see ii_wind_speed_estimator.h for the tuning rule).
@@ -45,12 +50,12 @@ struct WindEstimatorConfig {
 
 // Thrust estimation and the switching thrust controller of the seed paper.
 struct ThrustControlConfig {
-  double calibration = 1.0;            // F_hat scale (paper's Remark on bias)
-  std::string model = "identified";    // which G(s) the PI is designed on: identified | paper
-  FirstOrderModel identified;          // from `farmsim identify` on our plant
-  FirstOrderModel paper;               // the seed paper's A = 0.067625, B = 0.625
-  double damping_ratio = 0.7;          // zeta of the designed closed loop
-  double min_demanded_power_w = 0;     // P_dem never goes below this (anti-windup bound)
+  double calibration = 1.0;          // F_hat scale (paper's Remark on bias)
+  std::string model = "identified";  // which G(s) the PI is designed on: identified | paper
+  FirstOrderModel identified;        // from `farmsim identify` on our plant
+  FirstOrderModel paper;             // the seed paper's A = 0.067625, B = 0.625
+  double damping_ratio = 0.7;        // zeta of the designed closed loop
+  double min_demanded_power_w = 0;   // P_dem never goes below this (anti-windup bound)
 
   const FirstOrderModel& design_model() const { return model == "paper" ? paper : identified; }
 };
@@ -61,6 +66,7 @@ struct ControllerConfig {
   SpeedFilterConfig speed_filter;
   TorqueControlConfig torque;
   PitchControlConfig pitch;
+  DownRegulatorConfig down_regulator;
   WindEstimatorConfig wind_estimator;
   ThrustControlConfig thrust;
 };

@@ -44,9 +44,9 @@ double IiWindSpeedEstimator::step(const Inputs& in) {
     return state_.wind_m_s;
   }
   const double tau_a = aero_torque_n_m(state_.wind_m_s, in.rotor_speed_rad_s, in.pitch_rad);
-  const double omega_hat = state_.omega_hat_rad_s +
-                           p_.dt_s * (tau_a - p_.gearbox_ratio * in.generator_torque_n_m) /
-                               p_.drivetrain_inertia_kg_m2;
+  const double omega_hat =
+      state_.omega_hat_rad_s +
+      p_.dt_s * (tau_a - p_.gearbox_ratio * in.generator_torque_n_m) / p_.drivetrain_inertia_kg_m2;
   const double e = in.rotor_speed_rad_s - omega_hat;
   const double integral = state_.error_integral_rad + p_.dt_s * e;
   const double v = p_.gamma_m_rad * e + p_.beta_m_rad_s * integral;

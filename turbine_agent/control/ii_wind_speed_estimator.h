@@ -24,8 +24,8 @@ namespace farm::control {
 class IiWindSpeedEstimator {
  public:
   struct Parameters {
-    double gamma_m_rad = 0;      // proportional gain [m/rad]
-    double beta_m_rad_s = 0;     // integral gain [m/(rad s)]
+    double gamma_m_rad = 0;   // proportional gain [m/rad]
+    double beta_m_rad_s = 0;  // integral gain [m/(rad s)]
     double rotor_radius_m = 0;
     double air_density_kg_m3 = 0;
     double drivetrain_inertia_kg_m2 = 0;  // LSS

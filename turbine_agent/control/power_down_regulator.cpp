@@ -23,7 +23,7 @@ namespace {
 constexpr int kTablePoints = 2001;
 
 GainScheduledPi::Parameters pitch_parameters(const ControllerConfig& c, double dt) {
-  return {c.pitch.schedule_pitch_rad, c.pitch.kp_s,           c.pitch.ki,
+  return {c.pitch.schedule_pitch_rad, c.pitch.kp_s,          c.pitch.ki,
           c.pitch.fine_pitch_rad,     c.pitch.max_pitch_rad, dt};
 }
 }  // namespace
@@ -37,8 +37,9 @@ PowerDownRegulator::PowerDownRegulator(const ControllerConfig& config,
       max_torque_n_m_(turbine.generator.max_torque_n_m),
       max_torque_step_n_m_(turbine.generator.max_torque_rate_n_m_s * dt_s),
       torque_law_(make_torque_law(config, turbine)),
-      speed_filter_({config.speed_filter.corner_frequency_rad_s, config.speed_filter.damping_ratio,
-                     dt_s}),
+      speed_filter_(
+          {config.speed_filter.corner_frequency_rad_s, config.speed_filter.damping_ratio, dt_s}),
+      reference_filter_({config.down_regulator.speed_reference_corner_frequency_rad_s, dt_s}),
       pitch_pi_(pitch_parameters(config, dt_s)) {
   // P(omega) is strictly increasing from cut-in up to region 3, so sampling it gives the inverse.
   const double w0 = torque_law_.parameters().cut_in_generator_speed_rad_s;
@@ -61,7 +62,8 @@ double PowerDownRegulator::speed_reference_rad_s(double p) const {
   const auto it = std::upper_bound(table_power_w_.begin(), table_power_w_.end(), p);
   const std::size_t i = static_cast<std::size_t>(it - table_power_w_.begin());
   const double f = (p - table_power_w_[i - 1]) / (table_power_w_[i] - table_power_w_[i - 1]);
-  const double w = table_speed_rad_s_[i - 1] + f * (table_speed_rad_s_[i] - table_speed_rad_s_[i - 1]);
+  const double w =
+      table_speed_rad_s_[i - 1] + f * (table_speed_rad_s_[i] - table_speed_rad_s_[i - 1]);
   return std::min(w, rated_setpoint);
 }
 
@@ -73,6 +75,7 @@ double PowerDownRegulator::tracking_torque_n_m(double w, double p) const {
 void PowerDownRegulator::initialise(double generator_speed_rad_s, double pitch_rad,
                                     double torque_n_m) {
   speed_filter_.reset(generator_speed_rad_s);
+  reference_filter_.reset(generator_speed_rad_s);
   pitch_pi_.reset(std::clamp(pitch_rad, config_.pitch.fine_pitch_rad, config_.pitch.max_pitch_rad));
   state_.last_pitch_rad = pitch_rad;
   state_.last_torque_n_m = torque_n_m;
@@ -102,8 +105,9 @@ PowerDownRegulator::Outputs PowerDownRegulator::step(const Inputs& in) {
   if (out.greedy) {
     out.speed_reference_rad_s = config_.pitch.setpoint_generator_speed_rad_s;
     tau = torque_law_.torque(w, pitching);
+    reference_filter_.reset(w);
   } else {
-    out.speed_reference_rad_s = w_ref;
+    out.speed_reference_rad_s = reference_filter_.step(w_ref);
     tau = tracking_torque_n_m(w, p_dem);
   }
   tau = std::clamp(tau, 0.0, max_torque_n_m_);

@@ -4,15 +4,20 @@
 //
 //   omega_ref(P_dem) = P^-1(P_dem),  P(omega) = eta omega tau_conv(omega)   (inverse of the
 //                      baseline torque law, clamped to the rated set-point)
-//   greedy  = P_dem >= P_rated  or  (omega_f < omega_ref(P_dem) and theta_{k-1} < theta_fine + theta_sw)
-//   greedy:    theta_c = PI_GS(omega_rated - omega_f),   tau_c = tau_conv(omega_f)   (baseline)
-//   tracking:  theta_c = PI_GS(omega_ref - omega_f),     tau_c = min(P_dem / (eta omega_f), tau_conv(omega_f))
-//   then rate limits on both, as in the baseline.
+//   greedy  = P_dem >= P_rated  or  (omega_f < omega_ref(P_dem) and theta_{k-1} < theta_fine +
+//   theta_sw) greedy:    theta_c = PI_GS(omega_rated - omega_f),   tau_c = tau_conv(omega_f)
+//   (baseline) tracking:  theta_c = PI_GS(LPF(omega_ref) - omega_f), tau_c = min(P_dem / (eta
+//   omega_f), tau_conv(omega_f)) then rate limits on both, as in the baseline.
 // The greedy test is the exact complement of the paper's tracking condition ("P_dem below rated
 // and the speed above its reference or the pitch above the switch angle"). Both modes share one
 // speed filter, one pitch PI integrator and the last commands, so switching is bumpless in both
 // directions by construction. The min() in the torque law (the authors' code, their mode 2)
 // keeps the torque from stalling the rotor when P_dem exceeds what the wind gives.
+// The speed reference of the tracking mode passes a first-order low-pass filter (ROSCO's
+// F_VSRefSpdCornerFreq does the same to its TSR reference): without it a step of P_dem steps
+// omega_ref, the PI's proportional term kicks the pitch towards fine and the thrust overshoots
+// its new steady value by more than the step itself. While greedy the filter follows the
+// measured speed, so entering the tracking mode starts from where the rotor is.
 // With P_dem = +infinity this block is the baseline controller, bit for bit.
 #include <vector>
 
@@ -72,6 +77,7 @@ class PowerDownRegulator {
   double max_torque_step_n_m_;
   TorqueLaw torque_law_;
   SecondOrderLowPass speed_filter_;
+  FirstOrderLowPass reference_filter_;
   GainScheduledPi pitch_pi_;
   std::vector<double> table_speed_rad_s_;  // P(omega) sampled for the inverse
   std::vector<double> table_power_w_;

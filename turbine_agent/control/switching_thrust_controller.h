@@ -56,6 +56,14 @@ class SwitchingThrustController {
   explicit SwitchingThrustController(const Parameters& p);
   Outputs step(const Inputs& in);
   void reset() { state_ = State{}; }
+  // Starts with the loop closed and holding u (a trimmed constrained operating point).
+  void initialise_holding(double u_w) {
+    state_ = State{};
+    if (u_w > 0) {
+      state_.error_integral_n_s = -u_w / p_.ki_w_per_n_s;
+      state_.mode = Mode::kThrustTracking;
+    }
+  }
   const State& state() const { return state_; }
   const Parameters& parameters() const { return p_; }
 

@@ -26,8 +26,8 @@ LoopMargins loop_margins(const FirstOrderModel& g, const ThrustLoopDesign& k) {
   LoopMargins m;
   m.crossover_rad_s = std::sqrt(w2);
   const double rad_to_deg = 180.0 / std::numbers::pi;
-  m.phase_margin_deg = 180.0 + rad_to_deg * std::atan2(k.kp_w_per_n * m.crossover_rad_s,
-                                                       k.ki_w_per_n_s) -
+  m.phase_margin_deg = 180.0 +
+                       rad_to_deg * std::atan2(k.kp_w_per_n * m.crossover_rad_s, k.ki_w_per_n_s) -
                        90.0 - rad_to_deg * std::atan(m.crossover_rad_s / b);
   return m;
 }

@@ -8,7 +8,8 @@
 //   region 2    omega <  omega_tr               tau = K omega^2
 //   region 2.5  omega <  omega_rt               tau = s25 (omega - omega_sync),
 //                                               omega_sync = omega_rt / (1 + slip),
-//                                               s25 = (P / (eta omega_rt)) / (omega_rt - omega_sync)
+//                                               s25 = (P / (eta omega_rt)) / (omega_rt -
+//                                               omega_sync)
 //   region 3    omega >= omega_rt or pitching   tau = P / (eta omega)       (constant power)
 // omega_tr is where K omega^2 meets the region 2.5 line; omega_rt = 0.99 omega_rated as in Jonkman.
 // K = 1/2 rho pi R^5 Cp_max / (lambda_opt^3 N^3) holds the rotor at lambda_opt in region 2.
@@ -21,13 +22,13 @@ namespace farm::control {
 class TorqueLaw {
  public:
   struct Parameters {
-    double region2_gain_n_m_s2 = 0;          // K, N m / (rad/s)^2, HSS
+    double region2_gain_n_m_s2 = 0;  // K, N m / (rad/s)^2, HSS
     double cut_in_generator_speed_rad_s = 0;
     double region2_generator_speed_rad_s = 0;  // omega_2, start of region 2
     double rated_generator_speed_rad_s = 0;
-    double rated_speed_fraction = 0.99;        // omega_rt / omega_rated
-    double slip = 0.10;                        // region 2.5 induction-generator slip
-    double rated_power_w = 0;                  // electrical
+    double rated_speed_fraction = 0.99;  // omega_rt / omega_rated
+    double slip = 0.10;                  // region 2.5 induction-generator slip
+    double rated_power_w = 0;            // electrical
     double generator_efficiency = 1;
     double max_torque_n_m = 0;
   };

@@ -34,17 +34,17 @@ TurbineController::TurbineController(const ControllerConfig& config,
                   turbine.performance}),
       thrust_estimator_({turbine.rotor.radius_m, turbine.air_density_kg_m3,
                          config.thrust.calibration, turbine.performance}),
-      thrust_controller_({design_.kp_w_per_n, design_.ki_w_per_n_s,
-                          config.thrust.min_demanded_power_w, dt_s}),
+      thrust_controller_(
+          {design_.kp_w_per_n, design_.ki_w_per_n_s, config.thrust.min_demanded_power_w, dt_s}),
       regulator_(config, turbine, dt_s) {}
 
 double TurbineController::available_power_w(double v) const {
   return std::min(rated_power_w_, half_rho_area_eta_cp_ * v * v * v);
 }
 
-void TurbineController::initialise(const TurbineMeasurement& m, double wind_m_s) {
+void TurbineController::initialise(const TurbineMeasurement& m, double wind_m_s, double u_w) {
   estimator_.initialise(wind_m_s, m.rotor_speed_rad_s);
-  thrust_controller_.reset();
+  thrust_controller_.initialise_holding(u_w);
   regulator_.initialise(m.generator_speed_rad_s, m.pitch_rad, m.generator_torque_n_m);
 }
 
@@ -61,8 +61,9 @@ std::vector<ControllerEvent> TurbineController::take_events() {
 
 TurbineControllerOutputs TurbineController::step(const TurbineMeasurement& m,
                                                  const TurbineReferences& r) {
-  TurbineReferences ref = have_valid_ ? last_valid_ : TurbineReferences{rated_power_w_,
-                                                                        std::numeric_limits<double>::infinity()};
+  TurbineReferences ref =
+      have_valid_ ? last_valid_
+                  : TurbineReferences{rated_power_w_, std::numeric_limits<double>::infinity()};
   if (std::isfinite(r.power_w) && r.power_w >= 0) {
     ref.power_w = r.power_w;
   } else {
@@ -79,7 +80,8 @@ TurbineControllerOutputs TurbineController::step(const TurbineMeasurement& m,
   TurbineControllerOutputs out;
   out.power_reference_w = ref.power_w;
   out.thrust_limit_n = ref.thrust_limit_n;
-  out.wind_estimate_m_s = estimator_.step({m.rotor_speed_rad_s, m.generator_torque_n_m, m.pitch_rad});
+  out.wind_estimate_m_s =
+      estimator_.step({m.rotor_speed_rad_s, m.generator_torque_n_m, m.pitch_rad});
   out.thrust_estimate_n =
       thrust_estimator_.thrust_n(out.wind_estimate_m_s, m.rotor_speed_rad_s, m.pitch_rad);
   out.available_power_w = available_power_w(out.wind_estimate_m_s);

@@ -31,8 +31,8 @@ struct TurbineMeasurement {
 };
 
 struct TurbineReferences {
-  double power_w = 0;        // P_ref
-  double thrust_limit_n = 0; // F_ref
+  double power_w = 0;         // P_ref
+  double thrust_limit_n = 0;  // F_ref
 };
 
 struct TurbineControllerOutputs {
@@ -62,7 +62,9 @@ class TurbineController {
   TurbineController(const ControllerConfig& config, const core::TurbineConfig& turbine,
                     double dt_s);
 
-  void initialise(const TurbineMeasurement& m, double wind_m_s);
+  // Starts at a steady operating point: the estimator at the wind, the thrust loop holding u
+  // (0: open), the down-regulator at the measured speed, pitch and torque.
+  void initialise(const TurbineMeasurement& m, double wind_m_s, double u_w = 0.0);
   TurbineControllerOutputs step(const TurbineMeasurement& m, const TurbineReferences& r);
 
   // Events recorded since the last call (rejected references); the caller logs them.
@@ -77,6 +79,7 @@ class TurbineController {
   const PowerDownRegulator& regulator() const { return regulator_; }
   const IiWindSpeedEstimator& estimator() const { return estimator_; }
   double available_power_w(double wind_m_s) const;
+  double minimum_demanded_power_w() const { return config_.thrust.min_demanded_power_w; }
 
  private:
   void reject(const std::string& what, double value);
