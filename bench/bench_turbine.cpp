@@ -36,6 +36,25 @@ static void BM_BaselineControllerStep(benchmark::State& state) {
 }
 BENCHMARK(BM_BaselineControllerStep);
 
+// One step of the paper's TurbineController (I&I estimator, thrust estimate, switching thrust
+// controller, APC-pitch down-regulator) at a constrained 9 m/s operating point.
+static void BM_TurbineControllerStep(benchmark::State& state) {
+  Dtu d;
+  control::TurbineController c(d.controller, d.turbine, 0.05);
+  plant::TurbineDynamics dyn(d.turbine);
+  const auto start = sim::trim_closed_loop(dyn, c, 9.0, 4.0e6, 450e3);
+  const auto& y = start.state.outputs;
+  control::TurbineMeasurement m{y.rotor_speed_rad_s, y.generator_speed_rad_s,
+                                y.generator_torque_n_m, y.pitch_rad, y.electrical_power_w};
+  c.initialise(m, 9.0, start.u_w);
+  long k = 0;
+  for (auto _ : state) {
+    m.rotor_speed_rad_s = y.rotor_speed_rad_s * (1.0 + 1e-3 * std::sin(0.01 * static_cast<double>(++k)));
+    benchmark::DoNotOptimize(c.step(m, {4.0e6, 450e3}));
+  }
+}
+BENCHMARK(BM_TurbineControllerStep);
+
 // One Cp lookup of the C1 bicubic surface.
 static void BM_PerformanceSurfaceCp(benchmark::State& state) {
   Dtu d;
