@@ -7,27 +7,12 @@
 #include <numbers>
 
 #include "farmsim/lib/summary.h"
+#include "farmsim/lib/turbine_channels.h"
 #include "plant/farm_plant.h"
 #include "plant/trim/root_solver.h"
 
 namespace farm::sim {
 
-namespace {
-constexpr double kRadSToRpm = 30.0 / std::numbers::pi;
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
-
-std::vector<std::string> channel_names(bool with_limit) {
-  std::vector<std::string> c = {"Time_s",       "Wind_m_s",      "WindEst_m_s",  "RotSpeed_rpm",
-                                "GenSpeed_rpm", "GenPwr_kW",     "PwrRef_kW",    "PwrDem_kW",
-                                "PwrAvail_kW",  "u_kW",          "RotThrust_kN", "ThrustEst_kN",
-                                "BldPitch_deg", "BldPitchC_deg", "GenTq_kNm",    "GenTqC_kNm",
-                                "RotTorq_kNm",  "TwrBsMyt_kNm",  "TTDspFA_m",    "TTVelFA_m_s",
-                                "RtTSR",        "RtAeroCp",      "RtAeroCt",     "Mode",
-                                "Greedy",       "Region"};
-  if (with_limit) c.push_back("ThrustLim_kN");
-  return c;
-}
-}  // namespace
 
 plant::OperatingLaw operating_law(const control::PowerDownRegulator& reg, double p_dem) {
   plant::OperatingLaw op;
@@ -86,7 +71,7 @@ RunResult run_scenario(const Scenario& s, const ProgressCallback& progress) {
   };
   controller.initialise(measure().second, wind0, start.u_w);
 
-  TimeSeries series(channel_names(with_limit));
+  TimeSeries series(turbine_channel_names(with_limit));
   std::vector<double> row;
   for (long k = 0; k <= s.steps; ++k) {
     const double t = static_cast<double>(k) * dt;
@@ -100,34 +85,9 @@ RunResult run_scenario(const Scenario& s, const ProgressCallback& progress) {
     }
     plant.set_commands(0, u.pitch_command_rad, u.torque_command_n_m);
     if (k % s.output_every == 0) {
-      const auto& x = plant.state();
-      row = {t,
-             plant.wind_m_s(0),
-             u.wind_estimate_m_s,
-             y.rotor_speed_rad_s * kRadSToRpm,
-             y.generator_speed_rad_s * kRadSToRpm,
-             y.electrical_power_w * 1e-3,
-             u.power_reference_w * 1e-3,
-             u.demanded_power_w * 1e-3,
-             u.available_power_w * 1e-3,
-             u.u_w * 1e-3,
-             y.aero.thrust_n * 1e-3,
-             u.thrust_estimate_n * 1e-3,
-             y.pitch_rad * kRadToDeg,
-             u.pitch_command_rad * kRadToDeg,
-             y.generator_torque_n_m * 1e-3,
-             u.torque_command_n_m * 1e-3,
-             y.aero.aero_torque_n_m * 1e-3,
-             y.tower_base_moment_n_m * 1e-3,
-             y.tower_top_displacement_m,
-             x[plant::TurbineState::kTowerTopVel],
-             y.aero.tip_speed_ratio,
-             y.aero.cp,
-             y.aero.ct,
-             static_cast<double>(u.mode),
-             u.greedy ? 1.0 : 0.0,
-             u.region};
-      if (with_limit) row.push_back(u.thrust_limit_n * 1e-3);
+      row.clear();
+      append_turbine_row(row, t, plant.wind_m_s(0), y,
+                         plant.state()[plant::TurbineState::kTowerTopVel], u, with_limit);
       series.append(row);
     }
     if (k < s.steps) plant.advance_to(static_cast<double>(k + 1) * dt);

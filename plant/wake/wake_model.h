@@ -1,0 +1,56 @@
+#pragma once
+// WakeModel: steady engineering wake model of a farm, as FLORIS v4 implements it
+// (/work/shared/notes/models.md): Gaussian (Bastankhah & Porte-Agel 2016) or Jensen top-hat
+// velocity deficits, sum-of-squares superposition of free-stream deficits, Crespo-Hernandez
+// added turbulence, rotor-averaged wind over n x n rotor points (cube-root of the mean cube),
+// any wind direction (rotated into the wind frame about the layout's bounding-box centre).
+//
+// The thrust coefficients are an input matrix so the same model serves steady and dynamic use:
+// ct_seen(i, j) is the Ct of turbine j as turbine i sees it (the dynamic plant passes each
+// upstream Ct delayed by its advection time to i; steady use passes the same Ct in every row).
+#include <Eigen/Dense>
+#include <functional>
+#include <vector>
+
+#include "core/farm/wake_settings.h"
+
+namespace farm::plant {
+
+struct TurbinePlacement {
+  double x_m = 0;
+  double y_m = 0;
+  double rotor_diameter_m = 0;
+  double hub_height_m = 0;
+};
+
+struct WakeSolution {
+  std::vector<double> rotor_wind_m_s;          // rotor-averaged wind at each turbine
+  std::vector<double> turbulence_intensity;    // local TI at each turbine (ambient + added)
+  std::vector<int> order;                      // turbines sorted upstream first
+  std::vector<double> streamwise_m;            // x in the wind frame (for advection delays)
+  std::vector<double> spanwise_m;              // y in the wind frame
+};
+
+class WakeModel {
+ public:
+  WakeModel(std::vector<TurbinePlacement> turbines, core::WakeSettings settings);
+
+  // One evaluation with given Cts (ct_seen is N x N, see above).
+  WakeSolution evaluate(const core::AmbientConditions& ambient, const Eigen::MatrixXd& ct_seen) const;
+  // Steady state with each turbine on its Ct curve Ct(i, U_rotor), solved upstream first as
+  // FLORIS's sequential solver does.
+  WakeSolution evaluate_steady(const core::AmbientConditions& ambient,
+                               const std::function<double(int turbine, double rotor_wind_m_s)>& ct) const;
+  // Free-stream (no wake) rotor-averaged wind of turbine i, with shear.
+  double free_stream_rotor_wind_m_s(const core::AmbientConditions& ambient, int i) const;
+
+  int size() const { return static_cast<int>(turbines_.size()); }
+  const std::vector<TurbinePlacement>& turbines() const { return turbines_; }
+  const core::WakeSettings& settings() const { return settings_; }
+
+ private:
+  std::vector<TurbinePlacement> turbines_;
+  core::WakeSettings settings_;
+};
+
+}  // namespace farm::plant
