@@ -15,7 +15,9 @@
 #include "farmsim/lib/identification.h"
 #include "farmsim/lib/results.h"
 #include "farmsim/lib/simulation.h"
+#include "farmsim/lib/steady_farm.h"
 #include "farmsim/lib/study_table2.h"
+#include "farmsim/lib/farm_simulation.h"
 
 namespace fs = std::filesystem;
 using namespace farm;
@@ -43,7 +45,70 @@ class ProgressBar {
   int last_percent_ = -1;
 };
 
+int run_farm_command(const fs::path& scenario_file, fs::path out_dir, bool plots, bool quiet) {
+  const sim::FarmScenario scenario = sim::load_farm_scenario(scenario_file);
+  if (out_dir.empty()) out_dir = fs::path("results") / scenario.name;
+  ProgressBar bar(!quiet);
+  const auto t0 = std::chrono::steady_clock::now();
+  const sim::FarmRunResult result =
+      sim::run_farm_scenario(scenario, [&](long k, long n) { bar.update(k, n); });
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  sim::write_farm_results(out_dir, scenario, result, {plots, "inproc"});
+  if (!quiet) {
+    std::printf("%s: %zu turbines, %.0f s simulated in %.2f s (%.0fx real time)\n",
+                scenario.name.c_str(), scenario.farm.turbines.size(), scenario.duration_s, wall_s,
+                scenario.duration_s / wall_s);
+    std::printf("  farm: mean power %.3f MW, energy %.4f MWh\n",
+                result.summary["farm"]["mean_power_MW"].get<double>(),
+                result.summary["farm"]["energy_MWh"].get<double>());
+    std::printf("  %4s %10s %10s %12s %12s\n", "id", "wind m/s", "power MW", "max thrust kN",
+                "mode switch");
+    for (const auto& t : result.summary["turbines"]) {
+      std::printf("  %4d %10.3f %10.3f %12.1f %12ld\n", t["id"].get<int>(),
+                  t["mean_wind_m_s"].get<double>(), t["mean_power_MW"].get<double>(),
+                  t["max_thrust_kN"].get<double>(), t["mode_switches"].get<long>());
+    }
+  }
+  std::printf("results: %s\n", fs::absolute(out_dir).string().c_str());
+  return 0;
+}
+
+int steady_command(const fs::path& farm_file, const std::string& speeds, const std::string& dirs,
+                   double ti, const std::string& model, const fs::path& out,
+                   const fs::path& controller_dir) {
+  const auto farm = core::load_farm_config(farm_file);
+  std::vector<double> u, d;
+  try {
+    u = sim::parse_sweep(speeds);
+    for (double x : sim::parse_sweep(dirs)) {
+      if (x < 0 || x > 360) throw std::invalid_argument("direction " + std::to_string(x) + " outside [0, 360]");
+      if (x < 360) d.push_back(x);
+    }
+  } catch (const std::invalid_argument& e) {
+    throw core::ConfigError("command line", "--wind-speed/--direction", e.what());
+  }
+  if (!(ti >= 0 && ti <= 0.5)) throw core::ConfigError("command line", "--ti", "expected a TI in [0, 0.5]");
+  const auto rows = sim::evaluate_steady_farm(farm, u, d, ti, model, controller_dir);
+  std::FILE* f = out.empty() ? stdout : std::fopen(out.c_str(), "w");
+  if (!f) throw std::runtime_error("cannot write " + out.string());
+  const bool sweep = u.size() > 1 || d.size() > 1;
+  std::fprintf(f, "%sid,x_m,y_m,wind_m_s,power_kW,ct,ti\n", sweep ? "wind_speed_m_s,direction_deg," : "");
+  for (const auto& r : rows) {
+    if (sweep) std::fprintf(f, "%.6g,%.6g,", r.wind_speed_m_s, r.direction_deg);
+    std::fprintf(f, "%d,%.6g,%.6g,%.6f,%.3f,%.6f,%.5f\n", r.id, r.x_m, r.y_m, r.wind_m_s, r.power_kW,
+                 r.ct, r.turbulence_intensity);
+  }
+  if (!out.empty()) {
+    std::fclose(f);
+    std::printf("wrote %s (%zu rows: %zu speeds x %zu directions x %zu turbines)\n", out.c_str(),
+                rows.size(), u.size(), d.size(), farm.turbines.size());
+  }
+  return 0;
+}
+
 int run_command(const fs::path& scenario_file, fs::path out_dir, bool plots, bool quiet) {
+  if (sim::is_farm_scenario(scenario_file)) return run_farm_command(scenario_file, out_dir, plots, quiet);
   const sim::Scenario scenario = sim::load_scenario(scenario_file);
   if (out_dir.empty()) out_dir = fs::path("results") / scenario.name;
   ProgressBar bar(!quiet);
@@ -242,6 +307,22 @@ int main(int argc, char** argv) {
   table2->add_option("--out", study_out, "output folder")->required();
   table2->add_flag("--no-plots", no_plots, "skip the PNG plots");
 
+  fs::path steady_farm, steady_out;
+  std::string steady_speeds, steady_dirs, steady_model;
+  double steady_ti = 0.06;
+  auto* steady = app.add_subcommand("steady", "steady wake-model evaluation of a farm (wind-rose sweeps)");
+  steady->add_option("farm", steady_farm, "farm YAML (ours or FLORIS input)")->required();
+  steady->add_option("--wind-speed", steady_speeds, "m/s, or start:stop:step")->required();
+  steady->add_option("--direction", steady_dirs, "deg (270 = from west), or start:stop:step")->required();
+  steady->add_option("--ti", steady_ti, "ambient turbulence intensity (default 0.06)");
+  steady->add_option("--model", steady_model, "gauss | jensen (default: the farm file's)")
+      ->check(CLI::IsMember({"gauss", "jensen"}));
+  steady->add_option("--out", steady_out, "CSV file (default: standard output)");
+  fs::path steady_controllers;
+  steady->add_option("--controllers", steady_controllers,
+                     "folder of controller YAMLs by type name, for types without a power/thrust "
+                     "table (default: <farm folder>/../controllers)");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run) return run_command(scenario_file, out_dir, !no_plots, quiet);
@@ -261,6 +342,8 @@ int main(int argc, char** argv) {
     }
     if (*trim) return trim_command(scenario_file, winds);
     if (*ident) return identify_command(id_turbine, id_controller, id_setup, id_csv);
+    if (*steady) return steady_command(steady_farm, steady_speeds, steady_dirs, steady_ti, steady_model, steady_out,
+                                        steady_controllers);
     if (*table2) return table2_command(turbulent, study_out, !no_plots);
     if (*tune) return tune_estimator_command(scenario_file, tune_wind, tune_wn, tune_zeta);
   } catch (const core::ConfigError& e) {

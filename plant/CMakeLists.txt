@@ -2,4 +2,5 @@
 file(GLOB_RECURSE FARM_PLANT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_library(farm_plant STATIC ${FARM_PLANT_SOURCES})
 target_link_libraries(farm_plant PUBLIC farm_core SUNDIALS::cvode_shared SUNDIALS::kinsol_shared
-                                        SUNDIALS::nvecserial_shared PkgConfig::FFTW3)
+                                        SUNDIALS::nvecserial_shared
+                                        SUNDIALS::sunlinsolband_shared SUNDIALS::sunmatrixband_shared PkgConfig::FFTW3)

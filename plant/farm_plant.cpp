@@ -8,6 +8,8 @@ IntegratorOptions FarmPlant::options_for(const std::vector<TurbineDynamics>& tur
                                          double rtol) {
   IntegratorOptions o;
   o.relative_tolerance = rtol;
+  // Turbines are uncoupled within a step (the wind is an input): block-diagonal Jacobian.
+  o.band_half_width = TurbineState::kSize - 1;
   for (const auto& t : turbines) {
     const auto& c = t.config();
     const double tau_rated = c.generator.rated_power_w / c.generator.rated_generator_speed_rad_s;

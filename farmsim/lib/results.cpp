@@ -38,8 +38,7 @@ void write_json(const fs::path& file, const nlohmann::json& j) {
   if (!out) throw std::runtime_error("cannot write " + file.string());
 }
 
-bool make_plots(const fs::path& dir) {
-  const fs::path script = plot_script_path();
+bool make_plots(const fs::path& dir, const fs::path& script = plot_script_path()) {
   if (!fs::exists(script)) {
     spdlog::warn("plots skipped: {} not found", script.string());
     return false;
@@ -79,6 +78,49 @@ fs::path write_results(const fs::path& out_dir, const Scenario& s, const RunResu
   write_json(partial / "manifest.json", m);
   if (options.plots) make_plots(partial);
 
+  fs::remove_all(out_dir);
+  fs::rename(partial, out_dir);
+  return out_dir;
+}
+
+fs::path write_farm_results(const fs::path& out_dir, const FarmScenario& s, const FarmRunResult& r,
+                            const WriteOptions& options) {
+  const fs::path partial = out_dir.string() + ".partial";
+  fs::remove_all(partial);
+  fs::create_directories(partial);
+  r.farm.write_csv(partial / "farm.csv");
+  for (std::size_t i = 0; i < r.turbines.size(); ++i) {
+    char name[32];
+    std::snprintf(name, sizeof name, "turbine_%02d.csv", s.farm.turbines[i].id);
+    r.turbines[i].write_csv(partial / name);
+  }
+  {
+    std::ofstream layout(partial / "layout.csv");
+    layout << "id,type,x_m,y_m,rotor_diameter_m,hub_height_m\n";
+    for (const auto& t : s.farm.turbines) {
+      layout << t.id << "," << t.type->name << "," << t.x_m << "," << t.y_m << ","
+             << t.type->rotor_diameter_m << "," << t.type->hub_height_m << "\n";
+    }
+  }
+  write_json(partial / "summary.json", r.summary);
+  nlohmann::json m;
+  m["scenario"] = {{"name", s.name},
+                   {"file", fs::absolute(s.file).string()},
+                   {"xxh3_64", hex64(XXH3_64bits(s.text.data(), s.text.size()))},
+                   {"text", s.text}};
+  m["farm"] = {{"file", fs::absolute(s.farm.file).string()}, {"turbines", s.farm.turbines.size()}};
+  m["version"] = FARM_VERSION;
+  m["seed"] = s.seed;
+  m["transport"] = options.transport;
+  m["processes"] = nlohmann::json::array(
+      {{{"role", "farmsim"}, {"transport", options.transport}, {"vendor", nullptr}}});
+  m["control_step_s"] = s.control_step_s;
+  m["wake_step_s"] = s.wake_dynamics.wake_step_s;
+  m["steps"] = s.steps;
+  m["output_hash"] = hex64(r.hash());
+  m["complete"] = true;
+  write_json(partial / "manifest.json", m);
+  if (options.plots) make_plots(partial, plot_script_path().parent_path() / "plot_farm.py");
   fs::remove_all(out_dir);
   fs::rename(partial, out_dir);
   return out_dir;

@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <string>
 
+#include "farmsim/lib/farm_scenario.h"
+#include "farmsim/lib/farm_simulation.h"
 #include "farmsim/lib/scenario.h"
 #include "farmsim/lib/simulation.h"
 
@@ -23,6 +25,12 @@ struct WriteOptions {
 // Returns the final folder.
 std::filesystem::path write_results(const std::filesystem::path& out_dir, const Scenario& scenario,
                                     const RunResult& result, const WriteOptions& options);
+
+// A farm run's folder: manifest.json, farm.csv, turbine_NN.csv (the single-turbine channels),
+// layout.csv, summary.json, and farm.png / layout.png.
+std::filesystem::path write_farm_results(const std::filesystem::path& out_dir,
+                                         const FarmScenario& scenario, const FarmRunResult& result,
+                                         const WriteOptions& options);
 
 // Path of the plotting script (FARM_PLOT_SCRIPT overrides the one in the source tree).
 std::filesystem::path plot_script_path();

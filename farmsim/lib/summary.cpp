@@ -62,11 +62,9 @@ nlohmann::json stats(const std::vector<double>& v) {
 }
 }  // namespace
 
-nlohmann::json summarise(const Scenario& s, const TimeSeries& ts) {
-  nlohmann::json j;
+nlohmann::json summarise_turbine(const TimeSeries& ts, double dt_out, double duration_s) {
   const auto& time = ts.column("Time_s");
   const auto& power_kw = ts.column("GenPwr_kW");
-  const double dt_out = s.control_step_s * s.output_every;
   // Trapezoidal energy of the recorded power.
   double energy_kwh = 0;
   for (std::size_t i = 1; i < power_kw.size(); ++i) {
@@ -80,14 +78,12 @@ nlohmann::json summarise(const Scenario& s, const TimeSeries& ts) {
   const auto& thrust = ts.column("RotThrust_kN");
   const auto& moment = ts.column("TwrBsMyt_kNm");
   nlohmann::json t;
-  t["id"] = 1;
-  t["type"] = s.turbine.name;
   t["mean_power_MW"] = stats(power_kw)["mean"].get<double>() * 1e-3;
   t["energy_MWh"] = energy_kwh * 1e-3;
   t["max_power_MW"] = *std::max_element(power_kw.begin(), power_kw.end()) * 1e-3;
   t["max_thrust_kN"] = *std::max_element(thrust.begin(), thrust.end());
   t["max_tower_base_moment_kNm"] = *std::max_element(moment.begin(), moment.end());
-  t["tower_base_DEL_kNm"] = damage_equivalent_load(moment, 4.0, s.duration_s);
+  t["tower_base_DEL_kNm"] = damage_equivalent_load(moment, 4.0, duration_s);
   t["tower_base_DEL_wohler_exponent"] = 4.0;
   t["max_pitch_rate_deg_s"] = max_rate;
   t["max_true_thrust_kN"] = t["max_thrust_kN"];
@@ -96,9 +92,9 @@ nlohmann::json summarise(const Scenario& s, const TimeSeries& ts) {
   const auto& wind = ts.column("Wind_m_s");
   const auto& wind_est = ts.column("WindEst_m_s");
   double sq = 0;
-  for (std::size_t i = 0; i < wind.size(); ++i)
-    sq += (wind_est[i] - wind[i]) * (wind_est[i] - wind[i]);
+  for (std::size_t i = 0; i < wind.size(); ++i) sq += (wind_est[i] - wind[i]) * (wind_est[i] - wind[i]);
   t["wind_estimate_rmse_m_s"] = std::sqrt(sq / static_cast<double>(wind.size()));
+  t["mean_wind_m_s"] = stats(wind)["mean"];
   const auto& names = ts.names();
   if (std::find(names.begin(), names.end(), "ThrustLim_kN") != names.end()) {
     const auto& lim = ts.column("ThrustLim_kN");
@@ -112,15 +108,27 @@ nlohmann::json summarise(const Scenario& s, const TimeSeries& ts) {
     t["thrust_limit_kN"] = nullptr;
     t["time_above_limit_s"] = 0.0;
   }
-  j["turbines"] = nlohmann::json::array({t});
-  j["duration_s"] = s.duration_s;
-  j["control_step_s"] = s.control_step_s;
-  j["steps"] = s.steps;
+  return t;
+}
+
+nlohmann::json channel_statistics(const TimeSeries& ts) {
   nlohmann::json ch;
   for (std::size_t i = 0; i < ts.names().size(); ++i) {
     if (ts.names()[i] != "Time_s") ch[ts.names()[i]] = stats(ts.columns()[i]);
   }
-  j["channels"] = ch;
+  return ch;
+}
+
+nlohmann::json summarise(const Scenario& s, const TimeSeries& ts) {
+  nlohmann::json j;
+  nlohmann::json t = summarise_turbine(ts, s.control_step_s * s.output_every, s.duration_s);
+  t["id"] = 1;
+  t["type"] = s.turbine.name;
+  j["turbines"] = nlohmann::json::array({t});
+  j["duration_s"] = s.duration_s;
+  j["control_step_s"] = s.control_step_s;
+  j["steps"] = s.steps;
+  j["channels"] = channel_statistics(ts);
   return j;
 }
 

@@ -22,6 +22,9 @@ std::vector<RainflowCycle> rainflow(const std::vector<double>& signal);
 double damage_equivalent_load(const std::vector<double>& signal, double wohler_exponent,
                               double equivalent_cycles);
 
+// The per-turbine metrics of one turbine's channels (dt_out: the recorded sample period).
+nlohmann::json summarise_turbine(const TimeSeries& series, double dt_out, double duration_s);
+nlohmann::json channel_statistics(const TimeSeries& series);
 nlohmann::json summarise(const Scenario& scenario, const TimeSeries& series);
 
 }  // namespace farm::sim

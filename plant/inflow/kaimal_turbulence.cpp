@@ -41,6 +41,8 @@ constexpr std::array<double, 26> kInverse = [] {
   return a;
 }();
 
+}  // namespace
+
 // exp(-y) for y >= 0: Cody-Waite reduction y = k ln2 + r, |r| <= ln2/2, Taylor to r^14
 // (truncation < 1e-19 relative).
 double portable_exp_neg(double y) {
@@ -68,6 +70,8 @@ double portable_cos(double x) {
   for (int n = 12; n >= 1; --n) sum = 1.0 - x2 * sum * kInverse[2 * n - 1] * kInverse[2 * n];
   return sum;
 }
+
+namespace {
 
 // Cube root of y > 0 by Newton from a linear guess on the reduced mantissa; 7 steps reach the
 // last bit from the guess's < 20 % error.
@@ -147,11 +151,15 @@ std::size_t sample_count(const KaimalParameters& p) {
   return static_cast<std::size_t>(std::max(k, 1.0)) + 1;
 }
 
+}  // namespace
+
 // The FFTW planner (not fftw_execute) shares global state and is not thread-safe.
 std::mutex& fftw_planner_mutex() {
   static std::mutex m;
   return m;
 }
+
+namespace {
 
 struct FftwFree {
   void operator()(void* p) const { fftw_free(p); }

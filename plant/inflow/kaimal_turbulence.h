@@ -43,6 +43,7 @@
 // plan and the codelets do not depend on the CPU either.
 #include <cstdint>
 #include <limits>
+#include <mutex>
 #include <vector>
 
 #include "core/signals/signal.h"
@@ -77,5 +78,17 @@ std::vector<double> rotor_effective_wind(const KaimalParameters& p);
 // rotor_effective_wind as a signal: linear interpolation between samples, held constant
 // before t = 0 and after the last sample.
 farm::core::SignalPtr make_turbulent_wind(const KaimalParameters& p);
+
+// Building blocks shared with the farm generator (plant/inflow/farm_turbulence.h), exposed as they
+// are: the CPU-independent elementary functions the spectrum and the filter are built from, and
+// the lock that every FFTW planner call in the process must hold.
+// exp(-y) for y >= 0 with + - * / and exact scaling only (0 for y > 700).
+double portable_exp_neg(double y);
+// sin(x) and cos(x) for x in [0, pi/2] by Taylor series (truncation < 1e-20).
+double portable_sin(double x);
+double portable_cos(double x);
+// The FFTW planner (not fftw_execute) shares global state and is not thread-safe: create and
+// destroy plans only while holding this mutex.
+std::mutex& fftw_planner_mutex();
 
 }  // namespace farm::plant

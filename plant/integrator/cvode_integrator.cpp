@@ -3,7 +3,9 @@
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sundials/sundials_context.h>
+#include <sunlinsol/sunlinsol_band.h>
 #include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_band.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <stdexcept>
@@ -53,8 +55,14 @@ CvodeIntegrator::CvodeIntegrator(int size, Rhs rhs, IntegratorOptions options)
   for (int i = 0; i < size; ++i) NV_Ith_S(m.abstol, i) = m.options.absolute_tolerances[i];
   m.cvode = CVodeCreate(CV_BDF, m.ctx);
   if (!m.cvode) throw std::runtime_error("CVodeCreate failed");
-  m.jac = SUNDenseMatrix(size, size, m.ctx);
-  m.ls = SUNLinSol_Dense(m.y, m.jac, m.ctx);
+  if (m.options.band_half_width >= 0 && m.options.band_half_width < size - 1) {
+    const int w = m.options.band_half_width;
+    m.jac = SUNBandMatrix(size, w, w, m.ctx);
+    m.ls = SUNLinSol_Band(m.y, m.jac, m.ctx);
+  } else {
+    m.jac = SUNDenseMatrix(size, size, m.ctx);
+    m.ls = SUNLinSol_Dense(m.y, m.jac, m.ctx);
+  }
 }
 
 CvodeIntegrator::~CvodeIntegrator() {

@@ -1,5 +1,6 @@
 #pragma once
-// CvodeIntegrator: integrates dx/dt = f(t, x) with SUNDIALS CVODE (BDF, dense direct solver).
+// CvodeIntegrator: integrates dx/dt = f(t, x) with SUNDIALS CVODE (BDF, direct dense or band
+// linear solver).
 //
 // Used between control steps: the caller holds its inputs constant (zero-order hold), calls
 // `advance_to(t_next)`, then changes inputs. Inputs jump at every control step, so each advance
@@ -18,6 +19,9 @@ struct IntegratorOptions {
   std::vector<double> absolute_tolerances;  // one per state
   double max_step_s = 0.0;                  // 0 = no limit
   long max_steps_per_advance = 20000;
+  // >= 0: the Jacobian is banded with this half-bandwidth (block-diagonal systems such as a farm
+  // of uncoupled turbines), so its cost grows linearly with the size; < 0: dense.
+  int band_half_width = -1;
 };
 
 class CvodeIntegrator {

@@ -34,16 +34,21 @@ void DynamicWakeCoupling::initialise(double t_s, const std::vector<double>& ct) 
 void DynamicWakeCoupling::filter_ct(int i, double ct, double dt_s) {
   // Exact discretisation of dCt_f/dt = (Ct - Ct_f) / T_f over one step with Ct held.
   const double alpha = std::exp(-dt_s / settings_.ct_filter_time_constant_s);
-  ct_filtered_[i] = alpha * ct_filtered_[i] + (1.0 - alpha) * ct;
+  // Written as an increment so that a steady input leaves the state bit-for-bit unchanged.
+  ct_filtered_[i] += (1.0 - alpha) * (ct - ct_filtered_[i]);
 }
 
 double DynamicWakeCoupling::emitted_ct(int j, double t_s) const {
   const auto& b = buffers_[j];
-  // Latest sample at or before t (the buffer is in time order); before the run, the first.
+  // The buffer is in time order; before the run it holds the steady start.
   auto it = std::upper_bound(b.begin(), b.end(), t_s,
                              [](double t, const std::pair<double, double>& s) { return t < s.first; });
   if (it == b.begin()) return b.front().second;
-  return std::prev(it)->second;
+  if (it == b.end()) return b.back().second;
+  // Linear between the emitted samples around t.
+  const auto& lo = *std::prev(it);
+  const auto& hi = *it;
+  return lo.second + (hi.second - lo.second) * (t_s - lo.first) / (hi.first - lo.first);
 }
 
 const std::vector<double>& DynamicWakeCoupling::update(double t_s,

@@ -6,8 +6,8 @@
 //              of a set-point does not send an unphysical wake front downstream;
 //   buffer_i:  Ct_f,i sampled every wake step dt_w (a ring of the emitted states);
 //   tau_ij  =  max(0, x'_i - x'_j) / U_c,   U_c = f_adv U_amb   (x' streamwise, wind frame);
-//   Ct_seen(i, j) = buffer_j(t - tau_ij), zero-order hold on the wake-step samples (the change
-//              arrives within one wake step of the exact delay);
+//   Ct_seen(i, j) = buffer_j(t - tau_ij), linear between the wake-step samples (a change arrives
+//              at the first wake update after the exact delay);
 //   r_i     =  U_rotor,i(Ct_seen) / U_rotor,free,i   from WakeModel::evaluate.
 // The plant's wind at rotor i is the ambient (turbulent) wind times r_i, held between wake steps.
 // Limitations (documented in the issue note): straight wakes at the current direction; a

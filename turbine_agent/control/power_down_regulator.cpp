@@ -80,6 +80,8 @@ void PowerDownRegulator::initialise(double generator_speed_rad_s, double pitch_r
   state_.last_pitch_rad = pitch_rad;
   state_.last_torque_n_m = torque_n_m;
   state_.last_valid_speed_rad_s = generator_speed_rad_s;
+  state_.releasing = false;
+  state_.last_greedy = true;
 }
 
 PowerDownRegulator::Outputs PowerDownRegulator::step(const Inputs& in) {
@@ -93,13 +95,17 @@ PowerDownRegulator::Outputs PowerDownRegulator::step(const Inputs& in) {
   Outputs out;
   out.filtered_generator_speed_rad_s = speed_filter_.step(speed);
   const double w = out.filtered_generator_speed_rad_s;
-  const bool pitching =
+  const bool pitched =
       state_.last_pitch_rad >= config_.pitch.fine_pitch_rad + config_.pitch.switch_pitch_rad;
   const double p_dem = in.demanded_power_w;
   const bool below_rated_demand = p_dem < rated_power_w_;
   const double w_ref = below_rated_demand ? speed_reference_rad_s(p_dem)
                                           : config_.pitch.setpoint_generator_speed_rad_s;
-  out.greedy = !below_rated_demand || (w < w_ref && !pitching);
+  out.greedy = !below_rated_demand || (w < w_ref && !pitched);
+  if (out.greedy && !state_.last_greedy) state_.releasing = true;
+  if (!out.greedy || !pitched || w >= torque_law_.region3_speed_rad_s()) state_.releasing = false;
+  state_.last_greedy = out.greedy;
+  const bool pitching = pitched && !state_.releasing;
 
   double tau;
   if (out.greedy) {

@@ -18,6 +18,10 @@
 // omega_ref, the PI's proportional term kicks the pitch towards fine and the thrust overshoots
 // its new steady value by more than the step itself. While greedy the filter follows the
 // measured speed, so entering the tracking mode starts from where the rotor is.
+// Release to greedy below rated: the pitch is still at its down-regulation angle, above
+// fine + switch, which the baseline reads as "region 3" (constant rated-power torque). Until the
+// pitch has come back below fine + switch (or the speed reaches region 3) after a release, the
+// greedy torque is the below-rated law, so the release does not spike torque and power.
 // With P_dem = +infinity this block is the baseline controller, bit for bit.
 #include <vector>
 
@@ -47,6 +51,8 @@ class PowerDownRegulator {
     double last_torque_n_m = 0;
     double last_valid_speed_rad_s = 0;
     long rejected_inputs = 0;
+    bool releasing = false;  // greedy after tracking, pitch not yet back near fine
+    bool last_greedy = true;
   };
 
   PowerDownRegulator(const ControllerConfig& config, const core::TurbineConfig& turbine,

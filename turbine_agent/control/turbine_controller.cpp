@@ -43,6 +43,7 @@ double TurbineController::available_power_w(double v) const {
 }
 
 void TurbineController::initialise(const TurbineMeasurement& m, double wind_m_s, double u_w) {
+  last_valid_measurement_ = m;
   estimator_.initialise(wind_m_s, m.rotor_speed_rad_s);
   thrust_controller_.initialise_holding(u_w);
   regulator_.initialise(m.generator_speed_rad_s, m.pitch_rad, m.generator_torque_n_m);
@@ -59,8 +60,21 @@ std::vector<ControllerEvent> TurbineController::take_events() {
   return out;
 }
 
-TurbineControllerOutputs TurbineController::step(const TurbineMeasurement& m,
+TurbineControllerOutputs TurbineController::step(const TurbineMeasurement& measured,
                                                  const TurbineReferences& r) {
+  TurbineMeasurement m = measured;
+  bool rejected = false;
+  auto hold = [&rejected](double& value, double last) {
+    if (!std::isfinite(value)) value = last, rejected = true;
+  };
+  hold(m.rotor_speed_rad_s, last_valid_measurement_.rotor_speed_rad_s);
+  hold(m.generator_speed_rad_s, last_valid_measurement_.generator_speed_rad_s);
+  hold(m.generator_torque_n_m, last_valid_measurement_.generator_torque_n_m);
+  hold(m.pitch_rad, last_valid_measurement_.pitch_rad);
+  hold(m.electrical_power_w, last_valid_measurement_.electrical_power_w);
+  if (rejected) ++rejected_measurements_;
+  last_valid_measurement_ = m;
+
   TurbineReferences ref =
       have_valid_ ? last_valid_
                   : TurbineReferences{rated_power_w_, std::numeric_limits<double>::infinity()};

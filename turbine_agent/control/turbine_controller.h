@@ -8,7 +8,8 @@
 //   (theta_c, tau_c) = D(P_dem, omega_g)                       APC-pitch down-regulator, which
 //                                                             is the baseline when P_dem >= P_av
 // K(s) is designed here from the configured G(s) = A/(s+B) and zeta (thrust_loop_design.h), not
-// read from a file. References are checked every step: a non-finite or negative P_ref, or a
+// read from a file. A non-finite measurement channel is replaced by its last valid value
+// (counted in rejected_measurements) before any block sees it. References are checked every step: a non-finite or negative P_ref, or a
 // non-finite or non-positive F_ref (+infinity means "no limit"), is rejected, counted, recorded
 // as an event for the caller to log, and the last valid value is used.
 #include <string>
@@ -71,9 +72,7 @@ class TurbineController {
   std::vector<ControllerEvent> take_events();
   long rejected_references() const { return rejected_references_; }
   long mode_switches() const { return thrust_controller_.state().mode_switches; }
-  long rejected_measurements() const {
-    return estimator_.state().rejected_inputs + regulator_.state().rejected_inputs;
-  }
+  long rejected_measurements() const { return rejected_measurements_; }
 
   const ThrustLoopDesign& design() const { return design_; }
   const PowerDownRegulator& regulator() const { return regulator_; }
@@ -92,6 +91,8 @@ class TurbineController {
   ThrustEstimator thrust_estimator_;
   SwitchingThrustController thrust_controller_;
   PowerDownRegulator regulator_;
+  TurbineMeasurement last_valid_measurement_;
+  long rejected_measurements_ = 0;
   TurbineReferences last_valid_;
   bool have_valid_ = false;
   long step_ = 0;

@@ -1,0 +1,140 @@
+#include "farmsim/lib/farm_scenario.h"
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <sstream>
+
+#include "core/config/yaml_reader.h"
+
+namespace farm::sim {
+
+bool is_farm_scenario(const std::filesystem::path& file) {
+  return static_cast<bool>(core::load_yaml_file(file)["farm"]);
+}
+
+namespace {
+TurbineReferenceSignals parse_references(const core::YamlMap& m, TurbineReferenceSignals r) {
+  if (m.has("power_w")) r.power_w = core::parse_signal(m, "power_w");
+  if (m.has("thrust_limit_n")) r.thrust_limit_n = core::parse_signal(m, "thrust_limit_n");
+  r.thrust_limit_from_s = m.number_or("thrust_limit_from_s", r.thrust_limit_from_s,
+                                      core::Range::non_negative());
+  return r;
+}
+}  // namespace
+
+FarmScenario load_farm_scenario(const std::filesystem::path& file) {
+  core::YamlMap top(core::load_yaml_file(file), file);
+  FarmScenario s;
+  s.file = file;
+  {
+    std::ifstream in(file, std::ios::binary);
+    std::ostringstream buf;
+    buf << in.rdbuf();
+    s.text = buf.str();
+  }
+  s.name = top.string("name");
+  top.string_or("description", "");
+  s.farm = core::load_farm_config(top.path("farm"));
+  s.duration_s = top.number("duration_s", {0.0, 1e7, true, false});
+  s.control_step_s = top.number("control_step_s", {1e-4, 1.0});
+  const double steps = s.duration_s / s.control_step_s;
+  s.steps = std::lround(steps);
+  if (std::abs(steps - static_cast<double>(s.steps)) > 1e-9 * steps) {
+    top.fail("duration_s", "expected a whole number of control steps");
+  }
+  s.output_every = top.integer_or("output_every", 1, 1, 1000000);
+  s.seed = top.unsigned_integer("seed");
+
+  // Controllers: one file for all, or one per turbine type.
+  const std::size_t n = s.farm.turbines.size();
+  if (top.has("controller") == top.has("controllers")) {
+    top.fail("controller", "expected exactly one of `controller` (all turbines) or `controllers` "
+                           "(per turbine type)");
+  }
+  std::map<std::string, std::filesystem::path> by_type;
+  std::optional<core::YamlMap> per_type;
+  if (top.has("controllers")) per_type = top.map("controllers");
+  for (const auto& t : s.farm.turbines) {
+    if (!t.type->dynamics) {
+      top.fail("farm", "turbine " + std::to_string(t.id) + " has type '" + t.type->name +
+                           "' with no dynamic model (a FLORIS power/thrust table only): give our "
+                           "turbine YAML for it to run in time (farmsim steady takes it as is)");
+    }
+    std::filesystem::path controller_file;
+    if (per_type) {
+      if (!per_type->has(t.type->name)) {
+        per_type->fail(t.type->name, "missing controller for turbine type '" + t.type->name + "'");
+      }
+      controller_file = per_type->path(t.type->name);
+    } else {
+      controller_file = top.path("controller");
+    }
+    s.controllers.push_back(control::load_controller_config(controller_file, *t.type->dynamics));
+  }
+  if (per_type) per_type->finish();
+
+  if (const auto wd = top.optional_map("wake_dynamics")) {
+    s.wake_dynamics.wake_step_s = wd->number_or("wake_step_s", 1.0, {0.01, 60.0});
+    s.wake_dynamics.ct_filter_time_constant_s =
+        wd->number_or("ct_filter_time_constant_s", 5.0, {0.01, 600.0});
+    s.wake_dynamics.advection_factor = wd->number_or("advection_factor", 1.0, {0.3, 1.5});
+    wd->finish();
+  }
+  const double every = s.wake_dynamics.wake_step_s / s.control_step_s;
+  s.wake_every = static_cast<int>(std::lround(every));
+  if (s.wake_every < 1 || std::abs(every - s.wake_every) > 1e-9 * every) {
+    top.fail("wake_dynamics.wake_step_s", "expected a whole number of control steps");
+  }
+
+  s.wind_speed_m_s = core::make_constant(s.farm.ambient.wind_speed_m_s);
+  s.wind_direction_deg = core::make_constant(s.farm.ambient.direction_deg);
+  s.turbulence_intensity = s.farm.ambient.turbulence_intensity;
+  if (const auto w = top.optional_map("wind")) {
+    if (w->has("speed_m_s")) {
+      const YAML::Node node = w->node("speed_m_s");
+      if (node.IsMap() && node["type"] && node["type"].Scalar() == "turbulent") {
+        const core::YamlMap tm = w->map("speed_m_s");
+        tm.string("type");
+        s.turbulent = true;
+        s.turbulence_intensity =
+            tm.number_or("turbulence_intensity", s.turbulence_intensity, {0.0, 0.5});
+        s.turbulence_length_scale_m =
+            tm.number_or("length_scale_m", s.turbulence_length_scale_m, core::Range::positive());
+        s.wind_speed_m_s = core::make_constant(tm.number_or(
+            "mean_m_s", s.farm.ambient.wind_speed_m_s, {3.0, 30.0}));
+        tm.finish();
+      } else {
+        s.wind_speed_m_s = core::parse_signal(*w, "speed_m_s");
+      }
+    }
+    if (w->has("direction_deg")) s.wind_direction_deg = core::parse_signal(*w, "direction_deg");
+    w->finish();
+  }
+
+  TurbineReferenceSignals defaults;
+  s.references.assign(n, defaults);
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& dyn = *s.farm.turbines[i].type->dynamics;
+    s.references[i].power_w = core::make_constant(dyn.generator.rated_power_w);
+  }
+  if (const auto refs = top.optional_map("references")) {
+    if (const auto d = refs->optional_map("default")) {
+      for (std::size_t i = 0; i < n; ++i) s.references[i] = parse_references(*d, s.references[i]);
+      d->finish();
+    }
+    if (refs->has("turbines")) {
+      for (const auto& m : refs->list_of_maps("turbines")) {
+        const int id = m.integer("id", 1, static_cast<int>(n));
+        s.references[id - 1] = parse_references(m, s.references[id - 1]);
+        m.finish();
+      }
+    }
+    refs->finish();
+  }
+  top.finish();
+  return s;
+}
+
+}  // namespace farm::sim

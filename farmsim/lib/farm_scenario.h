@@ -1,0 +1,64 @@
+#pragma once
+// FarmScenario: a multi-turbine run, read from configs/scenarios/NAME.yaml.
+//
+//   name: farm_row5_derate_upstream
+//   farm: ../farms/row5_7d.yaml          # our farm YAML or a FLORIS input YAML
+//   controller: ../controllers/dtu10mw.yaml   # every turbine, or
+//   controllers: {dtu10mw: ../controllers/dtu10mw.yaml, ...}   # one per turbine type name
+//   duration_s: 900
+//   control_step_s: 0.05
+//   output_every: 2
+//   seed: 1
+//   wake_dynamics: {wake_step_s: 1.0, ct_filter_time_constant_s: 5.0, advection_factor: 1.0}
+//   wind:                                # optional; default: the farm's ambient, uniform
+//     speed_m_s: <signal>                # or {type: turbulent, turbulence_intensity: TI}
+//     direction_deg: <signal>
+//   references:                          # optional; default: every turbine greedy, no limit
+//     default: {power_w: <signal>, thrust_limit_n: <signal>, thrust_limit_from_s: T}
+//     turbines:
+//       - {id: 1, power_w: <signal>, thrust_limit_n: <signal>, thrust_limit_from_s: 600}
+// A thrust limit with `thrust_limit_from_s: T` is no limit before T.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "core/farm/farm_config.h"
+#include "core/signals/signal.h"
+#include "plant/wake/dynamic_wake_coupling.h"
+#include "turbine_agent/control/controller_config.h"
+
+namespace farm::sim {
+
+struct TurbineReferenceSignals {
+  core::SignalPtr power_w;         // never null
+  core::SignalPtr thrust_limit_n;  // null: no limit
+  double thrust_limit_from_s = 0;
+};
+
+struct FarmScenario {
+  std::string name;
+  std::filesystem::path file;
+  std::string text;
+  core::FarmConfig farm;
+  std::vector<control::ControllerConfig> controllers;  // one per turbine
+  double duration_s = 0;
+  double control_step_s = 0;
+  long steps = 0;
+  int output_every = 1;
+  std::uint64_t seed = 0;
+  plant::DynamicWakeSettings wake_dynamics;
+  int wake_every = 20;  // control steps per wake step
+  core::SignalPtr wind_speed_m_s;           // the ambient mean speed (drives the wakes)
+  core::SignalPtr wind_direction_deg;
+  bool turbulent = false;
+  double turbulence_intensity = 0;
+  double turbulence_length_scale_m = 340.2;
+  std::vector<TurbineReferenceSignals> references;  // one per turbine
+};
+
+FarmScenario load_farm_scenario(const std::filesystem::path& file);
+// True if the scenario file describes a farm (has a `farm:` key).
+bool is_farm_scenario(const std::filesystem::path& file);
+
+}  // namespace farm::sim

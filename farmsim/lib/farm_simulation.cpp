@@ -1,0 +1,196 @@
+#include "farmsim/lib/farm_simulation.h"
+
+#include <spdlog/spdlog.h>
+#include <xxhash.h>
+
+#include <cmath>
+#include <limits>
+#include <memory>
+
+#include "farmsim/lib/simulation.h"
+#include "farmsim/lib/summary.h"
+#include "farmsim/lib/turbine_channels.h"
+#include "plant/farm_plant.h"
+#include "plant/inflow/farm_turbulence.h"
+#include "plant/inflow/waked_wind.h"
+
+namespace farm::sim {
+
+std::uint64_t FarmRunResult::hash() const {
+  std::uint64_t h[2];
+  XXH3_state_t* st = XXH3_createState();
+  XXH3_64bits_reset(st);
+  h[0] = farm.hash();
+  XXH3_64bits_update(st, &h[0], sizeof h[0]);
+  for (const auto& t : turbines) {
+    h[1] = t.hash();
+    XXH3_64bits_update(st, &h[1], sizeof h[1]);
+  }
+  const std::uint64_t out = XXH3_64bits_digest(st);
+  XXH3_freeState(st);
+  return out;
+}
+
+namespace {
+double thrust_limit_at(const TurbineReferenceSignals& r, double t) {
+  if (!r.thrust_limit_n || t < r.thrust_limit_from_s) return std::numeric_limits<double>::infinity();
+  return r.thrust_limit_n->at(t);
+}
+
+core::AmbientConditions ambient_at(const FarmScenario& s, double t) {
+  core::AmbientConditions a = s.farm.ambient;
+  a.wind_speed_m_s = s.wind_speed_m_s->at(t);
+  a.direction_deg = std::fmod(std::fmod(s.wind_direction_deg->at(t), 360.0) + 360.0, 360.0);
+  a.turbulence_intensity = s.turbulence_intensity;
+  return a;
+}
+}  // namespace
+
+FarmRunResult run_farm_scenario(const FarmScenario& s, const std::function<void(long, long)>& progress) {
+  const double dt = s.control_step_s;
+  const std::size_t n = s.farm.turbines.size();
+
+  std::vector<plant::TurbinePlacement> placements;
+  std::vector<plant::TurbineDynamics> dynamics;
+  std::vector<std::unique_ptr<control::TurbineController>> controllers;
+  for (std::size_t i = 0; i < n; ++i) {
+    const auto& t = s.farm.turbines[i];
+    placements.push_back({t.x_m, t.y_m, t.type->rotor_diameter_m, t.type->hub_height_m});
+    dynamics.emplace_back(*t.type->dynamics);
+    controllers.push_back(
+        std::make_unique<control::TurbineController>(s.controllers[i], *t.type->dynamics, dt));
+  }
+  plant::DynamicWakeCoupling coupling(plant::WakeModel(placements, s.farm.wake), s.wake_dynamics);
+
+  // Ambient rotor-effective wind per turbine: uniform (possibly stepped) or coherent turbulence.
+  std::vector<core::SignalPtr> ambient;
+  if (s.turbulent) {
+    plant::FarmTurbulenceParameters p;
+    p.mean_wind_m_s = s.wind_speed_m_s->at(0.0);
+    p.turbulence_intensity = s.turbulence_intensity;
+    p.length_scale_m = s.turbulence_length_scale_m;
+    p.direction_deg = ambient_at(s, 0.0).direction_deg;
+    for (const auto& t : s.farm.turbines) {
+      p.x_m.push_back(t.x_m);
+      p.y_m.push_back(t.y_m);
+      p.rotor_radius_m.push_back(0.5 * t.type->rotor_diameter_m);
+    }
+    p.duration_s = s.duration_s;
+    p.dt_s = dt;
+    p.seed = s.seed;
+    ambient = plant::make_farm_turbulence(p);
+  } else {
+    ambient.assign(n, s.wind_speed_m_s);
+  }
+
+  // Steady start of the whole farm.
+  const core::AmbientConditions a0 = ambient_at(s, 0.0);
+  auto trim_at = [&](std::size_t i, double wind) {
+    return trim_closed_loop(dynamics[i], *controllers[i], wind, s.references[i].power_w->at(0.0),
+                            thrust_limit_at(s.references[i], 0.0));
+  };
+  const plant::WakeSolution steady = coupling.model().evaluate_steady(
+      a0, [&](int i, double u) { return trim_at(static_cast<std::size_t>(i), u).state.outputs.aero.ct; });
+  std::vector<std::shared_ptr<double>> ratios;
+  std::vector<core::SignalPtr> winds;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double r = steady.rotor_wind_m_s[i] / coupling.model().free_stream_rotor_wind_m_s(a0, static_cast<int>(i));
+    ratios.push_back(std::make_shared<double>(r));
+    winds.push_back(std::make_shared<plant::WakedWind>(ambient[i], ratios.back()));
+  }
+  plant::FarmPlant plant(dynamics, winds);
+  std::vector<double> x0;
+  std::vector<double> ct0;
+  std::vector<ClosedLoopTrim> starts;
+  for (std::size_t i = 0; i < n; ++i) {
+    starts.push_back(trim_at(i, winds[i]->at(0.0)));
+    x0.insert(x0.end(), starts.back().state.x.begin(), starts.back().state.x.end());
+    ct0.push_back(starts.back().state.outputs.aero.ct);
+  }
+  plant.reset(0.0, x0);
+  for (std::size_t i = 0; i < n; ++i) {
+    controllers[i]->initialise(measurement_of(plant.outputs(static_cast<int>(i))),
+                               winds[i]->at(0.0), starts[i].u_w);
+  }
+  coupling.initialise(0.0, ct0);
+
+  FarmRunResult result{TimeSeries({"Time_s", "FarmPwr_kW", "FarmPwrRef_kW", "FarmPwrAvail_kW",
+                                   "AmbWind_m_s", "WindDir_deg"}),
+                       {},
+                       {}};
+  std::vector<bool> with_limit(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    with_limit[i] = static_cast<bool>(s.references[i].thrust_limit_n);
+    result.turbines.emplace_back(turbine_channel_names(with_limit[i]));
+  }
+
+  std::vector<double> row;
+  std::vector<control::TurbineControllerOutputs> outs(n);
+  std::vector<plant::TurbineOutputs> ys(n);
+  for (long k = 0; k <= s.steps; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    if (k > 0 && k % s.wake_every == 0) {
+      const auto& r = coupling.update(t, ambient_at(s, t));
+      for (std::size_t i = 0; i < n; ++i) *ratios[i] = r[i];
+    }
+    double p_farm = 0, p_ref = 0, p_av = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      ys[i] = plant.outputs(static_cast<int>(i));
+      const control::TurbineReferences ref{s.references[i].power_w->at(t),
+                                           thrust_limit_at(s.references[i], t)};
+      outs[i] = controllers[i]->step(measurement_of(ys[i]), ref);
+      for (const auto& e : controllers[i]->take_events()) {
+        spdlog::warn("turbine {}, step {}: rejected {} (got {})", i + 1, e.step, e.what, e.value);
+      }
+      plant.set_commands(static_cast<int>(i), outs[i].pitch_command_rad, outs[i].torque_command_n_m);
+      coupling.filter_ct(static_cast<int>(i), ys[i].aero.ct, dt);
+      p_farm += ys[i].electrical_power_w;
+      p_ref += outs[i].power_reference_w;
+      p_av += outs[i].available_power_w;
+    }
+    if (k % s.output_every == 0) {
+      const auto a = ambient_at(s, t);
+      result.farm.append({t, p_farm * 1e-3, p_ref * 1e-3, p_av * 1e-3, a.wind_speed_m_s, a.direction_deg});
+      for (std::size_t i = 0; i < n; ++i) {
+        row.clear();
+        append_turbine_row(row, t, plant.wind_m_s(static_cast<int>(i)), ys[i],
+                           plant.state()[i * plant::TurbineState::kSize + plant::TurbineState::kTowerTopVel],
+                           outs[i], with_limit[i]);
+        result.turbines[i].append(row);
+      }
+    }
+    if (k < s.steps) plant.advance_to(static_cast<double>(k + 1) * dt);
+    if (progress) progress(k, s.steps);
+  }
+
+  // Summary: the farm, then each turbine as in single-turbine runs.
+  nlohmann::json j;
+  const auto& fp = result.farm.column("FarmPwr_kW");
+  const auto& ft = result.farm.column("Time_s");
+  double e_kwh = 0, mean = 0;
+  for (std::size_t i = 1; i < fp.size(); ++i) e_kwh += 0.5 * (fp[i] + fp[i - 1]) * (ft[i] - ft[i - 1]) / 3600.0;
+  for (double p : fp) mean += p;
+  mean /= static_cast<double>(fp.size());
+  j["farm"] = {{"turbines", n}, {"energy_MWh", e_kwh * 1e-3}, {"mean_power_MW", mean * 1e-3}};
+  j["turbines"] = nlohmann::json::array();
+  for (std::size_t i = 0; i < n; ++i) {
+    auto t = summarise_turbine(result.turbines[i], dt * s.output_every, s.duration_s);
+    t["id"] = s.farm.turbines[i].id;
+    t["type"] = s.farm.turbines[i].type->name;
+    t["x_m"] = s.farm.turbines[i].x_m;
+    t["y_m"] = s.farm.turbines[i].y_m;
+    t["mode_switches"] = controllers[i]->mode_switches();
+    t["rejected_references"] = controllers[i]->rejected_references();
+    j["turbines"].push_back(t);
+  }
+  j["duration_s"] = s.duration_s;
+  j["control_step_s"] = s.control_step_s;
+  j["wake_step_s"] = s.wake_dynamics.wake_step_s;
+  j["steps"] = s.steps;
+  j["solver"] = {{"rhs_evaluations", plant.integrator().rhs_evaluations()},
+                 {"internal_steps", plant.integrator().internal_steps()}};
+  result.summary = j;
+  return result;
+}
+
+}  // namespace farm::sim
