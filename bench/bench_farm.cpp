@@ -53,9 +53,15 @@ static void BM_FarmRealTime(benchmark::State& state) {
   state.counters["turbines"] = n;
   state.counters["real_time_factor"] = benchmark::Counter(
       s.duration_s * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
-  state.counters["us_per_turbine_step"] = benchmark::Counter(
-      static_cast<double>(s.steps) * n * static_cast<double>(state.iterations()),
-      benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["us_per_turbine_step"] =
+      benchmark::Counter(static_cast<double>(s.steps) * n * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
-BENCHMARK(BM_FarmRealTime)->Arg(1)->Arg(10)->Arg(50)->Arg(100)->Arg(200)->Unit(benchmark::kMillisecond)->Iterations(1);
-
+BENCHMARK(BM_FarmRealTime)
+    ->Arg(1)
+    ->Arg(10)
+    ->Arg(50)
+    ->Arg(100)
+    ->Arg(200)
+    ->Unit(benchmark::kMillisecond)
+    ->Iterations(1);

@@ -49,7 +49,8 @@ static void BM_TurbineControllerStep(benchmark::State& state) {
   c.initialise(m, 9.0, start.u_w);
   long k = 0;
   for (auto _ : state) {
-    m.rotor_speed_rad_s = y.rotor_speed_rad_s * (1.0 + 1e-3 * std::sin(0.01 * static_cast<double>(++k)));
+    m.rotor_speed_rad_s =
+        y.rotor_speed_rad_s * (1.0 + 1e-3 * std::sin(0.01 * static_cast<double>(++k)));
     benchmark::DoNotOptimize(c.step(m, {4.0e6, 450e3}));
   }
 }

@@ -12,12 +12,12 @@
 #include "core/config/config_error.h"
 #include "core/performance/performance_table.h"
 #include "core/signals/signal.h"
+#include "farmsim/lib/farm_simulation.h"
 #include "farmsim/lib/identification.h"
 #include "farmsim/lib/results.h"
 #include "farmsim/lib/simulation.h"
 #include "farmsim/lib/steady_farm.h"
 #include "farmsim/lib/study_table2.h"
-#include "farmsim/lib/farm_simulation.h"
 
 namespace fs = std::filesystem;
 using namespace farm;
@@ -82,22 +82,25 @@ int steady_command(const fs::path& farm_file, const std::string& speeds, const s
   try {
     u = sim::parse_sweep(speeds);
     for (double x : sim::parse_sweep(dirs)) {
-      if (x < 0 || x > 360) throw std::invalid_argument("direction " + std::to_string(x) + " outside [0, 360]");
+      if (x < 0 || x > 360)
+        throw std::invalid_argument("direction " + std::to_string(x) + " outside [0, 360]");
       if (x < 360) d.push_back(x);
     }
   } catch (const std::invalid_argument& e) {
     throw core::ConfigError("command line", "--wind-speed/--direction", e.what());
   }
-  if (!(ti >= 0 && ti <= 0.5)) throw core::ConfigError("command line", "--ti", "expected a TI in [0, 0.5]");
+  if (!(ti >= 0 && ti <= 0.5))
+    throw core::ConfigError("command line", "--ti", "expected a TI in [0, 0.5]");
   const auto rows = sim::evaluate_steady_farm(farm, u, d, ti, model, controller_dir);
   std::FILE* f = out.empty() ? stdout : std::fopen(out.c_str(), "w");
   if (!f) throw std::runtime_error("cannot write " + out.string());
   const bool sweep = u.size() > 1 || d.size() > 1;
-  std::fprintf(f, "%sid,x_m,y_m,wind_m_s,power_kW,ct,ti\n", sweep ? "wind_speed_m_s,direction_deg," : "");
+  std::fprintf(f, "%sid,x_m,y_m,wind_m_s,power_kW,ct,ti\n",
+               sweep ? "wind_speed_m_s,direction_deg," : "");
   for (const auto& r : rows) {
     if (sweep) std::fprintf(f, "%.6g,%.6g,", r.wind_speed_m_s, r.direction_deg);
-    std::fprintf(f, "%d,%.6g,%.6g,%.6f,%.3f,%.6f,%.5f\n", r.id, r.x_m, r.y_m, r.wind_m_s, r.power_kW,
-                 r.ct, r.turbulence_intensity);
+    std::fprintf(f, "%d,%.6g,%.6g,%.6f,%.3f,%.6f,%.5f\n", r.id, r.x_m, r.y_m, r.wind_m_s,
+                 r.power_kW, r.ct, r.turbulence_intensity);
   }
   if (!out.empty()) {
     std::fclose(f);
@@ -108,7 +111,8 @@ int steady_command(const fs::path& farm_file, const std::string& speeds, const s
 }
 
 int run_command(const fs::path& scenario_file, fs::path out_dir, bool plots, bool quiet) {
-  if (sim::is_farm_scenario(scenario_file)) return run_farm_command(scenario_file, out_dir, plots, quiet);
+  if (sim::is_farm_scenario(scenario_file))
+    return run_farm_command(scenario_file, out_dir, plots, quiet);
   const sim::Scenario scenario = sim::load_scenario(scenario_file);
   if (out_dir.empty()) out_dir = fs::path("results") / scenario.name;
   ProgressBar bar(!quiet);
@@ -310,10 +314,12 @@ int main(int argc, char** argv) {
   fs::path steady_farm, steady_out;
   std::string steady_speeds, steady_dirs, steady_model;
   double steady_ti = 0.06;
-  auto* steady = app.add_subcommand("steady", "steady wake-model evaluation of a farm (wind-rose sweeps)");
+  auto* steady =
+      app.add_subcommand("steady", "steady wake-model evaluation of a farm (wind-rose sweeps)");
   steady->add_option("farm", steady_farm, "farm YAML (ours or FLORIS input)")->required();
   steady->add_option("--wind-speed", steady_speeds, "m/s, or start:stop:step")->required();
-  steady->add_option("--direction", steady_dirs, "deg (270 = from west), or start:stop:step")->required();
+  steady->add_option("--direction", steady_dirs, "deg (270 = from west), or start:stop:step")
+      ->required();
   steady->add_option("--ti", steady_ti, "ambient turbulence intensity (default 0.06)");
   steady->add_option("--model", steady_model, "gauss | jensen (default: the farm file's)")
       ->check(CLI::IsMember({"gauss", "jensen"}));
@@ -342,8 +348,9 @@ int main(int argc, char** argv) {
     }
     if (*trim) return trim_command(scenario_file, winds);
     if (*ident) return identify_command(id_turbine, id_controller, id_setup, id_csv);
-    if (*steady) return steady_command(steady_farm, steady_speeds, steady_dirs, steady_ti, steady_model, steady_out,
-                                        steady_controllers);
+    if (*steady)
+      return steady_command(steady_farm, steady_speeds, steady_dirs, steady_ti, steady_model,
+                            steady_out, steady_controllers);
     if (*table2) return table2_command(turbulent, study_out, !no_plots);
     if (*tune) return tune_estimator_command(scenario_file, tune_wind, tune_wn, tune_zeta);
   } catch (const core::ConfigError& e) {

@@ -71,7 +71,7 @@ def main():
         grid = {(x, y): u for x, y, u in zip(w["x_m"], w["y_m"], w["wind_m_s"])}
         z = [[grid[(x, y)] for x in xs] for y in ys]
         pc = ax.pcolormesh(xs, ys, z, shading="auto", cmap="viridis")
-        fig.colorbar(pc, ax=ax, label="hub-height wind [m/s]")
+        fig.colorbar(pc, ax=ax, label="hub-height wind [m/s]", shrink=0.6)
     direction = farm["WindDir_deg"][-1]
     theta = math.radians(270.0 - direction)  # blowing towards
     for x, y, d, i in zip(layout["x_m"], layout["y_m"], layout["rotor_diameter_m"], layout["id"]):

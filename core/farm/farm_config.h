@@ -22,7 +22,8 @@ struct FarmTurbineType {
   std::filesystem::path file;
   double rotor_diameter_m = 0;
   double hub_height_m = 0;
-  std::shared_ptr<const TurbineConfig> dynamics;  // our turbine model; nullptr for a FLORIS-only type
+  std::shared_ptr<const TurbineConfig>
+      dynamics;  // our turbine model; nullptr for a FLORIS-only type
   std::shared_ptr<const PowerThrustTable> table;  // nullptr when the type has no table
 };
 

@@ -6,7 +6,7 @@
 namespace farm::core {
 
 struct WakeSettings {
-  std::string velocity_model = "gauss";  // gauss | jensen
+  std::string velocity_model = "gauss";     // gauss | jensen
   std::string combination_model = "sosfs";  // sosfs (sum of squares of free-stream deficits)
   std::string turbulence_model = "crespo_hernandez";
   int rotor_points = 3;  // n x n grid of rotor points, half-width D/4 (FLORIS TurbineGrid)
@@ -23,7 +23,7 @@ struct AmbientConditions {
   double wind_speed_m_s = 0;
   double direction_deg = 270;  // meteorological: the direction the wind comes from; 270 = from west
   double turbulence_intensity = 0.06;
-  double shear_exponent = 0.0;   // power law U(z) = U (z / z_ref)^alpha
+  double shear_exponent = 0.0;     // power law U(z) = U (z / z_ref)^alpha
   double reference_height_m = -1;  // -1: the hub height of the first turbine (FLORIS convention)
   double air_density_kg_m3 = 1.225;
 };

@@ -18,8 +18,8 @@ namespace {
 TurbineReferenceSignals parse_references(const core::YamlMap& m, TurbineReferenceSignals r) {
   if (m.has("power_w")) r.power_w = core::parse_signal(m, "power_w");
   if (m.has("thrust_limit_n")) r.thrust_limit_n = core::parse_signal(m, "thrust_limit_n");
-  r.thrust_limit_from_s = m.number_or("thrust_limit_from_s", r.thrust_limit_from_s,
-                                      core::Range::non_negative());
+  r.thrust_limit_from_s =
+      m.number_or("thrust_limit_from_s", r.thrust_limit_from_s, core::Range::non_negative());
   return r;
 }
 }  // namespace
@@ -50,8 +50,9 @@ FarmScenario load_farm_scenario(const std::filesystem::path& file) {
   // Controllers: one file for all, or one per turbine type.
   const std::size_t n = s.farm.turbines.size();
   if (top.has("controller") == top.has("controllers")) {
-    top.fail("controller", "expected exactly one of `controller` (all turbines) or `controllers` "
-                           "(per turbine type)");
+    top.fail("controller",
+             "expected exactly one of `controller` (all turbines) or `controllers` "
+             "(per turbine type)");
   }
   std::map<std::string, std::filesystem::path> by_type;
   std::optional<core::YamlMap> per_type;
@@ -102,8 +103,8 @@ FarmScenario load_farm_scenario(const std::filesystem::path& file) {
             tm.number_or("turbulence_intensity", s.turbulence_intensity, {0.0, 0.5});
         s.turbulence_length_scale_m =
             tm.number_or("length_scale_m", s.turbulence_length_scale_m, core::Range::positive());
-        s.wind_speed_m_s = core::make_constant(tm.number_or(
-            "mean_m_s", s.farm.ambient.wind_speed_m_s, {3.0, 30.0}));
+        s.wind_speed_m_s = core::make_constant(
+            tm.number_or("mean_m_s", s.farm.ambient.wind_speed_m_s, {3.0, 30.0}));
         tm.finish();
       } else {
         s.wind_speed_m_s = core::parse_signal(*w, "speed_m_s");

@@ -48,8 +48,8 @@ struct FarmScenario {
   int output_every = 1;
   std::uint64_t seed = 0;
   plant::DynamicWakeSettings wake_dynamics;
-  int wake_every = 20;  // control steps per wake step
-  core::SignalPtr wind_speed_m_s;           // the ambient mean speed (drives the wakes)
+  int wake_every = 20;             // control steps per wake step
+  core::SignalPtr wind_speed_m_s;  // the ambient mean speed (drives the wakes)
   core::SignalPtr wind_direction_deg;
   bool turbulent = false;
   double turbulence_intensity = 0;

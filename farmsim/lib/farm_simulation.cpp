@@ -33,7 +33,8 @@ std::uint64_t FarmRunResult::hash() const {
 
 namespace {
 double thrust_limit_at(const TurbineReferenceSignals& r, double t) {
-  if (!r.thrust_limit_n || t < r.thrust_limit_from_s) return std::numeric_limits<double>::infinity();
+  if (!r.thrust_limit_n || t < r.thrust_limit_from_s)
+    return std::numeric_limits<double>::infinity();
   return r.thrust_limit_n->at(t);
 }
 
@@ -46,7 +47,8 @@ core::AmbientConditions ambient_at(const FarmScenario& s, double t) {
 }
 }  // namespace
 
-FarmRunResult run_farm_scenario(const FarmScenario& s, const std::function<void(long, long)>& progress) {
+FarmRunResult run_farm_scenario(const FarmScenario& s,
+                                const std::function<void(long, long)>& progress) {
   const double dt = s.control_step_s;
   const std::size_t n = s.farm.turbines.size();
 
@@ -89,12 +91,14 @@ FarmRunResult run_farm_scenario(const FarmScenario& s, const std::function<void(
     return trim_closed_loop(dynamics[i], *controllers[i], wind, s.references[i].power_w->at(0.0),
                             thrust_limit_at(s.references[i], 0.0));
   };
-  const plant::WakeSolution steady = coupling.model().evaluate_steady(
-      a0, [&](int i, double u) { return trim_at(static_cast<std::size_t>(i), u).state.outputs.aero.ct; });
+  const plant::WakeSolution steady = coupling.model().evaluate_steady(a0, [&](int i, double u) {
+    return trim_at(static_cast<std::size_t>(i), u).state.outputs.aero.ct;
+  });
   std::vector<std::shared_ptr<double>> ratios;
   std::vector<core::SignalPtr> winds;
   for (std::size_t i = 0; i < n; ++i) {
-    const double r = steady.rotor_wind_m_s[i] / coupling.model().free_stream_rotor_wind_m_s(a0, static_cast<int>(i));
+    const double r = steady.rotor_wind_m_s[i] /
+                     coupling.model().free_stream_rotor_wind_m_s(a0, static_cast<int>(i));
     ratios.push_back(std::make_shared<double>(r));
     winds.push_back(std::make_shared<plant::WakedWind>(ambient[i], ratios.back()));
   }
@@ -116,6 +120,7 @@ FarmRunResult run_farm_scenario(const FarmScenario& s, const std::function<void(
 
   FarmRunResult result{TimeSeries({"Time_s", "FarmPwr_kW", "FarmPwrRef_kW", "FarmPwrAvail_kW",
                                    "AmbWind_m_s", "WindDir_deg"}),
+                       {},
                        {},
                        {}};
   std::vector<bool> with_limit(n);
@@ -142,7 +147,8 @@ FarmRunResult run_farm_scenario(const FarmScenario& s, const std::function<void(
       for (const auto& e : controllers[i]->take_events()) {
         spdlog::warn("turbine {}, step {}: rejected {} (got {})", i + 1, e.step, e.what, e.value);
       }
-      plant.set_commands(static_cast<int>(i), outs[i].pitch_command_rad, outs[i].torque_command_n_m);
+      plant.set_commands(static_cast<int>(i), outs[i].pitch_command_rad,
+                         outs[i].torque_command_n_m);
       coupling.filter_ct(static_cast<int>(i), ys[i].aero.ct, dt);
       p_farm += ys[i].electrical_power_w;
       p_ref += outs[i].power_reference_w;
@@ -150,12 +156,14 @@ FarmRunResult run_farm_scenario(const FarmScenario& s, const std::function<void(
     }
     if (k % s.output_every == 0) {
       const auto a = ambient_at(s, t);
-      result.farm.append({t, p_farm * 1e-3, p_ref * 1e-3, p_av * 1e-3, a.wind_speed_m_s, a.direction_deg});
+      result.farm.append(
+          {t, p_farm * 1e-3, p_ref * 1e-3, p_av * 1e-3, a.wind_speed_m_s, a.direction_deg});
       for (std::size_t i = 0; i < n; ++i) {
         row.clear();
-        append_turbine_row(row, t, plant.wind_m_s(static_cast<int>(i)), ys[i],
-                           plant.state()[i * plant::TurbineState::kSize + plant::TurbineState::kTowerTopVel],
-                           outs[i], with_limit[i]);
+        append_turbine_row(
+            row, t, plant.wind_m_s(static_cast<int>(i)), ys[i],
+            plant.state()[i * plant::TurbineState::kSize + plant::TurbineState::kTowerTopVel],
+            outs[i], with_limit[i]);
         result.turbines[i].append(row);
       }
     }
@@ -163,12 +171,44 @@ FarmRunResult run_farm_scenario(const FarmScenario& s, const std::function<void(
     if (progress) progress(k, s.steps);
   }
 
+  // The wake field for the layout plot: each grid point is a one-point probe placed behind the
+  // farm's final (filtered) Cts in its own small model run, so it disturbs nothing else.
+  if (n <= 30) {
+    const auto a = ambient_at(s, s.duration_s);
+    double x0 = placements[0].x_m, x1 = x0, y0 = placements[0].y_m, y1 = y0, d = 0;
+    for (const auto& p : placements) {
+      x0 = std::min(x0, p.x_m), x1 = std::max(x1, p.x_m);
+      y0 = std::min(y0, p.y_m), y1 = std::max(y1, p.y_m);
+      d = std::max(d, p.rotor_diameter_m);
+    }
+    x0 -= 3 * d, x1 += 6 * d, y0 -= 3 * d, y1 += 3 * d;
+    core::WakeSettings probe_settings = s.farm.wake;
+    probe_settings.rotor_points = 1;
+    const int nx = 90, ny = 40;
+    std::vector<plant::TurbinePlacement> with_probe = placements;
+    with_probe.push_back({0, 0, 1.0, placements[0].hub_height_m});
+    Eigen::MatrixXd ct(n + 1, n + 1);
+    for (std::size_t i = 0; i <= n; ++i)
+      for (std::size_t j = 0; j <= n; ++j) ct(i, j) = j < n ? coupling.filtered_ct()[j] : 0.0001;
+    for (int iy = 0; iy < ny; ++iy) {
+      for (int ix = 0; ix < nx; ++ix) {
+        with_probe.back().x_m = x0 + (x1 - x0) * ix / (nx - 1.0);
+        with_probe.back().y_m = y0 + (y1 - y0) * iy / (ny - 1.0);
+        const plant::WakeModel probe(with_probe, probe_settings);
+        const auto sol = probe.evaluate(a, ct);
+        result.wake_field.push_back(
+            {with_probe.back().x_m, with_probe.back().y_m, sol.rotor_wind_m_s[n]});
+      }
+    }
+  }
+
   // Summary: the farm, then each turbine as in single-turbine runs.
   nlohmann::json j;
   const auto& fp = result.farm.column("FarmPwr_kW");
   const auto& ft = result.farm.column("Time_s");
   double e_kwh = 0, mean = 0;
-  for (std::size_t i = 1; i < fp.size(); ++i) e_kwh += 0.5 * (fp[i] + fp[i - 1]) * (ft[i] - ft[i - 1]) / 3600.0;
+  for (std::size_t i = 1; i < fp.size(); ++i)
+    e_kwh += 0.5 * (fp[i] + fp[i - 1]) * (ft[i] - ft[i - 1]) / 3600.0;
   for (double p : fp) mean += p;
   mean /= static_cast<double>(fp.size());
   j["farm"] = {{"turbines", n}, {"energy_MWh", e_kwh * 1e-3}, {"mean_power_MW", mean * 1e-3}};

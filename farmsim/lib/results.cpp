@@ -102,6 +102,11 @@ fs::path write_farm_results(const fs::path& out_dir, const FarmScenario& s, cons
              << t.type->rotor_diameter_m << "," << t.type->hub_height_m << "\n";
     }
   }
+  if (!r.wake_field.empty()) {
+    std::ofstream field(partial / "wake_field.csv");
+    field << "x_m,y_m,wind_m_s\n";
+    for (const auto& p : r.wake_field) field << p[0] << "," << p[1] << "," << p[2] << "\n";
+  }
   write_json(partial / "summary.json", r.summary);
   nlohmann::json m;
   m["scenario"] = {{"name", s.name},

@@ -13,7 +13,6 @@
 
 namespace farm::sim {
 
-
 plant::OperatingLaw operating_law(const control::PowerDownRegulator& reg, double p_dem) {
   plant::OperatingLaw op;
   op.fine_pitch_rad = reg.config().pitch.fine_pitch_rad;

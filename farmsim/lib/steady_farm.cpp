@@ -14,7 +14,8 @@
 namespace farm::sim {
 
 namespace {
-double interp(const std::vector<double>& x, const std::vector<double>& y, double u, double outside) {
+double interp(const std::vector<double>& x, const std::vector<double>& y, double u,
+              double outside) {
   if (x.empty() || u < x.front() || u > x.back()) return outside;
   const auto it = std::upper_bound(x.begin(), x.end(), u);
   if (it == x.end()) return y.back();
@@ -24,12 +25,15 @@ double interp(const std::vector<double>& x, const std::vector<double>& y, double
 }
 }  // namespace
 
-double SteadyCurve::power_at(double u) const { return interp(wind_m_s, power_w, u, 0.0); }
+double SteadyCurve::power_at(double u) const {
+  return interp(wind_m_s, power_w, u, 0.0);
+}
 double SteadyCurve::ct_at(double u) const {
   return std::clamp(interp(wind_m_s, ct, u, 0.0001), 0.0001, 0.9999);
 }
 
-SteadyCurve steady_curve(const core::FarmTurbineType& type, const control::ControllerConfig* controller) {
+SteadyCurve steady_curve(const core::FarmTurbineType& type,
+                         const control::ControllerConfig* controller) {
   SteadyCurve c;
   if (type.table) {
     c.wind_m_s = type.table->wind_speed_m_s;
@@ -63,9 +67,9 @@ std::vector<SteadyRow> evaluate_steady_farm(const core::FarmConfig& farm,
                                             const std::vector<double>& directions, double ti,
                                             const std::string& model,
                                             const std::filesystem::path& controller_dir) {
-  const auto ctrl_dir =
-      controller_dir.empty() ? (farm.file.parent_path() / ".." / "controllers").lexically_normal()
-                             : controller_dir;
+  const auto ctrl_dir = controller_dir.empty()
+                            ? (farm.file.parent_path() / ".." / "controllers").lexically_normal()
+                            : controller_dir;
   std::map<const core::FarmTurbineType*, SteadyCurve> curves;
   std::vector<const SteadyCurve*> curve_of;
   std::vector<plant::TurbinePlacement> placements;
@@ -74,7 +78,8 @@ std::vector<SteadyRow> evaluate_steady_farm(const core::FarmConfig& farm,
     if (it == curves.end()) {
       std::optional<control::ControllerConfig> ctrl;
       if (!t.type->table) {
-        ctrl = control::load_controller_config(ctrl_dir / (t.type->name + ".yaml"), *t.type->dynamics);
+        ctrl =
+            control::load_controller_config(ctrl_dir / (t.type->name + ".yaml"), *t.type->dynamics);
       }
       it = curves.emplace(t.type.get(), steady_curve(*t.type, ctrl ? &*ctrl : nullptr)).first;
     }
@@ -92,7 +97,8 @@ std::vector<SteadyRow> evaluate_steady_farm(const core::FarmConfig& farm,
       a.wind_speed_m_s = u;
       a.direction_deg = d;
       a.turbulence_intensity = ti;
-      const auto sol = wm.evaluate_steady(a, [&](int i, double v) { return curve_of[i]->ct_at(v); });
+      const auto sol =
+          wm.evaluate_steady(a, [&](int i, double v) { return curve_of[i]->ct_at(v); });
       for (std::size_t i = 0; i < farm.turbines.size(); ++i) {
         const double v = sol.rotor_wind_m_s[i];
         rows.push_back({u, d, farm.turbines[i].id, farm.turbines[i].x_m, farm.turbines[i].y_m, v,
@@ -121,10 +127,12 @@ std::vector<double> parse_sweep(const std::string& text) {
   const auto c1 = text.find(':');
   if (c1 == std::string::npos) return {number(text)};
   const auto c2 = text.find(':', c1 + 1);
-  if (c2 == std::string::npos) throw std::invalid_argument("expected start:stop:step, got '" + text + "'");
+  if (c2 == std::string::npos)
+    throw std::invalid_argument("expected start:stop:step, got '" + text + "'");
   const double a = number(text.substr(0, c1)), b = number(text.substr(c1 + 1, c2 - c1 - 1)),
                step = number(text.substr(c2 + 1));
-  if (!(step > 0) || b < a) throw std::invalid_argument("expected start <= stop and step > 0 in '" + text + "'");
+  if (!(step > 0) || b < a)
+    throw std::invalid_argument("expected start <= stop and step > 0 in '" + text + "'");
   std::vector<double> v;
   const long n = static_cast<long>(std::floor((b - a) / step + 1e-9));
   for (long k = 0; k <= n; ++k) {

@@ -21,7 +21,8 @@ struct SteadyCurve {
   double ct_at(double u) const;
 };
 
-SteadyCurve steady_curve(const core::FarmTurbineType& type, const control::ControllerConfig* controller);
+SteadyCurve steady_curve(const core::FarmTurbineType& type,
+                         const control::ControllerConfig* controller);
 
 struct SteadyRow {
   double wind_speed_m_s = 0;

@@ -92,7 +92,8 @@ nlohmann::json summarise_turbine(const TimeSeries& ts, double dt_out, double dur
   const auto& wind = ts.column("Wind_m_s");
   const auto& wind_est = ts.column("WindEst_m_s");
   double sq = 0;
-  for (std::size_t i = 0; i < wind.size(); ++i) sq += (wind_est[i] - wind[i]) * (wind_est[i] - wind[i]);
+  for (std::size_t i = 0; i < wind.size(); ++i)
+    sq += (wind_est[i] - wind[i]) * (wind_est[i] - wind[i]);
   t["wind_estimate_rmse_m_s"] = std::sqrt(sq / static_cast<double>(wind.size()));
   t["mean_wind_m_s"] = stats(wind)["mean"];
   const auto& names = ts.names();

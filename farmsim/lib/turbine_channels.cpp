@@ -10,13 +10,13 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 }  // namespace
 
 std::vector<std::string> turbine_channel_names(bool with_limit) {
-  std::vector<std::string> c = {
-      "Time_s",       "Wind_m_s",     "WindEst_m_s",  "RotSpeed_rpm",  "GenSpeed_rpm",
-      "GenPwr_kW",    "PwrRef_kW",    "PwrDem_kW",    "PwrAvail_kW",   "u_kW",
-      "RotThrust_kN", "ThrustEst_kN", "BldPitch_deg", "BldPitchC_deg", "GenTq_kNm",
-      "GenTqC_kNm",   "RotTorq_kNm",  "TwrBsMyt_kNm", "TTDspFA_m",     "TTVelFA_m_s",
-      "RtTSR",        "RtAeroCp",     "RtAeroCt",     "Mode",          "Greedy",
-      "Region"};
+  std::vector<std::string> c = {"Time_s",       "Wind_m_s",      "WindEst_m_s",  "RotSpeed_rpm",
+                                "GenSpeed_rpm", "GenPwr_kW",     "PwrRef_kW",    "PwrDem_kW",
+                                "PwrAvail_kW",  "u_kW",          "RotThrust_kN", "ThrustEst_kN",
+                                "BldPitch_deg", "BldPitchC_deg", "GenTq_kNm",    "GenTqC_kNm",
+                                "RotTorq_kNm",  "TwrBsMyt_kNm",  "TTDspFA_m",    "TTVelFA_m_s",
+                                "RtTSR",        "RtAeroCp",      "RtAeroCt",     "Mode",
+                                "Greedy",       "Region"};
   if (with_limit) c.push_back("ThrustLim_kN");
   return c;
 }

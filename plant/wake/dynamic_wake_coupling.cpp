@@ -41,8 +41,9 @@ void DynamicWakeCoupling::filter_ct(int i, double ct, double dt_s) {
 double DynamicWakeCoupling::emitted_ct(int j, double t_s) const {
   const auto& b = buffers_[j];
   // The buffer is in time order; before the run it holds the steady start.
-  auto it = std::upper_bound(b.begin(), b.end(), t_s,
-                             [](double t, const std::pair<double, double>& s) { return t < s.first; });
+  auto it =
+      std::upper_bound(b.begin(), b.end(), t_s,
+                       [](double t, const std::pair<double, double>& s) { return t < s.first; });
   if (it == b.begin()) return b.front().second;
   if (it == b.end()) return b.back().second;
   // Linear between the emitted samples around t.

@@ -24,11 +24,11 @@ struct TurbinePlacement {
 };
 
 struct WakeSolution {
-  std::vector<double> rotor_wind_m_s;          // rotor-averaged wind at each turbine
-  std::vector<double> turbulence_intensity;    // local TI at each turbine (ambient + added)
-  std::vector<int> order;                      // turbines sorted upstream first
-  std::vector<double> streamwise_m;            // x in the wind frame (for advection delays)
-  std::vector<double> spanwise_m;              // y in the wind frame
+  std::vector<double> rotor_wind_m_s;        // rotor-averaged wind at each turbine
+  std::vector<double> turbulence_intensity;  // local TI at each turbine (ambient + added)
+  std::vector<int> order;                    // turbines sorted upstream first
+  std::vector<double> streamwise_m;          // x in the wind frame (for advection delays)
+  std::vector<double> spanwise_m;            // y in the wind frame
 };
 
 class WakeModel {
@@ -36,11 +36,13 @@ class WakeModel {
   WakeModel(std::vector<TurbinePlacement> turbines, core::WakeSettings settings);
 
   // One evaluation with given Cts (ct_seen is N x N, see above).
-  WakeSolution evaluate(const core::AmbientConditions& ambient, const Eigen::MatrixXd& ct_seen) const;
+  WakeSolution evaluate(const core::AmbientConditions& ambient,
+                        const Eigen::MatrixXd& ct_seen) const;
   // Steady state with each turbine on its Ct curve Ct(i, U_rotor), solved upstream first as
   // FLORIS's sequential solver does.
-  WakeSolution evaluate_steady(const core::AmbientConditions& ambient,
-                               const std::function<double(int turbine, double rotor_wind_m_s)>& ct) const;
+  WakeSolution evaluate_steady(
+      const core::AmbientConditions& ambient,
+      const std::function<double(int turbine, double rotor_wind_m_s)>& ct) const;
   // Free-stream (no wake) rotor-averaged wind of turbine i, with shear.
   double free_stream_rotor_wind_m_s(const core::AmbientConditions& ambient, int i) const;
 

@@ -24,8 +24,10 @@ double mean_over(const sim::TimeSeries& ts, const std::string& column, double t0
 // A row of `n` DTU 10 MW at 7 D in a temporary farm file, and a scenario around it.
 std::filesystem::path row_scenario(const std::filesystem::path& dir, int n, double duration_s,
                                    const std::string& references) {
-  std::string farm = "name: row\nturbine_library: " + test::config("turbines").string() + "\nturbines:\n";
-  for (int i = 0; i < n; ++i) farm += "  - {type: dtu10mw, x_m: " + std::to_string(1248.8 * i) + ", y_m: 0}\n";
+  std::string farm =
+      "name: row\nturbine_library: " + test::config("turbines").string() + "\nturbines:\n";
+  for (int i = 0; i < n; ++i)
+    farm += "  - {type: dtu10mw, x_m: " + std::to_string(1248.8 * i) + ", y_m: 0}\n";
   farm += "ambient: {wind_speed_m_s: 9.0, direction_deg: 270, turbulence_intensity: 0.06}\n";
   farm += "wake: {velocity_model: gauss, rotor_points: 3}\n";
   test::write_file(dir / "farm.yaml", farm);
@@ -46,9 +48,9 @@ TEST(FarmRow5DerateUpstream, TurbinesBehindGainFromEachDerating) {
     for (int i = 1; i < 5; ++i) p += mean_over(r.turbines[i], "GenPwr_kW", t0, t1);
     return p;
   };
-  const double before = behind(250, 300);      // T1 greedy
-  const double derated = behind(550, 600);     // T1 at 4 MW, its wake change arrived
-  const double limited = behind(850, 900);     // T1 held at 450 kN
+  const double before = behind(250, 300);   // T1 greedy
+  const double derated = behind(550, 600);  // T1 at 4 MW, its wake change arrived
+  const double limited = behind(850, 900);  // T1 held at 450 kN
   EXPECT_GT(derated, before * 1.01);
   EXPECT_GT(limited, derated * 1.01);
   // T1 itself: at 4 MW, then at its thrust limit.
@@ -63,9 +65,10 @@ TEST(FarmRow5DerateUpstream, TurbinesBehindGainFromEachDerating) {
 
 TEST(FarmAdvection, DownstreamWindChangesOnlyAfterTheAdvectionDelay) {
   const auto dir = test::temp_dir("advection");
-  const auto file = row_scenario(dir, 2, 400.0,
-                                 "references:\n  turbines:\n    - id: 1\n      power_w: {type: steps, "
-                                 "initial: 10.0e6, times_s: [50], values: [3.0e6]}\n");
+  const auto file =
+      row_scenario(dir, 2, 400.0,
+                   "references:\n  turbines:\n    - id: 1\n      power_w: {type: steps, "
+                   "initial: 10.0e6, times_s: [50], values: [3.0e6]}\n");
   const auto s = sim::load_farm_scenario(file);
   const auto r = sim::run_farm_scenario(s);
   const auto& t = r.turbines[1].column("Time_s");
@@ -96,8 +99,8 @@ TEST(FarmSteadyMode, ReproducesTheSettledPlant) {
   const auto file = row_scenario(dir, 3, 30.0, "");
   const auto s = sim::load_farm_scenario(file);
   const auto r = sim::run_farm_scenario(s);
-  const auto rows = sim::evaluate_steady_farm(s.farm, {9.0}, {270.0}, 0.06, "",
-                                             test::config("controllers"));
+  const auto rows =
+      sim::evaluate_steady_farm(s.farm, {9.0}, {270.0}, 0.06, "", test::config("controllers"));
   ASSERT_EQ(rows.size(), 3u);
   for (int i = 0; i < 3; ++i) {
     EXPECT_NEAR(rows[i].wind_m_s / r.turbines[i].column("Wind_m_s").back(), 1.0, 0.01) << i;
@@ -109,8 +112,8 @@ TEST(FarmSteadyMode, ReproducesTheSettledPlant) {
 
 TEST(FarmDeterminism, SameScenarioSameHash) {
   const auto dir = test::temp_dir("farm_hash");
-  const auto file = row_scenario(dir, 3, 60.0,
-                                 "wind:\n  speed_m_s: {type: turbulent, turbulence_intensity: 0.08}\n");
+  const auto file = row_scenario(
+      dir, 3, 60.0, "wind:\n  speed_m_s: {type: turbulent, turbulence_intensity: 0.08}\n");
   const auto s = sim::load_farm_scenario(file);
   const auto a = sim::run_farm_scenario(s).hash();
   const auto b = sim::run_farm_scenario(sim::load_farm_scenario(file)).hash();

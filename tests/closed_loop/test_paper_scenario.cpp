@@ -11,7 +11,8 @@ using namespace farm;
 
 namespace {
 const sim::Scenario& paper_scenario() {
-  static const sim::Scenario s = sim::load_scenario(test::config("scenarios/paper_uniform_9ms.yaml"));
+  static const sim::Scenario s =
+      sim::load_scenario(test::config("scenarios/paper_uniform_9ms.yaml"));
   return s;
 }
 const sim::RunResult& paper_run() {

@@ -9,9 +9,10 @@
 //                                                             is the baseline when P_dem >= P_av
 // K(s) is designed here from the configured G(s) = A/(s+B) and zeta (thrust_loop_design.h), not
 // read from a file. A non-finite measurement channel is replaced by its last valid value
-// (counted in rejected_measurements) before any block sees it. References are checked every step: a non-finite or negative P_ref, or a
-// non-finite or non-positive F_ref (+infinity means "no limit"), is rejected, counted, recorded
-// as an event for the caller to log, and the last valid value is used.
+// (counted in rejected_measurements) before any block sees it. References are checked every step: a
+// non-finite or negative P_ref, or a non-finite or non-positive F_ref (+infinity means "no limit"),
+// is rejected, counted, recorded as an event for the caller to log, and the last valid value is
+// used.
 #include <string>
 #include <vector>
 
