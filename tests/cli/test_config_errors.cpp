@@ -138,3 +138,23 @@ TEST_F(ConfigErrors, YamlSyntaxError) {
   edit("scenario.yaml", "seed: .*", "seed: [1, 2");
   expect_error("scenario.yaml", "line", "YAML syntax error");
 }
+
+TEST_F(ConfigErrors, ThrustLoopDampingRatioNotPositive) {
+  edit("controller.yaml", "damping_ratio: 0.7  ", "damping_ratio: 0.0  ");
+  expect_error("controller.yaml", "thrust_control.damping_ratio", "> 0");
+}
+
+TEST_F(ConfigErrors, ThrustModelGainNotPositive) {
+  edit("controller.yaml", "a_n_per_w_s: 0.0937318", "a_n_per_w_s: -0.09");
+  expect_error("controller.yaml", "thrust_control.identified.a_n_per_w_s", "> 0");
+}
+
+TEST_F(ConfigErrors, UnknownThrustModelPreset) {
+  edit("controller.yaml", "model: identified", "model: guessed");
+  expect_error("controller.yaml", "thrust_control.model", "one of {identified, paper}");
+}
+
+TEST_F(ConfigErrors, NonFinitePowerReferenceInScenario) {
+  edit("scenario.yaml", "wind:", "references:\n  power_w: {type: steps, initial: 5.0e6, times_s: [10], values: [nan]}\nwind:");
+  expect_error("scenario.yaml", "references.power_w", "finite");
+}
