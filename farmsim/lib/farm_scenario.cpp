@@ -114,6 +114,15 @@ FarmScenario load_farm_scenario(const std::filesystem::path& file) {
     w->finish();
   }
 
+  for (long k = 0; k <= s.steps; k += s.wake_every) {
+    const double t = static_cast<double>(k) * s.control_step_s;
+    const double v = s.wind_speed_m_s->at(t);
+    if (!(v >= 1.0 && v <= 50.0)) {
+      top.fail("wind.speed_m_s", "expected a wind speed in [1, 50] m/s at every time, got " +
+                                     std::to_string(v) + " at t = " + std::to_string(t) + " s");
+    }
+  }
+
   TurbineReferenceSignals defaults;
   s.references.assign(n, defaults);
   for (std::size_t i = 0; i < n; ++i) {
@@ -133,6 +142,10 @@ FarmScenario load_farm_scenario(const std::filesystem::path& file) {
       }
     }
     refs->finish();
+  }
+  for (auto& r : s.references) {
+    r.thrust_limit_from_step =
+        std::lround(std::ceil(r.thrust_limit_from_s / s.control_step_s - 1e-9));
   }
   top.finish();
   return s;

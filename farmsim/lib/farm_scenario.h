@@ -34,6 +34,7 @@ struct TurbineReferenceSignals {
   core::SignalPtr power_w;         // never null
   core::SignalPtr thrust_limit_n;  // null: no limit
   double thrust_limit_from_s = 0;
+  long thrust_limit_from_step = 0;  // the same as a control step index, for exact comparisons
 };
 
 struct FarmScenario {

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 
 #include "farmsim/lib/simulation.h"
 #include "farmsim/lib/summary.h"
@@ -32,8 +33,9 @@ std::uint64_t FarmRunResult::hash() const {
 }
 
 namespace {
-double thrust_limit_at(const TurbineReferenceSignals& r, double t) {
-  if (!r.thrust_limit_n || t < r.thrust_limit_from_s)
+// The limit at control step k (t = k dt); none before its first step.
+double thrust_limit_at(const TurbineReferenceSignals& r, long k, double t) {
+  if (!r.thrust_limit_n || k < r.thrust_limit_from_step)
     return std::numeric_limits<double>::infinity();
   return r.thrust_limit_n->at(t);
 }
@@ -89,10 +91,12 @@ FarmRunResult run_farm_scenario(const FarmScenario& s,
   const core::AmbientConditions a0 = ambient_at(s, 0.0);
   auto trim_at = [&](std::size_t i, double wind) {
     return trim_closed_loop(dynamics[i], *controllers[i], wind, s.references[i].power_w->at(0.0),
-                            thrust_limit_at(s.references[i], 0.0));
+                            thrust_limit_at(s.references[i], 0, 0.0));
   };
+  std::vector<std::optional<std::pair<double, ClosedLoopTrim>>> steady_trims(n);
   const plant::WakeSolution steady = coupling.model().evaluate_steady(a0, [&](int i, double u) {
-    return trim_at(static_cast<std::size_t>(i), u).state.outputs.aero.ct;
+    steady_trims[i].emplace(u, trim_at(static_cast<std::size_t>(i), u));
+    return steady_trims[i]->second.state.outputs.aero.ct;
   });
   std::vector<std::shared_ptr<double>> ratios;
   std::vector<core::SignalPtr> winds;
@@ -107,7 +111,11 @@ FarmRunResult run_farm_scenario(const FarmScenario& s,
   std::vector<double> ct0;
   std::vector<ClosedLoopTrim> starts;
   for (std::size_t i = 0; i < n; ++i) {
-    starts.push_back(trim_at(i, winds[i]->at(0.0)));
+    // The steady solve trimmed each turbine at its rotor wind; with turbulence or shear the wind
+    // at t = 0 differs from it and the turbine is trimmed again where it really starts.
+    const double w0 = winds[i]->at(0.0);
+    starts.push_back(steady_trims[i] && steady_trims[i]->first == w0 ? steady_trims[i]->second
+                                                                     : trim_at(i, w0));
     x0.insert(x0.end(), starts.back().state.x.begin(), starts.back().state.x.end());
     ct0.push_back(starts.back().state.outputs.aero.ct);
   }
@@ -123,6 +131,8 @@ FarmRunResult run_farm_scenario(const FarmScenario& s,
                        {},
                        {},
                        {}};
+  std::vector<TurbineMetrics> metrics(n, TurbineMetrics(dt));
+  double farm_energy_j = 0, farm_power_sum_w = 0, last_farm_power_w = 0;
   std::vector<bool> with_limit(n);
   for (std::size_t i = 0; i < n; ++i) {
     with_limit[i] = static_cast<bool>(s.references[i].thrust_limit_n);
@@ -142,7 +152,7 @@ FarmRunResult run_farm_scenario(const FarmScenario& s,
     for (std::size_t i = 0; i < n; ++i) {
       ys[i] = plant.outputs(static_cast<int>(i));
       const control::TurbineReferences ref{s.references[i].power_w->at(t),
-                                           thrust_limit_at(s.references[i], t)};
+                                           thrust_limit_at(s.references[i], k, t)};
       outs[i] = controllers[i]->step(measurement_of(ys[i]), ref);
       for (const auto& e : controllers[i]->take_events()) {
         spdlog::warn("turbine {}, step {}: rejected {} (got {})", i + 1, e.step, e.what, e.value);
@@ -150,10 +160,17 @@ FarmRunResult run_farm_scenario(const FarmScenario& s,
       plant.set_commands(static_cast<int>(i), outs[i].pitch_command_rad,
                          outs[i].torque_command_n_m);
       coupling.filter_ct(static_cast<int>(i), ys[i].aero.ct, dt);
+      metrics[i].add(ys[i].electrical_power_w, ys[i].aero.thrust_n, outs[i].thrust_estimate_n,
+                     ys[i].tower_base_moment_n_m, ys[i].pitch_rad,
+                     plant.wind_m_s(static_cast<int>(i)), outs[i].wind_estimate_m_s,
+                     outs[i].thrust_limit_n);
       p_farm += ys[i].electrical_power_w;
       p_ref += outs[i].power_reference_w;
       p_av += outs[i].available_power_w;
     }
+    if (k > 0) farm_energy_j += 0.5 * (p_farm + last_farm_power_w) * dt;
+    farm_power_sum_w += p_farm;
+    last_farm_power_w = p_farm;
     if (k % s.output_every == 0) {
       const auto a = ambient_at(s, t);
       result.farm.append(
@@ -204,17 +221,12 @@ FarmRunResult run_farm_scenario(const FarmScenario& s,
 
   // Summary: the farm, then each turbine as in single-turbine runs.
   nlohmann::json j;
-  const auto& fp = result.farm.column("FarmPwr_kW");
-  const auto& ft = result.farm.column("Time_s");
-  double e_kwh = 0, mean = 0;
-  for (std::size_t i = 1; i < fp.size(); ++i)
-    e_kwh += 0.5 * (fp[i] + fp[i - 1]) * (ft[i] - ft[i - 1]) / 3600.0;
-  for (double p : fp) mean += p;
-  mean /= static_cast<double>(fp.size());
-  j["farm"] = {{"turbines", n}, {"energy_MWh", e_kwh * 1e-3}, {"mean_power_MW", mean * 1e-3}};
+  const double mean = farm_power_sum_w / static_cast<double>(s.steps + 1);
+  const double e_kwh = farm_energy_j / 3.6e6;
+  j["farm"] = {{"turbines", n}, {"energy_MWh", e_kwh * 1e-3}, {"mean_power_MW", mean * 1e-6}};
   j["turbines"] = nlohmann::json::array();
   for (std::size_t i = 0; i < n; ++i) {
-    auto t = summarise_turbine(result.turbines[i], dt * s.output_every, s.duration_s);
+    auto t = metrics[i].json(s.duration_s);
     t["id"] = s.farm.turbines[i].id;
     t["type"] = s.farm.turbines[i].type->name;
     t["x_m"] = s.farm.turbines[i].x_m;

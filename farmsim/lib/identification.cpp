@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "farmsim/lib/simulation.h"
+#include "farmsim/lib/turbine_channels.h"
 #include "plant/farm_plant.h"
 #include "turbine_agent/control/turbine_controller.h"
 
@@ -27,9 +28,7 @@ IdentificationResult identify_thrust_model(const core::TurbineConfig& turbine,
   plant.reset(0.0, {trim.x.begin(), trim.x.end()});
   const auto measure = [&plant]() {
     const auto y = plant.outputs(0);
-    return std::pair{
-        y, control::TurbineMeasurement{y.rotor_speed_rad_s, y.generator_speed_rad_s,
-                                       y.generator_torque_n_m, y.pitch_rad, y.electrical_power_w}};
+    return std::pair{y, measurement_of(y)};
   };
   controller.initialise(measure().second, su.wind_m_s);
 

@@ -50,13 +50,42 @@ bool make_plots(const fs::path& dir, const fs::path& script = plot_script_path()
   }
   return true;
 }
+// The results folder is written beside its final place as NAME.partial, then swapped in. An
+// existing folder is only replaced if it is a results folder (it has a manifest.json), so a
+// mistyped --out can never delete a user's files.
+class ResultsFolder {
+ public:
+  explicit ResultsFolder(const fs::path& out_dir) {
+    fs::path p = fs::absolute(out_dir).lexically_normal();
+    if (!p.has_filename()) p = p.parent_path();  // a trailing slash
+    final_ = p;
+    partial_ = p.parent_path() / (p.filename().string() + ".partial");
+    if (fs::exists(final_) && !(fs::is_directory(final_) && fs::exists(final_ / "manifest.json"))) {
+      throw std::runtime_error("refusing to replace " + final_.string() +
+                               ": it exists and is not a results folder (no manifest.json)");
+    }
+    fs::remove_all(partial_);
+    fs::create_directories(partial_);
+  }
+  const fs::path& dir() const { return partial_; }
+  fs::path commit() {
+    const fs::path old = final_.parent_path() / (final_.filename().string() + ".old");
+    fs::remove_all(old);
+    if (fs::exists(final_)) fs::rename(final_, old);
+    fs::rename(partial_, final_);
+    fs::remove_all(old);
+    return final_;
+  }
+
+ private:
+  fs::path final_, partial_;
+};
 }  // namespace
 
 fs::path write_results(const fs::path& out_dir, const Scenario& s, const RunResult& r,
                        const WriteOptions& options) {
-  const fs::path partial = out_dir.string() + ".partial";
-  fs::remove_all(partial);
-  fs::create_directories(partial);
+  ResultsFolder folder(out_dir);
+  const fs::path& partial = folder.dir();
 
   r.series.write_csv(partial / "timeseries.csv");
   write_json(partial / "summary.json", r.summary);
@@ -77,17 +106,13 @@ fs::path write_results(const fs::path& out_dir, const Scenario& s, const RunResu
   m["complete"] = true;
   write_json(partial / "manifest.json", m);
   if (options.plots) make_plots(partial);
-
-  fs::remove_all(out_dir);
-  fs::rename(partial, out_dir);
-  return out_dir;
+  return folder.commit();
 }
 
 fs::path write_farm_results(const fs::path& out_dir, const FarmScenario& s, const FarmRunResult& r,
                             const WriteOptions& options) {
-  const fs::path partial = out_dir.string() + ".partial";
-  fs::remove_all(partial);
-  fs::create_directories(partial);
+  ResultsFolder folder(out_dir);
+  const fs::path& partial = folder.dir();
   r.farm.write_csv(partial / "farm.csv");
   for (std::size_t i = 0; i < r.turbines.size(); ++i) {
     char name[32];
@@ -126,9 +151,7 @@ fs::path write_farm_results(const fs::path& out_dir, const FarmScenario& s, cons
   m["complete"] = true;
   write_json(partial / "manifest.json", m);
   if (options.plots) make_plots(partial, plot_script_path().parent_path() / "plot_farm.py");
-  fs::remove_all(out_dir);
-  fs::rename(partial, out_dir);
-  return out_dir;
+  return folder.commit();
 }
 
 }  // namespace farm::sim

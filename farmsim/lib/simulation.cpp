@@ -36,9 +36,11 @@ ClosedLoopTrim trim_closed_loop(const plant::TurbineDynamics& turbine,
                                 double p_ref, double f_ref) {
   const auto& reg = controller.regulator();
   ClosedLoopTrim c{plant::trim(turbine, operating_law(reg, p_ref), wind), p_ref, 0.0};
-  if (!(c.state.outputs.aero.thrust_n > f_ref)) return c;
+  // The loop holds the estimate F_hat = c F_T on the limit; at a trim v_hat = v, so F_hat = c F_T.
+  const double c_cal = controller.thrust_calibration();
+  if (!(c_cal * c.state.outputs.aero.thrust_n > f_ref)) return c;
   auto thrust_margin = [&](double p) {
-    return f_ref - plant::trim(turbine, operating_law(reg, p), wind).outputs.aero.thrust_n;
+    return f_ref - c_cal * plant::trim(turbine, operating_law(reg, p), wind).outputs.aero.thrust_n;
   };
   const double p_min = controller.minimum_demanded_power_w();
   const auto bracket = plant::scan_for_descending_root(thrust_margin, p_min, p_ref, 40);
@@ -71,6 +73,7 @@ RunResult run_scenario(const Scenario& s, const ProgressCallback& progress) {
   controller.initialise(measure().second, wind0, start.u_w);
 
   TimeSeries series(turbine_channel_names(with_limit));
+  TurbineMetrics metrics(dt);
   std::vector<double> row;
   for (long k = 0; k <= s.steps; ++k) {
     const double t = static_cast<double>(k) * dt;
@@ -79,6 +82,8 @@ RunResult run_scenario(const Scenario& s, const ProgressCallback& progress) {
         s.power_reference_w->at(t),
         with_limit ? s.thrust_limit_n->at(t) : std::numeric_limits<double>::infinity()};
     const control::TurbineControllerOutputs u = controller.step(m, ref);
+    metrics.add(y.electrical_power_w, y.aero.thrust_n, u.thrust_estimate_n, y.tower_base_moment_n_m,
+                y.pitch_rad, plant.wind_m_s(0), u.wind_estimate_m_s, u.thrust_limit_n);
     for (const auto& e : controller.take_events()) {
       spdlog::warn("turbine 1, step {}: rejected {} (got {})", e.step, e.what, e.value);
     }
@@ -94,11 +99,17 @@ RunResult run_scenario(const Scenario& s, const ProgressCallback& progress) {
   }
 
   RunResult r{std::move(series), {}, trim};
-  r.summary = summarise(s, r.series);
-  auto& t = r.summary["turbines"][0];
+  nlohmann::json t = metrics.json(s.duration_s);
+  t["id"] = 1;
+  t["type"] = s.turbine.name;
   t["mode_switches"] = controller.mode_switches();
   t["rejected_references"] = controller.rejected_references();
   t["rejected_measurements"] = controller.rejected_measurements();
+  r.summary["turbines"] = nlohmann::json::array({t});
+  r.summary["duration_s"] = s.duration_s;
+  r.summary["control_step_s"] = s.control_step_s;
+  r.summary["steps"] = s.steps;
+  r.summary["channels"] = channel_statistics(r.series);
   r.summary["thrust_controller"] = {
       {"model", s.controller.thrust.model},
       {"ki_W_per_N_s", controller.design().ki_w_per_n_s},

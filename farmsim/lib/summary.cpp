@@ -62,53 +62,55 @@ nlohmann::json stats(const std::vector<double>& v) {
 }
 }  // namespace
 
-nlohmann::json summarise_turbine(const TimeSeries& ts, double dt_out, double duration_s) {
-  const auto& time = ts.column("Time_s");
-  const auto& power_kw = ts.column("GenPwr_kW");
-  // Trapezoidal energy of the recorded power.
-  double energy_kwh = 0;
-  for (std::size_t i = 1; i < power_kw.size(); ++i) {
-    energy_kwh += 0.5 * (power_kw[i] + power_kw[i - 1]) * (time[i] - time[i - 1]) / 3600.0;
+void TurbineMetrics::add(double power_w, double thrust_n, double thrust_est_n, double moment_n_m,
+                         double pitch_rad, double wind, double wind_est, double limit_n) {
+  if (n_ > 0) {
+    energy_j_ += 0.5 * (power_w + last_power_w_) * dt_s_;  // trapezoidal
+    max_pitch_rate_rad_s_ =
+        std::max(max_pitch_rate_rad_s_, std::abs(pitch_rad - last_pitch_rad_) / dt_s_);
+    max_power_w_ = std::max(max_power_w_, power_w);
+    max_thrust_n_ = std::max(max_thrust_n_, thrust_n);
+    max_est_thrust_n_ = std::max(max_est_thrust_n_, thrust_est_n);
+    max_moment_n_m_ = std::max(max_moment_n_m_, moment_n_m);
+  } else {
+    max_power_w_ = power_w, max_thrust_n_ = thrust_n, max_est_thrust_n_ = thrust_est_n;
+    max_moment_n_m_ = moment_n_m;
   }
-  const auto& pitch = ts.column("BldPitch_deg");
-  double max_rate = 0;
-  for (std::size_t i = 1; i < pitch.size(); ++i) {
-    max_rate = std::max(max_rate, std::abs(pitch[i] - pitch[i - 1]) / dt_out);
+  if (std::isfinite(limit_n)) {
+    min_limit_n_ = has_limit_ ? std::min(min_limit_n_, limit_n) : limit_n;
+    has_limit_ = true;
+    if (thrust_n > 1.02 * limit_n) above_limit_s_ += dt_s_;  // more than 2 % above the limit
   }
-  const auto& thrust = ts.column("RotThrust_kN");
-  const auto& moment = ts.column("TwrBsMyt_kNm");
+  power_sum_w_ += power_w;
+  wind_sum_ += wind;
+  wind_error_sq_ += (wind_est - wind) * (wind_est - wind);
+  moment_n_m_.push_back(moment_n_m);
+  last_power_w_ = power_w;
+  last_pitch_rad_ = pitch_rad;
+  ++n_;
+}
+
+nlohmann::json TurbineMetrics::json(double duration_s) const {
   nlohmann::json t;
-  t["mean_power_MW"] = stats(power_kw)["mean"].get<double>() * 1e-3;
-  t["energy_MWh"] = energy_kwh * 1e-3;
-  t["max_power_MW"] = *std::max_element(power_kw.begin(), power_kw.end()) * 1e-3;
-  t["max_thrust_kN"] = *std::max_element(thrust.begin(), thrust.end());
-  t["max_tower_base_moment_kNm"] = *std::max_element(moment.begin(), moment.end());
-  t["tower_base_DEL_kNm"] = damage_equivalent_load(moment, 4.0, duration_s);
+  const double n = static_cast<double>(std::max(n_, 1L));
+  t["mean_power_MW"] = power_sum_w_ / n * 1e-6;
+  t["energy_MWh"] = energy_j_ / 3.6e9;
+  t["max_power_MW"] = max_power_w_ * 1e-6;
+  t["max_thrust_kN"] = max_thrust_n_ * 1e-3;
+  t["max_true_thrust_kN"] = max_thrust_n_ * 1e-3;
+  t["max_est_thrust_kN"] = max_est_thrust_n_ * 1e-3;
+  t["max_tower_base_moment_kNm"] = max_moment_n_m_ * 1e-3;
+  t["tower_base_DEL_kNm"] = damage_equivalent_load(moment_n_m_, 4.0, duration_s) * 1e-3;
   t["tower_base_DEL_wohler_exponent"] = 4.0;
-  t["max_pitch_rate_deg_s"] = max_rate;
-  t["max_true_thrust_kN"] = t["max_thrust_kN"];
-  const auto& thrust_est = ts.column("ThrustEst_kN");
-  t["max_est_thrust_kN"] = *std::max_element(thrust_est.begin(), thrust_est.end());
-  const auto& wind = ts.column("Wind_m_s");
-  const auto& wind_est = ts.column("WindEst_m_s");
-  double sq = 0;
-  for (std::size_t i = 0; i < wind.size(); ++i)
-    sq += (wind_est[i] - wind[i]) * (wind_est[i] - wind[i]);
-  t["wind_estimate_rmse_m_s"] = std::sqrt(sq / static_cast<double>(wind.size()));
-  t["mean_wind_m_s"] = stats(wind)["mean"];
-  const auto& names = ts.names();
-  if (std::find(names.begin(), names.end(), "ThrustLim_kN") != names.end()) {
-    const auto& lim = ts.column("ThrustLim_kN");
-    // Time with the true thrust more than 2 % above the limit.
-    double above = 0;
-    for (std::size_t i = 0; i < lim.size(); ++i)
-      if (thrust[i] > 1.02 * lim[i]) above += dt_out;
-    t["thrust_limit_kN"] = *std::min_element(lim.begin(), lim.end());
-    t["time_above_limit_s"] = above;
+  t["max_pitch_rate_deg_s"] = max_pitch_rate_rad_s_ * 180.0 / 3.14159265358979323846;
+  t["wind_estimate_rmse_m_s"] = std::sqrt(wind_error_sq_ / n);
+  t["mean_wind_m_s"] = wind_sum_ / n;
+  if (has_limit_) {
+    t["thrust_limit_kN"] = min_limit_n_ * 1e-3;
   } else {
     t["thrust_limit_kN"] = nullptr;
-    t["time_above_limit_s"] = 0.0;
   }
+  t["time_above_limit_s"] = above_limit_s_;
   return t;
 }
 
@@ -118,19 +120,6 @@ nlohmann::json channel_statistics(const TimeSeries& ts) {
     if (ts.names()[i] != "Time_s") ch[ts.names()[i]] = stats(ts.columns()[i]);
   }
   return ch;
-}
-
-nlohmann::json summarise(const Scenario& s, const TimeSeries& ts) {
-  nlohmann::json j;
-  nlohmann::json t = summarise_turbine(ts, s.control_step_s * s.output_every, s.duration_s);
-  t["id"] = 1;
-  t["type"] = s.turbine.name;
-  j["turbines"] = nlohmann::json::array({t});
-  j["duration_s"] = s.duration_s;
-  j["control_step_s"] = s.control_step_s;
-  j["steps"] = s.steps;
-  j["channels"] = channel_statistics(ts);
-  return j;
 }
 
 }  // namespace farm::sim

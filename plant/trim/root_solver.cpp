@@ -7,6 +7,7 @@
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <cmath>
+#include <exception>
 #include <stdexcept>
 #include <string>
 
@@ -31,11 +32,17 @@ namespace {
 struct KinData {
   const std::function<double(double)>* residual;
   double scale;
+  std::exception_ptr error;  // an exception must not unwind through SUNDIALS' C frames
 };
 
 int kin_residual(N_Vector u, N_Vector f, void* user) {
   auto* d = static_cast<KinData*>(user);
-  NV_Ith_S(f, 0) = (*d->residual)(NV_Ith_S(u, 0)) / d->scale;
+  try {
+    NV_Ith_S(f, 0) = (*d->residual)(NV_Ith_S(u, 0)) / d->scale;
+  } catch (...) {
+    d->error = std::current_exception();
+    return -1;  // unrecoverable: KINSOL returns, we rethrow after cleaning up
+  }
   return std::isfinite(NV_Ith_S(f, 0)) ? 0 : 1;  // > 0: recoverable, KINSOL backtracks
 }
 }  // namespace
@@ -49,7 +56,7 @@ double refine_root(const std::function<double(double)>& residual, Bracket bracke
   SUNMatrix jac = SUNDenseMatrix(1, 1, ctx);
   SUNLinearSolver ls = SUNLinSol_Dense(u, jac, ctx);
   void* kin = KINCreate(ctx);
-  KinData data{&residual, residual_scale};
+  KinData data{&residual, residual_scale, nullptr};
 
   // Start from the secant estimate inside the bracket.
   const double r_lo = residual(bracket.lo), r_hi = residual(bracket.hi);
@@ -71,6 +78,7 @@ double refine_root(const std::function<double(double)>& residual, Bracket bracke
   N_VDestroy(u);
   SUNContext_Free(&ctx);
 
+  if (data.error) std::rethrow_exception(data.error);
   if (flag < 0) throw std::runtime_error("trim: KINSOL failed with flag " + std::to_string(flag));
   const double width = bracket.hi - bracket.lo;
   if (root < bracket.lo - 1e-9 * width || root > bracket.hi + 1e-9 * width) {

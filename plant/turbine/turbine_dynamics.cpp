@@ -54,8 +54,10 @@ void TurbineDynamics::derivatives(const double* x, const TurbineInputs& u, doubl
   if ((x[S::kPitch] >= p.max_pitch_rad && theta_dot > 0) ||
       (x[S::kPitch] <= p.min_pitch_rad && theta_dot < 0)) {
     theta_dot = 0.0;
-    // At a stop the actuator cannot push further: let the rate decay back towards zero.
-    theta_ddot = -wa * x[S::kPitchRate];
+    // At a stop the actuator cannot push further: the rate decays back towards zero, and a
+    // command pulling away from the stop acts at once.
+    theta_ddot = x[S::kPitch] >= p.max_pitch_rad ? std::min(theta_ddot, -wa * x[S::kPitchRate])
+                                                 : std::max(theta_ddot, -wa * x[S::kPitchRate]);
   }
   xdot[S::kPitch] = theta_dot;
   xdot[S::kPitchRate] = theta_ddot;

@@ -23,7 +23,6 @@ void DynamicWakeCoupling::initialise(double t_s, const std::vector<double>& ct) 
   if (static_cast<int>(ct.size()) != model_.size()) {
     throw std::invalid_argument("DynamicWakeCoupling: one Ct per turbine expected");
   }
-  t_start_s_ = t_s;
   ct_filtered_ = ct;
   for (std::size_t j = 0; j < ct.size(); ++j) {
     buffers_[j].clear();
@@ -33,9 +32,12 @@ void DynamicWakeCoupling::initialise(double t_s, const std::vector<double>& ct) 
 
 void DynamicWakeCoupling::filter_ct(int i, double ct, double dt_s) {
   // Exact discretisation of dCt_f/dt = (Ct - Ct_f) / T_f over one step with Ct held.
-  const double alpha = std::exp(-dt_s / settings_.ct_filter_time_constant_s);
+  if (dt_s != filter_dt_s_) {  // the control step is fixed: computed once
+    filter_dt_s_ = dt_s;
+    filter_gain_ = 1.0 - std::exp(-dt_s / settings_.ct_filter_time_constant_s);
+  }
   // Written as an increment so that a steady input leaves the state bit-for-bit unchanged.
-  ct_filtered_[i] += (1.0 - alpha) * (ct - ct_filtered_[i]);
+  ct_filtered_[i] += filter_gain_ * (ct - ct_filtered_[i]);
 }
 
 double DynamicWakeCoupling::emitted_ct(int j, double t_s) const {
@@ -67,6 +69,9 @@ const std::vector<double>& DynamicWakeCoupling::update(double t_s,
     const auto& p = model_.turbines()[i];
     streamwise[i] = p.x_m * c - p.y_m * s;
   }
+  if (!(ambient.wind_speed_m_s > 0)) {
+    throw std::invalid_argument("DynamicWakeCoupling: ambient wind speed must be > 0");
+  }
   const double u_c = settings_.advection_factor * ambient.wind_speed_m_s;
   double max_delay = 0;
   for (int i = 0; i < n; ++i) {
@@ -81,8 +86,13 @@ const std::vector<double>& DynamicWakeCoupling::update(double t_s,
   for (int i = 0; i < n; ++i) {
     ratios_[i] = last_.rotor_wind_m_s[i] / model_.free_stream_rotor_wind_m_s(ambient, i);
   }
-  // Drop samples older than the longest delay needs (keep one before it for the hold).
-  const double horizon = t_s - max_delay - 2.0 * settings_.wake_step_s;
+  // Drop samples older than any delay can reach: the farm's extent at the slowest convection
+  // considered (3 m/s, below cut-in), so history survives a later drop of the wind.
+  double extent = 0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j) extent = std::max(extent, streamwise[i] - streamwise[j]);
+  const double slowest = settings_.advection_factor * std::min(ambient.wind_speed_m_s, 3.0);
+  const double horizon = t_s - std::max(max_delay, extent / slowest) - 2.0 * settings_.wake_step_s;
   for (auto& b : buffers_) {
     while (b.size() > 2 && b[1].first <= horizon) b.pop_front();
   }

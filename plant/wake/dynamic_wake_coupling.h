@@ -51,7 +51,7 @@ class DynamicWakeCoupling {
   DynamicWakeSettings settings_;
   std::vector<double> ct_filtered_;
   std::vector<std::deque<std::pair<double, double>>> buffers_;  // (time, Ct) per turbine
-  double t_start_s_ = 0;
+  double filter_dt_s_ = 0, filter_gain_ = 0;
   Eigen::MatrixXd ct_seen_;
   std::vector<double> ratios_;
   WakeSolution last_;

@@ -3,6 +3,7 @@
 #include <numbers>
 
 #include "core/config/yaml_reader.h"
+#include "turbine_agent/control/torque_law.h"
 
 namespace farm::control {
 
@@ -49,6 +50,23 @@ ControllerConfig load_controller_config(const std::filesystem::path& file,
   if (c.torque.region2_generator_speed_rad_s >= turbine.generator.rated_generator_speed_rad_s) {
     top.fail("torque.region2_generator_speed_rad_s",
              "expected a speed below the turbine's rated generator speed");
+  }
+
+  try {
+    TorqueLaw::Parameters law;
+    law.region2_gain_n_m_s2 = c.torque.region2_gain_n_m_s2;
+    law.cut_in_generator_speed_rad_s = c.torque.cut_in_generator_speed_rad_s;
+    law.region2_generator_speed_rad_s = c.torque.region2_generator_speed_rad_s;
+    law.rated_generator_speed_rad_s = turbine.generator.rated_generator_speed_rad_s;
+    law.rated_speed_fraction = c.torque.rated_speed_fraction;
+    law.slip = c.torque.slip;
+    law.rated_power_w = turbine.generator.rated_power_w;
+    law.generator_efficiency = turbine.drivetrain.generator_efficiency;
+    law.max_torque_n_m = turbine.generator.max_torque_n_m;
+    TorqueLaw check(law);
+  } catch (const std::invalid_argument& e) {
+    top.fail("torque.region2_gain_n_m_s2", std::string("inconsistent torque law with ") +
+                                               turbine.file.string() + ": " + e.what());
   }
 
   const YamlMap p = top.map("pitch");

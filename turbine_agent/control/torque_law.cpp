@@ -29,7 +29,9 @@ TorqueLaw::TorqueLaw(const Parameters& p) : p_(p) {
   slope25_ = (p.rated_power_w / (p.generator_efficiency * omega_rt_)) / (omega_rt_ - omega_sync_);
   // K omega^2 = s25 (omega - omega_sync): the lower root is where region 2 hands over.
   const double disc = slope25_ * (slope25_ - 4.0 * k * omega_sync_);
-  omega_tr_ = disc >= 0 ? (slope25_ - std::sqrt(disc)) / (2.0 * k) : omega_sync_;
+  require(disc >= 0,
+          "K omega^2 never meets the region-2.5 line: the region-2 gain is too high for the slip");
+  omega_tr_ = (slope25_ - std::sqrt(disc)) / (2.0 * k);
   require(omega_tr_ > w2, "region 2.5 starts below region 2: the region-2 gain is too high");
   require(omega_tr_ < omega_rt_,
           "K omega^2 reaches rated torque before rated speed: the region-2 gain is too high");

@@ -9,6 +9,8 @@ namespace farm::control {
 
 namespace {
 constexpr std::size_t kMaxBufferedEvents = 1000;
+// Beyond any operating wind (cut-out is 25 m/s): an estimate above it is a diverged estimator.
+constexpr double kMaxWindEstimate_m_s = 50.0;
 
 double cp_max_at(const core::PerformanceSurface& s, double pitch) {
   double best = 0;
@@ -30,8 +32,8 @@ TurbineController::TurbineController(const ControllerConfig& config,
       design_(design_thrust_loop(config.thrust.design_model(), config.thrust.damping_ratio)),
       estimator_({config.wind_estimator.gamma_m_rad, config.wind_estimator.beta_m_rad_s,
                   turbine.rotor.radius_m, turbine.air_density_kg_m3,
-                  turbine.drivetrain_inertia_kg_m2(), turbine.drivetrain.gearbox_ratio, dt_s, 50.0,
-                  turbine.performance}),
+                  turbine.drivetrain_inertia_kg_m2(), turbine.drivetrain.gearbox_ratio, dt_s,
+                  kMaxWindEstimate_m_s, turbine.performance}),
       thrust_estimator_({turbine.rotor.radius_m, turbine.air_density_kg_m3,
                          config.thrust.calibration, turbine.performance}),
       thrust_controller_(

@@ -80,6 +80,7 @@ class TurbineController {
   const IiWindSpeedEstimator& estimator() const { return estimator_; }
   double available_power_w(double wind_m_s) const;
   double minimum_demanded_power_w() const { return config_.thrust.min_demanded_power_w; }
+  double thrust_calibration() const { return config_.thrust.calibration; }
 
  private:
   void reject(const std::string& what, double value);
