@@ -1,0 +1,102 @@
+#pragma once
+// PJM regulation performance score and the farm's power-tracking metrics, from sampled series.
+//
+// PJM performance score (PJM Manual 12 "Balancing Operations", sec. 4.4.6 / 4.5.6, as quoted and
+// implemented in UMich pjmScoringPassFailv5.m; farm_power_tracking.md sec. 4):
+//   Both series are down-sampled to 10 s (every n-th sample, n = 10 s / sample period, which must
+//   be an integer): Reg_j, Resp_j.
+//   For each scoring instant j and each delay delta = 0, 10, ..., 300 s (d = delta / 10 s):
+//     r_j(delta) = Pearson correlation of Reg[j .. j+30] and Resp[j+d .. j+d+30]  (5 min, 31
+//     samples) D(delta)   = |(delta - 5 min) / 5 min| = (5 min - delta) / 5 min
+//                  (with latency_allowance_s = L: (5 min - max(0, delta - L)) / 5 min; Manual 12
+//                  sec. 4.5.6 allows 10 s of propagation latency; the default L = 0 is the formula)
+//   "Correlation and Delay are determined together by finding the 10 second interval with the
+//   highest coincident Correlation and Delay score" (Manual 12 sec. 4.4.6):
+//     delta*_j = argmax_delta [ r_j(delta) + D(delta) ]   (smallest delta on ties)
+//     accuracy A_j = clip(r_j(delta*_j), 0, 1),  delay D_j = D(delta*_j)
+//   (DelaySelection::kMaxCorrelation instead takes delta*_j = argmax_delta r_j(delta).)
+//   If the standard deviation of the Reg window is <= flat_threshold * mean|Reg|, Manual 12 sets
+//   the correlation to 1 - |slope_Reg - slope_Resp| (linear regressions); the manual leaves the
+//   slopes' units open: here each slope is the regression's rise over the 5 min window divided by
+//   mean|Reg|. A Reg that varies against a flat Resp window has correlation 0.
+//   Precision P = clip(1 - (1/n) sum_j |Resp_j - Reg_j| / mean_j |Reg_j|, 0, 1) over all n
+//   10 s samples of the test ("hourly average regulation signal"; for a wind farm, Reg is the
+//   absolute farm power demand, farm_power_tracking.md).
+//   Scoring instants: every j whose windows fit entirely in the test (j + 30 + 30 <= n - 1), so a
+//   test needs at least 61 samples (600 s). A and D are the means over the instants, and the
+//   composite score S = (A + D + P) / 3; PJM qualifies a resource at S >= 0.75.
+//
+// Farm metrics (issue 6, summary.json `farm`), from series sampled every dt (rectangle rule: sample
+// k stands for [t_k, t_k + dt), as the controller holds its outputs between steps), over the
+// samples at or after from_s:
+//   demand_energy_MWh = sum D_k dt / 3.6e9,   energy_MWh = sum P_k dt / 3.6e9
+//   power_rmse_MW     = sqrt(mean (P_k - D_k)^2) / 1e6,   max_abs_error_MW = max |P_k - D_k| / 1e6
+//   redistributed_energy_MWh = sum X_k dt / 3.6e9  (X the dispatcher's redistributed power)
+//   pjm_score: the score above with Reg = D, Resp = P, when the window is long enough.
+// Invalid series (sizes differ, non-finite values, sample period not > 0) throw
+// std::invalid_argument.
+#include <optional>
+#include <vector>
+
+namespace farm::farmctl {
+
+enum class DelaySelection {
+  kMaxCorrelationPlusDelay,  // Manual 12
+  kMaxCorrelation,
+};
+
+struct PjmParameters {
+  double latency_allowance_s = 0;  // in [0, 300)
+  double flat_threshold = 1e-9;    // relative to mean|Reg|
+  DelaySelection selection = DelaySelection::kMaxCorrelationPlusDelay;
+};
+
+struct PjmScore {
+  double accuracy = 0;
+  double delay = 0;
+  double precision = 0;
+  double composite = 0;
+  double mean_delay_s = 0;  // mean of delta* over the instants
+  long instants = 0;
+  bool passed = false;  // composite >= 0.75
+};
+
+// Interval of the scoring grid and the window, delay range (s).
+inline constexpr double kPjmIntervalS = 10.0;
+inline constexpr double kPjmWindowS = 300.0;
+
+// The score of `response` against `regulation` (same length, sampled every sample_period_s), or
+// nullopt when the test is too short for one scoring instant. Throws std::invalid_argument for
+// invalid series, a sample period that does not divide 10 s, or a regulation signal that is zero
+// everywhere (precision undefined).
+std::optional<PjmScore> compute_pjm_score(const std::vector<double>& regulation,
+                                          const std::vector<double>& response,
+                                          double sample_period_s, const PjmParameters& p = {});
+
+struct FarmSeries {
+  double sample_period_s = 0;
+  std::vector<double> demand_w;
+  std::vector<double> power_w;
+  std::vector<double> redistributed_w;  // may be empty (counts as 0)
+};
+
+struct FarmMetricsOptions {
+  double from_s = 0;  // skip the samples before (the initial transient); sample k is at k dt
+  PjmParameters pjm;
+};
+
+struct FarmMetrics {
+  double demand_energy_mwh = 0;
+  double energy_mwh = 0;
+  double power_rmse_mw = 0;
+  double max_abs_error_mw = 0;
+  double redistributed_energy_mwh = 0;
+  // nullopt: window shorter than 600 s, a sample period that does not divide 10 s, or a demand
+  // that is zero on the whole 10 s grid.
+  std::optional<PjmScore> pjm_score;
+  long samples = 0;
+};
+
+FarmMetrics compute_farm_metrics(const FarmSeries& s, const FarmMetricsOptions& o = {});
+
+}  // namespace farm::farmctl

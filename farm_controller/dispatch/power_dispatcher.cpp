@@ -1,0 +1,357 @@
+#include "farm_controller/dispatch/power_dispatcher.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <utility>
+
+namespace farm::farmctl {
+
+namespace {
+
+double clip(double v, double lo, double hi) {
+  return std::min(std::max(v, lo), hi);
+}
+
+}  // namespace
+
+PowerDispatcher::PowerDispatcher(Parameters p) : p_(std::move(p)) {
+  const std::string who = "PowerDispatcher: ";
+  if (p_.rated_power_w.empty()) throw std::invalid_argument(who + "no turbines");
+  for (std::size_t i = 0; i < p_.rated_power_w.size(); ++i) {
+    const double r = p_.rated_power_w[i];
+    if (!std::isfinite(r) || !(r > 0)) {
+      throw std::invalid_argument(who + "rated power of turbine " + std::to_string(i) +
+                                  " must be finite and > 0 W");
+    }
+  }
+  if (std::isnan(p_.integral_time_s) || !(p_.integral_time_s > 0)) {
+    throw std::invalid_argument(who + "integral_time_s must be > 0 (+inf: no integral action)");
+  }
+  if (!std::isfinite(p_.response_time_constant_s) || p_.response_time_constant_s < 0) {
+    throw std::invalid_argument(who + "response_time_constant_s must be finite and >= 0");
+  }
+  if (!std::isfinite(p_.transfer_time_constant_s) || p_.transfer_time_constant_s < 0) {
+    throw std::invalid_argument(who + "transfer_time_constant_s must be finite and >= 0");
+  }
+  if (p_.stale_after_steps < 0) throw std::invalid_argument(who + "stale_after_steps must be >= 0");
+  if (!std::isfinite(p_.saturation_tolerance_fraction) || p_.saturation_tolerance_fraction < 0 ||
+      p_.saturation_tolerance_fraction >= 1) {
+    throw std::invalid_argument(who + "saturation_tolerance_fraction must be in [0, 1)");
+  }
+  if (!std::isfinite(p_.saturation_tolerance_w) || p_.saturation_tolerance_w < 0) {
+    throw std::invalid_argument(who + "saturation_tolerance_w must be finite and >= 0");
+  }
+  const std::size_t n = p_.rated_power_w.size();
+  state_.turbines.resize(n);
+  cls_.resize(n);
+  old_cls_.resize(n);
+  limited_.resize(n);
+  old_limited_.resize(n);
+  for (auto* v : {&share_, &target_, &allocated_, &redistributed_, &capability_, &old_share_,
+                  &old_target_, &old_allocated_, &old_redistributed_, &old_capability_}) {
+    v->resize(n);
+  }
+}
+
+bool PowerDispatcher::status_valid(std::size_t i, const TurbineStatus& s) const {
+  const double rated = p_.rated_power_w[i];
+  return std::isfinite(s.power_w) && std::isfinite(s.available_power_w) &&
+         s.available_power_w >= 0 && s.power_w >= -rated && s.power_w <= 2.0 * rated;
+}
+
+void PowerDispatcher::record(long step, int turbine, std::string what, double value) {
+  events_.push_back({step, turbine, std::move(what), value});
+}
+
+std::vector<DispatchEvent> PowerDispatcher::take_events() {
+  std::vector<DispatchEvent> out;
+  out.swap(events_);
+  return out;
+}
+
+bool PowerDispatcher::gives_headroom(Class c, bool limited) const {
+  return c == Class::kNormal && (p_.limited_turbines_take_over || !limited);
+}
+
+double PowerDispatcher::capability_of(std::size_t i, Class c) const {
+  const double rated = p_.rated_power_w[i];
+  const TurbineStatus& s = state_.turbines[i].last_valid;
+  switch (c) {
+    case Class::kLost:
+      return 0.0;
+    case Class::kThrust:
+      return clip(s.power_w, 0.0, rated);
+    case Class::kNormal:
+      break;
+  }
+  return clip(s.available_power_w, 0.0, rated);
+}
+
+PowerDispatcher::Allocation PowerDispatcher::allocate(
+    double command_w, const std::vector<Class>& cls, const std::vector<char>& limited,
+    std::vector<double>& share, std::vector<double>& target, std::vector<double>& allocated,
+    std::vector<double>& redistributed, std::vector<double>& capability) const {
+  const std::size_t n = size();
+  double weight_sum = 0;
+  if (p_.split == Split::kProportional) {
+    for (std::size_t i = 0; i < n; ++i) {
+      const auto& t = state_.turbines[i];
+      const double w =
+          t.ever_valid ? clip(t.last_valid.available_power_w, 0.0, p_.rated_power_w[i]) : 0.0;
+      share[i] = w;  // the weight, for now
+      weight_sum += w;
+    }
+  }
+  if (!(weight_sum > 0)) {  // equal split, or proportional with nothing available
+    for (std::size_t i = 0; i < n; ++i) share[i] = 1.0;
+    weight_sum = static_cast<double>(n);
+  }
+  Allocation a;
+  for (std::size_t i = 0; i < n; ++i) {
+    share[i] = command_w * (share[i] / weight_sum);
+    capability[i] = capability_of(i, cls[i]);
+    if (cls[i] == Class::kLost) {
+      a.deficit_w += share[i];
+    } else {
+      a.deficit_w += std::max(0.0, share[i] - capability[i]);
+      if (gives_headroom(cls[i], limited[i]))
+        a.headroom_w += std::max(0.0, capability[i] - share[i]);
+    }
+  }
+  a.redistributed_w = p_.redistribution ? std::min(a.deficit_w, a.headroom_w) : 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    double x = 0;
+    if (p_.redistribution && gives_headroom(cls[i], limited[i]) && a.headroom_w > 0) {
+      const double h = std::max(0.0, capability[i] - share[i]);
+      x = a.redistributed_w * (h / a.headroom_w);
+    }
+    redistributed[i] = x;
+    if (cls[i] == Class::kLost) {
+      target[i] = p_.redistribution ? 0.0 : share[i];
+      allocated[i] = 0.0;
+    } else {
+      target[i] = share[i] + x;
+      allocated[i] = std::min(share[i], capability[i]) + x;
+    }
+  }
+  return a;
+}
+
+PowerDispatcher::Availability PowerDispatcher::availability(
+    long step, const std::vector<TurbineStatus>& statuses) const {
+  if (statuses.size() != size()) {
+    throw std::invalid_argument(
+        "PowerDispatcher::availability: " + std::to_string(statuses.size()) + " statuses for " +
+        std::to_string(size()) + " turbines");
+  }
+  Availability a;
+  std::size_t active = 0;
+  for (std::size_t i = 0; i < size(); ++i) {
+    const TurbineStatus& s = statuses[i];
+    if (!s.alive) continue;
+    const TurbineState& t = state_.turbines[i];
+    const TurbineStatus* use = status_valid(i, s) ? &s : (t.ever_valid ? &t.last_valid : nullptr);
+    if (use == nullptr || step - use->step > p_.stale_after_steps) continue;
+    a.available_power_w += clip(use->available_power_w, 0.0, p_.rated_power_w[i]);
+    ++active;
+  }
+  a.all_reporting = active == size();
+  return a;
+}
+
+PowerDispatcher::Outputs PowerDispatcher::step(const Inputs& in, double dt_s) {
+  const std::size_t n = size();
+  if (!std::isfinite(dt_s) || !(dt_s > 0)) {
+    throw std::invalid_argument("PowerDispatcher::step: dt must be finite and > 0 s");
+  }
+  if (in.turbines.size() != n) {
+    throw std::invalid_argument("PowerDispatcher::step: " + std::to_string(in.turbines.size()) +
+                                " statuses for " + std::to_string(n) + " turbines");
+  }
+  if (!in.thrust_limit_n.empty() && in.thrust_limit_n.size() != n) {
+    throw std::invalid_argument(
+        "PowerDispatcher::step: " + std::to_string(in.thrust_limit_n.size()) +
+        " thrust limits for " + std::to_string(n) + " turbines");
+  }
+  const long k = in.step;
+  Outputs out;
+  out.turbines.resize(n);
+
+  // Demand.
+  if (std::isfinite(in.demand_w) && in.demand_w >= 0) {
+    state_.demand_w = in.demand_w;
+  } else {
+    ++state_.rejected_demands;
+    record(k, -1, "farm demand must be finite and >= 0 W", in.demand_w);
+  }
+  const double demand_w = state_.demand_w;
+
+  // Statuses, thrust limits and classes.
+  const bool first = !state_.started;
+  std::size_t active = 0, saturated = 0;
+  bool event = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    TurbineState& t = state_.turbines[i];
+    const TurbineStatus& s = in.turbines[i];
+    TurbineDispatch& o = out.turbines[i];
+    if (s.alive) {
+      if (status_valid(i, s)) {
+        t.last_valid = s;
+        t.ever_valid = true;
+      } else {
+        ++t.rejected_statuses;
+        o.status_rejected = true;
+        record(k, static_cast<int>(i),
+               !std::isfinite(s.power_w) || !std::isfinite(s.available_power_w)
+                   ? "status rejected: non-finite power or available power"
+               : s.available_power_w < 0 ? "status rejected: negative available power"
+                                         : "status rejected: power outside [-rated, 2 rated]",
+               !std::isfinite(s.power_w) || s.available_power_w >= 0 ? s.power_w
+                                                                     : s.available_power_w);
+      }
+    }
+    if (!in.thrust_limit_n.empty()) {
+      const double f = in.thrust_limit_n[i];
+      if (!std::isnan(f) && f > 0) {
+        t.thrust_limit_n = f;
+      } else {
+        ++t.rejected_thrust_limits;
+        record(k, static_cast<int>(i), "thrust limit rejected: must be > 0 N (+inf for none)", f);
+      }
+    }
+    const bool lost = !t.ever_valid || !s.alive || k - t.last_valid.step > p_.stale_after_steps;
+    const double c_normal = capability_of(i, Class::kNormal);
+    const double tol =
+        std::max(p_.saturation_tolerance_w, p_.saturation_tolerance_fraction * c_normal);
+    cls_[i] = lost                                                ? Class::kLost
+              : t.last_valid.mode == TurbineMode::kThrustTracking ? Class::kThrust
+                                                                  : Class::kNormal;
+    limited_[i] = std::isfinite(t.thrust_limit_n);
+    old_cls_[i] = first ? cls_[i] : t.cls;
+    old_limited_[i] = first ? limited_[i] : t.limited;
+    if (cls_[i] != old_cls_[i] || limited_[i] != old_limited_[i]) event = true;
+    if (!lost) {
+      ++active;
+      o.thrust_limited = cls_[i] == Class::kThrust;
+      o.saturated = o.thrust_limited || t.last_valid.power_w >= c_normal - tol;
+      if (o.saturated) ++saturated;
+    }
+    o.lost = lost;
+    o.thrust_limit_n = t.thrust_limit_n;
+    o.limited = limited_[i];
+  }
+  const auto returning = [&](std::size_t i) {
+    return !first && old_cls_[i] == Class::kLost && cls_[i] != Class::kLost;
+  };
+
+  // Measured farm power and capability.
+  double sum_power_w = 0, capability_w = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (cls_[i] == Class::kLost) continue;
+    sum_power_w += state_.turbines[i].last_valid.power_w;
+    capability_w += capability_of(i, cls_[i]);
+  }
+  double farm_power_w = sum_power_w;
+  if (in.metered_farm_power_w.has_value()) {
+    if (std::isfinite(*in.metered_farm_power_w)) {
+      farm_power_w = *in.metered_farm_power_w;
+    } else {
+      record(k, -1, "metered farm power rejected: not finite", *in.metered_farm_power_w);
+    }
+  }
+
+  // Integral action with the reference model and anti-windup.
+  const double alpha =
+      p_.response_time_constant_s > 0 ? 1.0 - std::exp(-dt_s / p_.response_time_constant_s) : 1.0;
+  double model_sum_w = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    TurbineState& t = state_.turbines[i];
+    if (cls_[i] == Class::kLost) continue;
+    if (first || returning(i) || cls_[i] == Class::kThrust) {
+      t.model_w = t.last_valid.power_w;
+    } else {
+      t.model_w += alpha * (std::min(t.reference_w, capability_of(i, cls_[i])) - t.model_w);
+    }
+    model_sum_w += t.model_w;
+  }
+  bool frozen = false;
+  if (p_.redistribution && !first) {
+    state_.integral_model_w += alpha * (state_.integral_w - state_.integral_model_w);
+    const double e_i = model_sum_w - state_.integral_model_w - farm_power_w;
+    const bool all_saturated = active == 0 || saturated == active;
+    frozen =
+        (e_i > 0 && (all_saturated || state_.infeasible)) || (e_i < 0 && state_.command_w <= 0);
+    if (!frozen && std::isfinite(p_.integral_time_s)) {
+      state_.integral_w += dt_s * e_i / p_.integral_time_s;
+    }
+    state_.integral_w = clip(state_.integral_w, -demand_w, std::max(0.0, capability_w - demand_w));
+  } else {
+    state_.integral_w = 0;
+    state_.integral_model_w = 0;
+  }
+  const double command_w = std::max(0.0, demand_w + state_.integral_w);
+
+  // Allocation, and the bumpless transfer on class changes.
+  const Allocation a =
+      allocate(command_w, cls_, limited_, share_, target_, allocated_, redistributed_, capability_);
+  if (event) {
+    allocate(command_w, old_cls_, old_limited_, old_share_, old_target_, old_allocated_,
+             old_redistributed_, old_capability_);
+  }
+  const bool bumpless = p_.transfer_time_constant_s > 0;
+  const double beta = bumpless ? std::exp(-dt_s / p_.transfer_time_constant_s) : 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    TurbineState& t = state_.turbines[i];
+    const double rated = p_.rated_power_w[i];
+    t.transfer_w *= beta;
+    if (bumpless && event) {
+      if (returning(i)) {  // back from lost: start from the power it gives now
+        t.transfer_w = clip(t.last_valid.power_w, 0.0, rated) - target_[i];
+      } else {
+        t.transfer_w += old_target_[i] - target_[i];
+      }
+    }
+    double ref = clip(target_[i] + t.transfer_w, 0.0, rated);
+    if (!std::isfinite(ref)) {  // cannot happen with validated inputs; never send it
+      record(k, static_cast<int>(i), "non-finite reference replaced by the last one", ref);
+      ref = t.reference_w;
+      t.transfer_w = 0;
+    }
+    t.reference_w = ref;
+    t.cls = cls_[i];
+    t.limited = limited_[i] != 0;
+
+    TurbineDispatch& o = out.turbines[i];
+    o.power_reference_w = ref;
+    o.share_w = share_[i];
+    o.allocated_w = allocated_[i];
+    o.redistributed_w = redistributed_[i];
+    o.transfer_w = t.transfer_w;
+    o.capability_w = capability_[i];
+  }
+
+  const double eps_w = 1e-9 * std::max(1.0, command_w);
+  state_.infeasible = a.deficit_w > a.headroom_w + eps_w;
+  state_.command_w = command_w;
+  state_.started = true;
+  ++state_.steps;
+
+  out.demand_w = demand_w;
+  out.farm_power_w = farm_power_w;
+  out.farm_error_w = demand_w - farm_power_w;
+  out.integral_w = state_.integral_w;
+  out.command_w = command_w;
+  out.capability_w = capability_w;
+  out.deficit_w = a.deficit_w;
+  out.redistributed_w = a.redistributed_w;
+  out.shortfall_w = std::max(0.0, a.deficit_w - a.redistributed_w);
+  out.saturated_count = static_cast<int>(saturated);
+  out.lost_count = static_cast<int>(n - active);
+  out.integrator_frozen = frozen;
+  out.infeasible = state_.infeasible;
+  return out;
+}
+
+}  // namespace farm::farmctl

@@ -1,0 +1,232 @@
+#pragma once
+// PowerDispatcher: the farm controller's dispatch law (farm_power_tracking.md, issue 6).
+// Splits the farm command over the turbines, moves what saturated and lost turbines cannot
+// deliver to the others in proportion to their headroom, and closes the loop on the farm power
+// with integral action and anti-windup. One `step` per farm-controller period dt (M control steps).
+//
+// Per step, for turbine i (status: P_i measured power, P_av,i available-power estimate, mode):
+//  Classification
+//    lost_i       = no valid status yet, or alive == false, or k - k_status,i > stale_after_steps
+//                   (k the current control step; a rejected status does not refresh k_status,i)
+//    thrust_i     = not lost and mode_i == kThrustTracking (load-constrained)
+//    normal_i     = otherwise
+//    saturated_i  = thrust_i or P_i >= min(P_av,i, P_rated,i) - tol_i,
+//                   tol_i = max(tol_w, tol_fraction min(P_av,i, P_rated,i))   (reported; and
+//                   "every turbine saturated" freezes the integrator)
+//    limited_i    = a finite thrust limit is in force (the health schedule's F_lim,i)
+//  Capability (what i can deliver now)
+//    c_i = 0 (lost);  clip(P_i, 0, P_rated,i) (thrust: its limit allows what it gives now);
+//          min(max(P_av,i, 0), P_rated,i) (normal)
+//  Command and split
+//    C = D + u,  D the demand, u the integral correction (below; u = 0 without redistribution)
+//    s_i = C w_i / sum_j w_j,  w_i = P_av,i of its last valid status (split: proportional) or 1
+//          (split: equal), over every turbine of the farm; all w = 0 falls back to equal
+//  Redistribution (water-filling in one pass)
+//    d_i = s_i (lost),  max(0, s_i - c_i) (otherwise)                deficit
+//    h_i = max(0, c_i - s_i) for normal turbines that are not limited (or all normal ones with
+//          limited_turbines_take_over), else 0     headroom, relative to the share: a turbine
+//          under a thrust limit is not asked to take over others' power. It is the healthy ones'
+//          job, and more power raises its thrust: a limited turbine that has just left thrust
+//          tracking and is handed headroom goes straight back into it, and chatters
+//          (DispatchRedistribution.LimitedTurbinesAreNotAskedToTakeOver shows both).
+//    R = sum d_i,  H = sum h_i,  X = min(R, H),  x_i = X h_i / H     (x_i <= h_i: nobody is asked
+//                                                                     for more than it has;
+//                                                                     infeasible when R > H)
+//    target t_i = 0 (lost),  s_i + x_i (otherwise)
+//    expected delivery g_i = min(s_i, c_i) + x_i (0 when lost);  sum g_i = C whenever R <= H.
+//  Without redistribution (the study's baseline) x_i = 0 and t_i = s_i for every turbine, lost
+//  ones included: each keeps its share, and u = 0.
+//  Bumpless transfer
+//    ref_i = clip(t_i + b_i, 0, P_rated,i),  b_i[k] = b_i[k-1] exp(-dt / T_b) + jump_i
+//    When any turbine's class (lost / thrust / normal) or limited flag changes,
+//    jump_i = t_i(old classes) - t_i(new classes), both evaluated with this step's inputs, so no
+//    reference jumps at the event and the new allocation is reached with time constant T_b.
+//    A returning turbine (lost -> active) gets b_i = clip(P_i, 0, P_rated,i) - t_i: its
+//    reference starts at the power it gives now.
+//    Per step a reference moves by at most |b_i| (1 - exp(-dt/T_b)) <= s_max dt / T_b beyond what
+//    the demand and capabilities move it. T_b = 0: immediate (no bumpless transfer).
+//    A saturated turbine keeps its share as reference (t_i = s_i): a thrust-limited one runs its
+//    own thrust loop below it and recovers by itself when its share falls under what the limit
+//    allows; a greedy one produces P_av,i. Neither chatters between classes.
+//  Integral action on the farm error (2-DOF: reference model, then integral)
+//    P     = metered farm power if given, else sum over active i of P_i
+//    m_i   = m_i + alpha (min(ref_i[k-1], c_i) - m_i),  alpha = 1 - exp(-dt / tau_m)
+//            (first-order model of turbine i's power response; m_i = P_i when thrust-limited or
+//            returning, and at the first step)
+//    u_hat = u_hat + alpha (u[k-1] - u_hat)          (the part of sum m_i due to u)
+//    e_I   = sum_active m_i - u_hat - P               (farm error not explained by the turbines'
+//                                                     modelled response; at steady state with
+//                                                     R <= H it is D - P, the farm error)
+//    u     = clip(u + dt e_I / T_I,  -D,  max(0, sum_active c_i - D))
+//    Anti-windup, stated: (a) back-calculation through the model: m_i saturates at c_i, so when
+//    every turbine is at its capability e_I = -u_hat and u returns to 0 instead of winding up;
+//    (b) conditional integration (SSC.m): no integration while e_I > 0 and every active turbine
+//    is saturated or the previous allocation was infeasible (R > H), nor while e_I < 0 and C <= 0;
+//    (c) clamping: u in [-D, max(0, sum c_i - D)], so C = D + u stays in [0, max(D, sum c_i)]:
+//    the integral never asks for more than the farm can give, nor for less than nothing.
+//    Gains: e_I sees u only through the turbines' real response P, so for a first-order turbine
+//    lag tau the loop is tau s^2 + s + 1/T_I, stable for every T_I > 0 and critically damped at
+//    T_I = 4 tau (the defaults: tau_m = 5 s, T_I = 20 s; keep T_I well above dt, the loop is
+//    sampled). Without the reference model (e_I = D - P) the integral would also collect the
+//    transient of every demand change and every transfer and give it back as overshoot.
+//  Outputs: farm error e = D - P, per turbine ref_i, F_lim,i, s_i, g_i, x_i, b_i, flags; X is
+//  the redistributed power, R - X the shortfall nobody can deliver.
+//
+// Bad inputs never reach a reference: a demand that is NaN, infinite or negative is rejected
+// (the last valid one is used, 0 at first); a status with a non-finite power or available power,
+// a negative available power or a power outside [-P_rated, 2 P_rated] is rejected (the last valid
+// status is used and ages, so a turbine that keeps sending garbage becomes lost); a thrust limit
+// that is NaN or <= 0 is rejected (the last valid one is used, +inf at first). Each rejection is
+// counted and recorded as an event for the caller to log. Every reference is finite and in
+// [0, P_rated,i].
+// Programming errors (dt not > 0, wrong vector sizes) throw std::invalid_argument.
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace farm::farmctl {
+
+// The turbine controller's mode as it reports it (control::SwitchingThrustController::Mode has
+// the same values; this library does not depend on the turbine agent).
+enum class TurbineMode { kPowerTracking = 0, kThrustTracking = 1 };
+
+enum class Split { kProportional, kEqual };
+
+struct TurbineStatus {
+  double power_w = 0;            // measured electrical power P_i
+  double available_power_w = 0;  // the turbine's estimate P_av,i
+  TurbineMode mode = TurbineMode::kPowerTracking;
+  long step = 0;      // the control step the status belongs to
+  bool alive = true;  // false: the turbine (or the bus) reports it down
+};
+
+struct DispatchEvent {
+  long step = 0;
+  int turbine = -1;  // index, -1 for the farm
+  std::string what;
+  double value = 0;
+};
+
+class PowerDispatcher {
+ public:
+  struct Parameters {
+    std::vector<double> rated_power_w;  // per turbine, > 0; defines N
+    Split split = Split::kProportional;
+    bool redistribution = true;
+    double integral_time_s = 20.0;                // T_I > 0; +inf: no integral action
+    double response_time_constant_s = 5.0;        // tau_m >= 0
+    double transfer_time_constant_s = 5.0;        // T_b >= 0
+    long stale_after_steps = 60;                  // >= 0, in control steps
+    double saturation_tolerance_fraction = 0.01;  // of c_i, in [0, 1)
+    double saturation_tolerance_w = 10.0e3;       // >= 0
+    bool limited_turbines_take_over = false;      // headroom of thrust-limited turbines counts
+  };
+
+  enum class Class { kLost = 0, kNormal = 1, kThrust = 2 };
+
+  struct TurbineState {
+    bool ever_valid = false;
+    TurbineStatus last_valid;
+    double thrust_limit_n = std::numeric_limits<double>::infinity();  // last valid
+    Class cls = Class::kLost;
+    bool limited = false;    // a finite thrust limit was in force at the last step
+    double transfer_w = 0;   // b_i
+    double model_w = 0;      // m_i
+    double reference_w = 0;  // ref_i last sent
+    long rejected_statuses = 0;
+    long rejected_thrust_limits = 0;
+  };
+  struct State {
+    bool started = false;
+    double integral_w = 0;        // u
+    double integral_model_w = 0;  // u_hat
+    double demand_w = 0;          // last valid demand
+    bool infeasible = false;      // R > H at the last step
+    double command_w = 0;         // C at the last step
+    long rejected_demands = 0;
+    long steps = 0;
+    std::vector<TurbineState> turbines;
+  };
+
+  struct Inputs {
+    long step = 0;  // current control step k
+    double demand_w = 0;
+    std::vector<TurbineStatus> turbines;         // latest status per turbine, size N
+    std::vector<double> thrust_limit_n;          // per turbine (size N), or empty: no limits
+    std::optional<double> metered_farm_power_w;  // point-of-connection meter, if any
+  };
+  struct TurbineDispatch {
+    double power_reference_w = 0;  // ref_i, what is sent
+    double thrust_limit_n = 0;     // F_lim,i, what is sent
+    double share_w = 0;            // s_i
+    double allocated_w = 0;        // g_i, expected delivery
+    double redistributed_w = 0;    // x_i, taken over from others
+    double transfer_w = 0;         // b_i
+    double capability_w = 0;       // c_i
+    bool saturated = false;
+    bool thrust_limited = false;  // reports thrust tracking
+    bool limited = false;         // a finite thrust limit is in force
+    bool lost = false;
+    bool status_rejected = false;  // this step's status was rejected
+  };
+  struct Outputs {
+    std::vector<TurbineDispatch> turbines;
+    double demand_w = 0;         // D in use
+    double farm_power_w = 0;     // P
+    double farm_error_w = 0;     // D - P
+    double integral_w = 0;       // u
+    double command_w = 0;        // C = D + u
+    double capability_w = 0;     // sum c_i over active turbines
+    double deficit_w = 0;        // R
+    double redistributed_w = 0;  // X
+    double shortfall_w = 0;      // R - X
+    int saturated_count = 0;
+    int lost_count = 0;
+    bool integrator_frozen = false;
+    bool infeasible = false;  // R > H: the farm cannot give C
+  };
+
+  explicit PowerDispatcher(Parameters p);
+  Outputs step(const Inputs& in, double dt_s);
+
+  // Sum over the turbines that would be active at control step k of min(max(P_av,i, 0), P_rated,i)
+  // (a rejected status falls back on the stored one), and whether all N are active. For demands
+  // that depend on the available power (FarmDemand kAvailable, kFractionOfAvailable), evaluated
+  // before `step` with the same statuses.
+  struct Availability {
+    double available_power_w = 0;
+    bool all_reporting = false;
+  };
+  Availability availability(long step, const std::vector<TurbineStatus>& statuses) const;
+
+  std::vector<DispatchEvent> take_events();
+  std::size_t size() const { return p_.rated_power_w.size(); }
+  const Parameters& parameters() const { return p_; }
+  const State& state() const { return state_; }
+
+ private:
+  struct Allocation {
+    double deficit_w = 0, headroom_w = 0, redistributed_w = 0;
+  };
+  bool status_valid(std::size_t i, const TurbineStatus& s) const;
+  // Capability, share, target and expected delivery of every turbine for the classes `cls`.
+  Allocation allocate(double command_w, const std::vector<Class>& cls,
+                      const std::vector<char>& limited, std::vector<double>& share,
+                      std::vector<double>& target, std::vector<double>& allocated,
+                      std::vector<double>& redistributed, std::vector<double>& capability) const;
+  double capability_of(std::size_t i, Class c) const;
+  bool gives_headroom(Class c, bool limited) const;
+  void record(long step, int turbine, std::string what, double value);
+
+  Parameters p_;
+  State state_;
+  std::vector<DispatchEvent> events_;
+  // Scratch (not state: recomputed every step).
+  std::vector<Class> cls_, old_cls_;
+  std::vector<char> limited_, old_limited_;
+  std::vector<double> share_, target_, allocated_, redistributed_, capability_;
+  std::vector<double> old_share_, old_target_, old_allocated_, old_redistributed_, old_capability_;
+};
+
+}  // namespace farm::farmctl

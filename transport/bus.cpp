@@ -1,0 +1,91 @@
+#include "transport/bus.h"
+
+#include <stdexcept>
+#include <string>
+
+#include "transport/detail/adapters.h"
+#include "transport/detail/network.h"
+
+namespace farm::transport {
+
+std::string_view topic_name(Topic topic) {
+  switch (topic) {
+    case Topic::kTurbineMeasurement:
+      return "farm/TurbineMeasurement";
+    case Topic::kTurbineCommand:
+      return "farm/TurbineCommand";
+    case Topic::kTurbineStatus:
+      return "farm/TurbineStatus";
+    case Topic::kFarmReference:
+      return "farm/FarmReference";
+    case Topic::kPlantTruth:
+      return "farm/PlantTruth";
+    case Topic::kAnnounce:
+      return "farm/Announce";
+    case Topic::kStart:
+      return "farm/Start";
+    case Topic::kStop:
+      return "farm/Stop";
+  }
+  throw std::invalid_argument("unknown topic " + std::to_string(static_cast<int>(topic)));
+}
+
+bool is_run_control(Topic topic) {
+  return topic == Topic::kAnnounce || topic == Topic::kStart || topic == Topic::kStop;
+}
+
+std::string_view to_string(Vendor vendor) {
+  switch (vendor) {
+    case Vendor::kInProcess:
+      return "inproc";
+    case Vendor::kFast:
+      return "fast";
+    case Vendor::kCyclone:
+      return "cyclone";
+  }
+  return "unknown";
+}
+
+Vendor parse_vendor(std::string_view text) {
+  if (text == "inproc") return Vendor::kInProcess;
+  if (text == "fast") return Vendor::kFast;
+  if (text == "cyclone") return Vendor::kCyclone;
+  throw std::invalid_argument("unknown transport vendor '" + std::string(text) +
+                              "' (expected inproc, fast or cyclone)");
+}
+
+std::string_view to_string(Network network) {
+  switch (network) {
+    case Network::kLoopback:
+      return "loopback";
+    case Network::kPeers:
+      return "peers";
+    case Network::kMulticast:
+      return "multicast";
+  }
+  return "unknown";
+}
+
+Network parse_network(std::string_view text) {
+  if (text == "loopback") return Network::kLoopback;
+  if (text == "peers") return Network::kPeers;
+  if (text == "multicast") return Network::kMulticast;
+  throw std::invalid_argument("unknown DDS network '" + std::string(text) +
+                              "' (expected loopback, peers or multicast)");
+}
+
+std::unique_ptr<Bus> make_bus(const BusOptions& options) {
+  detail::validate_options(options);
+  switch (options.vendor) {
+    case Vendor::kInProcess:
+      return detail::make_inprocess_bus(options);
+    case Vendor::kFast:
+      return detail::make_fast_bus(options);
+    case Vendor::kCyclone:
+      return detail::make_cyclone_bus(options);
+  }
+  throw std::invalid_argument("unknown transport vendor " +
+                              std::to_string(static_cast<int>(options.vendor)));
+}
+
+}  // namespace farm::transport

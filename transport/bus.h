@@ -1,0 +1,328 @@
+#pragma once
+// farm::transport: the bus between the plant, the turbine agents, the farm controller and the
+// recorder. The only part of the project that knows DDS exists; this header includes none.
+//
+// Samples are plain structs that mirror idl/farm.idl field by field (SI units, unit suffixes in
+// names). A Bus is one participant: it publishes samples, queues what arrives on the topics it
+// subscribed to, and hands them out with a non-blocking take in arrival order; wait() blocks
+// (condition variable, no polling) until something arrives, a timeout passes or interrupt().
+// make_bus() picks the adapter at run time:
+//   kInProcess  a process-local broker (unit tests, in-process runs): no threads, no sockets;
+//   kFast       Fast DDS 2.9 (C++ API);
+//   kCyclone    Cyclone DDS 0.10 (C API).
+// Every adapter behaves the same: a bus receives its own samples on topics it subscribed to (as
+// DDS does); Announce/Start/Stop are kept for late subscribers (transient-local, the latest per
+// instance and writer); per-step data is not (volatile); a reader that has matched a writer gets
+// every sample the writer publishes from then on (reliable, keep-all: nothing is overwritten).
+// Per publisher, samples are taken in publish order, across instances; between publishers, in
+// arrival order. (Both middlewares hand samples out grouped by instance; the DDS adapters take
+// them as they arrive and restore each writer's order from its source timestamps.)
+//
+// QoS (identical for every vendor, see idl/farm.idl): per-step data RELIABLE + VOLATILE +
+// KEEP_ALL (256 samples per instance in flight before publish blocks, up to 10 s); run control
+// RELIABLE + TRANSIENT_LOCAL, writers KEEP_LAST 1, readers KEEP_ALL.
+//
+// Network (BusOptions::network): kLoopback (default) sends and announces on 127.0.0.1 only, with
+// unicast discovery; kPeers discovers the listed hosts by unicast; kMulticast uses the vendors'
+// default interfaces and multicast discovery. Two buses see each other only with the same
+// domain id (each domain has its own ports), so one domain id per run isolates runs on a host
+// (see domain_lease.h).
+//
+// Thread safety: every member function may be called from any thread, concurrently.
+// Matching is asynchronous over DDS: a sample published before the remote reader matched the
+// writer is not delivered to it (volatile topics). matched_readers()/matched_writers() tell what
+// discovery has done; readiness between processes is an application handshake (Announce).
+#include <array>
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace farm::transport {
+
+// Bound of every string field (string<64> in farm.idl), in bytes.
+inline constexpr std::size_t kMaxStringBytes = 64;
+
+// ---- samples --------------------------------------------------------------------------------
+
+struct TurbineMeasurement {
+  std::uint16_t turbine_id = 0;  // key
+  std::int64_t step = 0;
+  double rotor_speed_rad_s = 0;
+  double generator_speed_rad_s = 0;
+  double generator_torque_n_m = 0;
+  double pitch_rad = 0;
+  double electrical_power_w = 0;
+  bool operator==(const TurbineMeasurement&) const = default;
+};
+
+struct TurbineCommand {
+  std::uint16_t turbine_id = 0;  // key
+  std::int64_t step = 0;
+  double pitch_command_rad = 0;
+  double torque_command_n_m = 0;
+  bool operator==(const TurbineCommand&) const = default;
+};
+
+// TurbineStatus::mode (MODE_* in farm.idl)
+inline constexpr std::uint8_t kModePowerTracking = 0;
+inline constexpr std::uint8_t kModeThrustTracking = 1;
+
+struct TurbineStatus {
+  std::uint16_t turbine_id = 0;  // key
+  std::int64_t step = 0;
+  double power_reference_w = 0;
+  double demanded_power_w = 0;
+  double u_w = 0;
+  double power_w = 0;
+  double thrust_estimate_n = 0;
+  double wind_estimate_m_s = 0;
+  double thrust_limit_n = 0;  // +infinity: no limit
+  std::uint8_t mode = kModePowerTracking;
+  bool greedy = false;
+  double available_power_w = 0;
+  bool operator==(const TurbineStatus&) const = default;
+};
+
+struct FarmReference {
+  std::uint16_t turbine_id = 0;  // key
+  std::int64_t step = 0;
+  std::int64_t effective_step = 0;
+  double power_reference_w = 0;
+  double thrust_limit_n = 0;  // +infinity: no limit
+  bool operator==(const FarmReference&) const = default;
+};
+
+struct PlantTruth {
+  std::uint16_t turbine_id = 0;  // key
+  std::int64_t step = 0;
+  double wind_m_s = 0;
+  double thrust_n = 0;
+  double tower_base_moment_n_m = 0;
+  bool operator==(const PlantTruth&) const = default;
+};
+
+// Announce::role (ROLE_* in farm.idl). A value received from another program may be none of
+// these; compare, don't switch exhaustively.
+enum class Role : std::uint8_t { kPlant = 1, kAgent = 2, kFarmController = 3, kRecorder = 4 };
+// Announce::state (STATE_*)
+enum class ParticipantState : std::uint8_t { kJoining = 1, kReady = 2, kLeaving = 3, kFailed = 4 };
+// Stop::reason_code (STOP_*)
+enum class StopReason : std::uint8_t {
+  kCompleted = 0,
+  kFailed = 1,
+  kTimeout = 2,
+  kInterrupted = 3
+};
+
+struct Announce {
+  Role role = Role::kPlant;      // key
+  std::uint16_t turbine_id = 0;  // key; 0 for roles other than kAgent
+  std::int64_t step = 0;
+  ParticipantState state = ParticipantState::kJoining;
+  std::uint16_t protocol_version = 0;
+  std::string vendor;  // <= kMaxStringBytes
+  std::uint32_t pid = 0;
+  std::string run_id;  // <= kMaxStringBytes
+  bool operator==(const Announce&) const = default;
+};
+
+struct Start {
+  std::string run_id;  // <= kMaxStringBytes
+  std::int64_t step = 0;
+  std::int64_t n_steps = 0;
+  std::uint16_t n_turbines = 0;
+  std::int64_t dt_ns = 0;
+  bool operator==(const Start&) const = default;
+};
+
+struct Stop {
+  std::string run_id;  // <= kMaxStringBytes
+  std::int64_t step = 0;
+  StopReason reason_code = StopReason::kCompleted;
+  std::string reason;  // <= kMaxStringBytes
+  bool operator==(const Stop&) const = default;
+};
+
+// ---- topics ---------------------------------------------------------------------------------
+
+enum class Topic : std::uint8_t {
+  kTurbineMeasurement,
+  kTurbineCommand,
+  kTurbineStatus,
+  kFarmReference,
+  kPlantTruth,
+  kAnnounce,
+  kStart,
+  kStop,
+};
+inline constexpr std::size_t kTopicCount = 8;
+inline constexpr std::array<Topic, kTopicCount> kAllTopics = {Topic::kTurbineMeasurement,
+                                                              Topic::kTurbineCommand,
+                                                              Topic::kTurbineStatus,
+                                                              Topic::kFarmReference,
+                                                              Topic::kPlantTruth,
+                                                              Topic::kAnnounce,
+                                                              Topic::kStart,
+                                                              Topic::kStop};
+
+// The DDS topic name, e.g. "farm/TurbineStatus" (its type is "farm::TurbineStatus").
+std::string_view topic_name(Topic topic);
+// True for Announce, Start and Stop (transient-local: kept for late subscribers).
+bool is_run_control(Topic topic);
+
+template <class T>
+struct TopicOf;
+template <>
+struct TopicOf<TurbineMeasurement> {
+  static constexpr Topic value = Topic::kTurbineMeasurement;
+};
+template <>
+struct TopicOf<TurbineCommand> {
+  static constexpr Topic value = Topic::kTurbineCommand;
+};
+template <>
+struct TopicOf<TurbineStatus> {
+  static constexpr Topic value = Topic::kTurbineStatus;
+};
+template <>
+struct TopicOf<FarmReference> {
+  static constexpr Topic value = Topic::kFarmReference;
+};
+template <>
+struct TopicOf<PlantTruth> {
+  static constexpr Topic value = Topic::kPlantTruth;
+};
+template <>
+struct TopicOf<Announce> {
+  static constexpr Topic value = Topic::kAnnounce;
+};
+template <>
+struct TopicOf<Start> {
+  static constexpr Topic value = Topic::kStart;
+};
+template <>
+struct TopicOf<Stop> {
+  static constexpr Topic value = Topic::kStop;
+};
+template <class T>
+inline constexpr Topic topic_of = TopicOf<T>::value;
+
+// ---- options --------------------------------------------------------------------------------
+
+enum class Vendor : std::uint8_t { kInProcess, kFast, kCyclone };
+enum class Network : std::uint8_t { kLoopback, kPeers, kMulticast };
+
+// "inproc" | "fast" | "cyclone"; "loopback" | "peers" | "multicast". Parsing throws
+// std::invalid_argument naming the accepted values.
+std::string_view to_string(Vendor vendor);
+Vendor parse_vendor(std::string_view text);
+std::string_view to_string(Network network);
+Network parse_network(std::string_view text);
+
+// Domain ids usable with both vendors: the RTPS port formula 7400 + 250 d + 10 + 2 i must stay
+// below 65536 for every participant index i in use.
+inline constexpr int kMaxDomainId = 232;
+// Participant indices probed by unicast discovery (kLoopback, kPeers) per host and domain:
+// Fast DDS maxInitialPeersRange, Cyclone MaxAutoParticipantIndex + 1. Covers every process of
+// both vendors in one domain on one host; 120 is the most the domain's port block holds.
+inline constexpr int kDefaultParticipantsPerHost = 32;
+inline constexpr int kMaxParticipantsPerHost = 120;
+
+struct BusOptions {
+  Vendor vendor = Vendor::kInProcess;
+  int domain_id = 0;  // 0..kMaxDomainId
+  Network network = Network::kLoopback;
+  // kPeers: the hosts to discover (IPv4 addresses or host names, resolved when the bus is made),
+  // including this host if other participants of the run are on it.
+  std::vector<std::string> peers;
+  std::string participant_name = "farm";  // shown by DDS tools; <= kMaxStringBytes
+  int participants_per_host = kDefaultParticipantsPerHost;
+};
+
+// ---- the bus --------------------------------------------------------------------------------
+
+enum class WaitResult : std::uint8_t { kData, kTimeout, kInterrupted };
+
+class Bus {
+ public:
+  virtual ~Bus() = default;
+  Bus(const Bus&) = delete;
+  Bus& operator=(const Bus&) = delete;
+
+  virtual const BusOptions& options() const = 0;
+
+  // Creates the reader of a topic (idempotent). Only subscribed topics are queued; samples
+  // published before the reader matched are not received (except run control, which is
+  // transient-local). Throws std::runtime_error if the middleware refuses.
+  virtual void subscribe(Topic topic) = 0;
+  // Creates the writer of a topic ahead of the first publish (idempotent), so that discovery can
+  // match it before data flows. publish() creates it on first use otherwise.
+  virtual void advertise(Topic topic) = 0;
+  template <class T>
+  void subscribe() {
+    subscribe(topic_of<T>);
+  }
+  template <class T>
+  void advertise() {
+    advertise(topic_of<T>);
+  }
+
+  // Publishes one sample to every matched reader, this bus's own included. Throws
+  // std::invalid_argument for a string longer than kMaxStringBytes or containing a NUL (nothing
+  // is sent), std::runtime_error if the middleware fails (for example a reader stopped
+  // acknowledging and the writer's history stayed full for 10 s).
+  virtual void publish(const TurbineMeasurement& sample) = 0;
+  virtual void publish(const TurbineCommand& sample) = 0;
+  virtual void publish(const TurbineStatus& sample) = 0;
+  virtual void publish(const FarmReference& sample) = 0;
+  virtual void publish(const PlantTruth& sample) = 0;
+  virtual void publish(const Announce& sample) = 0;
+  virtual void publish(const Start& sample) = 0;
+  virtual void publish(const Stop& sample) = 0;
+
+  // Non-blocking: moves every sample received so far on the topic to the end of `out`, oldest
+  // first, and returns how many. Throws std::logic_error if the topic was not subscribed.
+  virtual std::size_t take_into(std::vector<TurbineMeasurement>& out) = 0;
+  virtual std::size_t take_into(std::vector<TurbineCommand>& out) = 0;
+  virtual std::size_t take_into(std::vector<TurbineStatus>& out) = 0;
+  virtual std::size_t take_into(std::vector<FarmReference>& out) = 0;
+  virtual std::size_t take_into(std::vector<PlantTruth>& out) = 0;
+  virtual std::size_t take_into(std::vector<Announce>& out) = 0;
+  virtual std::size_t take_into(std::vector<Start>& out) = 0;
+  virtual std::size_t take_into(std::vector<Stop>& out) = 0;
+  template <class T>
+  std::vector<T> take() {
+    std::vector<T> out;
+    take_into(out);
+    return out;
+  }
+
+  // Blocks until some subscribed topic holds a sample to take (kData, at once if one is already
+  // queued), `timeout` has passed (kTimeout; at once for a timeout <= 0), or interrupt() was
+  // called (kInterrupted). An interrupt() ends the wait in progress, or the next one if none is;
+  // interrupts before a wait coalesce into one. Never a busy loop: it sleeps on a condition
+  // variable that the receive path signals.
+  virtual WaitResult wait(std::chrono::nanoseconds timeout) = 0;
+  virtual void interrupt() = 0;
+
+  // Diagnostics, from discovery (this bus's own endpoints included): how many readers the
+  // writer of `topic` has matched (0 while not advertised), and how many writers its reader has
+  // matched (0 while not subscribed). Matching is not readiness: see the header comment.
+  virtual std::size_t matched_readers(Topic topic) const = 0;
+  virtual std::size_t matched_writers(Topic topic) const = 0;
+
+ protected:
+  Bus() = default;
+};
+
+// Makes a bus. Throws std::invalid_argument for bad options (domain id out of range, a
+// participants_per_host that leaves the domain's port block, kPeers without peers or with a peer
+// that does not resolve, a participant name that is too long) and std::runtime_error if the
+// middleware cannot create the participant.
+std::unique_ptr<Bus> make_bus(const BusOptions& options);
+
+}  // namespace farm::transport

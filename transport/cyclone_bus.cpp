@@ -1,0 +1,472 @@
+// The Cyclone DDS 0.10 adapter (C API, types from idlc: C structs farm_<Struct>).
+//
+// The network configuration is generated from BusOptions (network.h) and passed to
+// dds_create_domain(), so CYCLONEDDS_URI and configuration files do not change a run. One domain
+// entity per domain id per process (a registry counts the buses using it); one participant per
+// bus. Readers take inside the data-available listener, which only converts and queues.
+#include <dds/dds.h>
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "cyclone/farm.h"
+#include "transport/detail/adapters.h"
+#include "transport/detail/network.h"
+#include "transport/detail/qos.h"
+#include "transport/detail/queued_bus.h"
+
+namespace farm::transport::detail {
+namespace {
+
+std::string rc_text(dds_return_t rc) {
+  return dds_strretcode(rc);
+}
+
+// ---- domains: one per id and process, shared by every bus on it -------------------------------
+
+class Domains {
+ public:
+  static void acquire(int id, const std::string& config) {
+    std::lock_guard lock(mutex());
+    auto& domains = registry();
+    if (auto it = domains.find(id); it != domains.end()) {
+      if (it->second.config != config) {
+        throw std::invalid_argument("Cyclone DDS: domain " + std::to_string(id) +
+                                    " is already in use in this process with another network "
+                                    "configuration");
+      }
+      ++it->second.users;
+      return;
+    }
+    const dds_entity_t domain = dds_create_domain(static_cast<dds_domainid_t>(id), config.c_str());
+    if (domain < 0) {
+      throw std::runtime_error("Cyclone DDS: cannot create domain " + std::to_string(id) + " (" +
+                               rc_text(domain) + ")");
+    }
+    domains.emplace(id, Entry{domain, 1, config});
+  }
+  static void release(int id) noexcept {
+    std::lock_guard lock(mutex());
+    auto& domains = registry();
+    auto it = domains.find(id);
+    if (it == domains.end()) return;
+    if (--it->second.users == 0) {
+      dds_delete(it->second.domain);
+      domains.erase(it);
+    }
+  }
+
+ private:
+  struct Entry {
+    dds_entity_t domain;
+    int users;
+    std::string config;
+  };
+  static std::mutex& mutex() {
+    static std::mutex m;
+    return m;
+  }
+  static std::map<int, Entry>& registry() {
+    static std::map<int, Entry> r;
+    return r;
+  }
+};
+
+// ---- plain <-> generated ----------------------------------------------------------------------
+
+template <class T>
+struct Wire;
+template <>
+struct Wire<TurbineMeasurement> {
+  using Type = farm_TurbineMeasurement;
+  static const dds_topic_descriptor_t* desc() { return &farm_TurbineMeasurement_desc; }
+};
+template <>
+struct Wire<TurbineCommand> {
+  using Type = farm_TurbineCommand;
+  static const dds_topic_descriptor_t* desc() { return &farm_TurbineCommand_desc; }
+};
+template <>
+struct Wire<TurbineStatus> {
+  using Type = farm_TurbineStatus;
+  static const dds_topic_descriptor_t* desc() { return &farm_TurbineStatus_desc; }
+};
+template <>
+struct Wire<FarmReference> {
+  using Type = farm_FarmReference;
+  static const dds_topic_descriptor_t* desc() { return &farm_FarmReference_desc; }
+};
+template <>
+struct Wire<PlantTruth> {
+  using Type = farm_PlantTruth;
+  static const dds_topic_descriptor_t* desc() { return &farm_PlantTruth_desc; }
+};
+template <>
+struct Wire<Announce> {
+  using Type = farm_Announce;
+  static const dds_topic_descriptor_t* desc() { return &farm_Announce_desc; }
+};
+template <>
+struct Wire<Start> {
+  using Type = farm_Start;
+  static const dds_topic_descriptor_t* desc() { return &farm_Start_desc; }
+};
+template <>
+struct Wire<Stop> {
+  using Type = farm_Stop;
+  static const dds_topic_descriptor_t* desc() { return &farm_Stop_desc; }
+};
+
+// string<64> is char[65] in C. The value was validated (<= 64 bytes, no NUL).
+template <std::size_t N>
+void copy_string(const std::string& from, char (&to)[N]) {
+  static_assert(N == kMaxStringBytes + 1);
+  std::memcpy(to, from.data(), from.size());
+  to[from.size()] = '\0';
+}
+template <std::size_t N>
+std::string from_c_string(const char (&from)[N]) {
+  return std::string(from, strnlen(from, N));
+}
+
+void to_wire(const TurbineMeasurement& s, farm_TurbineMeasurement& w) {
+  w.turbine_id = s.turbine_id;
+  w.step = s.step;
+  w.rotor_speed_rad_s = s.rotor_speed_rad_s;
+  w.generator_speed_rad_s = s.generator_speed_rad_s;
+  w.generator_torque_n_m = s.generator_torque_n_m;
+  w.pitch_rad = s.pitch_rad;
+  w.electrical_power_w = s.electrical_power_w;
+}
+void from_wire(const farm_TurbineMeasurement& w, TurbineMeasurement& s) {
+  s.turbine_id = w.turbine_id;
+  s.step = w.step;
+  s.rotor_speed_rad_s = w.rotor_speed_rad_s;
+  s.generator_speed_rad_s = w.generator_speed_rad_s;
+  s.generator_torque_n_m = w.generator_torque_n_m;
+  s.pitch_rad = w.pitch_rad;
+  s.electrical_power_w = w.electrical_power_w;
+}
+
+void to_wire(const TurbineCommand& s, farm_TurbineCommand& w) {
+  w.turbine_id = s.turbine_id;
+  w.step = s.step;
+  w.pitch_command_rad = s.pitch_command_rad;
+  w.torque_command_n_m = s.torque_command_n_m;
+}
+void from_wire(const farm_TurbineCommand& w, TurbineCommand& s) {
+  s.turbine_id = w.turbine_id;
+  s.step = w.step;
+  s.pitch_command_rad = w.pitch_command_rad;
+  s.torque_command_n_m = w.torque_command_n_m;
+}
+
+void to_wire(const TurbineStatus& s, farm_TurbineStatus& w) {
+  w.turbine_id = s.turbine_id;
+  w.step = s.step;
+  w.power_reference_w = s.power_reference_w;
+  w.demanded_power_w = s.demanded_power_w;
+  w.u_w = s.u_w;
+  w.power_w = s.power_w;
+  w.thrust_estimate_n = s.thrust_estimate_n;
+  w.wind_estimate_m_s = s.wind_estimate_m_s;
+  w.thrust_limit_n = s.thrust_limit_n;
+  w.mode = s.mode;
+  w.greedy = s.greedy;
+  w.available_power_w = s.available_power_w;
+}
+void from_wire(const farm_TurbineStatus& w, TurbineStatus& s) {
+  s.turbine_id = w.turbine_id;
+  s.step = w.step;
+  s.power_reference_w = w.power_reference_w;
+  s.demanded_power_w = w.demanded_power_w;
+  s.u_w = w.u_w;
+  s.power_w = w.power_w;
+  s.thrust_estimate_n = w.thrust_estimate_n;
+  s.wind_estimate_m_s = w.wind_estimate_m_s;
+  s.thrust_limit_n = w.thrust_limit_n;
+  s.mode = w.mode;
+  s.greedy = w.greedy;
+  s.available_power_w = w.available_power_w;
+}
+
+void to_wire(const FarmReference& s, farm_FarmReference& w) {
+  w.turbine_id = s.turbine_id;
+  w.step = s.step;
+  w.effective_step = s.effective_step;
+  w.power_reference_w = s.power_reference_w;
+  w.thrust_limit_n = s.thrust_limit_n;
+}
+void from_wire(const farm_FarmReference& w, FarmReference& s) {
+  s.turbine_id = w.turbine_id;
+  s.step = w.step;
+  s.effective_step = w.effective_step;
+  s.power_reference_w = w.power_reference_w;
+  s.thrust_limit_n = w.thrust_limit_n;
+}
+
+void to_wire(const PlantTruth& s, farm_PlantTruth& w) {
+  w.turbine_id = s.turbine_id;
+  w.step = s.step;
+  w.wind_m_s = s.wind_m_s;
+  w.thrust_n = s.thrust_n;
+  w.tower_base_moment_n_m = s.tower_base_moment_n_m;
+}
+void from_wire(const farm_PlantTruth& w, PlantTruth& s) {
+  s.turbine_id = w.turbine_id;
+  s.step = w.step;
+  s.wind_m_s = w.wind_m_s;
+  s.thrust_n = w.thrust_n;
+  s.tower_base_moment_n_m = w.tower_base_moment_n_m;
+}
+
+void to_wire(const Announce& s, farm_Announce& w) {
+  w.role = static_cast<std::uint8_t>(s.role);
+  w.turbine_id = s.turbine_id;
+  w.step = s.step;
+  w.state = static_cast<std::uint8_t>(s.state);
+  w.protocol_version = s.protocol_version;
+  copy_string(s.vendor, w.vendor);
+  w.pid = s.pid;
+  copy_string(s.run_id, w.run_id);
+}
+void from_wire(const farm_Announce& w, Announce& s) {
+  s.role = static_cast<Role>(w.role);
+  s.turbine_id = w.turbine_id;
+  s.step = w.step;
+  s.state = static_cast<ParticipantState>(w.state);
+  s.protocol_version = w.protocol_version;
+  s.vendor = from_c_string(w.vendor);
+  s.pid = w.pid;
+  s.run_id = from_c_string(w.run_id);
+}
+
+void to_wire(const Start& s, farm_Start& w) {
+  copy_string(s.run_id, w.run_id);
+  w.step = s.step;
+  w.n_steps = s.n_steps;
+  w.n_turbines = s.n_turbines;
+  w.dt_ns = s.dt_ns;
+}
+void from_wire(const farm_Start& w, Start& s) {
+  s.run_id = from_c_string(w.run_id);
+  s.step = w.step;
+  s.n_steps = w.n_steps;
+  s.n_turbines = w.n_turbines;
+  s.dt_ns = w.dt_ns;
+}
+
+void to_wire(const Stop& s, farm_Stop& w) {
+  copy_string(s.run_id, w.run_id);
+  w.step = s.step;
+  w.reason_code = static_cast<std::uint8_t>(s.reason_code);
+  copy_string(s.reason, w.reason);
+}
+void from_wire(const farm_Stop& w, Stop& s) {
+  s.run_id = from_c_string(w.run_id);
+  s.step = w.step;
+  s.reason_code = static_cast<StopReason>(w.reason_code);
+  s.reason = from_c_string(w.reason);
+}
+
+// ---- QoS --------------------------------------------------------------------------------------
+
+struct QosDeleter {
+  void operator()(dds_qos_t* q) const { dds_delete_qos(q); }
+};
+using QosPtr = std::unique_ptr<dds_qos_t, QosDeleter>;
+
+QosPtr endpoint_qos(Topic topic, bool writer) {
+  const TopicQos q = topic_qos(topic);
+  QosPtr qos(dds_create_qos());
+  dds_qset_reliability(qos.get(), DDS_RELIABILITY_RELIABLE,
+                       DDS_SECS(static_cast<std::int64_t>(kMaxBlocking.count())));
+  dds_qset_durability(qos.get(),
+                      q.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
+  const bool keep_all = writer ? q.writer_keep_all : q.reader_keep_all;
+  dds_qset_history(qos.get(), keep_all ? DDS_HISTORY_KEEP_ALL : DDS_HISTORY_KEEP_LAST,
+                   keep_all ? 1 : q.writer_depth);
+  dds_qset_resource_limits(qos.get(), kMaxSamples, kMaxInstances, q.max_samples_per_instance);
+  dds_qset_destination_order(qos.get(), DDS_DESTINATIONORDER_BY_RECEPTION_TIMESTAMP);
+  if (writer) {
+    dds_qset_writer_data_lifecycle(qos.get(), false);
+    if (q.transient_local) {
+      // What a late joiner gets: Cyclone keeps durability_service.history for it (Fast DDS
+      // keeps the writer history, which is the same here).
+      dds_qset_durability_service(qos.get(), 0, DDS_HISTORY_KEEP_LAST, q.writer_depth, kMaxSamples,
+                                  kMaxInstances, q.max_samples_per_instance);
+    }
+  }
+  dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
+  dds_qset_data_representation(qos.get(), 1, &xcdr1);
+  return qos;
+}
+
+// ---- the bus ----------------------------------------------------------------------------------
+
+class CycloneBus final : public QueuedBus {
+ public:
+  explicit CycloneBus(const BusOptions& options) : QueuedBus(options) {
+    Domains::acquire(options.domain_id, cyclone_config_xml(options));
+    QosPtr pq(dds_create_qos());
+    dds_qset_entity_name(pq.get(), options.participant_name.c_str());
+    participant_ =
+        dds_create_participant(static_cast<dds_domainid_t>(options.domain_id), pq.get(), nullptr);
+    if (participant_ < 0) {
+      const auto rc = participant_;
+      Domains::release(options.domain_id);
+      throw std::runtime_error("Cyclone DDS: cannot create a participant in domain " +
+                               std::to_string(options.domain_id) + " (" + rc_text(rc) + ")");
+    }
+    try {
+      make_topic<TurbineMeasurement>();
+      make_topic<TurbineCommand>();
+      make_topic<TurbineStatus>();
+      make_topic<FarmReference>();
+      make_topic<PlantTruth>();
+      make_topic<Announce>();
+      make_topic<Start>();
+      make_topic<Stop>();
+    } catch (...) {
+      destroy();
+      throw;
+    }
+  }
+  ~CycloneBus() override { destroy(); }
+
+  std::size_t matched_readers(Topic topic) const override {
+    if (!has_writer(topic)) return 0;
+    dds_publication_matched_status_t st{};
+    if (dds_get_publication_matched_status(endpoints_[topic_index(topic)].writer, &st) < 0) {
+      return 0;
+    }
+    return st.current_count;
+  }
+  std::size_t matched_writers(Topic topic) const override {
+    if (!has_reader(topic)) return 0;
+    dds_subscription_matched_status_t st{};
+    if (dds_get_subscription_matched_status(endpoints_[topic_index(topic)].reader, &st) < 0) {
+      return 0;
+    }
+    return st.current_count;
+  }
+
+ protected:
+  void create_reader(Topic topic) override {
+    auto& e = endpoints_[topic_index(topic)];
+    dds_listener_t* listener = dds_create_listener(this);
+    dds_lset_data_available(listener, e.on_data_available);
+    const dds_entity_t reader =
+        dds_create_reader(participant_, e.topic, endpoint_qos(topic, false).get(), listener);
+    dds_delete_listener(listener);  // the reader keeps a copy
+    if (reader < 0) {
+      throw std::runtime_error("Cyclone DDS: cannot create the reader of " +
+                               std::string(topic_name(topic)) + " (" + rc_text(reader) + ")");
+    }
+    e.reader = reader;
+  }
+  void create_writer(Topic topic) override {
+    auto& e = endpoints_[topic_index(topic)];
+    const dds_entity_t writer =
+        dds_create_writer(participant_, e.topic, endpoint_qos(topic, true).get(), nullptr);
+    if (writer < 0) {
+      throw std::runtime_error("Cyclone DDS: cannot create the writer of " +
+                               std::string(topic_name(topic)) + " (" + rc_text(writer) + ")");
+    }
+    e.writer = writer;
+  }
+  void write(SampleRef sample) override {
+    std::visit([this](const auto* s) { write_one(*s); }, sample);
+  }
+
+ private:
+  struct Endpoint {
+    dds_entity_t topic = 0;
+    dds_entity_t reader = 0;
+    dds_entity_t writer = 0;
+    dds_on_data_available_fn on_data_available = nullptr;
+    std::mutex write_mutex;  // one write at a time per writer: source times follow the order
+    std::int64_t last_source_time_ns = 0;
+  };
+
+  // Runs on Cyclone's delivery thread (or the writer's, for a local writer).
+  template <class T>
+  static void on_data_available(dds_entity_t reader, void* arg) {
+    static_cast<CycloneBus*>(arg)->take_all<T>(reader);
+  }
+
+  template <class T>
+  void take_all(dds_entity_t reader) {
+    constexpr int kChunk = 64;
+    std::array<void*, kChunk> ptrs{};
+    std::array<dds_sample_info_t, kChunk> infos{};
+    std::vector<Stamped<T>> batch;
+    for (;;) {
+      ptrs.fill(nullptr);  // null pointers: Cyclone lends its buffers
+      const dds_return_t n = dds_take(reader, ptrs.data(), infos.data(), kChunk, kChunk);
+      if (n <= 0) break;
+      for (dds_return_t i = 0; i < n; ++i) {
+        if (!infos[i].valid_data) continue;  // instance-state changes are never a signal
+        Stamped<T> s;
+        s.source_time_ns = infos[i].source_timestamp;
+        from_wire(*static_cast<const typename Wire<T>::Type*>(ptrs[i]), s.sample);
+        batch.push_back(std::move(s));
+      }
+      dds_return_loan(reader, ptrs.data(), n);
+      if (n < kChunk) break;
+    }
+    deliver_batch(in_source_order(batch));
+  }
+
+  template <class T>
+  void make_topic() {
+    auto& e = endpoints_[topic_index(topic_of<T>)];
+    const std::string name(topic_name(topic_of<T>));
+    e.topic = dds_create_topic(participant_, Wire<T>::desc(), name.c_str(), nullptr, nullptr);
+    if (e.topic < 0) {
+      throw std::runtime_error("Cyclone DDS: cannot create topic " + name + " (" +
+                               rc_text(e.topic) + ")");
+    }
+    e.on_data_available = &CycloneBus::on_data_available<T>;
+  }
+
+  template <class T>
+  void write_one(const T& sample) {
+    auto& e = endpoints_[topic_index(topic_of<T>)];
+    typename Wire<T>::Type wire{};
+    to_wire(sample, wire);
+    std::lock_guard lock(e.write_mutex);
+    const std::int64_t t = monotonic_source_time_ns(e.last_source_time_ns);
+    const dds_return_t rc = dds_write_ts(e.writer, &wire, t);
+    if (rc < 0) {
+      throw std::runtime_error("Cyclone DDS: publish on " + std::string(topic_name(topic_of<T>)) +
+                               " failed (" + rc_text(rc) + ")");
+    }
+  }
+
+  // Deletes the participant and everything in it (waiting for running listeners) before the
+  // queues go away, then lets go of the domain.
+  void destroy() noexcept {
+    if (participant_ > 0) dds_delete(participant_);
+    participant_ = 0;
+    Domains::release(options().domain_id);
+  }
+
+  dds_entity_t participant_ = 0;
+  std::array<Endpoint, kTopicCount> endpoints_;
+};
+
+}  // namespace
+
+std::unique_ptr<Bus> make_cyclone_bus(const BusOptions& options) {
+  return std::make_unique<CycloneBus>(options);
+}
+
+}  // namespace farm::transport::detail

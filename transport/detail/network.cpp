@@ -1,0 +1,112 @@
+#include "transport/detail/network.h"
+
+#include <arpa/inet.h>
+#include <netdb.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+
+#include <stdexcept>
+
+namespace farm::transport::detail {
+namespace {
+
+// RTPS well-known ports (DDSI-RTPS 9.6.1.1): PB + DG d + d1 + PG i, with PB 7400, DG 250,
+// PG 2; user unicast (d3 = 11) is the highest a participant binds.
+constexpr long kPortBase = 7400;
+constexpr long kDomainGain = 250;
+constexpr long kUserUnicastOffset = 11;
+constexpr long kParticipantGain = 2;
+
+std::string resolve_ipv4(const std::string& host) {
+  addrinfo hints{};
+  hints.ai_family = AF_INET;
+  hints.ai_socktype = SOCK_DGRAM;
+  addrinfo* found = nullptr;
+  const int rc = ::getaddrinfo(host.c_str(), nullptr, &hints, &found);
+  if (rc != 0 || found == nullptr) {
+    throw std::invalid_argument("DDS peer '" + host +
+                                "' does not resolve to an IPv4 address: " + ::gai_strerror(rc));
+  }
+  char text[INET_ADDRSTRLEN] = {};
+  const auto* in = reinterpret_cast<const sockaddr_in*>(found->ai_addr);
+  const bool ok = ::inet_ntop(AF_INET, &in->sin_addr, text, sizeof text) != nullptr;
+  ::freeaddrinfo(found);
+  if (!ok) throw std::invalid_argument("DDS peer '" + host + "': address conversion failed");
+  return text;
+}
+
+}  // namespace
+
+void validate_options(const BusOptions& o) {
+  if (o.domain_id < 0 || o.domain_id > kMaxDomainId) {
+    throw std::invalid_argument("DDS domain id " + std::to_string(o.domain_id) + " is outside 0.." +
+                                std::to_string(kMaxDomainId));
+  }
+  if (o.participants_per_host < 1 || o.participants_per_host > kMaxParticipantsPerHost) {
+    throw std::invalid_argument("participants_per_host " + std::to_string(o.participants_per_host) +
+                                " is outside 1.." + std::to_string(kMaxParticipantsPerHost));
+  }
+  const long highest_port = kPortBase + kDomainGain * o.domain_id + kUserUnicastOffset +
+                            kParticipantGain * (o.participants_per_host - 1);
+  if (highest_port > 65535) {
+    throw std::invalid_argument(
+        "DDS domain " + std::to_string(o.domain_id) + " with " +
+        std::to_string(o.participants_per_host) + " participants per host needs UDP port " +
+        std::to_string(highest_port) + " (> 65535): use a lower domain id or fewer participants");
+  }
+  if (o.participant_name.size() > kMaxStringBytes ||
+      o.participant_name.find('\0') != std::string::npos) {
+    throw std::invalid_argument("participant name '" + o.participant_name +
+                                "' is longer than 64 bytes or holds a NUL");
+  }
+  if (o.network == Network::kPeers && o.peers.empty()) {
+    throw std::invalid_argument("network 'peers' needs at least one peer");
+  }
+}
+
+std::vector<std::string> resolved_peers(const BusOptions& o) {
+  switch (o.network) {
+    case Network::kLoopback:
+      return {"127.0.0.1"};
+    case Network::kPeers: {
+      std::vector<std::string> out;
+      for (const auto& p : o.peers) out.push_back(resolve_ipv4(p));
+      return out;
+    }
+    case Network::kMulticast:
+      return {};
+  }
+  return {};
+}
+
+std::string cyclone_config_xml(const BusOptions& o) {
+  std::string general;
+  std::string discovery;
+  const std::string max_index = std::to_string(o.participants_per_host - 1);
+  auto peers_xml = [&] {
+    std::string s = "<Peers>";
+    for (const auto& p : resolved_peers(o)) s += "<Peer address=\"" + p + "\"/>";
+    return s + "</Peers>";
+  };
+  switch (o.network) {
+    case Network::kLoopback:
+      general =
+          "<Interfaces><NetworkInterface address=\"127.0.0.1\"/></Interfaces>"
+          "<AllowMulticast>false</AllowMulticast>";
+      discovery = "<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>" + max_index +
+                  "</MaxAutoParticipantIndex>" + peers_xml();
+      break;
+    case Network::kPeers:
+      general = "<AllowMulticast>false</AllowMulticast>";
+      discovery = "<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>" + max_index +
+                  "</MaxAutoParticipantIndex>" + peers_xml();
+      break;
+    case Network::kMulticast:
+      general = "<AllowMulticast>true</AllowMulticast>";
+      break;
+  }
+  return "<CycloneDDS><Domain Id=\"any\"><General>" + general + "</General><Discovery>" +
+         discovery + "</Discovery></Domain></CycloneDDS>";
+}
+
+}  // namespace farm::transport::detail

@@ -1,0 +1,95 @@
+#include "transport/detail/queued_bus.h"
+
+#include <stdexcept>
+#include <string>
+
+namespace farm::transport::detail {
+
+std::int64_t monotonic_source_time_ns(std::int64_t& last) {
+  constexpr std::int64_t kMinStepNs = 1000;
+  const std::int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                               std::chrono::system_clock::now().time_since_epoch())
+                               .count();
+  last = std::max(now, last + kMinStepNs);
+  return last;
+}
+
+void validate_string(const std::string& value, const char* field) {
+  if (value.size() > kMaxStringBytes) {
+    throw std::invalid_argument(std::string(field) + ": " + std::to_string(value.size()) +
+                                " bytes, the wire allows at most " +
+                                std::to_string(kMaxStringBytes) + " (string<64> in farm.idl)");
+  }
+  if (value.find('\0') != std::string::npos) {
+    throw std::invalid_argument(std::string(field) + ": contains a NUL byte");
+  }
+}
+
+QueuedBus::QueuedBus(BusOptions options) : options_(std::move(options)) {}
+
+void QueuedBus::subscribe(Topic topic) {
+  if (has_reader(topic)) return;
+  std::lock_guard lock(endpoint_mutex_);
+  if (has_reader(topic)) return;
+  create_reader(topic);
+  reader_[topic_index(topic)].store(true);
+}
+
+void QueuedBus::advertise(Topic topic) {
+  ensure_writer(topic);
+}
+
+void QueuedBus::ensure_writer(Topic topic) {
+  if (has_writer(topic)) return;
+  std::lock_guard lock(endpoint_mutex_);
+  if (has_writer(topic)) return;
+  create_writer(topic);
+  writer_[topic_index(topic)].store(true);
+}
+
+void QueuedBus::publish(const Announce& sample) {
+  validate_string(sample.vendor, "Announce.vendor");
+  validate_string(sample.run_id, "Announce.run_id");
+  publish_ref(sample);
+}
+
+void QueuedBus::publish(const Start& sample) {
+  validate_string(sample.run_id, "Start.run_id");
+  publish_ref(sample);
+}
+
+void QueuedBus::publish(const Stop& sample) {
+  validate_string(sample.run_id, "Stop.run_id");
+  validate_string(sample.reason, "Stop.reason");
+  publish_ref(sample);
+}
+
+WaitResult QueuedBus::wait(std::chrono::nanoseconds timeout) {
+  using Clock = std::chrono::steady_clock;
+  // Longer than any run; keeps now + timeout clear of overflow in the library's clock conversion.
+  constexpr std::chrono::nanoseconds kForever = std::chrono::hours(24 * 365);
+  const auto bounded = std::clamp(timeout, std::chrono::nanoseconds::zero(), kForever);
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(bounded);
+  std::unique_lock lock(mutex_);
+  const bool woke = cv_.wait_until(lock, deadline, [this] { return interrupted_ || pending_ > 0; });
+  if (interrupted_) {
+    interrupted_ = false;
+    return WaitResult::kInterrupted;
+  }
+  return woke ? WaitResult::kData : WaitResult::kTimeout;
+}
+
+void QueuedBus::interrupt() {
+  {
+    std::lock_guard lock(mutex_);
+    interrupted_ = true;
+  }
+  cv_.notify_all();
+}
+
+void QueuedBus::throw_not_subscribed(Topic topic) {
+  throw std::logic_error("take on " + std::string(topic_name(topic)) +
+                         ": the bus did not subscribe to it");
+}
+
+}  // namespace farm::transport::detail

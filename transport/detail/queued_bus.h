@@ -1,0 +1,161 @@
+#pragma once
+// QueuedBus: what the three adapters share. It owns the per-topic queues that take() empties and
+// the condition variable that wait() sleeps on, validates samples before they are published,
+// and creates each reader and writer once. An adapter supplies the endpoints and the write, and
+// calls deliver_batch() or deliver_one() from its receive path (any thread) with the samples it
+// took from the middleware. The DDS adapters take inside the vendor's data-available listener, so
+// samples leave the middleware's cache as they arrive and reach the queue in arrival order.
+#include <algorithm>
+#include <array>
+#include <atomic>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <mutex>
+#include <tuple>
+#include <variant>
+#include <vector>
+
+#include "transport/bus.h"
+
+namespace farm::transport::detail {
+
+// A pointer to one sample of any topic (what an adapter's write() gets).
+using SampleRef = std::variant<const TurbineMeasurement*, const TurbineCommand*,
+                               const TurbineStatus*, const FarmReference*, const PlantTruth*,
+                               const Announce*, const Start*, const Stop*>;
+
+// A received sample with its writer's source timestamp (ns since the epoch).
+template <class T>
+struct Stamped {
+  std::int64_t source_time_ns = 0;
+  T sample;
+};
+
+// The middleware hands a batch out grouped by instance, not in publish order. Within one batch,
+// a stable sort by source timestamp restores each writer's publish order: the DDS adapters stamp
+// every write with a strictly increasing time per writer (monotonic_source_time_ns).
+template <class T>
+std::vector<T> in_source_order(std::vector<Stamped<T>>& batch) {
+  std::stable_sort(batch.begin(), batch.end(), [](const Stamped<T>& a, const Stamped<T>& b) {
+    return a.source_time_ns < b.source_time_ns;
+  });
+  std::vector<T> out;
+  out.reserve(batch.size());
+  for (auto& s : batch) out.push_back(std::move(s.sample));
+  return out;
+}
+
+// The wall-clock time to stamp a write with, strictly after `last` (updated) by at least 1 us:
+// RTPS carries timestamps in 2^-32 s fractions, and a clock that steps back must not reorder a
+// writer's samples.
+std::int64_t monotonic_source_time_ns(std::int64_t& last);
+
+inline std::size_t topic_index(Topic topic) {
+  return static_cast<std::size_t>(topic);
+}
+
+// Throws std::invalid_argument if a string field is longer than kMaxStringBytes or holds a NUL.
+void validate_string(const std::string& value, const char* field);
+
+class QueuedBus : public Bus {
+ public:
+  explicit QueuedBus(BusOptions options);
+
+  const BusOptions& options() const final { return options_; }
+
+  void subscribe(Topic topic) final;
+  void advertise(Topic topic) final;
+
+  void publish(const TurbineMeasurement& sample) final { publish_ref(sample); }
+  void publish(const TurbineCommand& sample) final { publish_ref(sample); }
+  void publish(const TurbineStatus& sample) final { publish_ref(sample); }
+  void publish(const FarmReference& sample) final { publish_ref(sample); }
+  void publish(const PlantTruth& sample) final { publish_ref(sample); }
+  void publish(const Announce& sample) final;
+  void publish(const Start& sample) final;
+  void publish(const Stop& sample) final;
+
+  std::size_t take_into(std::vector<TurbineMeasurement>& out) final { return take_queue(out); }
+  std::size_t take_into(std::vector<TurbineCommand>& out) final { return take_queue(out); }
+  std::size_t take_into(std::vector<TurbineStatus>& out) final { return take_queue(out); }
+  std::size_t take_into(std::vector<FarmReference>& out) final { return take_queue(out); }
+  std::size_t take_into(std::vector<PlantTruth>& out) final { return take_queue(out); }
+  std::size_t take_into(std::vector<Announce>& out) final { return take_queue(out); }
+  std::size_t take_into(std::vector<Start>& out) final { return take_queue(out); }
+  std::size_t take_into(std::vector<Stop>& out) final { return take_queue(out); }
+
+  WaitResult wait(std::chrono::nanoseconds timeout) final;
+  void interrupt() final;
+
+ protected:
+  // Called once per topic, under the endpoint mutex, before any write() for it.
+  virtual void create_reader(Topic topic) = 0;
+  virtual void create_writer(Topic topic) = 0;
+  // Called after create_writer(topic) for the sample's topic, with a validated sample.
+  virtual void write(SampleRef sample) = 0;
+
+  bool has_reader(Topic topic) const { return reader_[topic_index(topic)].load(); }
+  bool has_writer(Topic topic) const { return writer_[topic_index(topic)].load(); }
+
+  // Appends a batch (already in order) to the topic's queue and wakes wait(). Any thread.
+  template <class T>
+  void deliver_batch(std::vector<T>&& batch) {
+    if (batch.empty()) return;
+    {
+      std::lock_guard lock(mutex_);
+      auto& q = std::get<std::deque<T>>(queues_);
+      for (auto& s : batch) q.push_back(std::move(s));
+      pending_ += batch.size();
+    }
+    cv_.notify_all();
+  }
+  template <class T>
+  void deliver_one(const T& sample) {
+    {
+      std::lock_guard lock(mutex_);
+      std::get<std::deque<T>>(queues_).push_back(sample);
+      ++pending_;
+    }
+    cv_.notify_all();
+  }
+
+ private:
+  template <class T>
+  void publish_ref(const T& sample) {
+    ensure_writer(topic_of<T>);
+    write(SampleRef{&sample});
+  }
+  void ensure_writer(Topic topic);
+
+  template <class T>
+  std::size_t take_queue(std::vector<T>& out) {
+    if (!has_reader(topic_of<T>)) throw_not_subscribed(topic_of<T>);
+    std::lock_guard lock(mutex_);
+    auto& q = std::get<std::deque<T>>(queues_);
+    const std::size_t n = q.size();
+    out.reserve(out.size() + n);
+    for (auto& s : q) out.push_back(std::move(s));
+    q.clear();
+    pending_ -= n;
+    return n;
+  }
+  [[noreturn]] static void throw_not_subscribed(Topic topic);
+
+  const BusOptions options_;
+
+  std::mutex endpoint_mutex_;  // serialises create_reader/create_writer
+  std::array<std::atomic<bool>, kTopicCount> reader_{};
+  std::array<std::atomic<bool>, kTopicCount> writer_{};
+
+  std::mutex mutex_;  // guards the queues, pending_, interrupted_
+  std::condition_variable cv_;
+  std::tuple<std::deque<TurbineMeasurement>, std::deque<TurbineCommand>, std::deque<TurbineStatus>,
+             std::deque<FarmReference>, std::deque<PlantTruth>, std::deque<Announce>,
+             std::deque<Start>, std::deque<Stop>>
+      queues_;
+  std::size_t pending_ = 0;
+  bool interrupted_ = false;
+};
+
+}  // namespace farm::transport::detail

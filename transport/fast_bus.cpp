@@ -1,0 +1,444 @@
+// The Fast DDS 2.9 adapter (DCPS C++ API, types from fastddsgen: ::farm::<Struct>).
+//
+// One DomainParticipant per bus, configured in code from BusOptions (network.h): no XML profile
+// and no environment variable changes what a run does (the QoS objects are built from the
+// library's constants, which the XML default profile does not touch). Readers take inside
+// on_data_available (the listener runs on Fast's receive threads; it only converts and queues),
+// which also saves a thread hand-off per hop (shared/notes/latency.md).
+#include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+#include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/publisher/DataWriter.hpp>
+#include <fastdds/dds/publisher/Publisher.hpp>
+#include <fastdds/dds/subscriber/DataReader.hpp>
+#include <fastdds/dds/subscriber/DataReaderListener.hpp>
+#include <fastdds/dds/subscriber/SampleInfo.hpp>
+#include <fastdds/dds/subscriber/Subscriber.hpp>
+#include <fastdds/dds/topic/Topic.hpp>
+#include <fastdds/dds/topic/TypeSupport.hpp>
+
+#include <array>
+#include <memory>
+#include <mutex>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "fast/farmPubSubTypes.h"
+#include "transport/detail/adapters.h"
+#include "transport/detail/network.h"
+#include "transport/detail/qos.h"
+#include "transport/detail/queued_bus.h"
+
+namespace farm::transport::detail {
+namespace {
+
+namespace dds = eprosima::fastdds::dds;
+using eprosima::fastrtps::rtps::IPLocator;
+using eprosima::fastrtps::rtps::Locator_t;
+using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
+
+// ---- plain <-> generated ----------------------------------------------------------------------
+
+template <class T>
+struct Wire;
+template <>
+struct Wire<TurbineMeasurement> {
+  using Type = ::farm::TurbineMeasurement;
+  using Support = ::farm::TurbineMeasurementPubSubType;
+};
+template <>
+struct Wire<TurbineCommand> {
+  using Type = ::farm::TurbineCommand;
+  using Support = ::farm::TurbineCommandPubSubType;
+};
+template <>
+struct Wire<TurbineStatus> {
+  using Type = ::farm::TurbineStatus;
+  using Support = ::farm::TurbineStatusPubSubType;
+};
+template <>
+struct Wire<FarmReference> {
+  using Type = ::farm::FarmReference;
+  using Support = ::farm::FarmReferencePubSubType;
+};
+template <>
+struct Wire<PlantTruth> {
+  using Type = ::farm::PlantTruth;
+  using Support = ::farm::PlantTruthPubSubType;
+};
+template <>
+struct Wire<Announce> {
+  using Type = ::farm::Announce;
+  using Support = ::farm::AnnouncePubSubType;
+};
+template <>
+struct Wire<Start> {
+  using Type = ::farm::Start;
+  using Support = ::farm::StartPubSubType;
+};
+template <>
+struct Wire<Stop> {
+  using Type = ::farm::Stop;
+  using Support = ::farm::StopPubSubType;
+};
+
+// Strings were validated (<= 64 bytes, no NUL), so fixed_string<64> holds them whole.
+void to_wire(const TurbineMeasurement& s, ::farm::TurbineMeasurement& w) {
+  w.turbine_id(s.turbine_id);
+  w.step(s.step);
+  w.rotor_speed_rad_s(s.rotor_speed_rad_s);
+  w.generator_speed_rad_s(s.generator_speed_rad_s);
+  w.generator_torque_n_m(s.generator_torque_n_m);
+  w.pitch_rad(s.pitch_rad);
+  w.electrical_power_w(s.electrical_power_w);
+}
+void from_wire(const ::farm::TurbineMeasurement& w, TurbineMeasurement& s) {
+  s.turbine_id = w.turbine_id();
+  s.step = w.step();
+  s.rotor_speed_rad_s = w.rotor_speed_rad_s();
+  s.generator_speed_rad_s = w.generator_speed_rad_s();
+  s.generator_torque_n_m = w.generator_torque_n_m();
+  s.pitch_rad = w.pitch_rad();
+  s.electrical_power_w = w.electrical_power_w();
+}
+
+void to_wire(const TurbineCommand& s, ::farm::TurbineCommand& w) {
+  w.turbine_id(s.turbine_id);
+  w.step(s.step);
+  w.pitch_command_rad(s.pitch_command_rad);
+  w.torque_command_n_m(s.torque_command_n_m);
+}
+void from_wire(const ::farm::TurbineCommand& w, TurbineCommand& s) {
+  s.turbine_id = w.turbine_id();
+  s.step = w.step();
+  s.pitch_command_rad = w.pitch_command_rad();
+  s.torque_command_n_m = w.torque_command_n_m();
+}
+
+void to_wire(const TurbineStatus& s, ::farm::TurbineStatus& w) {
+  w.turbine_id(s.turbine_id);
+  w.step(s.step);
+  w.power_reference_w(s.power_reference_w);
+  w.demanded_power_w(s.demanded_power_w);
+  w.u_w(s.u_w);
+  w.power_w(s.power_w);
+  w.thrust_estimate_n(s.thrust_estimate_n);
+  w.wind_estimate_m_s(s.wind_estimate_m_s);
+  w.thrust_limit_n(s.thrust_limit_n);
+  w.mode(s.mode);
+  w.greedy(s.greedy);
+  w.available_power_w(s.available_power_w);
+}
+void from_wire(const ::farm::TurbineStatus& w, TurbineStatus& s) {
+  s.turbine_id = w.turbine_id();
+  s.step = w.step();
+  s.power_reference_w = w.power_reference_w();
+  s.demanded_power_w = w.demanded_power_w();
+  s.u_w = w.u_w();
+  s.power_w = w.power_w();
+  s.thrust_estimate_n = w.thrust_estimate_n();
+  s.wind_estimate_m_s = w.wind_estimate_m_s();
+  s.thrust_limit_n = w.thrust_limit_n();
+  s.mode = w.mode();
+  s.greedy = w.greedy();
+  s.available_power_w = w.available_power_w();
+}
+
+void to_wire(const FarmReference& s, ::farm::FarmReference& w) {
+  w.turbine_id(s.turbine_id);
+  w.step(s.step);
+  w.effective_step(s.effective_step);
+  w.power_reference_w(s.power_reference_w);
+  w.thrust_limit_n(s.thrust_limit_n);
+}
+void from_wire(const ::farm::FarmReference& w, FarmReference& s) {
+  s.turbine_id = w.turbine_id();
+  s.step = w.step();
+  s.effective_step = w.effective_step();
+  s.power_reference_w = w.power_reference_w();
+  s.thrust_limit_n = w.thrust_limit_n();
+}
+
+void to_wire(const PlantTruth& s, ::farm::PlantTruth& w) {
+  w.turbine_id(s.turbine_id);
+  w.step(s.step);
+  w.wind_m_s(s.wind_m_s);
+  w.thrust_n(s.thrust_n);
+  w.tower_base_moment_n_m(s.tower_base_moment_n_m);
+}
+void from_wire(const ::farm::PlantTruth& w, PlantTruth& s) {
+  s.turbine_id = w.turbine_id();
+  s.step = w.step();
+  s.wind_m_s = w.wind_m_s();
+  s.thrust_n = w.thrust_n();
+  s.tower_base_moment_n_m = w.tower_base_moment_n_m();
+}
+
+void to_wire(const Announce& s, ::farm::Announce& w) {
+  w.role(static_cast<std::uint8_t>(s.role));
+  w.turbine_id(s.turbine_id);
+  w.step(s.step);
+  w.state(static_cast<std::uint8_t>(s.state));
+  w.protocol_version(s.protocol_version);
+  w.vendor(s.vendor);
+  w.pid(s.pid);
+  w.run_id(s.run_id);
+}
+void from_wire(const ::farm::Announce& w, Announce& s) {
+  s.role = static_cast<Role>(w.role());
+  s.turbine_id = w.turbine_id();
+  s.step = w.step();
+  s.state = static_cast<ParticipantState>(w.state());
+  s.protocol_version = w.protocol_version();
+  s.vendor = w.vendor().to_string();
+  s.pid = w.pid();
+  s.run_id = w.run_id().to_string();
+}
+
+void to_wire(const Start& s, ::farm::Start& w) {
+  w.run_id(s.run_id);
+  w.step(s.step);
+  w.n_steps(s.n_steps);
+  w.n_turbines(s.n_turbines);
+  w.dt_ns(s.dt_ns);
+}
+void from_wire(const ::farm::Start& w, Start& s) {
+  s.run_id = w.run_id().to_string();
+  s.step = w.step();
+  s.n_steps = w.n_steps();
+  s.n_turbines = w.n_turbines();
+  s.dt_ns = w.dt_ns();
+}
+
+void to_wire(const Stop& s, ::farm::Stop& w) {
+  w.run_id(s.run_id);
+  w.step(s.step);
+  w.reason_code(static_cast<std::uint8_t>(s.reason_code));
+  w.reason(s.reason);
+}
+void from_wire(const ::farm::Stop& w, Stop& s) {
+  s.run_id = w.run_id().to_string();
+  s.step = w.step();
+  s.reason_code = static_cast<StopReason>(w.reason_code());
+  s.reason = w.reason().to_string();
+}
+
+// ---- QoS and participant ----------------------------------------------------------------------
+
+void set_limits(dds::ResourceLimitsQosPolicy& r, const TopicQos& q) {
+  r.max_samples = kMaxSamples;
+  r.max_instances = kMaxInstances;
+  r.max_samples_per_instance = q.max_samples_per_instance;
+}
+
+dds::DataWriterQos writer_qos(Topic topic) {
+  const TopicQos q = topic_qos(topic);
+  dds::DataWriterQos w = dds::DATAWRITER_QOS_DEFAULT;
+  w.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
+  w.reliability().max_blocking_time =
+      eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(kMaxBlocking.count()), 0);
+  w.durability().kind =
+      q.transient_local ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
+  w.history().kind = q.writer_keep_all ? dds::KEEP_ALL_HISTORY_QOS : dds::KEEP_LAST_HISTORY_QOS;
+  w.history().depth = q.writer_depth;
+  set_limits(w.resource_limits(), q);
+  w.destination_order().kind = dds::BY_RECEPTION_TIMESTAMP_DESTINATIONORDER_QOS;
+  w.writer_data_lifecycle().autodispose_unregistered_instances = false;
+  w.representation().m_value = {dds::XCDR_DATA_REPRESENTATION};
+  return w;
+}
+
+dds::DataReaderQos reader_qos(Topic topic) {
+  const TopicQos q = topic_qos(topic);
+  dds::DataReaderQos r = dds::DATAREADER_QOS_DEFAULT;
+  r.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
+  r.durability().kind =
+      q.transient_local ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
+  r.history().kind = q.reader_keep_all ? dds::KEEP_ALL_HISTORY_QOS : dds::KEEP_LAST_HISTORY_QOS;
+  r.history().depth = 1;
+  set_limits(r.resource_limits(), q);
+  r.destination_order().kind = dds::BY_RECEPTION_TIMESTAMP_DESTINATIONORDER_QOS;
+  r.type_consistency().representation.m_value = {dds::XCDR_DATA_REPRESENTATION};
+  return r;
+}
+
+dds::DomainParticipantQos participant_qos(const BusOptions& o) {
+  // A copy of the constant, not get_default_participant_qos(): an XML profile found through
+  // FASTRTPS_DEFAULT_PROFILES_FILE or the working directory must not change a run.
+  dds::DomainParticipantQos pq = dds::PARTICIPANT_QOS_DEFAULT;
+  pq.name(o.participant_name);
+  pq.transport().use_builtin_transports = false;  // no shared memory: UDPv4 only
+  auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
+  if (o.network == Network::kLoopback) udp->interfaceWhiteList.emplace_back("127.0.0.1");
+  if (o.network != Network::kMulticast) {
+    udp->maxInitialPeersRange = static_cast<std::uint32_t>(o.participants_per_host);
+    for (const auto& peer : resolved_peers(o)) {
+      Locator_t locator;
+      IPLocator::setIPv4(locator, peer);
+      pq.wire_protocol().builtin.initialPeersList.push_back(locator);
+    }
+  }
+  pq.transport().user_transports.push_back(udp);
+  return pq;
+}
+
+std::string rc_text(const ReturnCode_t& rc) {
+  return "return code " + std::to_string(rc());
+}
+
+// ---- the bus ----------------------------------------------------------------------------------
+
+class FastBus final : public QueuedBus {
+ public:
+  explicit FastBus(const BusOptions& options) : QueuedBus(options) {
+    auto* factory = dds::DomainParticipantFactory::get_instance();
+    participant_ = factory->create_participant(options.domain_id, participant_qos(options));
+    if (participant_ == nullptr) {
+      throw std::runtime_error("Fast DDS: cannot create a participant in domain " +
+                               std::to_string(options.domain_id));
+    }
+    try {
+      publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
+      subscriber_ = participant_->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
+      if (publisher_ == nullptr || subscriber_ == nullptr) {
+        throw std::runtime_error("Fast DDS: cannot create a publisher or subscriber");
+      }
+      make_topic<TurbineMeasurement>();
+      make_topic<TurbineCommand>();
+      make_topic<TurbineStatus>();
+      make_topic<FarmReference>();
+      make_topic<PlantTruth>();
+      make_topic<Announce>();
+      make_topic<Start>();
+      make_topic<Stop>();
+    } catch (...) {
+      destroy();
+      throw;
+    }
+  }
+  ~FastBus() override { destroy(); }
+
+  std::size_t matched_readers(Topic topic) const override {
+    if (!has_writer(topic)) return 0;
+    dds::PublicationMatchedStatus st;
+    endpoints_[topic_index(topic)].writer->get_publication_matched_status(st);
+    return static_cast<std::size_t>(st.current_count);
+  }
+  std::size_t matched_writers(Topic topic) const override {
+    if (!has_reader(topic)) return 0;
+    dds::SubscriptionMatchedStatus st;
+    endpoints_[topic_index(topic)].reader->get_subscription_matched_status(st);
+    return static_cast<std::size_t>(st.current_count);
+  }
+
+ protected:
+  void create_reader(Topic topic) override {
+    auto& e = endpoints_[topic_index(topic)];
+    e.reader = subscriber_->create_datareader(e.topic, reader_qos(topic), e.listener.get(),
+                                              dds::StatusMask::data_available());
+    if (e.reader == nullptr) {
+      throw std::runtime_error("Fast DDS: cannot create the reader of " +
+                               std::string(topic_name(topic)));
+    }
+  }
+  void create_writer(Topic topic) override {
+    auto& e = endpoints_[topic_index(topic)];
+    e.writer = publisher_->create_datawriter(e.topic, writer_qos(topic));
+    if (e.writer == nullptr) {
+      throw std::runtime_error("Fast DDS: cannot create the writer of " +
+                               std::string(topic_name(topic)));
+    }
+  }
+  void write(SampleRef sample) override {
+    std::visit([this](const auto* s) { write_one(*s); }, sample);
+  }
+
+ private:
+  // Takes every sample as it arrives (Fast's receive or the writer's thread) into the queue.
+  template <class T>
+  class Listener final : public dds::DataReaderListener {
+   public:
+    explicit Listener(FastBus& bus) : bus_(bus) {}
+    void on_data_available(dds::DataReader* reader) override {
+      typename Wire<T>::Type wire;
+      dds::SampleInfo info;
+      std::vector<Stamped<T>> batch;
+      while (reader->take_next_sample(&wire, &info) == ReturnCode_t::RETCODE_OK) {
+        if (!info.valid_data) continue;  // instance-state changes are never a signal
+        Stamped<T> s;
+        s.source_time_ns = info.source_timestamp.to_ns();
+        from_wire(wire, s.sample);
+        batch.push_back(std::move(s));
+      }
+      bus_.deliver_batch(in_source_order(batch));
+    }
+
+   private:
+    FastBus& bus_;
+  };
+
+  struct Endpoint {
+    dds::TypeSupport type;
+    dds::Topic* topic = nullptr;
+    dds::DataReader* reader = nullptr;
+    dds::DataWriter* writer = nullptr;
+    std::unique_ptr<dds::DataReaderListener> listener;
+    std::mutex write_mutex;  // one write at a time per writer: source times follow the order
+    std::int64_t last_source_time_ns = 0;
+  };
+
+  template <class T>
+  void make_topic() {
+    auto& e = endpoints_[topic_index(topic_of<T>)];
+    e.type = dds::TypeSupport(new typename Wire<T>::Support());
+    if (e.type.register_type(participant_) != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("Fast DDS: cannot register type " + e.type.get_type_name());
+    }
+    e.topic = participant_->create_topic(std::string(topic_name(topic_of<T>)),
+                                         e.type.get_type_name(), dds::TOPIC_QOS_DEFAULT);
+    if (e.topic == nullptr) {
+      throw std::runtime_error("Fast DDS: cannot create topic " +
+                               std::string(topic_name(topic_of<T>)));
+    }
+    e.listener = std::make_unique<Listener<T>>(*this);
+  }
+
+  template <class T>
+  void write_one(const T& sample) {
+    auto& e = endpoints_[topic_index(topic_of<T>)];
+    typename Wire<T>::Type wire;
+    to_wire(sample, wire);
+    std::lock_guard lock(e.write_mutex);
+    const std::int64_t t = monotonic_source_time_ns(e.last_source_time_ns);
+    const eprosima::fastrtps::Time_t stamp(static_cast<std::int32_t>(t / 1000000000),
+                                           static_cast<std::uint32_t>(t % 1000000000));
+    const auto rc = e.writer->write_w_timestamp(&wire, dds::HANDLE_NIL, stamp);
+    if (rc != ReturnCode_t::RETCODE_OK) {
+      throw std::runtime_error("Fast DDS: publish on " + std::string(topic_name(topic_of<T>)) +
+                               " failed (" + rc_text(rc) + ")");
+    }
+  }
+
+  // Deletes every entity (waiting for running listeners) before the queues go away.
+  void destroy() noexcept {
+    if (participant_ == nullptr) return;
+    participant_->delete_contained_entities();
+    dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+    participant_ = nullptr;
+  }
+
+  dds::DomainParticipant* participant_ = nullptr;
+  dds::Publisher* publisher_ = nullptr;
+  dds::Subscriber* subscriber_ = nullptr;
+  std::array<Endpoint, kTopicCount> endpoints_;
+};
+
+}  // namespace
+
+std::unique_ptr<Bus> make_fast_bus(const BusOptions& options) {
+  return std::make_unique<FastBus>(options);
+}
+
+}  // namespace farm::transport::detail

@@ -1,0 +1,241 @@
+// One bus at a time, for every adapter: waiting, interrupting, string bounds, subscriptions,
+// matching with its own endpoints, and a writer with no reader. Also the options and factory.
+#include <gtest/gtest.h>
+
+#include <stdexcept>
+#include <string>
+#include <thread>
+
+#include "transport/bus.h"
+#include "transport_test_support.h"
+
+namespace farm::transport::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+class TransportBasics : public ::testing::TestWithParam<Vendor> {
+ protected:
+  std::unique_ptr<Bus> make(const std::string& name = "basics") {
+    return make_bus(options(GetParam(), lease_.id(), name));
+  }
+  DomainLease lease_ = lease_domain();
+};
+
+TEST_P(TransportBasics, WaitTimesOutCleanlyWhenNothingArrives) {
+  auto bus = make();
+  bus->subscribe<TurbineCommand>();
+  EXPECT_EQ(bus->wait(0ns), WaitResult::kTimeout);
+  EXPECT_EQ(bus->wait(-5s), WaitResult::kTimeout);
+  EXPECT_EQ(bus->wait(50ms), WaitResult::kTimeout);
+  EXPECT_TRUE(bus->take<TurbineCommand>().empty());
+}
+
+TEST_P(TransportBasics, WaitWithoutAnySubscriptionTimesOut) {
+  auto bus = make();
+  bus->publish(command(1));  // not subscribed: nothing is queued
+  EXPECT_EQ(bus->wait(20ms), WaitResult::kTimeout);
+}
+
+TEST_P(TransportBasics, OwnSamplesAreDeliveredAndWaitReportsThem) {
+  auto bus = make();
+  bus->subscribe<TurbineCommand>();
+  bus->advertise<TurbineCommand>();
+  ASSERT_TRUE(eventually([&] { return bus->matched_readers(Topic::kTurbineCommand) == 1; }));
+  bus->publish(command(7));
+  EXPECT_EQ(bus->wait(kGenerous), WaitResult::kData);
+  Received r = subscribe(*bus, {Topic::kTurbineCommand});
+  ASSERT_TRUE(receive_until(*bus, r, [&] { return r.commands.size() == 1; }));
+  expect_same(r.commands[0], command(7));
+  EXPECT_EQ(bus->wait(0ns), WaitResult::kTimeout) << "taking emptied the queue";
+}
+
+TEST_P(TransportBasics, WaitWakesWhenAnotherThreadPublishes) {
+  auto bus = make();
+  bus->subscribe<PlantTruth>();
+  bus->advertise<PlantTruth>();
+  ASSERT_TRUE(eventually([&] { return bus->matched_writers(Topic::kPlantTruth) == 1; }));
+  std::thread publisher([&] { bus->publish(truth(3)); });
+  const WaitResult result = bus->wait(kGenerous);
+  publisher.join();
+  EXPECT_EQ(result, WaitResult::kData);
+}
+
+TEST_P(TransportBasics, InterruptEndsOneWait) {
+  auto bus = make();
+  bus->subscribe<Stop>();
+  std::thread interrupter([&] { bus->interrupt(); });
+  const WaitResult result = bus->wait(kGenerous);
+  interrupter.join();
+  EXPECT_EQ(result, WaitResult::kInterrupted);
+  EXPECT_EQ(bus->wait(0ns), WaitResult::kTimeout) << "an interrupt ends one wait only";
+  bus->interrupt();
+  bus->interrupt();  // interrupts before a wait coalesce
+  EXPECT_EQ(bus->wait(kGenerous), WaitResult::kInterrupted);
+  EXPECT_EQ(bus->wait(0ns), WaitResult::kTimeout);
+}
+
+TEST_P(TransportBasics, StringBoundsAreEnforcedBeforeAnythingIsSent) {
+  auto bus = make();
+  Received r = subscribe(*bus, {Topic::kAnnounce, Topic::kStop, Topic::kStart});
+  Announce longest = announce(2);
+  longest.run_id = std::string(kMaxStringBytes, 'x');
+  bus->publish(longest);  // exactly at the bound: accepted
+
+  Announce too_long = announce(3);
+  too_long.vendor = std::string(kMaxStringBytes + 1, 'v');
+  EXPECT_THROW(bus->publish(too_long), std::invalid_argument);
+  Stop with_nul = stop(4);
+  with_nul.reason = std::string("a\0b", 3);
+  EXPECT_THROW(bus->publish(with_nul), std::invalid_argument);
+  Start long_run = start(5);
+  long_run.run_id += "+";
+  EXPECT_THROW(bus->publish(long_run), std::invalid_argument);
+
+  bus->publish(stop(6));
+  ASSERT_TRUE(receive_until(*bus, r, [&] { return r.announces.size() + r.stops.size() >= 2; }));
+  expect_same_sequence(r.announces, {longest});
+  expect_same_sequence(r.stops, {stop(6)});
+  EXPECT_TRUE(r.starts.empty());
+}
+
+TEST_P(TransportBasics, TakeFromATopicNotSubscribedThrows) {
+  auto bus = make();
+  bus->subscribe<TurbineStatus>();
+  EXPECT_NO_THROW(bus->take<TurbineStatus>());
+  EXPECT_THROW(bus->take<TurbineMeasurement>(), std::logic_error);
+  std::vector<Stop> stops;
+  EXPECT_THROW(bus->take_into(stops), std::logic_error);
+}
+
+TEST_P(TransportBasics, MatchedCountsFollowTheEndpoints) {
+  auto bus = make();
+  EXPECT_EQ(bus->matched_readers(Topic::kFarmReference), 0u);
+  EXPECT_EQ(bus->matched_writers(Topic::kFarmReference), 0u);
+  bus->subscribe<FarmReference>();
+  bus->subscribe<FarmReference>();  // idempotent
+  bus->advertise<FarmReference>();
+  bus->advertise<FarmReference>();
+  EXPECT_TRUE(eventually([&] {
+    return bus->matched_readers(Topic::kFarmReference) == 1 &&
+           bus->matched_writers(Topic::kFarmReference) == 1;
+  }));
+  EXPECT_EQ(bus->matched_readers(Topic::kTurbineCommand), 0u);
+}
+
+TEST_P(TransportBasics, AWriterWithoutReadersNeverBlocks) {
+  // More samples of one instance than the writer's KEEP_ALL limit (256): with nobody to
+  // acknowledge them they must be discarded, not block publish for 10 s and throw.
+  auto bus = make();
+  bus->advertise<TurbineMeasurement>();
+  for (int i = 0; i < 600; ++i) {
+    TurbineMeasurement m = measurement(1);
+    m.step = i;
+    ASSERT_NO_THROW(bus->publish(m)) << "sample " << i;
+  }
+}
+
+TEST_P(TransportBasics, OptionsAreKept) {
+  BusOptions o = options(GetParam(), lease_.id(), "kept");
+  auto bus = make_bus(o);
+  EXPECT_EQ(bus->options().vendor, GetParam());
+  EXPECT_EQ(bus->options().domain_id, lease_.id());
+  EXPECT_EQ(bus->options().participant_name, "kept");
+  EXPECT_EQ(bus->options().network, Network::kLoopback);
+}
+
+INSTANTIATE_TEST_SUITE_P(Vendors, TransportBasics,
+                         ::testing::Values(Vendor::kInProcess, Vendor::kFast, Vendor::kCyclone),
+                         [](const auto& info) { return std::string(to_string(info.param)); });
+
+// ---- options and factory ------------------------------------------------------------------------
+
+TEST(TransportOptions, NamesParseBothWays) {
+  for (Vendor v : {Vendor::kInProcess, Vendor::kFast, Vendor::kCyclone}) {
+    EXPECT_EQ(parse_vendor(to_string(v)), v);
+  }
+  for (Network n : {Network::kLoopback, Network::kPeers, Network::kMulticast}) {
+    EXPECT_EQ(parse_network(to_string(n)), n);
+  }
+  EXPECT_THROW(parse_vendor("opensplice"), std::invalid_argument);
+  EXPECT_THROW(parse_network("lo"), std::invalid_argument);
+  EXPECT_EQ(topic_name(Topic::kTurbineStatus), "farm/TurbineStatus");
+  EXPECT_TRUE(is_run_control(Topic::kStart));
+  EXPECT_FALSE(is_run_control(Topic::kTurbineCommand));
+}
+
+TEST(TransportOptions, BadOptionsAreRefusedForEveryVendor) {
+  for (Vendor v : {Vendor::kInProcess, Vendor::kFast, Vendor::kCyclone}) {
+    SCOPED_TRACE(std::string(to_string(v)));
+    BusOptions o = options(v, 0, "bad");
+    o.domain_id = kMaxDomainId + 1;
+    EXPECT_THROW(make_bus(o), std::invalid_argument);
+    o.domain_id = -1;
+    EXPECT_THROW(make_bus(o), std::invalid_argument);
+    o.domain_id = kMaxDomainId;
+    o.participants_per_host = kMaxParticipantsPerHost;  // ports past 65535 in domain 232
+    EXPECT_THROW(make_bus(o), std::invalid_argument);
+    o.participants_per_host = 0;
+    EXPECT_THROW(make_bus(o), std::invalid_argument);
+    o = options(v, 0, std::string(kMaxStringBytes + 1, 'n'));
+    EXPECT_THROW(make_bus(o), std::invalid_argument);
+    o = options(v, 0, "no peers");
+    o.network = Network::kPeers;
+    EXPECT_THROW(make_bus(o), std::invalid_argument);
+  }
+}
+
+TEST(TransportOptions, PeersNetworkBusesAreMade) {
+  DomainLease lease = lease_domain();
+  for (Vendor v : {Vendor::kFast, Vendor::kCyclone}) {
+    SCOPED_TRACE(std::string(to_string(v)));
+    BusOptions o = options(v, lease.id(), "peers");
+    o.network = Network::kPeers;
+    o.peers = {"127.0.0.1", "localhost"};
+    std::unique_ptr<Bus> bus;
+    ASSERT_NO_THROW(bus = make_bus(o));
+    bus->subscribe<Announce>();
+    bus->advertise<Announce>();
+  }
+}
+
+TEST(TransportOptions, TwoCycloneBusesInOneProcessShareTheDomainOnlyWithTheSameNetwork) {
+  DomainLease lease = lease_domain();
+  auto a = make_bus(options(Vendor::kCyclone, lease.id(), "a"));
+  auto b = make_bus(options(Vendor::kCyclone, lease.id(), "b"));
+  BusOptions other = options(Vendor::kCyclone, lease.id(), "c");
+  other.network = Network::kPeers;
+  other.peers = {"127.0.0.1"};
+  EXPECT_THROW(make_bus(other), std::invalid_argument);
+  a.reset();
+  b.reset();
+  // Every bus of the domain is gone, so the domain can be made again with another network.
+  EXPECT_NO_THROW(make_bus(other));
+}
+
+// ---- domain leases ----------------------------------------------------------------------------
+
+TEST(TransportDomainLease, AHeldIdIsNotHandedOutAgainUntilReleased) {
+  DomainLease held = lease_domain();
+  const int id = held.id();
+  EXPECT_GE(id, kTestDomainFirst);
+  EXPECT_LE(id, kTestDomainLast);
+  EXPECT_THROW(DomainLease::acquire(id, id), std::runtime_error);
+  DomainLease other = lease_domain();
+  EXPECT_NE(other.id(), id);
+  DomainLease moved = std::move(held);
+  EXPECT_EQ(moved.id(), id);
+  EXPECT_THROW(DomainLease::acquire(id, id), std::runtime_error);
+  moved = std::move(other);  // releases id
+  EXPECT_EQ(DomainLease::acquire(id, id).id(), id);
+}
+
+TEST(TransportDomainLease, RangesAreChecked) {
+  EXPECT_THROW(DomainLease::acquire(5, 4), std::invalid_argument);
+  EXPECT_THROW(DomainLease::acquire(-1, 3), std::invalid_argument);
+  EXPECT_THROW(DomainLease::acquire(200, kMaxDomainId + 1), std::invalid_argument);
+  EXPECT_LE(kRunDomainLast, kTestDomainFirst - 1);
+}
+
+}  // namespace
+}  // namespace farm::transport::testing

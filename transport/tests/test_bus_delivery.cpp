@@ -1,0 +1,222 @@
+// Two buses, one publishing and one subscribing, for every vendor pair: in-process, Fast->Fast,
+// Cyclone->Cyclone, Fast->Cyclone and Cyclone->Fast (both vendors in this one process, over UDP
+// on the loopback for the mixed pairs). Every type with every field arrives bit for bit, in
+// publish order; run control reaches a late subscriber and per-step data does not; a bus on
+// another domain receives nothing.
+#include <gtest/gtest.h>
+
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "transport/bus.h"
+#include "transport_test_support.h"
+
+namespace farm::transport::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+struct Pair {
+  Vendor publisher;
+  Vendor subscriber;
+};
+
+std::string pair_name(const Pair& p) {
+  auto cap = [](std::string_view v) {
+    std::string s(v);
+    s[0] = static_cast<char>(s[0] - 'a' + 'A');
+    return s;
+  };
+  return cap(to_string(p.publisher)) + "To" + cap(to_string(p.subscriber));
+}
+
+// Both endpoints of every topic matched, in both directions of discovery: the writer knows the
+// reader and the reader knows the writer. (A test-only readiness check: the services use the
+// Announce handshake.)
+bool connected(const Bus& publisher, const Bus& subscriber, const std::vector<Topic>& topics) {
+  for (Topic t : topics) {
+    if (publisher.matched_readers(t) < 1 || subscriber.matched_writers(t) < 1) return false;
+  }
+  return true;
+}
+
+const std::vector<Topic> kEveryTopic(kAllTopics.begin(), kAllTopics.end());
+
+class TransportDelivery : public ::testing::TestWithParam<Pair> {
+ protected:
+  std::unique_ptr<Bus> make(Vendor vendor, const std::string& name, int domain_id = -1) {
+    return make_bus(options(vendor, domain_id < 0 ? lease_.id() : domain_id, name));
+  }
+  DomainLease lease_ = lease_domain();
+};
+
+TEST_P(TransportDelivery, EveryTypeWithEveryFieldArrivesBitIdentical) {
+  auto pub = make(GetParam().publisher, "pub");
+  auto sub = make(GetParam().subscriber, "sub");
+  Received r = subscribe(*sub, kEveryTopic);
+  for (Topic t : kEveryTopic) pub->advertise(t);
+  ASSERT_TRUE(eventually([&] { return connected(*pub, *sub, kEveryTopic); }))
+      << "discovery did not match every topic";
+
+  // Two samples per type: ordinary values, then the awkward doubles (signed zero, subnormal,
+  // extremes, infinities, a NaN with a payload) and the longest and empty strings. Run control
+  // keeps one sample per instance and writer, so the two samples are distinct instances.
+  const std::vector<TurbineMeasurement> measurements = {measurement(1), measurement(2, true)};
+  const std::vector<TurbineCommand> commands = {command(3), command(4, true)};
+  const std::vector<TurbineStatus> statuses = {status(5), status(6, true)};
+  const std::vector<FarmReference> references = {reference(7), reference(8, true)};
+  const std::vector<PlantTruth> truths = {truth(9), truth(10, true)};
+  const std::vector<Announce> announces = {announce(11), announce(12)};
+  const std::vector<Start> starts = {start(13)};
+  const std::vector<Stop> stops = {stop(15)};
+  for (std::size_t i = 0; i < 2; ++i) {
+    pub->publish(measurements[i]);
+    pub->publish(commands[i]);
+    pub->publish(statuses[i]);
+    pub->publish(references[i]);
+    pub->publish(truths[i]);
+    pub->publish(announces[i]);
+  }
+  pub->publish(starts[0]);
+  pub->publish(stops[0]);
+
+  const std::size_t expected = 2 * 6 + 2;
+  ASSERT_TRUE(receive_until(*sub, r, [&] { return r.total() >= expected; }))
+      << "received " << r.total() << " of " << expected;
+  expect_same_sequence(r.measurements, measurements);
+  expect_same_sequence(r.commands, commands);
+  expect_same_sequence(r.statuses, statuses);
+  expect_same_sequence(r.references, references);
+  expect_same_sequence(r.truths, truths);
+  expect_same_sequence(r.announces, announces);
+  expect_same_sequence(r.starts, starts);
+  expect_same_sequence(r.stops, stops);
+}
+
+TEST_P(TransportDelivery, SamplesArriveInPublishOrderAcrossInstances) {
+  // 24 turbines (more instances than Fast DDS's default limit of 10) x 12 steps, interleaved
+  // over two topics: take() must give each topic's samples in publish order, although both
+  // middlewares hand samples out grouped by instance.
+  auto pub = make(GetParam().publisher, "pub");
+  auto sub = make(GetParam().subscriber, "sub");
+  const std::vector<Topic> topics = {Topic::kTurbineStatus, Topic::kTurbineMeasurement};
+  Received r = subscribe(*sub, topics);
+  for (Topic t : topics) pub->advertise(t);
+  ASSERT_TRUE(eventually([&] { return connected(*pub, *sub, topics); }));
+
+  std::vector<TurbineStatus> statuses;
+  std::vector<TurbineMeasurement> measurements;
+  for (int step = 1; step <= 12; ++step) {
+    for (int k = 0; k < 24; ++k) {
+      const std::uint16_t id = static_cast<std::uint16_t>(k % 2 == 0 ? 24 - k : k);  // not sorted
+      TurbineStatus s = status(step * 100 + k);
+      s.turbine_id = id;
+      s.step = step;
+      statuses.push_back(s);
+      pub->publish(s);
+      if (k % 3 == 0) {
+        TurbineMeasurement m = measurement(step * 100 + k);
+        m.turbine_id = id;
+        m.step = step;
+        measurements.push_back(m);
+        pub->publish(m);
+      }
+    }
+  }
+  ASSERT_TRUE(receive_until(*sub, r,
+                            [&] {
+                              return r.statuses.size() >= statuses.size() &&
+                                     r.measurements.size() >= measurements.size();
+                            }))
+      << "received " << r.statuses.size() << " statuses, " << r.measurements.size()
+      << " measurements";
+  expect_same_sequence(r.statuses, statuses);
+  expect_same_sequence(r.measurements, measurements);
+}
+
+TEST_P(TransportDelivery, RunControlReachesALateSubscriberAndPerStepDataDoesNot) {
+  auto pub = make(GetParam().publisher, "pub");
+  for (Topic t : kEveryTopic) pub->advertise(t);
+  // Before anyone subscribes: three Announce instances (one updated: only its latest counts),
+  // a Start, two Stops (one instance: the latest counts), and per-step data (volatile: gone).
+  Announce plant = announce(21);
+  plant.role = Role::kPlant;
+  plant.turbine_id = 0;
+  plant.state = ParticipantState::kJoining;
+  Announce agent1 = announce(22);
+  agent1.role = Role::kAgent;
+  agent1.turbine_id = 1;
+  Announce agent2 = agent1;
+  agent2.turbine_id = 2;
+  pub->publish(plant);
+  pub->publish(agent1);
+  pub->publish(agent2);
+  plant.state = ParticipantState::kReady;
+  pub->publish(plant);
+  pub->publish(start(23));
+  pub->publish(stop(24));
+  pub->publish(stop(25));
+  pub->publish(status(26));
+  pub->publish(command(27));
+
+  auto sub = make(GetParam().subscriber, "late");
+  Received r = subscribe(*sub, kEveryTopic);
+  ASSERT_TRUE(receive_until(
+      *sub, r,
+      [&] { return r.announces.size() >= 3 && r.starts.size() >= 1 && r.stops.size() >= 1; }))
+      << "late subscriber got " << r.announces.size() << " announces, " << r.starts.size()
+      << " starts, " << r.stops.size() << " stops";
+
+  // Per-step data published from now on arrives; what was published before did not.
+  ASSERT_TRUE(eventually([&] { return connected(*pub, *sub, {Topic::kTurbineStatus}); }));
+  pub->publish(status(28));
+  ASSERT_TRUE(receive_until(*sub, r, [&] { return !r.statuses.empty(); }));
+  r.take_from(*sub);
+  expect_same_sequence(r.statuses, {status(28)});
+  EXPECT_TRUE(r.commands.empty());
+  // In the writer's publish order of the samples kept: agent1, agent2, then plant's update.
+  expect_same_sequence(r.announces, {agent1, agent2, plant});
+  expect_same_sequence(r.starts, {start(23)});
+  expect_same_sequence(r.stops, {stop(25)});
+}
+
+TEST_P(TransportDelivery, ABusOnAnotherDomainReceivesNothing) {
+  DomainLease other_domain = lease_domain();
+  ASSERT_NE(other_domain.id(), lease_.id());
+  auto pub = make(GetParam().publisher, "pub");
+  auto sub = make(GetParam().subscriber, "same-domain");
+  auto stranger = make(GetParam().subscriber, "other-domain", other_domain.id());
+  Received r = subscribe(*sub, kEveryTopic);
+  Received s = subscribe(*stranger, kEveryTopic);
+  for (Topic t : kEveryTopic) pub->advertise(t);
+  ASSERT_TRUE(eventually([&] { return connected(*pub, *sub, kEveryTopic); }));
+
+  for (int i = 0; i < 5; ++i) {
+    pub->publish(measurement(i));
+    pub->publish(status(i));
+    pub->publish(announce(i));
+  }
+  pub->publish(start(9));
+  pub->publish(stop(9));
+  ASSERT_TRUE(receive_until(*sub, r, [&] { return r.total() >= 17; }));
+
+  // The stranger's domain has no writer at all; by now the data has reached the same-domain
+  // subscriber, so anything leaking across domains would have had its chance.
+  EXPECT_EQ(stranger->wait(100ms), WaitResult::kTimeout);
+  s.take_from(*stranger);
+  EXPECT_EQ(s.total(), 0u);
+  for (Topic t : kEveryTopic) EXPECT_EQ(stranger->matched_writers(t), 0u) << topic_name(t);
+  EXPECT_EQ(pub->matched_readers(Topic::kTurbineStatus), 1u) << "only the same-domain reader";
+}
+
+INSTANTIATE_TEST_SUITE_P(Pairs, TransportDelivery,
+                         ::testing::Values(Pair{Vendor::kInProcess, Vendor::kInProcess},
+                                           Pair{Vendor::kFast, Vendor::kFast},
+                                           Pair{Vendor::kCyclone, Vendor::kCyclone},
+                                           Pair{Vendor::kFast, Vendor::kCyclone},
+                                           Pair{Vendor::kCyclone, Vendor::kFast}),
+                         [](const auto& info) { return pair_name(info.param); });
+
+}  // namespace
+}  // namespace farm::transport::testing

@@ -1,0 +1,315 @@
+#pragma once
+// Helpers for the transport tests: samples with every field set to a distinctive value, a
+// bit-for-bit comparison, a DDS domain id of the test's own, and waits with generous deadlines
+// (a deadline only turns a hang into a failure; no test asserts how long anything takes).
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <bit>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "transport/bus.h"
+#include "transport/domain_lease.h"
+
+namespace farm::transport::testing {
+
+inline constexpr std::chrono::seconds kGenerous{30};
+
+inline DomainLease lease_domain() {
+  return DomainLease::acquire(kTestDomainFirst, kTestDomainLast, ::getpid());
+}
+
+inline BusOptions options(Vendor vendor, int domain_id, const std::string& name) {
+  BusOptions o;
+  o.vendor = vendor;
+  o.domain_id = domain_id;
+  o.participant_name = name;
+  return o;
+}
+
+// ---- values -----------------------------------------------------------------------------------
+
+// Doubles whose bits are easy to lose on the way: signed zero, subnormal, extremes, infinities,
+// a NaN with a payload, and values with all 52 mantissa bits in use.
+inline double special(int k) {
+  switch (k % 8) {
+    case 0:
+      return -0.0;
+    case 1:
+      return std::numeric_limits<double>::denorm_min();
+    case 2:
+      return std::numeric_limits<double>::max();
+    case 3:
+      return std::numeric_limits<double>::infinity();
+    case 4:
+      return -std::numeric_limits<double>::infinity();
+    case 5:
+      return std::bit_cast<double>(std::uint64_t{0x7ff8dead0000beefULL});  // NaN, payload
+    case 6:
+      return -std::numeric_limits<double>::min();
+    default:
+      return 1.0 / 3.0;
+  }
+}
+// An ordinary value unique to (seed, field).
+inline double value(int seed, int field) {
+  return seed * 1000.0 + field + 1.0 / (field + 3.0);
+}
+
+inline std::string text(int seed, std::size_t length) {
+  std::string s;
+  for (std::size_t i = 0; i < length; ++i) {
+    s.push_back(static_cast<char>('!' + (seed * 7 + static_cast<int>(i)) % 94));
+  }
+  return s;
+}
+
+// Every field set; `special_values` puts the awkward doubles in.
+inline TurbineMeasurement measurement(int seed, bool special_values = false) {
+  auto v = [&](int f) { return special_values ? special(seed + f) : value(seed, f); };
+  return TurbineMeasurement{static_cast<std::uint16_t>(seed % 65535 + 1),
+                            1000000007LL * seed,
+                            v(1),
+                            v(2),
+                            v(3),
+                            v(4),
+                            v(5)};
+}
+inline TurbineCommand command(int seed, bool special_values = false) {
+  auto v = [&](int f) { return special_values ? special(seed + f) : value(seed, f); };
+  return TurbineCommand{static_cast<std::uint16_t>(seed % 65535 + 2), -3LL * seed - 1, v(1), v(2)};
+}
+inline TurbineStatus status(int seed, bool special_values = false) {
+  auto v = [&](int f) { return special_values ? special(seed + f) : value(seed, f); };
+  TurbineStatus s;
+  s.turbine_id = static_cast<std::uint16_t>(seed % 65535 + 3);
+  s.step = (std::int64_t{1} << 40) + seed;
+  s.power_reference_w = v(1);
+  s.demanded_power_w = v(2);
+  s.u_w = v(3);
+  s.power_w = v(4);
+  s.thrust_estimate_n = v(5);
+  s.wind_estimate_m_s = v(6);
+  s.thrust_limit_n = v(7);
+  s.mode = static_cast<std::uint8_t>(seed % 2 == 0 ? kModeThrustTracking : 0xa5);
+  s.greedy = seed % 2 == 0;
+  s.available_power_w = v(8);
+  return s;
+}
+inline FarmReference reference(int seed, bool special_values = false) {
+  auto v = [&](int f) { return special_values ? special(seed + f) : value(seed, f); };
+  return FarmReference{static_cast<std::uint16_t>(65535 - seed % 65535),
+                       std::numeric_limits<std::int64_t>::max() - seed,
+                       std::numeric_limits<std::int64_t>::min() + seed, v(1), v(2)};
+}
+inline PlantTruth truth(int seed, bool special_values = false) {
+  auto v = [&](int f) { return special_values ? special(seed + f) : value(seed, f); };
+  return PlantTruth{static_cast<std::uint16_t>(seed % 65535 + 4), 7LL * seed, v(1), v(2), v(3)};
+}
+inline Announce announce(int seed) {
+  Announce a;
+  a.role = seed % 2 == 0 ? Role::kRecorder : Role::kAgent;
+  a.turbine_id = static_cast<std::uint16_t>(seed % 65535 + 5);
+  a.step = -seed;
+  a.state = seed % 2 == 0 ? ParticipantState::kFailed : ParticipantState::kReady;
+  a.protocol_version = static_cast<std::uint16_t>(0xbeef + seed);
+  a.vendor = text(seed, kMaxStringBytes);  // the longest the wire allows
+  a.pid = 0xfffffff0u + static_cast<std::uint32_t>(seed % 15);
+  a.run_id = "run \xc3\xa9\xe2\x82\xac " + std::to_string(seed);  // UTF-8
+  return a;
+}
+inline Start start(int seed) {
+  return Start{text(seed + 1, kMaxStringBytes), 11LL * seed, 987654321LL + seed,
+               static_cast<std::uint16_t>(65535 - seed % 7), 50000000LL + seed};
+}
+inline Stop stop(int seed) {
+  return Stop{text(seed + 2, 1), 13LL * seed,
+              seed % 2 == 0 ? StopReason::kTimeout : StopReason::kInterrupted,
+              seed % 3 == 0 ? std::string() : "turbine 3 silent at step " + std::to_string(seed)};
+}
+
+// ---- bit-for-bit comparison --------------------------------------------------------------------
+
+inline std::uint64_t bits(double x) {
+  return std::bit_cast<std::uint64_t>(x);
+}
+
+// Same bits (so NaN payloads and signed zeros count), and == for every non-NaN value.
+inline void expect_same_double(double a, double b, const char* field) {
+  EXPECT_EQ(bits(a), bits(b)) << field << ": " << a << " vs " << b;
+  if (!std::isnan(a)) {
+    EXPECT_TRUE(a == b) << field;
+  }
+}
+#define FARM_EXPECT_SAME_DOUBLE(a, b, field) expect_same_double((a).field, (b).field, #field);
+#define FARM_EXPECT_SAME(a, b, field) EXPECT_EQ((a).field, (b).field) << #field;
+
+inline void expect_same(const TurbineMeasurement& a, const TurbineMeasurement& b) {
+  FARM_EXPECT_SAME(a, b, turbine_id)
+  FARM_EXPECT_SAME(a, b, step)
+  FARM_EXPECT_SAME_DOUBLE(a, b, rotor_speed_rad_s)
+  FARM_EXPECT_SAME_DOUBLE(a, b, generator_speed_rad_s)
+  FARM_EXPECT_SAME_DOUBLE(a, b, generator_torque_n_m)
+  FARM_EXPECT_SAME_DOUBLE(a, b, pitch_rad)
+  FARM_EXPECT_SAME_DOUBLE(a, b, electrical_power_w)
+}
+inline void expect_same(const TurbineCommand& a, const TurbineCommand& b) {
+  FARM_EXPECT_SAME(a, b, turbine_id)
+  FARM_EXPECT_SAME(a, b, step)
+  FARM_EXPECT_SAME_DOUBLE(a, b, pitch_command_rad)
+  FARM_EXPECT_SAME_DOUBLE(a, b, torque_command_n_m)
+}
+inline void expect_same(const TurbineStatus& a, const TurbineStatus& b) {
+  FARM_EXPECT_SAME(a, b, turbine_id)
+  FARM_EXPECT_SAME(a, b, step)
+  FARM_EXPECT_SAME_DOUBLE(a, b, power_reference_w)
+  FARM_EXPECT_SAME_DOUBLE(a, b, demanded_power_w)
+  FARM_EXPECT_SAME_DOUBLE(a, b, u_w)
+  FARM_EXPECT_SAME_DOUBLE(a, b, power_w)
+  FARM_EXPECT_SAME_DOUBLE(a, b, thrust_estimate_n)
+  FARM_EXPECT_SAME_DOUBLE(a, b, wind_estimate_m_s)
+  FARM_EXPECT_SAME_DOUBLE(a, b, thrust_limit_n)
+  FARM_EXPECT_SAME(a, b, mode)
+  FARM_EXPECT_SAME(a, b, greedy)
+  FARM_EXPECT_SAME_DOUBLE(a, b, available_power_w)
+}
+inline void expect_same(const FarmReference& a, const FarmReference& b) {
+  FARM_EXPECT_SAME(a, b, turbine_id)
+  FARM_EXPECT_SAME(a, b, step)
+  FARM_EXPECT_SAME(a, b, effective_step)
+  FARM_EXPECT_SAME_DOUBLE(a, b, power_reference_w)
+  FARM_EXPECT_SAME_DOUBLE(a, b, thrust_limit_n)
+}
+inline void expect_same(const PlantTruth& a, const PlantTruth& b) {
+  FARM_EXPECT_SAME(a, b, turbine_id)
+  FARM_EXPECT_SAME(a, b, step)
+  FARM_EXPECT_SAME_DOUBLE(a, b, wind_m_s)
+  FARM_EXPECT_SAME_DOUBLE(a, b, thrust_n)
+  FARM_EXPECT_SAME_DOUBLE(a, b, tower_base_moment_n_m)
+}
+inline void expect_same(const Announce& a, const Announce& b) {
+  FARM_EXPECT_SAME(a, b, role)
+  FARM_EXPECT_SAME(a, b, turbine_id)
+  FARM_EXPECT_SAME(a, b, step)
+  FARM_EXPECT_SAME(a, b, state)
+  FARM_EXPECT_SAME(a, b, protocol_version)
+  FARM_EXPECT_SAME(a, b, vendor)
+  FARM_EXPECT_SAME(a, b, pid)
+  FARM_EXPECT_SAME(a, b, run_id)
+}
+inline void expect_same(const Start& a, const Start& b) {
+  FARM_EXPECT_SAME(a, b, run_id)
+  FARM_EXPECT_SAME(a, b, step)
+  FARM_EXPECT_SAME(a, b, n_steps)
+  FARM_EXPECT_SAME(a, b, n_turbines)
+  FARM_EXPECT_SAME(a, b, dt_ns)
+}
+inline void expect_same(const Stop& a, const Stop& b) {
+  FARM_EXPECT_SAME(a, b, run_id)
+  FARM_EXPECT_SAME(a, b, step)
+  FARM_EXPECT_SAME(a, b, reason_code)
+  FARM_EXPECT_SAME(a, b, reason)
+}
+
+template <class T>
+void expect_same_sequence(const std::vector<T>& got, const std::vector<T>& want) {
+  ASSERT_EQ(got.size(), want.size());
+  for (std::size_t i = 0; i < got.size(); ++i) {
+    SCOPED_TRACE("sample " + std::to_string(i));
+    expect_same(got[i], want[i]);
+  }
+}
+
+// ---- waiting ----------------------------------------------------------------------------------
+
+// Polls a discovery condition (discovery has no event in the Bus API) until it holds or the
+// deadline passes.
+inline bool eventually(const std::function<bool()>& condition,
+                       std::chrono::steady_clock::duration deadline = kGenerous) {
+  const auto end = std::chrono::steady_clock::now() + deadline;
+  while (!condition()) {
+    if (std::chrono::steady_clock::now() > end) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return true;
+}
+
+// Everything a bus received on the topics it subscribed to, in arrival order.
+struct Received {
+  std::vector<Topic> topics;  // the subscribed topics, taken on every round
+  std::vector<TurbineMeasurement> measurements;
+  std::vector<TurbineCommand> commands;
+  std::vector<TurbineStatus> statuses;
+  std::vector<FarmReference> references;
+  std::vector<PlantTruth> truths;
+  std::vector<Announce> announces;
+  std::vector<Start> starts;
+  std::vector<Stop> stops;
+
+  std::size_t total() const {
+    return measurements.size() + commands.size() + statuses.size() + references.size() +
+           truths.size() + announces.size() + starts.size() + stops.size();
+  }
+  void take_from(Bus& bus) {
+    for (Topic t : topics) {
+      switch (t) {
+        case Topic::kTurbineMeasurement:
+          bus.take_into(measurements);
+          break;
+        case Topic::kTurbineCommand:
+          bus.take_into(commands);
+          break;
+        case Topic::kTurbineStatus:
+          bus.take_into(statuses);
+          break;
+        case Topic::kFarmReference:
+          bus.take_into(references);
+          break;
+        case Topic::kPlantTruth:
+          bus.take_into(truths);
+          break;
+        case Topic::kAnnounce:
+          bus.take_into(announces);
+          break;
+        case Topic::kStart:
+          bus.take_into(starts);
+          break;
+        case Topic::kStop:
+          bus.take_into(stops);
+          break;
+      }
+    }
+  }
+};
+
+// Subscribes `bus` to `topics` and returns the (empty) record of what it receives.
+inline Received subscribe(Bus& bus, std::vector<Topic> topics) {
+  for (Topic t : topics) bus.subscribe(t);
+  Received r;
+  r.topics = std::move(topics);
+  return r;
+}
+
+// Takes everything `bus` receives into `r`, blocking in Bus::wait between rounds, until `done`
+// holds or the deadline passes. Returns done().
+inline bool receive_until(Bus& bus, Received& r, const std::function<bool()>& done,
+                          std::chrono::steady_clock::duration deadline = kGenerous) {
+  const auto end = std::chrono::steady_clock::now() + deadline;
+  r.take_from(bus);
+  while (!done()) {
+    const auto left = end - std::chrono::steady_clock::now();
+    if (left <= std::chrono::steady_clock::duration::zero()) return false;
+    bus.wait(left);
+    r.take_from(bus);
+  }
+  return true;
+}
+
+}  // namespace farm::transport::testing
