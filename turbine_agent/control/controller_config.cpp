@@ -53,17 +53,7 @@ ControllerConfig load_controller_config(const std::filesystem::path& file,
   }
 
   try {
-    TorqueLaw::Parameters law;
-    law.region2_gain_n_m_s2 = c.torque.region2_gain_n_m_s2;
-    law.cut_in_generator_speed_rad_s = c.torque.cut_in_generator_speed_rad_s;
-    law.region2_generator_speed_rad_s = c.torque.region2_generator_speed_rad_s;
-    law.rated_generator_speed_rad_s = turbine.generator.rated_generator_speed_rad_s;
-    law.rated_speed_fraction = c.torque.rated_speed_fraction;
-    law.slip = c.torque.slip;
-    law.rated_power_w = turbine.generator.rated_power_w;
-    law.generator_efficiency = turbine.drivetrain.generator_efficiency;
-    law.max_torque_n_m = turbine.generator.max_torque_n_m;
-    TorqueLaw check(law);
+    make_torque_law(c, turbine);
   } catch (const std::invalid_argument& e) {
     top.fail("torque.region2_gain_n_m_s2", std::string("inconsistent torque law with ") +
                                                turbine.file.string() + ": " + e.what());
@@ -133,6 +123,20 @@ ControllerConfig load_controller_config(const std::filesystem::path& file,
   }
   top.finish();
   return c;
+}
+
+TorqueLaw make_torque_law(const ControllerConfig& c, const core::TurbineConfig& t) {
+  TorqueLaw::Parameters p;
+  p.region2_gain_n_m_s2 = c.torque.region2_gain_n_m_s2;
+  p.cut_in_generator_speed_rad_s = c.torque.cut_in_generator_speed_rad_s;
+  p.region2_generator_speed_rad_s = c.torque.region2_generator_speed_rad_s;
+  p.rated_generator_speed_rad_s = t.generator.rated_generator_speed_rad_s;
+  p.rated_speed_fraction = c.torque.rated_speed_fraction;
+  p.slip = c.torque.slip;
+  p.rated_power_w = t.generator.rated_power_w;
+  p.generator_efficiency = t.drivetrain.generator_efficiency;
+  p.max_torque_n_m = t.generator.max_torque_n_m;
+  return TorqueLaw(p);
 }
 
 }  // namespace farm::control

@@ -10,6 +10,7 @@
 
 #include "core/turbine/turbine_config.h"
 #include "turbine_agent/control/thrust_loop_design.h"
+#include "turbine_agent/control/torque_law.h"
 
 namespace farm::control {
 
@@ -70,6 +71,10 @@ struct ControllerConfig {
   WindEstimatorConfig wind_estimator;
   ThrustControlConfig thrust;
 };
+
+// The torque law of a controller config on a turbine (throws std::invalid_argument if they are
+// inconsistent; load_controller_config has already checked that).
+TorqueLaw make_torque_law(const ControllerConfig& config, const core::TurbineConfig& turbine);
 
 // Reads and validates the file against the turbine it will control (e.g. fine pitch inside the
 // actuator's range). Errors are core::ConfigError naming the file and key.

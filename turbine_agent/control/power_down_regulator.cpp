@@ -5,20 +5,6 @@
 
 namespace farm::control {
 
-TorqueLaw make_torque_law(const ControllerConfig& c, const core::TurbineConfig& t) {
-  TorqueLaw::Parameters p;
-  p.region2_gain_n_m_s2 = c.torque.region2_gain_n_m_s2;
-  p.cut_in_generator_speed_rad_s = c.torque.cut_in_generator_speed_rad_s;
-  p.region2_generator_speed_rad_s = c.torque.region2_generator_speed_rad_s;
-  p.rated_generator_speed_rad_s = t.generator.rated_generator_speed_rad_s;
-  p.rated_speed_fraction = c.torque.rated_speed_fraction;
-  p.slip = c.torque.slip;
-  p.rated_power_w = t.generator.rated_power_w;
-  p.generator_efficiency = t.drivetrain.generator_efficiency;
-  p.max_torque_n_m = t.generator.max_torque_n_m;
-  return TorqueLaw(p);
-}
-
 namespace {
 constexpr int kTablePoints = 2001;
 

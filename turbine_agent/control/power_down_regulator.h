@@ -90,6 +90,4 @@ class PowerDownRegulator {
   State state_;
 };
 
-TorqueLaw make_torque_law(const ControllerConfig& config, const core::TurbineConfig& turbine);
-
 }  // namespace farm::control
