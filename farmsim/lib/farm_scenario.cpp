@@ -143,6 +143,16 @@ FarmScenario load_farm_scenario(const std::filesystem::path& file) {
     }
     refs->finish();
   }
+  if (top.has("farm_controller")) {
+    if (top.has("references")) {
+      top.fail("references",
+               "expected either `references` or `farm_controller`, not both: the "
+               "farm controller sets every turbine's references");
+    }
+    std::vector<int> ids;
+    for (const auto& t : s.farm.turbines) ids.push_back(t.id);
+    s.farm_controller = farmctl::parse_dispatch_config(top.map("farm_controller"), ids);
+  }
   for (auto& r : s.references) {
     r.thrust_limit_from_step =
         std::lround(std::ceil(r.thrust_limit_from_s / s.control_step_s - 1e-9));

@@ -17,14 +17,17 @@
 //     default: {power_w: <signal>, thrust_limit_n: <signal>, thrust_limit_from_s: T}
 //     turbines:
 //       - {id: 1, power_w: <signal>, thrust_limit_n: <signal>, thrust_limit_from_s: 600}
+//   farm_controller: {...}               # optional; farm_controller/dispatch/dispatch_config.h
 // A thrust limit with `thrust_limit_from_s: T` is no limit before T.
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "core/farm/farm_config.h"
 #include "core/signals/signal.h"
+#include "farm_controller/dispatch/dispatch_config.h"
 #include "plant/wake/dynamic_wake_coupling.h"
 #include "turbine_agent/control/controller_config.h"
 
@@ -56,6 +59,9 @@ struct FarmScenario {
   double turbulence_intensity = 0;
   double turbulence_length_scale_m = 340.2;
   std::vector<TurbineReferenceSignals> references;  // one per turbine
+  // The farm controller (`farm_controller:` block): when given, it sets every turbine's power
+  // reference and thrust limit every M control steps, in place of `references`.
+  std::optional<farmctl::DispatchConfig> farm_controller;
 };
 
 FarmScenario load_farm_scenario(const std::filesystem::path& file);

@@ -8,6 +8,8 @@
 #include <memory>
 #include <optional>
 
+#include "farm_controller/dispatch/farm_controller.h"
+#include "farm_controller/dispatch/pjm_score.h"
 #include "farmsim/lib/simulation.h"
 #include "farmsim/lib/summary.h"
 #include "farmsim/lib/turbine_channels.h"
@@ -126,8 +128,22 @@ FarmRunResult run_farm_scenario(const FarmScenario& s,
   }
   coupling.initialise(0.0, ct0);
 
+  // The farm controller, when configured, replaces the scenario's references: its outputs at
+  // step k take effect from step k + 1 (the lock-step rule), greedy and unlimited before the first.
+  std::optional<farmctl::FarmController> fc;
+  std::vector<double> fc_power_w(n), fc_limit_n(n, std::numeric_limits<double>::infinity());
+  double fc_demand_w = 0, fc_redistributed_w = 0;
+  std::vector<double> demand_series_w, power_series_w, redistributed_series_w;
+  if (s.farm_controller) {
+    std::vector<double> rated;
+    for (const auto& t : s.farm.turbines)
+      rated.push_back(t.type->dynamics->generator.rated_power_w);
+    fc.emplace(farmctl::FarmController::Parameters{*s.farm_controller, rated, dt});
+    fc_power_w = rated;
+  }
+
   FarmRunResult result{TimeSeries({"Time_s", "FarmPwr_kW", "FarmPwrRef_kW", "FarmPwrAvail_kW",
-                                   "AmbWind_m_s", "WindDir_deg"}),
+                                   "FarmDemand_kW", "AmbWind_m_s", "WindDir_deg"}),
                        {},
                        {},
                        {}};
@@ -151,8 +167,10 @@ FarmRunResult run_farm_scenario(const FarmScenario& s,
     double p_farm = 0, p_ref = 0, p_av = 0;
     for (std::size_t i = 0; i < n; ++i) {
       ys[i] = plant.outputs(static_cast<int>(i));
-      const control::TurbineReferences ref{s.references[i].power_w->at(t),
-                                           thrust_limit_at(s.references[i], k, t)};
+      const control::TurbineReferences ref =
+          fc ? control::TurbineReferences{fc_power_w[i], fc_limit_n[i]}
+             : control::TurbineReferences{s.references[i].power_w->at(t),
+                                          thrust_limit_at(s.references[i], k, t)};
       outs[i] = controllers[i]->step(measurement_of(ys[i]), ref);
       for (const auto& e : controllers[i]->take_events()) {
         spdlog::warn("turbine {}, step {}: rejected {} (got {})", i + 1, e.step, e.what, e.value);
@@ -168,13 +186,37 @@ FarmRunResult run_farm_scenario(const FarmScenario& s,
       p_ref += outs[i].power_reference_w;
       p_av += outs[i].available_power_w;
     }
+    if (fc && fc->is_dispatch_step(k)) {
+      farmctl::FarmController::Inputs in;
+      in.step = k;
+      for (std::size_t i = 0; i < n; ++i) {
+        in.turbines.push_back({ys[i].electrical_power_w, outs[i].available_power_w,
+                               static_cast<farmctl::TurbineMode>(outs[i].mode), k, true});
+      }
+      const auto o = fc->step(in);
+      for (std::size_t i = 0; i < n; ++i) {
+        fc_power_w[i] = o.dispatch.turbines[i].power_reference_w;
+        fc_limit_n[i] = o.dispatch.turbines[i].thrust_limit_n;
+      }
+      fc_demand_w = o.demand.demand_w;
+      fc_redistributed_w = o.dispatch.redistributed_w;
+      for (const auto& e : fc->take_events()) {
+        spdlog::warn("farm controller, step {}: {} (turbine index {}, value {})", e.step, e.what,
+                     e.turbine, e.value);
+      }
+    }
+    if (fc) {
+      demand_series_w.push_back(fc_demand_w);
+      power_series_w.push_back(p_farm);
+      redistributed_series_w.push_back(fc_redistributed_w);
+    }
     if (k > 0) farm_energy_j += 0.5 * (p_farm + last_farm_power_w) * dt;
     farm_power_sum_w += p_farm;
     last_farm_power_w = p_farm;
     if (k % s.output_every == 0) {
       const auto a = ambient_at(s, t);
-      result.farm.append(
-          {t, p_farm * 1e-3, p_ref * 1e-3, p_av * 1e-3, a.wind_speed_m_s, a.direction_deg});
+      result.farm.append({t, p_farm * 1e-3, p_ref * 1e-3, p_av * 1e-3, fc_demand_w * 1e-3,
+                          a.wind_speed_m_s, a.direction_deg});
       for (std::size_t i = 0; i < n; ++i) {
         row.clear();
         append_turbine_row(
@@ -224,6 +266,27 @@ FarmRunResult run_farm_scenario(const FarmScenario& s,
   const double mean = farm_power_sum_w / static_cast<double>(s.steps + 1);
   const double e_kwh = farm_energy_j / 3.6e6;
   j["farm"] = {{"turbines", n}, {"energy_MWh", e_kwh * 1e-3}, {"mean_power_MW", mean * 1e-6}};
+  if (fc) {
+    // Tracking metrics after the start-up transient (the first dispatch moves every turbine
+    // from greedy to its share): from 60 s on.
+    const auto fm = farmctl::compute_farm_metrics(
+        {dt, demand_series_w, power_series_w, redistributed_series_w}, {60.0, {}});
+    j["farm"]["demand_energy_MWh"] = fm.demand_energy_mwh;
+    j["farm"]["energy_MWh_after_transient"] = fm.energy_mwh;
+    j["farm"]["power_rmse_MW"] = fm.power_rmse_mw;
+    j["farm"]["max_abs_error_MW"] = fm.max_abs_error_mw;
+    j["farm"]["redistributed_energy_MWh"] = fm.redistributed_energy_mwh;
+    j["farm"]["available_at_start_MW"] = fc->demand().state().available_at_start_w * 1e-6;
+    j["farm"]["metrics_from_s"] = 60.0;
+    if (fm.pjm_score) {
+      j["farm"]["pjm_score"] = {{"accuracy", fm.pjm_score->accuracy},
+                                {"delay", fm.pjm_score->delay},
+                                {"precision", fm.pjm_score->precision},
+                                {"composite", fm.pjm_score->composite}};
+    } else {
+      j["farm"]["pjm_score"] = nullptr;
+    }
+  }
   j["turbines"] = nlohmann::json::array();
   for (std::size_t i = 0; i < n; ++i) {
     auto t = metrics[i].json(s.duration_s);

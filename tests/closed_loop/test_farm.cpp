@@ -120,3 +120,18 @@ TEST(FarmDeterminism, SameScenarioSameHash) {
   EXPECT_EQ(a, b);
   std::filesystem::remove_all(dir);
 }
+
+TEST(FarmControllerInProcess, RowTracksTheFarmDemand) {
+  const auto s = sim::load_farm_scenario(test::config("scenarios/farm_row5_damaged_upstream.yaml"));
+  ASSERT_TRUE(s.farm_controller.has_value());
+  const auto r = sim::run_farm_scenario(s);
+  const auto& farm = r.summary["farm"];
+  const double demand_mean_MW = farm["demand_energy_MWh"].get<double>() /
+                                ((s.duration_s - farm["metrics_from_s"].get<double>()) / 3600.0);
+  EXPECT_LT(farm["power_rmse_MW"].get<double>(), 0.02 * demand_mean_MW);
+  EXPECT_NEAR(farm["available_at_start_MW"].get<double>(), 14.64, 0.2);  // 5.25 + 4 waked
+  ASSERT_FALSE(farm["pjm_score"].is_null());
+  EXPECT_GT(farm["pjm_score"]["composite"].get<double>(), 0.75);
+  // The demand is a share of what the farm could give: no turbine ends greedy.
+  for (const auto& t : r.turbines) EXPECT_EQ(t.column("Greedy").back(), 0.0);
+}
