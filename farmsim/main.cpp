@@ -217,6 +217,44 @@ int table2_command(bool turbulent, const fs::path& out_dir, bool plots) {
   return 0;
 }
 
+int redistribution_command(const fs::path& scenario_file, const fs::path& out_dir, bool plots) {
+  sim::FarmScenario s = sim::load_farm_scenario(scenario_file);
+  if (!s.farm_controller) {
+    throw core::ConfigError(scenario_file.string(), "farm_controller",
+                            "missing: the redistribution study needs a farm controller");
+  }
+  fs::create_directories(out_dir);
+  const fs::path csv = out_dir / "comparison.csv";
+  std::FILE* f = std::fopen(csv.c_str(), "w");
+  if (!f) throw std::runtime_error("cannot write " + csv.string());
+  std::fprintf(f,
+               "case,demand_energy_MWh,energy_MWh,power_rmse_MW,max_abs_error_MW,"
+               "redistributed_energy_MWh,pjm_composite\n");
+  std::printf("%-26s %12s %12s %10s %12s %14s %6s\n", "case", "demand MWh", "energy MWh", "RMSE MW",
+              "max err MW", "redistrib. MWh", "PJM");
+  for (bool redistribute : {true, false}) {
+    s.farm_controller->dispatch.redistribution = redistribute;
+    const auto r = sim::run_farm_scenario(s);
+    const std::string name = redistribute ? "with_redistribution" : "without_redistribution";
+    sim::write_farm_results(out_dir / name, s, r, {plots, "inproc"});
+    const auto& fm = r.summary["farm"];
+    const double pjm = fm["pjm_score"].is_null() ? NAN : fm["pjm_score"]["composite"].get<double>();
+    std::fprintf(f, "%s,%.6f,%.6f,%.6f,%.6f,%.6f,%.4f\n", name.c_str(),
+                 fm["demand_energy_MWh"].get<double>(),
+                 fm["energy_MWh_after_transient"].get<double>(), fm["power_rmse_MW"].get<double>(),
+                 fm["max_abs_error_MW"].get<double>(), fm["redistributed_energy_MWh"].get<double>(),
+                 pjm);
+    std::printf("%-26s %12.4f %12.4f %10.4f %12.4f %14.4f %6.3f\n", name.c_str(),
+                fm["demand_energy_MWh"].get<double>(),
+                fm["energy_MWh_after_transient"].get<double>(), fm["power_rmse_MW"].get<double>(),
+                fm["max_abs_error_MW"].get<double>(), fm["redistributed_energy_MWh"].get<double>(),
+                pjm);
+  }
+  std::fclose(f);
+  std::printf("results: %s\n", fs::absolute(out_dir).string().c_str());
+  return 0;
+}
+
 int tune_estimator_command(const fs::path& scenario_file, double wind, double w_n, double zeta) {
   const sim::Scenario s = sim::load_scenario(scenario_file);
   control::TurbineController c(s.controller, s.turbine, s.control_step_s);
@@ -329,6 +367,14 @@ int main(int argc, char** argv) {
                      "folder of controller YAMLs by type name, for types without a power/thrust "
                      "table (default: <farm folder>/../controllers)");
 
+  fs::path redis_scenario;
+  auto* redis = study->add_subcommand(
+      "redistribution", "a farm scenario run with and without redistribution, compared");
+  redis->add_option("scenario", redis_scenario, "farm scenario with a farm_controller block")
+      ->required();
+  redis->add_option("--out", study_out, "output folder")->required();
+  redis->add_flag("--no-plots", no_plots, "skip the PNG plots");
+
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run) return run_command(scenario_file, out_dir, !no_plots, quiet);
@@ -351,6 +397,7 @@ int main(int argc, char** argv) {
     if (*steady)
       return steady_command(steady_farm, steady_speeds, steady_dirs, steady_ti, steady_model,
                             steady_out, steady_controllers);
+    if (*redis) return redistribution_command(redis_scenario, study_out, !no_plots);
     if (*table2) return table2_command(turbulent, study_out, !no_plots);
     if (*tune) return tune_estimator_command(scenario_file, tune_wind, tune_wn, tune_zeta);
   } catch (const core::ConfigError& e) {

@@ -158,3 +158,27 @@ TEST_F(ConfigErrors, NonFinitePowerReferenceInScenario) {
   edit("scenario.yaml", "wind:", "references:\n  power_w: {type: steps, initial: 5.0e6, times_s: [10], values: [nan]}\nwind:");
   expect_error("scenario.yaml", "references.power_w", "finite");
 }
+
+TEST(StudyRedistribution, WritesBothRunsAndTheComparison) {
+  const auto dir = test::temp_dir("study_redistribution");
+  const Outcome o = run_farmsim("study redistribution " +
+                                test::config("scenarios/farm_row5_damaged_upstream.yaml").string() +
+                                " --no-plots --out " + (dir / "study").string());
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  const std::string csv = test::read_file(dir / "study" / "comparison.csv");
+  EXPECT_NE(csv.find("\nwith_redistribution,"), std::string::npos) << csv;
+  EXPECT_NE(csv.find("\nwithout_redistribution,"), std::string::npos) << csv;
+  EXPECT_TRUE(fs::exists(dir / "study" / "with_redistribution" / "manifest.json"));
+  EXPECT_TRUE(fs::exists(dir / "study" / "without_redistribution" / "farm.csv"));
+  fs::remove_all(dir);
+}
+
+TEST(StudyRedistribution, NeedsAFarmController) {
+  const auto dir = test::temp_dir("study_no_fc");
+  const Outcome o = run_farmsim("study redistribution " +
+                                test::config("scenarios/farm_row5_derate_upstream.yaml").string() +
+                                " --no-plots --out " + (dir / "study").string());
+  EXPECT_EQ(o.exit_code, 2) << o.output;
+  EXPECT_NE(o.output.find("farm_controller"), std::string::npos) << o.output;
+  fs::remove_all(dir);
+}
