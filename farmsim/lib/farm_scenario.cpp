@@ -1,12 +1,11 @@
 #include "farmsim/lib/farm_scenario.h"
 
 #include <cmath>
-#include <fstream>
 #include <map>
 #include <optional>
-#include <sstream>
 
 #include "core/config/yaml_reader.h"
+#include "farmsim/lib/run_header.h"
 
 namespace farm::sim {
 
@@ -28,24 +27,15 @@ FarmScenario load_farm_scenario(const std::filesystem::path& file) {
   core::YamlMap top(core::load_yaml_file(file), file);
   FarmScenario s;
   s.file = file;
-  {
-    std::ifstream in(file, std::ios::binary);
-    std::ostringstream buf;
-    buf << in.rdbuf();
-    s.text = buf.str();
-  }
-  s.name = top.string("name");
-  top.string_or("description", "");
+  const RunHeader h = read_run_header(top, file);
+  s.name = h.name;
+  s.text = h.text;
+  s.duration_s = h.duration_s;
+  s.control_step_s = h.control_step_s;
+  s.steps = h.steps;
+  s.output_every = h.output_every;
+  s.seed = h.seed;
   s.farm = core::load_farm_config(top.path("farm"));
-  s.duration_s = top.number("duration_s", {0.0, 1e7, true, false});
-  s.control_step_s = top.number("control_step_s", {1e-4, 1.0});
-  const double steps = s.duration_s / s.control_step_s;
-  s.steps = std::lround(steps);
-  if (std::abs(steps - static_cast<double>(s.steps)) > 1e-9 * steps) {
-    top.fail("duration_s", "expected a whole number of control steps");
-  }
-  s.output_every = top.integer_or("output_every", 1, 1, 1000000);
-  s.seed = top.unsigned_integer("seed");
 
   // Controllers: one file for all, or one per turbine type.
   const std::size_t n = s.farm.turbines.size();

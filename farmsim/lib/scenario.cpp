@@ -1,10 +1,7 @@
 #include "farmsim/lib/scenario.h"
 
-#include <cmath>
-#include <fstream>
-#include <sstream>
-
 #include "core/config/yaml_reader.h"
+#include "farmsim/lib/run_header.h"
 #include "plant/inflow/wind_factory.h"
 
 namespace farm::sim {
@@ -13,24 +10,14 @@ Scenario load_scenario(const std::filesystem::path& file) {
   core::YamlMap top(core::load_yaml_file(file), file);
   Scenario s;
   s.file = file;
-  {
-    std::ifstream in(file, std::ios::binary);
-    std::ostringstream buf;
-    buf << in.rdbuf();
-    s.text = buf.str();
-  }
-  s.name = top.string("name");
-  top.string_or("description", "");
-  s.duration_s = top.number("duration_s", {0.0, 1e7, true, false});
-  s.control_step_s = top.number("control_step_s", {1e-4, 1.0});
-  const double steps = s.duration_s / s.control_step_s;
-  s.steps = std::lround(steps);
-  if (std::abs(steps - static_cast<double>(s.steps)) > 1e-9 * steps) {
-    top.fail("duration_s", "expected a whole number of control steps (control_step_s = " +
-                               std::to_string(s.control_step_s) + " s)");
-  }
-  s.output_every = top.integer_or("output_every", 1, 1, 1000000);
-  s.seed = top.unsigned_integer("seed");
+  const RunHeader h = read_run_header(top, file);
+  s.name = h.name;
+  s.text = h.text;
+  s.duration_s = h.duration_s;
+  s.control_step_s = h.control_step_s;
+  s.steps = h.steps;
+  s.output_every = h.output_every;
+  s.seed = h.seed;
   s.turbine = core::load_turbine_config(top.path("turbine"));
   s.controller = control::load_controller_config(top.path("controller"), s.turbine);
   s.wind = plant::parse_wind(top, "wind",

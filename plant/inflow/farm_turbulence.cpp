@@ -1,5 +1,7 @@
 #include "plant/inflow/farm_turbulence.h"
 
+#include "plant/inflow/turbulence_sampling.h"
+
 #include <fftw3.h>
 
 #include <Eigen/Cholesky>
@@ -30,7 +32,6 @@ constexpr double kPointLineTolerance_m = 0.01;  // when every rotor radius is 0
 // Diagonal jitter for a coherence matrix LLT cannot factor: first and largest value.
 constexpr double kFirstJitter = 1e-12;
 constexpr double kLargestJitter = 1e-6;
-constexpr std::size_t kMaxSamples = std::size_t{1} << 24;
 
 void require(bool ok, const char* field, const std::string& expected, double got) {
   if (!ok) {
@@ -64,18 +65,6 @@ void validate(const FarmTurbulenceParameters& p) {
   require(finite_positive(p.dt_s), "dt_s", "a finite number > 0", p.dt_s);
   require(finite_positive(p.coherence_decay), "coherence_decay", "a finite number > 0",
           p.coherence_decay);
-}
-
-// K + 1 with K = ceil(duration / dt), forgiving the rounding of ratios such as 600 / 0.1 (the
-// rule of rotor_effective_wind, so that one turbine gets its sample count).
-std::size_t sample_count(const FarmTurbulenceParameters& p) {
-  const double ratio = p.duration_s / p.dt_s;
-  require(ratio < static_cast<double>(kMaxSamples), "duration_s",
-          "at most " + std::to_string(kMaxSamples - 1) + " time steps of dt_s", ratio);
-  const double nearest = std::round(ratio);
-  const double k =
-      std::abs(ratio - nearest) <= 1e-9 * std::max(1.0, nearest) ? nearest : std::ceil(ratio);
-  return static_cast<std::size_t>(std::max(k, 1.0)) + 1;
 }
 
 // cos and sin of theta = (wd - 270) mod 360 degrees: exact reduction to a quadrant and an angle
@@ -160,30 +149,6 @@ std::vector<Line> lateral_lines(const std::vector<double>& across_m,
   return lines;
 }
 
-// Uniform in [0, 1) from the top 53 bits: exact and the same on every platform.
-double uniform01(std::mt19937_64& rng) {
-  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
-}
-
-// A uniform point in the unit disk (rejection, as rotor_effective_wind draws it): its angle is a
-// uniform phase, cos = cx / sqrt(r2), sin = sy / sqrt(r2), without libm trigonometry.
-struct DiskPoint {
-  double cx, sy, norm;
-};
-DiskPoint draw_phase(std::mt19937_64& rng) {
-  double cx = 0.0, sy = 0.0, r2 = 0.0;
-  do {
-    cx = 2.0 * uniform01(rng) - 1.0;
-    sy = 2.0 * uniform01(rng) - 1.0;
-    r2 = cx * cx + sy * sy;
-  } while (r2 > 1.0 || r2 < 0x1.0p-40);
-  return {cx, sy, std::sqrt(r2)};
-}
-
-struct FftwFree {
-  void operator()(void* p) const { fftw_free(p); }
-};
-
 // Lower Cholesky factor of the coherence matrix into `llt`, with a growing diagonal jitter only
 // if the plain factorisation fails.
 void factor_coherence(const Eigen::MatrixXd& coherence, Eigen::LLT<Eigen::MatrixXd>& llt) {
@@ -233,7 +198,7 @@ std::vector<std::vector<double>> line_series(const FarmTurbulenceParameters& p,
   // Fourier coefficients X_k(f_j), interleaved (re, im), line-major.
   std::vector<double> coeff(nl * bins * 2, 0.0);
   std::mt19937_64 rng(p.seed);
-  std::vector<DiskPoint> phase(nl);
+  std::vector<PhasePoint> phase(nl);
   std::vector<double> spectrum(kaimal.size()), amplitude(nl);
   Eigen::MatrixXd coherence =
       Eigen::MatrixXd::Identity(static_cast<Eigen::Index>(nl), static_cast<Eigen::Index>(nl));
@@ -318,7 +283,7 @@ std::vector<std::vector<double>> line_series(const FarmTurbulenceParameters& p,
 
 std::vector<std::vector<double>> farm_turbulence_series(const FarmTurbulenceParameters& p) {
   validate(p);
-  const std::size_t n = sample_count(p);
+  const std::size_t n = turbulence_sample_count(p.duration_s, p.dt_s, "FarmTurbulenceParameters");
   const WindFrame frame = to_wind_frame(p);
   const std::vector<Line> lines = lateral_lines(frame.across_m, p.rotor_radius_m);
 
@@ -327,11 +292,11 @@ std::vector<std::vector<double>> farm_turbulence_series(const FarmTurbulencePara
       std::minmax_element(frame.along_m.begin(), frame.along_m.end());
   const double u_dt_m = p.mean_wind_m_s * p.dt_s;
   const double largest_shift = (*along_max - *along_min) / u_dt_m;
-  require(largest_shift < static_cast<double>(kMaxSamples), "x_m",
+  require(largest_shift < static_cast<double>(kMaxTurbulenceSamples), "x_m",
           "a farm crossed by the mean wind in fewer than 2^24 steps of dt_s", largest_shift);
   const auto extra = static_cast<std::size_t>(std::ceil(largest_shift));
   const std::size_t n_gen = n + extra;
-  require(n_gen <= kMaxSamples, "duration_s",
+  require(n_gen <= kMaxTurbulenceSamples, "duration_s",
           "at most 2^24 samples per line including the advection delay",
           static_cast<double>(n_gen));
 

@@ -1,5 +1,7 @@
 #include "plant/inflow/kaimal_turbulence.h"
 
+#include "plant/inflow/turbulence_sampling.h"
+
 #include <fftw3.h>
 
 #include <algorithm>
@@ -27,7 +29,6 @@ constexpr double kGaussNodes[4] = {0.1834346424956498, 0.5255324099163290, 0.796
                                    0.9602898564975363};
 constexpr double kGaussWeights[4] = {0.3626837833783620, 0.3137066458778873, 0.2223810344533745,
                                      0.1012285362903763};
-constexpr std::size_t kMaxSamples = std::size_t{1} << 24;
 
 // --- Portable elementary functions -----------------------------------------------------------
 // glibc picks FMA or non-FMA builds of exp/pow/sin/cos at run time by CPU, and they may differ
@@ -140,17 +141,6 @@ void validate(const KaimalParameters& p) {
   require(finite_positive(p.dt_s), "dt_s", "a finite number > 0", p.dt_s);
 }
 
-// K = ceil(duration / dt), forgiving the rounding of ratios such as 600 / 0.1.
-std::size_t sample_count(const KaimalParameters& p) {
-  const double ratio = p.duration_s / p.dt_s;
-  require(ratio < static_cast<double>(kMaxSamples), "duration_s",
-          "at most " + std::to_string(kMaxSamples - 1) + " time steps of dt_s", ratio);
-  const double nearest = std::round(ratio);
-  const double k =
-      std::abs(ratio - nearest) <= 1e-9 * std::max(1.0, nearest) ? nearest : std::ceil(ratio);
-  return static_cast<std::size_t>(std::max(k, 1.0)) + 1;
-}
-
 }  // namespace
 
 // The FFTW planner (not fftw_execute) shares global state and is not thread-safe.
@@ -159,18 +149,7 @@ std::mutex& fftw_planner_mutex() {
   return m;
 }
 
-namespace {
-
-struct FftwFree {
-  void operator()(void* p) const { fftw_free(p); }
-};
-
-// Uniform in [0, 1) from the top 53 bits: exact and the same on every platform.
-double uniform01(std::mt19937_64& rng) {
-  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 double kaimal_spectrum_m2_s(const KaimalParameters& p, double f_hz) {
   const double sigma_m_s = p.turbulence_intensity * p.mean_wind_m_s;
@@ -190,7 +169,7 @@ double rotor_averaging_filter(const KaimalParameters& p, double f_hz) {
 
 std::vector<double> rotor_effective_wind(const KaimalParameters& p) {
   validate(p);
-  const std::size_t n = sample_count(p);
+  const std::size_t n = turbulence_sample_count(p.duration_s, p.dt_s, "KaimalParameters");
   std::size_t m = 2;
   while (m < n) m *= 2;
   const double df_hz = 1.0 / (static_cast<double>(m) * p.dt_s);
@@ -212,19 +191,12 @@ std::vector<double> rotor_effective_wind(const KaimalParameters& p) {
   std::mt19937_64 rng(p.seed);
   spec[0][0] = spec[0][1] = 0.0;
   for (std::size_t j = 1; j < m / 2; ++j) {
-    // A uniform point in the unit disk has a uniform angle; normalising it gives cos and sin
-    // of a uniform phase without libm trigonometry.
-    double cx = 0.0, sy = 0.0, r2 = 0.0;
-    do {
-      cx = 2.0 * uniform01(rng) - 1.0;
-      sy = 2.0 * uniform01(rng) - 1.0;
-      r2 = cx * cx + sy * sy;
-    } while (r2 > 1.0 || r2 < 0x1.0p-40);
+    const PhasePoint phase = draw_phase(rng);
     const double f_hz = static_cast<double>(j) * df_hz;
     const double s = kaimal_spectrum_m2_s(p, f_hz) * rotor_averaging_filter(p, f_hz);
-    const double half_amplitude = std::sqrt(0.5 * s * df_hz) / std::sqrt(r2);
-    spec[j][0] = half_amplitude * cx;
-    spec[j][1] = half_amplitude * sy;
+    const double half_amplitude = std::sqrt(0.5 * s * df_hz) / phase.norm;
+    spec[j][0] = half_amplitude * phase.cx;
+    spec[j][1] = half_amplitude * phase.sy;
   }
   spec[m / 2][0] = spec[m / 2][1] = 0.0;
 
