@@ -12,6 +12,7 @@
 #include "core/config/config_error.h"
 #include "core/performance/performance_table.h"
 #include "core/signals/signal.h"
+#include "farmsim/lib/cosim/launcher.h"
 #include "farmsim/lib/farm_simulation.h"
 #include "farmsim/lib/identification.h"
 #include "farmsim/lib/results.h"
@@ -45,6 +46,31 @@ class ProgressBar {
   int last_percent_ = -1;
 };
 
+void print_farm_summary(const sim::FarmScenario& scenario, const nlohmann::json& summary,
+                        double wall_s) {
+  std::printf("%s: %zu turbines, %.0f s simulated in %.2f s (%.0fx real time)\n",
+              scenario.name.c_str(), scenario.farm.turbines.size(), scenario.duration_s, wall_s,
+              scenario.duration_s / wall_s);
+  std::printf("  farm: mean power %.3f MW, energy %.4f MWh\n",
+              summary["farm"]["mean_power_MW"].get<double>(),
+              summary["farm"]["energy_MWh"].get<double>());
+  std::printf("  %4s %10s %10s %12s %12s\n", "id", "wind m/s", "power MW", "max thrust kN",
+              "mode switch");
+  for (const auto& t : summary["turbines"]) {
+    std::printf("  %4d %10.3f %10.3f %12.1f %12ld\n", t["id"].get<int>(),
+                t["mean_wind_m_s"].get<double>(), t["mean_power_MW"].get<double>(),
+                t["max_thrust_kN"].get<double>(),
+                t["mode_switches"].is_null() ? -1L : t["mode_switches"].get<long>());
+  }
+  if (const auto& r = summary["rejected_samples"]; r["total"].get<long>() > 0) {
+    std::printf(
+        "  rejected samples: %ld (non-finite %ld, out of range %ld, unknown turbine %ld, "
+        "past step %ld, duplicate %ld)\n",
+        r["total"].get<long>(), r["non_finite"].get<long>(), r["out_of_range"].get<long>(),
+        r["unknown_turbine"].get<long>(), r["past_step"].get<long>(), r["duplicate"].get<long>());
+  }
+}
+
 int run_farm_command(const fs::path& scenario_file, fs::path out_dir, bool plots, bool quiet) {
   const sim::FarmScenario scenario = sim::load_farm_scenario(scenario_file);
   if (out_dir.empty()) out_dir = fs::path("results") / scenario.name;
@@ -55,22 +81,75 @@ int run_farm_command(const fs::path& scenario_file, fs::path out_dir, bool plots
   const double wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   sim::write_farm_results(out_dir, scenario, result, {plots, "inproc"});
-  if (!quiet) {
-    std::printf("%s: %zu turbines, %.0f s simulated in %.2f s (%.0fx real time)\n",
-                scenario.name.c_str(), scenario.farm.turbines.size(), scenario.duration_s, wall_s,
-                scenario.duration_s / wall_s);
-    std::printf("  farm: mean power %.3f MW, energy %.4f MWh\n",
-                result.summary["farm"]["mean_power_MW"].get<double>(),
-                result.summary["farm"]["energy_MWh"].get<double>());
-    std::printf("  %4s %10s %10s %12s %12s\n", "id", "wind m/s", "power MW", "max thrust kN",
-                "mode switch");
-    for (const auto& t : result.summary["turbines"]) {
-      std::printf("  %4d %10.3f %10.3f %12.1f %12ld\n", t["id"].get<int>(),
-                  t["mean_wind_m_s"].get<double>(), t["mean_power_MW"].get<double>(),
-                  t["max_thrust_kN"].get<double>(), t["mode_switches"].get<long>());
-    }
-  }
+  if (!quiet) print_farm_summary(scenario, result.summary, wall_s);
   std::printf("results: %s\n", fs::absolute(out_dir).string().c_str());
+  return 0;
+}
+
+// The multi-process run over DDS (launcher.h): services as child processes, recorder here.
+int run_dds_command(const fs::path& scenario_file, fs::path out_dir, bool plots, bool quiet,
+                    sim::LaunchOptions options) {
+  // First, before any thread exists, so that every thread inherits the blocked mask.
+  transport::lockstep::ShutdownSignals signals;
+  const sim::FarmScenario scenario = sim::load_farm_scenario(scenario_file);
+  if (out_dir.empty()) out_dir = fs::path("results") / scenario.name;
+  const fs::path logs = fs::path(out_dir.string() + ".logs");
+  fs::remove_all(logs);
+  options.log_dir = logs;
+  if (options.service_dir.empty()) options.service_dir = sim::default_service_dir();
+  ProgressBar bar(!quiet);
+  const auto t0 = std::chrono::steady_clock::now();
+  const sim::LaunchResult r = sim::launch_and_record(
+      scenario, scenario_file, options, [&](long k, long n) { bar.update(k, n); }, &signals);
+  const double wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+
+  nlohmann::json processes = nlohmann::json::array();
+  processes.push_back({{"role", "recorder"},
+                       {"transport", "dds"},
+                       {"vendor", r.recorder_vendor},
+                       {"pid", ::getpid()},
+                       {"exit", nullptr}});
+  for (const auto& c : r.children) {
+    nlohmann::json p = {{"role", std::string(transport::lockstep::role_name(c.role))},
+                        {"transport", "dds"},
+                        {"vendor", c.vendor},
+                        {"pid", c.pid},
+                        {"exit", c.exit}};
+    if (c.role == transport::Role::kAgent) p["turbine"] = c.turbine_id;
+    processes.push_back(p);
+  }
+  // Processes started elsewhere (--external) are known from their announcements.
+  for (const auto& a : r.run.processes) {
+    bool ours = a.role == transport::Role::kRecorder;
+    for (const auto& c : r.children)
+      ours = ours || (c.role == a.role && c.turbine_id == a.turbine_id);
+    if (ours) continue;
+    nlohmann::json p = {{"role", std::string(transport::lockstep::role_name(a.role))},
+                        {"transport", "dds"},
+                        {"vendor", a.vendor},
+                        {"pid", a.pid},
+                        {"exit", nullptr},
+                        {"external", true}};
+    if (a.role == transport::Role::kAgent) p["turbine"] = a.turbine_id;
+    processes.push_back(p);
+  }
+  sim::WriteOptions w{plots, "dds"};
+  w.processes = processes;
+  w.run = {{"run_id", r.run_id}, {"domain_id", r.domain_id}, {"wall_time_s", wall_s}};
+  w.complete = r.run.complete;
+  w.failure = r.run.failure;
+  const fs::path folder = sim::write_farm_results(out_dir, scenario, r.run.result, w);
+  std::error_code ec;
+  fs::remove_all(folder / "logs", ec);
+  fs::rename(logs, folder / "logs", ec);
+  if (!r.run.complete) {
+    std::fprintf(stderr, "error: the run failed: %s\nincomplete results: %s\n",
+                 r.run.failure.c_str(), fs::absolute(folder).string().c_str());
+    return r.run.reason == transport::StopReason::kInterrupted ? 130 : 1;
+  }
+  if (!quiet) print_farm_summary(scenario, r.run.result.summary, wall_s);
+  std::printf("results: %s\n", fs::absolute(folder).string().c_str());
   return 0;
 }
 
@@ -110,9 +189,16 @@ int steady_command(const fs::path& farm_file, const std::string& speeds, const s
   return 0;
 }
 
-int run_command(const fs::path& scenario_file, fs::path out_dir, bool plots, bool quiet) {
-  if (sim::is_farm_scenario(scenario_file))
-    return run_farm_command(scenario_file, out_dir, plots, quiet);
+int run_command(const fs::path& scenario_file, fs::path out_dir, bool plots, bool quiet,
+                const std::string& transport, const sim::LaunchOptions& launch) {
+  if (sim::is_farm_scenario(scenario_file)) {
+    if (transport == "inproc") return run_farm_command(scenario_file, out_dir, plots, quiet);
+    return run_dds_command(scenario_file, out_dir, plots, quiet, launch);
+  }
+  if (transport == "dds")
+    throw core::ConfigError(scenario_file.string(), "farm",
+                            "a farm scenario for --transport dds (a single-turbine scenario runs "
+                            "in-process; a farm of one turbine runs over DDS)");
   const sim::Scenario scenario = sim::load_scenario(scenario_file);
   if (out_dir.empty()) out_dir = fs::path("results") / scenario.name;
   ProgressBar bar(!quiet);
@@ -284,11 +370,52 @@ int main(int argc, char** argv) {
 
   fs::path scenario_file, out_dir;
   bool no_plots = false, quiet = false;
-  auto* run = app.add_subcommand("run", "run a scenario in-process and write its results folder");
+  auto* run = app.add_subcommand(
+      "run",
+      "run a scenario and write its results folder: a farm scenario runs as a multi-process "
+      "co-simulation over DDS by default (plant, one agent per turbine, farm controller, "
+      "recorder), or in one process with --transport inproc");
   run->add_option("scenario", scenario_file, "scenario YAML")->required();
   run->add_option("--out", out_dir, "results folder (default results/<scenario name>)");
   run->add_flag("--no-plots", no_plots, "skip the PNG plots");
   run->add_flag("--quiet", quiet, "no progress bar and no summary lines");
+  std::string transport_choice;
+  sim::LaunchOptions launch;
+  double start_timeout_s = 120, step_timeout_s = 30;
+  int domain_id = -1;
+  std::vector<std::string> external;
+  run->add_option("--transport", transport_choice,
+                  "inproc | dds (default: dds for farm scenarios, inproc for single-turbine ones)")
+      ->check(CLI::IsMember({"inproc", "dds"}));
+  run->add_option("--dds", launch.vendor,
+                  "DDS vendor of every process: cyclone | fast | mixed (alternating)")
+      ->check(CLI::IsMember({"cyclone", "fast", "mixed"}))
+      ->capture_default_str();
+  for (auto [flag, target] : {std::pair{"--dds-plant", &launch.plant_vendor},
+                              {"--dds-agents", &launch.agents_vendor},
+                              {"--dds-farm-controller", &launch.farm_controller_vendor},
+                              {"--dds-recorder", &launch.recorder_vendor}}) {
+    run->add_option_function<std::string>(
+           flag, [target](const std::string& v) { *target = v; },
+           "vendor of this role's processes (overrides --dds): cyclone | fast")
+        ->check(CLI::IsMember({"cyclone", "fast"}));
+  }
+  run->add_option("--domain", domain_id, "DDS domain id (default: a free one, leased for the run)")
+      ->check(CLI::Range(0, transport::kMaxDomainId));
+  run->add_option("--run-id", launch.run_id, "run id (default: scenario name and pid)");
+  run->add_option("--observers", launch.settings.observers,
+                  "extra TurbineStatus subscribers to wait for before the start")
+      ->check(CLI::Range(0, 64));
+  run->add_option("--external", external,
+                  "participants not started here (started elsewhere): plant, farm_controller, "
+                  "agents, agent:N")
+      ->delimiter(',');
+  run->add_option("--start-timeout-s", start_timeout_s,
+                  "how long to wait for every participant at the start (default 120)")
+      ->check(CLI::PositiveNumber);
+  run->add_option("--step-timeout-s", step_timeout_s,
+                  "how long a step may wait for a participant before the run fails (default 30)")
+      ->check(CLI::PositiveNumber);
 
   fs::path rosco_file, perf_out;
   std::string source_note;
@@ -377,7 +504,20 @@ int main(int argc, char** argv) {
 
   CLI11_PARSE(app, argc, argv);
   try {
-    if (*run) return run_command(scenario_file, out_dir, !no_plots, quiet);
+    if (*run) {
+      if (domain_id >= 0) launch.domain_id = domain_id;
+      for (const auto& e : external) {
+        if (e != "plant" && e != "farm_controller" && e != "agents" && e.rfind("agent:", 0) != 0)
+          throw core::ConfigError("command line", "--external",
+                                  "plant, farm_controller, agents or agent:N, got '" + e + "'");
+        launch.external.insert(e);
+      }
+      launch.settings.start_timeout =
+          std::chrono::nanoseconds(static_cast<long long>(start_timeout_s * 1e9));
+      launch.settings.step_timeout =
+          std::chrono::nanoseconds(static_cast<long long>(step_timeout_s * 1e9));
+      return run_command(scenario_file, out_dir, !no_plots, quiet, transport_choice, launch);
+    }
     if (*imp) {
       core::import_rosco_performance(rosco_file, perf_out, source_note);
       std::printf("wrote %s\n", perf_out.string().c_str());

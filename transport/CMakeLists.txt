@@ -5,6 +5,7 @@ find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
 find_package(CycloneDDS REQUIRED)
 find_package(Threads REQUIRED)
+find_package(spdlog REQUIRED)
 
 add_library(farm_transport STATIC
   bus.cpp
@@ -13,10 +14,12 @@ add_library(farm_transport STATIC
   fast_bus.cpp
   cyclone_bus.cpp
   detail/network.cpp
-  detail/queued_bus.cpp)
+  detail/queued_bus.cpp
+  lockstep/participant.cpp
+  lockstep/step_inbox.cpp)
 target_include_directories(farm_transport PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(farm_transport
-  PUBLIC Threads::Threads
+  PUBLIC Threads::Threads spdlog::spdlog
   PRIVATE farm_idl_fast farm_idl_cyclone)
 
 if(FARM_BUILD_TESTS)

@@ -20,18 +20,25 @@ std::string_view topic_name(Topic topic) {
       return "farm/FarmReference";
     case Topic::kPlantTruth:
       return "farm/PlantTruth";
+    case Topic::kTurbineTrim:
+      return "farm/TurbineTrim";
+    case Topic::kFarmStatus:
+      return "farm/FarmStatus";
     case Topic::kAnnounce:
       return "farm/Announce";
     case Topic::kStart:
       return "farm/Start";
     case Topic::kStop:
       return "farm/Stop";
+    case Topic::kParticipantReport:
+      return "farm/ParticipantReport";
   }
   throw std::invalid_argument("unknown topic " + std::to_string(static_cast<int>(topic)));
 }
 
 bool is_run_control(Topic topic) {
-  return topic == Topic::kAnnounce || topic == Topic::kStart || topic == Topic::kStop;
+  return topic == Topic::kAnnounce || topic == Topic::kStart || topic == Topic::kStop ||
+         topic == Topic::kParticipantReport;
 }
 
 std::string_view to_string(Vendor vendor) {

@@ -11,9 +11,11 @@
 //   kFast       Fast DDS 2.9 (C++ API);
 //   kCyclone    Cyclone DDS 0.10 (C API).
 // Every adapter behaves the same: a bus receives its own samples on topics it subscribed to (as
-// DDS does); Announce/Start/Stop are kept for late subscribers (transient-local, the latest per
-// instance and writer); per-step data is not (volatile); a reader that has matched a writer gets
-// every sample the writer publishes from then on (reliable, keep-all: nothing is overwritten).
+// DDS does); run control (Announce, Start, Stop, ParticipantReport) is kept for late subscribers
+// (transient-local, the latest per instance and writer); per-step data (TurbineMeasurement,
+// TurbineCommand, TurbineStatus, FarmReference, PlantTruth, TurbineTrim, FarmStatus) is not
+// (volatile); a reader that has matched a writer gets every sample the writer publishes from
+// then on (reliable, keep-all: nothing is overwritten).
 // Per publisher, samples are taken in publish order, across instances; between publishers, in
 // arrival order. (Both middlewares hand samples out grouped by instance; the DDS adapters take
 // them as they arrive and restore each writer's order from its source timestamps.)
@@ -84,6 +86,7 @@ struct TurbineStatus {
   std::uint8_t mode = kModePowerTracking;
   bool greedy = false;
   double available_power_w = 0;
+  double region = 0;  // torque-law region: 1, 1.5, 2, 2.5 or 3
   bool operator==(const TurbineStatus&) const = default;
 };
 
@@ -102,12 +105,42 @@ struct PlantTruth {
   double wind_m_s = 0;
   double thrust_n = 0;
   double tower_base_moment_n_m = 0;
+  double aero_torque_n_m = 0;
+  double tower_top_displacement_m = 0;
+  double tower_top_velocity_m_s = 0;
+  double tip_speed_ratio = 0;
+  double power_coefficient = 0;
+  double thrust_coefficient = 0;
   bool operator==(const PlantTruth&) const = default;
 };
 
-// Announce::role (ROLE_* in farm.idl). A value received from another program may be none of
-// these; compare, don't switch exhaustively.
-enum class Role : std::uint8_t { kPlant = 1, kAgent = 2, kFarmController = 3, kRecorder = 4 };
+// The closed-loop operating point the plant trimmed a turbine at (once, at the start step).
+struct TurbineTrim {
+  std::uint16_t turbine_id = 0;  // key
+  std::int64_t step = 0;
+  double wind_m_s = 0;
+  double u_w = 0;
+  bool operator==(const TurbineTrim&) const = default;
+};
+
+// The farm controller's farm-level view at a dispatch step (keyless).
+struct FarmStatus {
+  std::int64_t step = 0;
+  double demand_w = 0;
+  double redistributed_w = 0;
+  double available_at_start_w = 0;
+  bool operator==(const FarmStatus&) const = default;
+};
+
+// Announce::role, ParticipantReport::role (ROLE_* in farm.idl). A value received from another
+// program may be none of these; compare, don't switch exhaustively.
+enum class Role : std::uint8_t {
+  kPlant = 1,
+  kAgent = 2,
+  kFarmController = 3,
+  kRecorder = 4,
+  kObserver = 5
+};
 // Announce::state (STATE_*)
 enum class ParticipantState : std::uint8_t { kJoining = 1, kReady = 2, kLeaving = 3, kFailed = 4 };
 // Stop::reason_code (STOP_*)
@@ -127,6 +160,7 @@ struct Announce {
   std::string vendor;  // <= kMaxStringBytes
   std::uint32_t pid = 0;
   std::string run_id;  // <= kMaxStringBytes
+  std::uint64_t scenario_hash = 0;
   bool operator==(const Announce&) const = default;
 };
 
@@ -136,6 +170,7 @@ struct Start {
   std::int64_t n_steps = 0;
   std::uint16_t n_turbines = 0;
   std::int64_t dt_ns = 0;
+  std::int64_t reference_period_steps = 1;
   bool operator==(const Start&) const = default;
 };
 
@@ -147,6 +182,24 @@ struct Stop {
   bool operator==(const Stop&) const = default;
 };
 
+// What a participant rejected and counted during the run (once, after its last step).
+struct ParticipantReport {
+  Role role = Role::kPlant;      // key
+  std::uint16_t turbine_id = 0;  // key
+  std::string run_id;            // <= kMaxStringBytes
+  std::int64_t step = 0;
+  std::uint32_t rejected_non_finite = 0;
+  std::uint32_t rejected_out_of_range = 0;
+  std::uint32_t rejected_unknown_turbine = 0;
+  std::uint32_t rejected_past_step = 0;
+  std::uint32_t rejected_duplicate = 0;
+  std::uint32_t mode_switches = 0;
+  std::uint32_t controller_rejections = 0;
+  std::uint64_t solver_rhs_evaluations = 0;
+  std::uint64_t solver_internal_steps = 0;
+  bool operator==(const ParticipantReport&) const = default;
+};
+
 // ---- topics ---------------------------------------------------------------------------------
 
 enum class Topic : std::uint8_t {
@@ -155,23 +208,37 @@ enum class Topic : std::uint8_t {
   kTurbineStatus,
   kFarmReference,
   kPlantTruth,
+  kTurbineTrim,
+  kFarmStatus,
   kAnnounce,
   kStart,
   kStop,
+  kParticipantReport,
 };
-inline constexpr std::size_t kTopicCount = 8;
+inline constexpr std::size_t kTopicCount = 11;
 inline constexpr std::array<Topic, kTopicCount> kAllTopics = {Topic::kTurbineMeasurement,
                                                               Topic::kTurbineCommand,
                                                               Topic::kTurbineStatus,
                                                               Topic::kFarmReference,
                                                               Topic::kPlantTruth,
+                                                              Topic::kTurbineTrim,
+                                                              Topic::kFarmStatus,
                                                               Topic::kAnnounce,
                                                               Topic::kStart,
-                                                              Topic::kStop};
+                                                              Topic::kStop,
+                                                              Topic::kParticipantReport};
+// kAllTopics lists every enumerator once, in order (topic_index() relies on it).
+static_assert([] {
+  for (std::size_t i = 0; i < kTopicCount; ++i) {
+    if (static_cast<std::size_t>(kAllTopics[i]) != i) return false;
+  }
+  return static_cast<std::size_t>(Topic::kParticipantReport) + 1 == kTopicCount;
+}());
 
 // The DDS topic name, e.g. "farm/TurbineStatus" (its type is "farm::TurbineStatus").
 std::string_view topic_name(Topic topic);
-// True for Announce, Start and Stop (transient-local: kept for late subscribers).
+// True for Announce, Start, Stop and ParticipantReport (transient-local: kept for late
+// subscribers).
 bool is_run_control(Topic topic);
 
 template <class T>
@@ -197,6 +264,14 @@ struct TopicOf<PlantTruth> {
   static constexpr Topic value = Topic::kPlantTruth;
 };
 template <>
+struct TopicOf<TurbineTrim> {
+  static constexpr Topic value = Topic::kTurbineTrim;
+};
+template <>
+struct TopicOf<FarmStatus> {
+  static constexpr Topic value = Topic::kFarmStatus;
+};
+template <>
 struct TopicOf<Announce> {
   static constexpr Topic value = Topic::kAnnounce;
 };
@@ -207,6 +282,10 @@ struct TopicOf<Start> {
 template <>
 struct TopicOf<Stop> {
   static constexpr Topic value = Topic::kStop;
+};
+template <>
+struct TopicOf<ParticipantReport> {
+  static constexpr Topic value = Topic::kParticipantReport;
 };
 template <class T>
 inline constexpr Topic topic_of = TopicOf<T>::value;
@@ -280,9 +359,12 @@ class Bus {
   virtual void publish(const TurbineStatus& sample) = 0;
   virtual void publish(const FarmReference& sample) = 0;
   virtual void publish(const PlantTruth& sample) = 0;
+  virtual void publish(const TurbineTrim& sample) = 0;
+  virtual void publish(const FarmStatus& sample) = 0;
   virtual void publish(const Announce& sample) = 0;
   virtual void publish(const Start& sample) = 0;
   virtual void publish(const Stop& sample) = 0;
+  virtual void publish(const ParticipantReport& sample) = 0;
 
   // Non-blocking: moves every sample received so far on the topic to the end of `out`, oldest
   // first, and returns how many. Throws std::logic_error if the topic was not subscribed.
@@ -291,9 +373,12 @@ class Bus {
   virtual std::size_t take_into(std::vector<TurbineStatus>& out) = 0;
   virtual std::size_t take_into(std::vector<FarmReference>& out) = 0;
   virtual std::size_t take_into(std::vector<PlantTruth>& out) = 0;
+  virtual std::size_t take_into(std::vector<TurbineTrim>& out) = 0;
+  virtual std::size_t take_into(std::vector<FarmStatus>& out) = 0;
   virtual std::size_t take_into(std::vector<Announce>& out) = 0;
   virtual std::size_t take_into(std::vector<Start>& out) = 0;
   virtual std::size_t take_into(std::vector<Stop>& out) = 0;
+  virtual std::size_t take_into(std::vector<ParticipantReport>& out) = 0;
   template <class T>
   std::vector<T> take() {
     std::vector<T> out;

@@ -109,6 +109,16 @@ struct Wire<PlantTruth> {
   static const dds_topic_descriptor_t* desc() { return &farm_PlantTruth_desc; }
 };
 template <>
+struct Wire<TurbineTrim> {
+  using Type = farm_TurbineTrim;
+  static const dds_topic_descriptor_t* desc() { return &farm_TurbineTrim_desc; }
+};
+template <>
+struct Wire<FarmStatus> {
+  using Type = farm_FarmStatus;
+  static const dds_topic_descriptor_t* desc() { return &farm_FarmStatus_desc; }
+};
+template <>
 struct Wire<Announce> {
   using Type = farm_Announce;
   static const dds_topic_descriptor_t* desc() { return &farm_Announce_desc; }
@@ -122,6 +132,11 @@ template <>
 struct Wire<Stop> {
   using Type = farm_Stop;
   static const dds_topic_descriptor_t* desc() { return &farm_Stop_desc; }
+};
+template <>
+struct Wire<ParticipantReport> {
+  using Type = farm_ParticipantReport;
+  static const dds_topic_descriptor_t* desc() { return &farm_ParticipantReport_desc; }
 };
 
 // string<64> is char[65] in C. The value was validated (<= 64 bytes, no NUL).
@@ -181,6 +196,7 @@ void to_wire(const TurbineStatus& s, farm_TurbineStatus& w) {
   w.mode = s.mode;
   w.greedy = s.greedy;
   w.available_power_w = s.available_power_w;
+  w.region = s.region;
 }
 void from_wire(const farm_TurbineStatus& w, TurbineStatus& s) {
   s.turbine_id = w.turbine_id;
@@ -195,6 +211,7 @@ void from_wire(const farm_TurbineStatus& w, TurbineStatus& s) {
   s.mode = w.mode;
   s.greedy = w.greedy;
   s.available_power_w = w.available_power_w;
+  s.region = w.region;
 }
 
 void to_wire(const FarmReference& s, farm_FarmReference& w) {
@@ -218,6 +235,12 @@ void to_wire(const PlantTruth& s, farm_PlantTruth& w) {
   w.wind_m_s = s.wind_m_s;
   w.thrust_n = s.thrust_n;
   w.tower_base_moment_n_m = s.tower_base_moment_n_m;
+  w.aero_torque_n_m = s.aero_torque_n_m;
+  w.tower_top_displacement_m = s.tower_top_displacement_m;
+  w.tower_top_velocity_m_s = s.tower_top_velocity_m_s;
+  w.tip_speed_ratio = s.tip_speed_ratio;
+  w.power_coefficient = s.power_coefficient;
+  w.thrust_coefficient = s.thrust_coefficient;
 }
 void from_wire(const farm_PlantTruth& w, PlantTruth& s) {
   s.turbine_id = w.turbine_id;
@@ -225,6 +248,38 @@ void from_wire(const farm_PlantTruth& w, PlantTruth& s) {
   s.wind_m_s = w.wind_m_s;
   s.thrust_n = w.thrust_n;
   s.tower_base_moment_n_m = w.tower_base_moment_n_m;
+  s.aero_torque_n_m = w.aero_torque_n_m;
+  s.tower_top_displacement_m = w.tower_top_displacement_m;
+  s.tower_top_velocity_m_s = w.tower_top_velocity_m_s;
+  s.tip_speed_ratio = w.tip_speed_ratio;
+  s.power_coefficient = w.power_coefficient;
+  s.thrust_coefficient = w.thrust_coefficient;
+}
+
+void to_wire(const TurbineTrim& s, farm_TurbineTrim& w) {
+  w.turbine_id = s.turbine_id;
+  w.step = s.step;
+  w.wind_m_s = s.wind_m_s;
+  w.u_w = s.u_w;
+}
+void from_wire(const farm_TurbineTrim& w, TurbineTrim& s) {
+  s.turbine_id = w.turbine_id;
+  s.step = w.step;
+  s.wind_m_s = w.wind_m_s;
+  s.u_w = w.u_w;
+}
+
+void to_wire(const FarmStatus& s, farm_FarmStatus& w) {
+  w.step = s.step;
+  w.demand_w = s.demand_w;
+  w.redistributed_w = s.redistributed_w;
+  w.available_at_start_w = s.available_at_start_w;
+}
+void from_wire(const farm_FarmStatus& w, FarmStatus& s) {
+  s.step = w.step;
+  s.demand_w = w.demand_w;
+  s.redistributed_w = w.redistributed_w;
+  s.available_at_start_w = w.available_at_start_w;
 }
 
 void to_wire(const Announce& s, farm_Announce& w) {
@@ -236,6 +291,7 @@ void to_wire(const Announce& s, farm_Announce& w) {
   copy_string(s.vendor, w.vendor);
   w.pid = s.pid;
   copy_string(s.run_id, w.run_id);
+  w.scenario_hash = s.scenario_hash;
 }
 void from_wire(const farm_Announce& w, Announce& s) {
   s.role = static_cast<Role>(w.role);
@@ -246,6 +302,7 @@ void from_wire(const farm_Announce& w, Announce& s) {
   s.vendor = from_c_string(w.vendor);
   s.pid = w.pid;
   s.run_id = from_c_string(w.run_id);
+  s.scenario_hash = w.scenario_hash;
 }
 
 void to_wire(const Start& s, farm_Start& w) {
@@ -254,6 +311,7 @@ void to_wire(const Start& s, farm_Start& w) {
   w.n_steps = s.n_steps;
   w.n_turbines = s.n_turbines;
   w.dt_ns = s.dt_ns;
+  w.reference_period_steps = s.reference_period_steps;
 }
 void from_wire(const farm_Start& w, Start& s) {
   s.run_id = from_c_string(w.run_id);
@@ -261,6 +319,7 @@ void from_wire(const farm_Start& w, Start& s) {
   s.n_steps = w.n_steps;
   s.n_turbines = w.n_turbines;
   s.dt_ns = w.dt_ns;
+  s.reference_period_steps = w.reference_period_steps;
 }
 
 void to_wire(const Stop& s, farm_Stop& w) {
@@ -274,6 +333,37 @@ void from_wire(const farm_Stop& w, Stop& s) {
   s.step = w.step;
   s.reason_code = static_cast<StopReason>(w.reason_code);
   s.reason = from_c_string(w.reason);
+}
+
+void to_wire(const ParticipantReport& s, farm_ParticipantReport& w) {
+  w.role = static_cast<std::uint8_t>(s.role);
+  w.turbine_id = s.turbine_id;
+  copy_string(s.run_id, w.run_id);
+  w.step = s.step;
+  w.rejected_non_finite = s.rejected_non_finite;
+  w.rejected_out_of_range = s.rejected_out_of_range;
+  w.rejected_unknown_turbine = s.rejected_unknown_turbine;
+  w.rejected_past_step = s.rejected_past_step;
+  w.rejected_duplicate = s.rejected_duplicate;
+  w.mode_switches = s.mode_switches;
+  w.controller_rejections = s.controller_rejections;
+  w.solver_rhs_evaluations = s.solver_rhs_evaluations;
+  w.solver_internal_steps = s.solver_internal_steps;
+}
+void from_wire(const farm_ParticipantReport& w, ParticipantReport& s) {
+  s.role = static_cast<Role>(w.role);
+  s.turbine_id = w.turbine_id;
+  s.run_id = from_c_string(w.run_id);
+  s.step = w.step;
+  s.rejected_non_finite = w.rejected_non_finite;
+  s.rejected_out_of_range = w.rejected_out_of_range;
+  s.rejected_unknown_turbine = w.rejected_unknown_turbine;
+  s.rejected_past_step = w.rejected_past_step;
+  s.rejected_duplicate = w.rejected_duplicate;
+  s.mode_switches = w.mode_switches;
+  s.controller_rejections = w.controller_rejections;
+  s.solver_rhs_evaluations = w.solver_rhs_evaluations;
+  s.solver_internal_steps = w.solver_internal_steps;
 }
 
 // ---- QoS --------------------------------------------------------------------------------------
@@ -331,9 +421,17 @@ class CycloneBus final : public QueuedBus {
       make_topic<TurbineStatus>();
       make_topic<FarmReference>();
       make_topic<PlantTruth>();
+      make_topic<TurbineTrim>();
+      make_topic<FarmStatus>();
       make_topic<Announce>();
       make_topic<Start>();
       make_topic<Stop>();
+      make_topic<ParticipantReport>();
+      for (Topic t : kAllTopics) {
+        if (endpoints_[topic_index(t)].topic == 0) {
+          throw std::logic_error("Cyclone DDS: no topic made for " + std::string(topic_name(t)));
+        }
+      }
     } catch (...) {
       destroy();
       throw;

@@ -69,6 +69,16 @@ struct Wire<PlantTruth> {
   using Support = ::farm::PlantTruthPubSubType;
 };
 template <>
+struct Wire<TurbineTrim> {
+  using Type = ::farm::TurbineTrim;
+  using Support = ::farm::TurbineTrimPubSubType;
+};
+template <>
+struct Wire<FarmStatus> {
+  using Type = ::farm::FarmStatus;
+  using Support = ::farm::FarmStatusPubSubType;
+};
+template <>
 struct Wire<Announce> {
   using Type = ::farm::Announce;
   using Support = ::farm::AnnouncePubSubType;
@@ -82,6 +92,11 @@ template <>
 struct Wire<Stop> {
   using Type = ::farm::Stop;
   using Support = ::farm::StopPubSubType;
+};
+template <>
+struct Wire<ParticipantReport> {
+  using Type = ::farm::ParticipantReport;
+  using Support = ::farm::ParticipantReportPubSubType;
 };
 
 // Strings were validated (<= 64 bytes, no NUL), so fixed_string<64> holds them whole.
@@ -130,6 +145,7 @@ void to_wire(const TurbineStatus& s, ::farm::TurbineStatus& w) {
   w.mode(s.mode);
   w.greedy(s.greedy);
   w.available_power_w(s.available_power_w);
+  w.region(s.region);
 }
 void from_wire(const ::farm::TurbineStatus& w, TurbineStatus& s) {
   s.turbine_id = w.turbine_id();
@@ -144,6 +160,7 @@ void from_wire(const ::farm::TurbineStatus& w, TurbineStatus& s) {
   s.mode = w.mode();
   s.greedy = w.greedy();
   s.available_power_w = w.available_power_w();
+  s.region = w.region();
 }
 
 void to_wire(const FarmReference& s, ::farm::FarmReference& w) {
@@ -167,6 +184,12 @@ void to_wire(const PlantTruth& s, ::farm::PlantTruth& w) {
   w.wind_m_s(s.wind_m_s);
   w.thrust_n(s.thrust_n);
   w.tower_base_moment_n_m(s.tower_base_moment_n_m);
+  w.aero_torque_n_m(s.aero_torque_n_m);
+  w.tower_top_displacement_m(s.tower_top_displacement_m);
+  w.tower_top_velocity_m_s(s.tower_top_velocity_m_s);
+  w.tip_speed_ratio(s.tip_speed_ratio);
+  w.power_coefficient(s.power_coefficient);
+  w.thrust_coefficient(s.thrust_coefficient);
 }
 void from_wire(const ::farm::PlantTruth& w, PlantTruth& s) {
   s.turbine_id = w.turbine_id();
@@ -174,6 +197,38 @@ void from_wire(const ::farm::PlantTruth& w, PlantTruth& s) {
   s.wind_m_s = w.wind_m_s();
   s.thrust_n = w.thrust_n();
   s.tower_base_moment_n_m = w.tower_base_moment_n_m();
+  s.aero_torque_n_m = w.aero_torque_n_m();
+  s.tower_top_displacement_m = w.tower_top_displacement_m();
+  s.tower_top_velocity_m_s = w.tower_top_velocity_m_s();
+  s.tip_speed_ratio = w.tip_speed_ratio();
+  s.power_coefficient = w.power_coefficient();
+  s.thrust_coefficient = w.thrust_coefficient();
+}
+
+void to_wire(const TurbineTrim& s, ::farm::TurbineTrim& w) {
+  w.turbine_id(s.turbine_id);
+  w.step(s.step);
+  w.wind_m_s(s.wind_m_s);
+  w.u_w(s.u_w);
+}
+void from_wire(const ::farm::TurbineTrim& w, TurbineTrim& s) {
+  s.turbine_id = w.turbine_id();
+  s.step = w.step();
+  s.wind_m_s = w.wind_m_s();
+  s.u_w = w.u_w();
+}
+
+void to_wire(const FarmStatus& s, ::farm::FarmStatus& w) {
+  w.step(s.step);
+  w.demand_w(s.demand_w);
+  w.redistributed_w(s.redistributed_w);
+  w.available_at_start_w(s.available_at_start_w);
+}
+void from_wire(const ::farm::FarmStatus& w, FarmStatus& s) {
+  s.step = w.step();
+  s.demand_w = w.demand_w();
+  s.redistributed_w = w.redistributed_w();
+  s.available_at_start_w = w.available_at_start_w();
 }
 
 void to_wire(const Announce& s, ::farm::Announce& w) {
@@ -185,6 +240,7 @@ void to_wire(const Announce& s, ::farm::Announce& w) {
   w.vendor(s.vendor);
   w.pid(s.pid);
   w.run_id(s.run_id);
+  w.scenario_hash(s.scenario_hash);
 }
 void from_wire(const ::farm::Announce& w, Announce& s) {
   s.role = static_cast<Role>(w.role());
@@ -195,6 +251,7 @@ void from_wire(const ::farm::Announce& w, Announce& s) {
   s.vendor = w.vendor().to_string();
   s.pid = w.pid();
   s.run_id = w.run_id().to_string();
+  s.scenario_hash = w.scenario_hash();
 }
 
 void to_wire(const Start& s, ::farm::Start& w) {
@@ -203,6 +260,7 @@ void to_wire(const Start& s, ::farm::Start& w) {
   w.n_steps(s.n_steps);
   w.n_turbines(s.n_turbines);
   w.dt_ns(s.dt_ns);
+  w.reference_period_steps(s.reference_period_steps);
 }
 void from_wire(const ::farm::Start& w, Start& s) {
   s.run_id = w.run_id().to_string();
@@ -210,6 +268,7 @@ void from_wire(const ::farm::Start& w, Start& s) {
   s.n_steps = w.n_steps();
   s.n_turbines = w.n_turbines();
   s.dt_ns = w.dt_ns();
+  s.reference_period_steps = w.reference_period_steps();
 }
 
 void to_wire(const Stop& s, ::farm::Stop& w) {
@@ -223,6 +282,37 @@ void from_wire(const ::farm::Stop& w, Stop& s) {
   s.step = w.step();
   s.reason_code = static_cast<StopReason>(w.reason_code());
   s.reason = w.reason().to_string();
+}
+
+void to_wire(const ParticipantReport& s, ::farm::ParticipantReport& w) {
+  w.role(static_cast<std::uint8_t>(s.role));
+  w.turbine_id(s.turbine_id);
+  w.run_id(s.run_id);
+  w.step(s.step);
+  w.rejected_non_finite(s.rejected_non_finite);
+  w.rejected_out_of_range(s.rejected_out_of_range);
+  w.rejected_unknown_turbine(s.rejected_unknown_turbine);
+  w.rejected_past_step(s.rejected_past_step);
+  w.rejected_duplicate(s.rejected_duplicate);
+  w.mode_switches(s.mode_switches);
+  w.controller_rejections(s.controller_rejections);
+  w.solver_rhs_evaluations(s.solver_rhs_evaluations);
+  w.solver_internal_steps(s.solver_internal_steps);
+}
+void from_wire(const ::farm::ParticipantReport& w, ParticipantReport& s) {
+  s.role = static_cast<Role>(w.role());
+  s.turbine_id = w.turbine_id();
+  s.run_id = w.run_id().to_string();
+  s.step = w.step();
+  s.rejected_non_finite = w.rejected_non_finite();
+  s.rejected_out_of_range = w.rejected_out_of_range();
+  s.rejected_unknown_turbine = w.rejected_unknown_turbine();
+  s.rejected_past_step = w.rejected_past_step();
+  s.rejected_duplicate = w.rejected_duplicate();
+  s.mode_switches = w.mode_switches();
+  s.controller_rejections = w.controller_rejections();
+  s.solver_rhs_evaluations = w.solver_rhs_evaluations();
+  s.solver_internal_steps = w.solver_internal_steps();
 }
 
 // ---- QoS and participant ----------------------------------------------------------------------
@@ -310,9 +400,17 @@ class FastBus final : public QueuedBus {
       make_topic<TurbineStatus>();
       make_topic<FarmReference>();
       make_topic<PlantTruth>();
+      make_topic<TurbineTrim>();
+      make_topic<FarmStatus>();
       make_topic<Announce>();
       make_topic<Start>();
       make_topic<Stop>();
+      make_topic<ParticipantReport>();
+      for (Topic t : kAllTopics) {
+        if (endpoints_[topic_index(t)].topic == nullptr) {
+          throw std::logic_error("Fast DDS: no topic made for " + std::string(topic_name(t)));
+        }
+      }
     } catch (...) {
       destroy();
       throw;

@@ -16,13 +16,17 @@
 namespace farm::transport::detail {
 namespace {
 
-using AnySample = std::variant<TurbineMeasurement, TurbineCommand, TurbineStatus, FarmReference,
-                               PlantTruth, Announce, Start, Stop>;
+using AnySample =
+    std::variant<TurbineMeasurement, TurbineCommand, TurbineStatus, FarmReference, PlantTruth,
+                 TurbineTrim, FarmStatus, Announce, Start, Stop, ParticipantReport>;
 
 // The DDS instance a sample belongs to (its key fields), for keep-last-1 of run control.
 long instance_key(const AnySample& s) {
   if (const auto* a = std::get_if<Announce>(&s)) {
     return (static_cast<long>(a->role) << 16) | a->turbine_id;
+  }
+  if (const auto* p = std::get_if<ParticipantReport>(&s)) {
+    return (static_cast<long>(p->role) << 16) | p->turbine_id;
   }
   return 0;  // Start and Stop have no key: one instance
 }

@@ -19,8 +19,8 @@
 namespace farm::sim {
 
 struct FarmRunResult {
-  TimeSeries farm;                   // Time_s, FarmPwr_kW, FarmPwrRef_kW, ...
-  std::vector<TimeSeries> turbines;  // one per turbine, the single-turbine channels
+  TimeSeries farm{std::vector<std::string>{}};  // Time_s, FarmPwr_kW, FarmPwrRef_kW, ...
+  std::vector<TimeSeries> turbines;             // one per turbine, the single-turbine channels
   nlohmann::json summary;
   // Hub-height wind on a grid around the layout at the end of the run, for the layout plot
   // (x_m, y_m, wind_m_s per point); empty for farms of more than 30 turbines.

@@ -142,13 +142,18 @@ fs::path write_farm_results(const fs::path& out_dir, const FarmScenario& s, cons
   m["version"] = FARM_VERSION;
   m["seed"] = s.seed;
   m["transport"] = options.transport;
-  m["processes"] = nlohmann::json::array(
-      {{{"role", "farmsim"}, {"transport", options.transport}, {"vendor", nullptr}}});
+  m["processes"] =
+      options.processes.is_null()
+          ? nlohmann::json::array(
+                {{{"role", "farmsim"}, {"transport", options.transport}, {"vendor", nullptr}}})
+          : options.processes;
+  if (!options.run.is_null()) m["run"] = options.run;
   m["control_step_s"] = s.control_step_s;
   m["wake_step_s"] = s.wake_dynamics.wake_step_s;
   m["steps"] = s.steps;
   m["output_hash"] = hex64(r.hash());
-  m["complete"] = true;
+  m["complete"] = options.complete;
+  if (!options.complete) m["failure"] = options.failure;
   write_json(partial / "manifest.json", m);
   if (options.plots) make_plots(partial, plot_script_path().parent_path() / "plot_farm.py");
   return folder.commit();

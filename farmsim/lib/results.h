@@ -6,7 +6,8 @@
 //   summary.json     metrics
 //   *.png            plots (scripts/plot_results.py, Debian's matplotlib)
 // The folder is written as DIR.partial and renamed to DIR only when everything is in it, so a
-// folder named DIR always holds a complete run; a failed run leaves no DIR behind.
+// folder named DIR always holds a whole results folder; a run that failed before recording
+// leaves no DIR behind, and one that failed during a multi-process run says so in its manifest.
 #include <filesystem>
 #include <string>
 
@@ -18,8 +19,18 @@
 namespace farm::sim {
 
 struct WriteOptions {
+  WriteOptions(bool plots_ = true, std::string transport_ = "inproc")
+      : plots(plots_), transport(std::move(transport_)) {}
   bool plots = true;
   std::string transport = "inproc";
+  // Multi-process runs: every process with its role, turbine, vendor, pid and exit (null: this
+  // process alone), the run id and domain, and whether the run completed. An incomplete run's
+  // folder is still written (manifest "complete": false, with "failure" saying why), so that what
+  // was recorded up to the failure is kept.
+  nlohmann::json processes;
+  nlohmann::json run;
+  bool complete = true;
+  std::string failure;
 };
 
 // Returns the final folder.

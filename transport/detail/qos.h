@@ -5,17 +5,18 @@
 // reader reliability, resource limits; shared/notes/interop_pitfalls.md section 4).
 //
 //  * RELIABLE everywhere: every input of a computation must arrive.
-//  * Per-step data VOLATILE + KEEP_ALL. Lock-step bounds how far a producer runs ahead of its
-//    consumers (about one step), and the adapters drain their readers as samples arrive, so a
-//    writer holds only the few samples per instance not yet acknowledged. KEEP_ALL makes the
-//    rare overflow block the writer (back-pressure, at most kMaxBlocking, then publish throws)
-//    instead of silently overwriting a sample a reader has not got, which would break the
-//    bit-identical results. 256 per instance is far above what lock-step needs and bounds the
-//    memory a writer can hold for a dead reader until its lease expires.
-//  * Run control (Announce, Start, Stop) TRANSIENT_LOCAL so a participant that joins late still
-//    gets the roster, the start and the stop; writers KEEP_LAST 1: the latest per instance is
-//    what a late joiner needs. Readers are KEEP_ALL so two samples arriving together are both
-//    seen.
+//  * Per-step data (TurbineMeasurement, TurbineCommand, TurbineStatus, FarmReference, PlantTruth,
+//    TurbineTrim, FarmStatus) VOLATILE + KEEP_ALL. Lock-step bounds how far a producer runs ahead
+//    of its consumers (about one step), and the adapters drain their readers as samples arrive, so
+//    a writer holds only the few samples per instance not yet acknowledged. KEEP_ALL makes the rare
+//    overflow block the writer (back-pressure, at most kMaxBlocking, then publish throws) instead
+//    of silently overwriting a sample a reader has not got, which would break the bit-identical
+//    results. 256 per instance is far above what lock-step needs and bounds the memory a writer can
+//    hold for a dead reader until its lease expires.
+//  * Run control (Announce, Start, Stop, ParticipantReport) TRANSIENT_LOCAL so a participant that
+//    joins late still gets the roster, the start, the stop and the reports; writers KEEP_LAST 1:
+//    the latest per instance is what a late joiner needs. Readers are KEEP_ALL so two samples
+//    arriving together are both seen.
 //  * Resource limits explicit and identical: 65536 instances (every uint16 turbine id; Fast DDS
 //    defaults to 10, fewer than a farm's turbines), 256 samples per instance, and the product as
 //    the total, so the limits are consistent. Nothing is preallocated from them.

@@ -64,6 +64,11 @@ void QueuedBus::publish(const Stop& sample) {
   publish_ref(sample);
 }
 
+void QueuedBus::publish(const ParticipantReport& sample) {
+  validate_string(sample.run_id, "ParticipantReport.run_id");
+  publish_ref(sample);
+}
+
 WaitResult QueuedBus::wait(std::chrono::nanoseconds timeout) {
   using Clock = std::chrono::steady_clock;
   // Longer than any run; keeps now + timeout clear of overflow in the library's clock conversion.

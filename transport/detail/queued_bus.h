@@ -21,9 +21,10 @@
 namespace farm::transport::detail {
 
 // A pointer to one sample of any topic (what an adapter's write() gets).
-using SampleRef = std::variant<const TurbineMeasurement*, const TurbineCommand*,
-                               const TurbineStatus*, const FarmReference*, const PlantTruth*,
-                               const Announce*, const Start*, const Stop*>;
+using SampleRef =
+    std::variant<const TurbineMeasurement*, const TurbineCommand*, const TurbineStatus*,
+                 const FarmReference*, const PlantTruth*, const TurbineTrim*, const FarmStatus*,
+                 const Announce*, const Start*, const Stop*, const ParticipantReport*>;
 
 // A received sample with its writer's source timestamp (ns since the epoch).
 template <class T>
@@ -72,18 +73,24 @@ class QueuedBus : public Bus {
   void publish(const TurbineStatus& sample) final { publish_ref(sample); }
   void publish(const FarmReference& sample) final { publish_ref(sample); }
   void publish(const PlantTruth& sample) final { publish_ref(sample); }
+  void publish(const TurbineTrim& sample) final { publish_ref(sample); }
+  void publish(const FarmStatus& sample) final { publish_ref(sample); }
   void publish(const Announce& sample) final;
   void publish(const Start& sample) final;
   void publish(const Stop& sample) final;
+  void publish(const ParticipantReport& sample) final;
 
   std::size_t take_into(std::vector<TurbineMeasurement>& out) final { return take_queue(out); }
   std::size_t take_into(std::vector<TurbineCommand>& out) final { return take_queue(out); }
   std::size_t take_into(std::vector<TurbineStatus>& out) final { return take_queue(out); }
   std::size_t take_into(std::vector<FarmReference>& out) final { return take_queue(out); }
   std::size_t take_into(std::vector<PlantTruth>& out) final { return take_queue(out); }
+  std::size_t take_into(std::vector<TurbineTrim>& out) final { return take_queue(out); }
+  std::size_t take_into(std::vector<FarmStatus>& out) final { return take_queue(out); }
   std::size_t take_into(std::vector<Announce>& out) final { return take_queue(out); }
   std::size_t take_into(std::vector<Start>& out) final { return take_queue(out); }
   std::size_t take_into(std::vector<Stop>& out) final { return take_queue(out); }
+  std::size_t take_into(std::vector<ParticipantReport>& out) final { return take_queue(out); }
 
   WaitResult wait(std::chrono::nanoseconds timeout) final;
   void interrupt() final;
@@ -151,8 +158,9 @@ class QueuedBus : public Bus {
   std::mutex mutex_;  // guards the queues, pending_, interrupted_
   std::condition_variable cv_;
   std::tuple<std::deque<TurbineMeasurement>, std::deque<TurbineCommand>, std::deque<TurbineStatus>,
-             std::deque<FarmReference>, std::deque<PlantTruth>, std::deque<Announce>,
-             std::deque<Start>, std::deque<Stop>>
+             std::deque<FarmReference>, std::deque<PlantTruth>, std::deque<TurbineTrim>,
+             std::deque<FarmStatus>, std::deque<Announce>, std::deque<Start>, std::deque<Stop>,
+             std::deque<ParticipantReport>>
       queues_;
   std::size_t pending_ = 0;
   bool interrupted_ = false;

@@ -2,9 +2,12 @@
 // matching with its own endpoints, and a writer with no reader. Also the options and factory.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <thread>
+#include <vector>
 
 #include "transport/bus.h"
 #include "transport_test_support.h"
@@ -77,10 +80,14 @@ TEST_P(TransportBasics, InterruptEndsOneWait) {
 
 TEST_P(TransportBasics, StringBoundsAreEnforcedBeforeAnythingIsSent) {
   auto bus = make();
-  Received r = subscribe(*bus, {Topic::kAnnounce, Topic::kStop, Topic::kStart});
+  Received r =
+      subscribe(*bus, {Topic::kAnnounce, Topic::kStop, Topic::kStart, Topic::kParticipantReport});
   Announce longest = announce(2);
   longest.run_id = std::string(kMaxStringBytes, 'x');
   bus->publish(longest);  // exactly at the bound: accepted
+  ParticipantReport longest_report = report(7);
+  longest_report.run_id = std::string(kMaxStringBytes, 'y');
+  bus->publish(longest_report);
 
   Announce too_long = announce(3);
   too_long.vendor = std::string(kMaxStringBytes + 1, 'v');
@@ -91,11 +98,19 @@ TEST_P(TransportBasics, StringBoundsAreEnforcedBeforeAnythingIsSent) {
   Start long_run = start(5);
   long_run.run_id += "+";
   EXPECT_THROW(bus->publish(long_run), std::invalid_argument);
+  ParticipantReport long_report = report(8);
+  long_report.run_id = std::string(kMaxStringBytes + 1, 'r');
+  EXPECT_THROW(bus->publish(long_report), std::invalid_argument);
+  ParticipantReport report_with_nul = report(9);
+  report_with_nul.run_id = std::string("run\0", 4);
+  EXPECT_THROW(bus->publish(report_with_nul), std::invalid_argument);
 
   bus->publish(stop(6));
-  ASSERT_TRUE(receive_until(*bus, r, [&] { return r.announces.size() + r.stops.size() >= 2; }));
+  ASSERT_TRUE(receive_until(
+      *bus, r, [&] { return r.announces.size() + r.stops.size() + r.reports.size() >= 3; }));
   expect_same_sequence(r.announces, {longest});
   expect_same_sequence(r.stops, {stop(6)});
+  expect_same_sequence(r.reports, {longest_report});
   EXPECT_TRUE(r.starts.empty());
 }
 
@@ -106,6 +121,9 @@ TEST_P(TransportBasics, TakeFromATopicNotSubscribedThrows) {
   EXPECT_THROW(bus->take<TurbineMeasurement>(), std::logic_error);
   std::vector<Stop> stops;
   EXPECT_THROW(bus->take_into(stops), std::logic_error);
+  EXPECT_THROW(bus->take<TurbineTrim>(), std::logic_error);
+  EXPECT_THROW(bus->take<FarmStatus>(), std::logic_error);
+  EXPECT_THROW(bus->take<ParticipantReport>(), std::logic_error);
 }
 
 TEST_P(TransportBasics, MatchedCountsFollowTheEndpoints) {
@@ -162,6 +180,39 @@ TEST(TransportOptions, NamesParseBothWays) {
   EXPECT_EQ(topic_name(Topic::kTurbineStatus), "farm/TurbineStatus");
   EXPECT_TRUE(is_run_control(Topic::kStart));
   EXPECT_FALSE(is_run_control(Topic::kTurbineCommand));
+}
+
+TEST(TransportOptions, EveryTopicHasItsWireNameAndQosClass) {
+  // The names and QoS classes of idl/farm.idl's header, which programs of other languages and
+  // vendors rely on. kAllTopics lists each topic once.
+  struct Expected {
+    Topic topic;
+    std::string_view name;
+    bool run_control;
+  };
+  const std::vector<Expected> expected = {
+      {Topic::kTurbineMeasurement, "farm/TurbineMeasurement", false},
+      {Topic::kTurbineCommand, "farm/TurbineCommand", false},
+      {Topic::kTurbineStatus, "farm/TurbineStatus", false},
+      {Topic::kFarmReference, "farm/FarmReference", false},
+      {Topic::kPlantTruth, "farm/PlantTruth", false},
+      {Topic::kTurbineTrim, "farm/TurbineTrim", false},
+      {Topic::kFarmStatus, "farm/FarmStatus", false},
+      {Topic::kAnnounce, "farm/Announce", true},
+      {Topic::kStart, "farm/Start", true},
+      {Topic::kStop, "farm/Stop", true},
+      {Topic::kParticipantReport, "farm/ParticipantReport", true},
+  };
+  ASSERT_EQ(expected.size(), kTopicCount);
+  for (const auto& e : expected) {
+    SCOPED_TRACE(std::string(e.name));
+    EXPECT_EQ(topic_name(e.topic), e.name);
+    EXPECT_EQ(is_run_control(e.topic), e.run_control);
+    EXPECT_EQ(std::count(kAllTopics.begin(), kAllTopics.end(), e.topic), 1);
+  }
+  EXPECT_EQ(topic_of<TurbineTrim>, Topic::kTurbineTrim);
+  EXPECT_EQ(topic_of<FarmStatus>, Topic::kFarmStatus);
+  EXPECT_EQ(topic_of<ParticipantReport>, Topic::kParticipantReport);
 }
 
 TEST(TransportOptions, BadOptionsAreRefusedForEveryVendor) {

@@ -61,7 +61,10 @@ TEST_P(TransportDelivery, EveryTypeWithEveryFieldArrivesBitIdentical) {
 
   // Two samples per type: ordinary values, then the awkward doubles (signed zero, subnormal,
   // extremes, infinities, a NaN with a payload) and the longest and empty strings. Run control
-  // keeps one sample per instance and writer, so the two samples are distinct instances.
+  // keeps one sample per instance and writer, so the two samples are distinct instances. The
+  // types with few doubles (TurbineTrim, FarmStatus) get enough awkward samples between them to
+  // carry every awkward value in every field position; ParticipantReport has three instances,
+  // one with a role this program does not know.
   const std::vector<TurbineMeasurement> measurements = {measurement(1), measurement(2, true)};
   const std::vector<TurbineCommand> commands = {command(3), command(4, true)};
   const std::vector<TurbineStatus> statuses = {status(5), status(6, true)};
@@ -70,6 +73,11 @@ TEST_P(TransportDelivery, EveryTypeWithEveryFieldArrivesBitIdentical) {
   const std::vector<Announce> announces = {announce(11), announce(12)};
   const std::vector<Start> starts = {start(13)};
   const std::vector<Stop> stops = {stop(15)};
+  const std::vector<TurbineTrim> trims = {trim(31), trim(32, true), trim(34, true), trim(36, true),
+                                          trim(38, true)};
+  const std::vector<FarmStatus> farm_statuses = {farm_status(41), farm_status(40, true),
+                                                 farm_status(43, true), farm_status(46, true)};
+  const std::vector<ParticipantReport> reports = {report(16), report(17), report(18)};
   for (std::size_t i = 0; i < 2; ++i) {
     pub->publish(measurements[i]);
     pub->publish(commands[i]);
@@ -78,10 +86,16 @@ TEST_P(TransportDelivery, EveryTypeWithEveryFieldArrivesBitIdentical) {
     pub->publish(truths[i]);
     pub->publish(announces[i]);
   }
+  for (const auto& s : trims) pub->publish(s);
+  for (const auto& s : farm_statuses) pub->publish(s);
+  for (const auto& s : reports) pub->publish(s);
   pub->publish(starts[0]);
   pub->publish(stops[0]);
 
-  const std::size_t expected = 2 * 6 + 2;
+  const std::size_t expected = measurements.size() + commands.size() + statuses.size() +
+                               references.size() + truths.size() + announces.size() +
+                               starts.size() + stops.size() + trims.size() + farm_statuses.size() +
+                               reports.size();
   ASSERT_TRUE(receive_until(*sub, r, [&] { return r.total() >= expected; }))
       << "received " << r.total() << " of " << expected;
   expect_same_sequence(r.measurements, measurements);
@@ -92,21 +106,28 @@ TEST_P(TransportDelivery, EveryTypeWithEveryFieldArrivesBitIdentical) {
   expect_same_sequence(r.announces, announces);
   expect_same_sequence(r.starts, starts);
   expect_same_sequence(r.stops, stops);
+  expect_same_sequence(r.trims, trims);
+  expect_same_sequence(r.farm_statuses, farm_statuses);
+  expect_same_sequence(r.reports, reports);
 }
 
 TEST_P(TransportDelivery, SamplesArriveInPublishOrderAcrossInstances) {
   // 24 turbines (more instances than Fast DDS's default limit of 10) x 12 steps, interleaved
-  // over two topics: take() must give each topic's samples in publish order, although both
-  // middlewares hand samples out grouped by instance.
+  // over four topics: take() must give each topic's samples in publish order, although both
+  // middlewares hand samples out grouped by instance. FarmStatus is keyless (one instance):
+  // its samples, several per step, arrive in publish order too.
   auto pub = make(GetParam().publisher, "pub");
   auto sub = make(GetParam().subscriber, "sub");
-  const std::vector<Topic> topics = {Topic::kTurbineStatus, Topic::kTurbineMeasurement};
+  const std::vector<Topic> topics = {Topic::kTurbineStatus, Topic::kTurbineMeasurement,
+                                     Topic::kTurbineTrim, Topic::kFarmStatus};
   Received r = subscribe(*sub, topics);
   for (Topic t : topics) pub->advertise(t);
   ASSERT_TRUE(eventually([&] { return connected(*pub, *sub, topics); }));
 
   std::vector<TurbineStatus> statuses;
   std::vector<TurbineMeasurement> measurements;
+  std::vector<TurbineTrim> trims;
+  std::vector<FarmStatus> farm_statuses;
   for (int step = 1; step <= 12; ++step) {
     for (int k = 0; k < 24; ++k) {
       const std::uint16_t id = static_cast<std::uint16_t>(k % 2 == 0 ? 24 - k : k);  // not sorted
@@ -122,24 +143,44 @@ TEST_P(TransportDelivery, SamplesArriveInPublishOrderAcrossInstances) {
         measurements.push_back(m);
         pub->publish(m);
       }
+      if (k % 4 == 1) {
+        TurbineTrim t = trim(step * 100 + k);
+        t.turbine_id = id;
+        t.step = step;
+        trims.push_back(t);
+        pub->publish(t);
+      }
+      if (k % 8 == 0) {
+        FarmStatus f = farm_status(step * 100 + k);
+        f.step = step * 100 + k;
+        farm_statuses.push_back(f);
+        pub->publish(f);
+      }
     }
   }
   ASSERT_TRUE(receive_until(*sub, r,
                             [&] {
                               return r.statuses.size() >= statuses.size() &&
-                                     r.measurements.size() >= measurements.size();
+                                     r.measurements.size() >= measurements.size() &&
+                                     r.trims.size() >= trims.size() &&
+                                     r.farm_statuses.size() >= farm_statuses.size();
                             }))
       << "received " << r.statuses.size() << " statuses, " << r.measurements.size()
-      << " measurements";
+      << " measurements, " << r.trims.size() << " trims, " << r.farm_statuses.size()
+      << " farm statuses";
   expect_same_sequence(r.statuses, statuses);
   expect_same_sequence(r.measurements, measurements);
+  expect_same_sequence(r.trims, trims);
+  expect_same_sequence(r.farm_statuses, farm_statuses);
 }
 
 TEST_P(TransportDelivery, RunControlReachesALateSubscriberAndPerStepDataDoesNot) {
   auto pub = make(GetParam().publisher, "pub");
   for (Topic t : kEveryTopic) pub->advertise(t);
   // Before anyone subscribes: three Announce instances (one updated: only its latest counts),
-  // a Start, two Stops (one instance: the latest counts), and per-step data (volatile: gone).
+  // a Start, two Stops (one instance: the latest counts), three ParticipantReport instances
+  // (keyed by role and turbine id: the plant's and the observer's share turbine id 0; the
+  // plant's updated), and per-step data (volatile: gone).
   Announce plant = announce(21);
   plant.role = Role::kPlant;
   plant.turbine_id = 0;
@@ -157,16 +198,35 @@ TEST_P(TransportDelivery, RunControlReachesALateSubscriberAndPerStepDataDoesNot)
   pub->publish(start(23));
   pub->publish(stop(24));
   pub->publish(stop(25));
+  ParticipantReport plant_report = report(30);
+  plant_report.role = Role::kPlant;
+  plant_report.turbine_id = 0;
+  ParticipantReport agent_report = report(31);
+  agent_report.role = Role::kAgent;
+  agent_report.turbine_id = 1;
+  ParticipantReport observer_report = report(32);
+  observer_report.role = Role::kObserver;
+  observer_report.turbine_id = 0;
+  pub->publish(plant_report);
+  pub->publish(agent_report);
+  pub->publish(observer_report);
+  plant_report.step += 1;
+  plant_report.solver_internal_steps += 1;
+  pub->publish(plant_report);
   pub->publish(status(26));
   pub->publish(command(27));
+  pub->publish(trim(33));
+  pub->publish(farm_status(34));
 
   auto sub = make(GetParam().subscriber, "late");
   Received r = subscribe(*sub, kEveryTopic);
-  ASSERT_TRUE(receive_until(
-      *sub, r,
-      [&] { return r.announces.size() >= 3 && r.starts.size() >= 1 && r.stops.size() >= 1; }))
+  ASSERT_TRUE(receive_until(*sub, r,
+                            [&] {
+                              return r.announces.size() >= 3 && r.starts.size() >= 1 &&
+                                     r.stops.size() >= 1 && r.reports.size() >= 3;
+                            }))
       << "late subscriber got " << r.announces.size() << " announces, " << r.starts.size()
-      << " starts, " << r.stops.size() << " stops";
+      << " starts, " << r.stops.size() << " stops, " << r.reports.size() << " reports";
 
   // Per-step data published from now on arrives; what was published before did not.
   ASSERT_TRUE(eventually([&] { return connected(*pub, *sub, {Topic::kTurbineStatus}); }));
@@ -175,10 +235,13 @@ TEST_P(TransportDelivery, RunControlReachesALateSubscriberAndPerStepDataDoesNot)
   r.take_from(*sub);
   expect_same_sequence(r.statuses, {status(28)});
   EXPECT_TRUE(r.commands.empty());
+  EXPECT_TRUE(r.trims.empty());
+  EXPECT_TRUE(r.farm_statuses.empty());
   // In the writer's publish order of the samples kept: agent1, agent2, then plant's update.
   expect_same_sequence(r.announces, {agent1, agent2, plant});
   expect_same_sequence(r.starts, {start(23)});
   expect_same_sequence(r.stops, {stop(25)});
+  expect_same_sequence(r.reports, {agent_report, observer_report, plant_report});
 }
 
 TEST_P(TransportDelivery, ABusOnAnotherDomainReceivesNothing) {
@@ -196,10 +259,12 @@ TEST_P(TransportDelivery, ABusOnAnotherDomainReceivesNothing) {
     pub->publish(measurement(i));
     pub->publish(status(i));
     pub->publish(announce(i));
+    pub->publish(farm_status(i));
+    pub->publish(report(i));
   }
   pub->publish(start(9));
   pub->publish(stop(9));
-  ASSERT_TRUE(receive_until(*sub, r, [&] { return r.total() >= 17; }));
+  ASSERT_TRUE(receive_until(*sub, r, [&] { return r.total() >= 27; }));
 
   // The stranger's domain has no writer at all; by now the data has reached the same-domain
   // subscriber, so anything leaking across domains would have had its chance.

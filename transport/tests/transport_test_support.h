@@ -101,6 +101,7 @@ inline TurbineStatus status(int seed, bool special_values = false) {
   s.mode = static_cast<std::uint8_t>(seed % 2 == 0 ? kModeThrustTracking : 0xa5);
   s.greedy = seed % 2 == 0;
   s.available_power_w = v(8);
+  s.region = v(9);
   return s;
 }
 inline FarmReference reference(int seed, bool special_values = false) {
@@ -111,28 +112,73 @@ inline FarmReference reference(int seed, bool special_values = false) {
 }
 inline PlantTruth truth(int seed, bool special_values = false) {
   auto v = [&](int f) { return special_values ? special(seed + f) : value(seed, f); };
-  return PlantTruth{static_cast<std::uint16_t>(seed % 65535 + 4), 7LL * seed, v(1), v(2), v(3)};
+  return PlantTruth{static_cast<std::uint16_t>(seed % 65535 + 4),
+                    7LL * seed,
+                    v(1),
+                    v(2),
+                    v(3),
+                    v(4),
+                    v(5),
+                    v(6),
+                    v(7),
+                    v(8),
+                    v(9)};
+}
+inline TurbineTrim trim(int seed, bool special_values = false) {
+  auto v = [&](int f) { return special_values ? special(seed + f) : value(seed, f); };
+  return TurbineTrim{static_cast<std::uint16_t>(seed % 65535 + 6), -17LL * seed - 5, v(1), v(2)};
+}
+inline FarmStatus farm_status(int seed, bool special_values = false) {
+  auto v = [&](int f) { return special_values ? special(seed + f) : value(seed, f); };
+  return FarmStatus{(std::int64_t{1} << 45) - seed, v(1), v(2), v(3)};
 }
 inline Announce announce(int seed) {
   Announce a;
-  a.role = seed % 2 == 0 ? Role::kRecorder : Role::kAgent;
+  a.role = seed % 3 == 0 ? Role::kRecorder : seed % 3 == 1 ? Role::kAgent : Role::kObserver;
   a.turbine_id = static_cast<std::uint16_t>(seed % 65535 + 5);
   a.step = -seed;
   a.state = seed % 2 == 0 ? ParticipantState::kFailed : ParticipantState::kReady;
   a.protocol_version = static_cast<std::uint16_t>(0xbeef + seed);
   a.vendor = text(seed, kMaxStringBytes);  // the longest the wire allows
   a.pid = 0xfffffff0u + static_cast<std::uint32_t>(seed % 15);
-  a.run_id = "run \xc3\xa9\xe2\x82\xac " + std::to_string(seed);  // UTF-8
+  a.run_id = "run \xc3\xa9\xe2\x82\xac " + std::to_string(seed);               // UTF-8
+  a.scenario_hash = 0xfedcba9876543210ULL + static_cast<std::uint64_t>(seed);  // top bit set
   return a;
 }
 inline Start start(int seed) {
-  return Start{text(seed + 1, kMaxStringBytes), 11LL * seed, 987654321LL + seed,
-               static_cast<std::uint16_t>(65535 - seed % 7), 50000000LL + seed};
+  return Start{text(seed + 1, kMaxStringBytes),
+               11LL * seed,
+               987654321LL + seed,
+               static_cast<std::uint16_t>(65535 - seed % 7),
+               50000000LL + seed,
+               (std::int64_t{1} << 35) + 3 * seed};
 }
 inline Stop stop(int seed) {
   return Stop{text(seed + 2, 1), 13LL * seed,
               seed % 2 == 0 ? StopReason::kTimeout : StopReason::kInterrupted,
               seed % 3 == 0 ? std::string() : "turbine 3 silent at step " + std::to_string(seed)};
+}
+// Every counter distinct and using its whole width; the role may be one this program does not
+// know (another program's ROLE_*), which the wire carries unchanged.
+inline ParticipantReport report(int seed) {
+  const auto u32 = [&](std::uint32_t f) {
+    return 0xfffff000u + 16u * f + static_cast<std::uint32_t>(seed % 16);
+  };
+  ParticipantReport p;
+  p.role = seed % 3 == 0 ? Role::kObserver : seed % 3 == 1 ? Role::kAgent : static_cast<Role>(0xa5);
+  p.turbine_id = static_cast<std::uint16_t>(seed % 65535 + 7);
+  p.run_id = seed % 2 == 0 ? text(seed + 3, kMaxStringBytes) : std::string();
+  p.step = std::numeric_limits<std::int64_t>::min() + 19LL * seed;
+  p.rejected_non_finite = u32(1);
+  p.rejected_out_of_range = u32(2);
+  p.rejected_unknown_turbine = u32(3);
+  p.rejected_past_step = u32(4);
+  p.rejected_duplicate = u32(5);
+  p.mode_switches = u32(6);
+  p.controller_rejections = u32(7);
+  p.solver_rhs_evaluations = 0x8000000000000001ULL + static_cast<std::uint64_t>(seed);
+  p.solver_internal_steps = 0xffffffff00000000ULL + static_cast<std::uint64_t>(seed);
+  return p;
 }
 
 // ---- bit-for-bit comparison --------------------------------------------------------------------
@@ -179,6 +225,7 @@ inline void expect_same(const TurbineStatus& a, const TurbineStatus& b) {
   FARM_EXPECT_SAME(a, b, mode)
   FARM_EXPECT_SAME(a, b, greedy)
   FARM_EXPECT_SAME_DOUBLE(a, b, available_power_w)
+  FARM_EXPECT_SAME_DOUBLE(a, b, region)
 }
 inline void expect_same(const FarmReference& a, const FarmReference& b) {
   FARM_EXPECT_SAME(a, b, turbine_id)
@@ -193,6 +240,24 @@ inline void expect_same(const PlantTruth& a, const PlantTruth& b) {
   FARM_EXPECT_SAME_DOUBLE(a, b, wind_m_s)
   FARM_EXPECT_SAME_DOUBLE(a, b, thrust_n)
   FARM_EXPECT_SAME_DOUBLE(a, b, tower_base_moment_n_m)
+  FARM_EXPECT_SAME_DOUBLE(a, b, aero_torque_n_m)
+  FARM_EXPECT_SAME_DOUBLE(a, b, tower_top_displacement_m)
+  FARM_EXPECT_SAME_DOUBLE(a, b, tower_top_velocity_m_s)
+  FARM_EXPECT_SAME_DOUBLE(a, b, tip_speed_ratio)
+  FARM_EXPECT_SAME_DOUBLE(a, b, power_coefficient)
+  FARM_EXPECT_SAME_DOUBLE(a, b, thrust_coefficient)
+}
+inline void expect_same(const TurbineTrim& a, const TurbineTrim& b) {
+  FARM_EXPECT_SAME(a, b, turbine_id)
+  FARM_EXPECT_SAME(a, b, step)
+  FARM_EXPECT_SAME_DOUBLE(a, b, wind_m_s)
+  FARM_EXPECT_SAME_DOUBLE(a, b, u_w)
+}
+inline void expect_same(const FarmStatus& a, const FarmStatus& b) {
+  FARM_EXPECT_SAME(a, b, step)
+  FARM_EXPECT_SAME_DOUBLE(a, b, demand_w)
+  FARM_EXPECT_SAME_DOUBLE(a, b, redistributed_w)
+  FARM_EXPECT_SAME_DOUBLE(a, b, available_at_start_w)
 }
 inline void expect_same(const Announce& a, const Announce& b) {
   FARM_EXPECT_SAME(a, b, role)
@@ -203,6 +268,7 @@ inline void expect_same(const Announce& a, const Announce& b) {
   FARM_EXPECT_SAME(a, b, vendor)
   FARM_EXPECT_SAME(a, b, pid)
   FARM_EXPECT_SAME(a, b, run_id)
+  FARM_EXPECT_SAME(a, b, scenario_hash)
 }
 inline void expect_same(const Start& a, const Start& b) {
   FARM_EXPECT_SAME(a, b, run_id)
@@ -210,6 +276,7 @@ inline void expect_same(const Start& a, const Start& b) {
   FARM_EXPECT_SAME(a, b, n_steps)
   FARM_EXPECT_SAME(a, b, n_turbines)
   FARM_EXPECT_SAME(a, b, dt_ns)
+  FARM_EXPECT_SAME(a, b, reference_period_steps)
 }
 inline void expect_same(const Stop& a, const Stop& b) {
   FARM_EXPECT_SAME(a, b, run_id)
@@ -217,13 +284,36 @@ inline void expect_same(const Stop& a, const Stop& b) {
   FARM_EXPECT_SAME(a, b, reason_code)
   FARM_EXPECT_SAME(a, b, reason)
 }
+inline void expect_same(const ParticipantReport& a, const ParticipantReport& b) {
+  FARM_EXPECT_SAME(a, b, role)
+  FARM_EXPECT_SAME(a, b, turbine_id)
+  FARM_EXPECT_SAME(a, b, run_id)
+  FARM_EXPECT_SAME(a, b, step)
+  FARM_EXPECT_SAME(a, b, rejected_non_finite)
+  FARM_EXPECT_SAME(a, b, rejected_out_of_range)
+  FARM_EXPECT_SAME(a, b, rejected_unknown_turbine)
+  FARM_EXPECT_SAME(a, b, rejected_past_step)
+  FARM_EXPECT_SAME(a, b, rejected_duplicate)
+  FARM_EXPECT_SAME(a, b, mode_switches)
+  FARM_EXPECT_SAME(a, b, controller_rejections)
+  FARM_EXPECT_SAME(a, b, solver_rhs_evaluations)
+  FARM_EXPECT_SAME(a, b, solver_internal_steps)
+}
 
+// Field by field, bit for bit (expect_same), and with the struct's operator== (every field,
+// including one a later change adds to bus.h but not to expect_same). operator== cannot hold for
+// a sample with a NaN, so it is checked on the samples equal to themselves: every sample made
+// with ordinary values.
 template <class T>
 void expect_same_sequence(const std::vector<T>& got, const std::vector<T>& want) {
   ASSERT_EQ(got.size(), want.size());
   for (std::size_t i = 0; i < got.size(); ++i) {
     SCOPED_TRACE("sample " + std::to_string(i));
     expect_same(got[i], want[i]);
+    const T copy = want[i];
+    if (copy == want[i]) {
+      EXPECT_TRUE(got[i] == want[i]) << "operator== (every field)";
+    }
   }
 }
 
@@ -249,13 +339,17 @@ struct Received {
   std::vector<TurbineStatus> statuses;
   std::vector<FarmReference> references;
   std::vector<PlantTruth> truths;
+  std::vector<TurbineTrim> trims;
+  std::vector<FarmStatus> farm_statuses;
   std::vector<Announce> announces;
   std::vector<Start> starts;
   std::vector<Stop> stops;
+  std::vector<ParticipantReport> reports;
 
   std::size_t total() const {
     return measurements.size() + commands.size() + statuses.size() + references.size() +
-           truths.size() + announces.size() + starts.size() + stops.size();
+           truths.size() + trims.size() + farm_statuses.size() + announces.size() + starts.size() +
+           stops.size() + reports.size();
   }
   void take_from(Bus& bus) {
     for (Topic t : topics) {
@@ -275,6 +369,12 @@ struct Received {
         case Topic::kPlantTruth:
           bus.take_into(truths);
           break;
+        case Topic::kTurbineTrim:
+          bus.take_into(trims);
+          break;
+        case Topic::kFarmStatus:
+          bus.take_into(farm_statuses);
+          break;
         case Topic::kAnnounce:
           bus.take_into(announces);
           break;
@@ -283,6 +383,9 @@ struct Received {
           break;
         case Topic::kStop:
           bus.take_into(stops);
+          break;
+        case Topic::kParticipantReport:
+          bus.take_into(reports);
           break;
       }
     }

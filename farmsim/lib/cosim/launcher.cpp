@@ -1,0 +1,269 @@
+#include "farmsim/lib/cosim/launcher.h"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <spdlog/spdlog.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstring>
+#include <stdexcept>
+#include <thread>
+
+#include "transport/domain_lease.h"
+
+namespace farm::sim {
+
+namespace fs = std::filesystem;
+using transport::Role;
+
+fs::path default_service_dir() {
+  if (const char* d = std::getenv("FARM_SERVICE_DIR"); d && *d) return d;
+  std::error_code ec;
+  const fs::path self = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::current_path() : self.parent_path();
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+std::string describe_status(int status) {
+  if (WIFEXITED(status)) return "exit " + std::to_string(WEXITSTATUS(status));
+  if (WIFSIGNALED(status))
+    return "signal " + std::to_string(WTERMSIG(status)) + " (" + strsignal(WTERMSIG(status)) + ")";
+  return "status " + std::to_string(status);
+}
+
+// fork + exec with the child's output in `log`, tied to this process's life.
+int spawn(const fs::path& exe, const std::vector<std::string>& args, const fs::path& log) {
+  std::vector<char*> argv;
+  std::string exe_s = exe.string();
+  argv.push_back(exe_s.data());
+  std::vector<std::string> copy = args;
+  for (auto& a : copy) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t parent = ::getpid();
+  const pid_t pid = ::fork();
+  if (pid < 0) throw std::runtime_error(std::string("fork: ") + std::strerror(errno));
+  if (pid == 0) {
+    // Child: die with the launcher; undo the launcher's blocked signals (ShutdownSignals), so
+    // the service gets its SIGINT/SIGTERM; output to the log.
+    ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+    if (::getppid() != parent) ::_exit(127);
+    sigset_t all;
+    sigfillset(&all);
+    ::sigprocmask(SIG_UNBLOCK, &all, nullptr);
+    const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+    if (fd >= 0) {
+      ::dup2(fd, STDOUT_FILENO);
+      ::dup2(fd, STDERR_FILENO);
+    }
+    ::execv(exe_s.c_str(), argv.data());
+    std::fprintf(stderr, "cannot start %s: %s\n", exe_s.c_str(), std::strerror(errno));
+    ::_exit(127);
+  }
+  return pid;
+}
+
+std::string vendor_for(const LaunchOptions& o, Role role, std::size_t process_index) {
+  const std::optional<std::string>* override_v = nullptr;
+  if (role == Role::kPlant) override_v = &o.plant_vendor;
+  if (role == Role::kAgent) override_v = &o.agents_vendor;
+  if (role == Role::kFarmController) override_v = &o.farm_controller_vendor;
+  if (role == Role::kRecorder) override_v = &o.recorder_vendor;
+  if (override_v && *override_v) return **override_v;
+  if (o.vendor == "mixed") return process_index % 2 == 0 ? "cyclone" : "fast";
+  return o.vendor;
+}
+
+void check_vendor(const std::string& v, const char* what) {
+  if (v != "fast" && v != "cyclone" && v != "mixed")
+    throw std::invalid_argument(std::string(what) + ": expected fast, cyclone or mixed, got '" + v +
+                                "'");
+}
+
+}  // namespace
+
+LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, const LaunchOptions& o,
+                               const std::function<void(long, long)>& progress,
+                               transport::lockstep::ShutdownSignals* signals) {
+  check_vendor(o.vendor, "--dds");
+  for (const auto* v :
+       {&o.plant_vendor, &o.agents_vendor, &o.farm_controller_vendor, &o.recorder_vendor})
+    if (*v && **v == "mixed")
+      throw std::invalid_argument("a per-role vendor is fast or cyclone, not mixed");
+    else if (*v)
+      check_vendor(**v, "per-role vendor");
+  const auto ids = turbine_ids(s);
+  const std::size_t processes = ids.size() + 3 + static_cast<std::size_t>(o.settings.observers);
+  if (processes > static_cast<std::size_t>(transport::kMaxParticipantsPerHost)) {
+    throw std::invalid_argument(
+        "a run over DDS on one host has at most " +
+        std::to_string(transport::kMaxParticipantsPerHost - 3) + " turbines (this farm has " +
+        std::to_string(ids.size()) + "): the loopback discovery probes " +
+        std::to_string(transport::kMaxParticipantsPerHost) + " participants per host");
+  }
+  const int per_host =
+      std::max<int>(transport::kDefaultParticipantsPerHost,
+                    static_cast<int>(processes) + 2 > transport::kMaxParticipantsPerHost
+                        ? transport::kMaxParticipantsPerHost
+                        : static_cast<int>(processes) + 2);
+
+  LaunchResult out;
+  std::optional<transport::DomainLease> lease;
+  if (o.domain_id) {
+    out.domain_id = *o.domain_id;
+  } else {
+    lease.emplace(transport::DomainLease::acquire(transport::kRunDomainFirst,
+                                                  transport::kRunDomainLast, ::getpid()));
+    out.domain_id = lease->id();
+  }
+  out.run_id =
+      o.run_id.empty() ? s.name.substr(0, 40) + "-" + std::to_string(::getpid()) : o.run_id;
+  out.recorder_vendor = vendor_for(o, Role::kRecorder, 0);
+  fs::create_directories(o.log_dir);
+
+  auto common = [&](const std::string& vendor) {
+    std::vector<std::string> a = {
+        "--scenario",
+        fs::absolute(file).string(),
+        "--dds",
+        vendor,
+        "--domain",
+        std::to_string(out.domain_id),
+        "--participants-per-host",
+        std::to_string(per_host),
+        "--run-id",
+        out.run_id,
+        "--observers",
+        std::to_string(o.settings.observers),
+        "--start-timeout-s",
+        std::to_string(std::chrono::duration<double>(o.settings.start_timeout).count()),
+        "--step-timeout-s",
+        std::to_string(std::chrono::duration<double>(o.settings.step_timeout).count())};
+    return a;
+  };
+  // The children, in process order: plant, agents, farm controller (the recorder is index 0).
+  std::vector<ChildProcess> wanted;
+  wanted.push_back({Role::kPlant, 0, "plant", vendor_for(o, Role::kPlant, 1), 0, {}, {}});
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    wanted.push_back({Role::kAgent,
+                      ids[i],
+                      "agent_" + std::to_string(ids[i]),
+                      vendor_for(o, Role::kAgent, 2 + i),
+                      0,
+                      {},
+                      {}});
+  }
+  wanted.push_back({Role::kFarmController,
+                    0,
+                    "farm_controller",
+                    vendor_for(o, Role::kFarmController, 2 + ids.size()),
+                    0,
+                    {},
+                    {}});
+  auto is_external = [&](const ChildProcess& c) {
+    if (c.role == Role::kPlant) return o.external.count("plant") > 0;
+    if (c.role == Role::kFarmController) return o.external.count("farm_controller") > 0;
+    return o.external.count("agents") > 0 ||
+           o.external.count("agent:" + std::to_string(c.turbine_id)) > 0;
+  };
+
+  // The recorder's participant exists before any child, so the children find it at once.
+  transport::BusOptions bo;
+  bo.vendor = transport::parse_vendor(out.recorder_vendor);
+  bo.domain_id = out.domain_id;
+  bo.participants_per_host = per_host;
+  bo.participant_name = "recorder";
+  auto bus = transport::make_bus(bo);
+  if (signals) signals->attach(bus.get());
+
+  auto reap = [&](bool block_until, Clock::time_point deadline) {
+    for (;;) {
+      bool running = false;
+      for (auto& c : out.children) {
+        if (c.pid <= 0 || !c.exit.empty()) continue;
+        int status = 0;
+        const pid_t r = ::waitpid(c.pid, &status, WNOHANG);
+        if (r == c.pid) {
+          c.exit = describe_status(status);
+        } else {
+          running = true;
+        }
+      }
+      if (!running || !block_until || Clock::now() >= deadline) return running;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  };
+  auto signal_all = [&](int sig) {
+    for (auto& c : out.children)
+      if (c.pid > 0 && c.exit.empty()) ::kill(c.pid, sig);
+  };
+
+  long current_step = 0;
+  try {
+    for (auto& c : wanted) {
+      if (is_external(c)) continue;
+      std::vector<std::string> args = common(c.vendor);
+      std::string exe = c.role == Role::kPlant            ? "farm_plant"
+                        : c.role == Role::kFarmController ? "farm_controller"
+                                                          : "turbine_agent";
+      if (c.role == Role::kAgent) {
+        args.push_back("--turbine-id");
+        args.push_back(std::to_string(c.turbine_id));
+      }
+      const fs::path path = o.service_dir / exe;
+      if (!fs::exists(path))
+        throw std::runtime_error("service executable not found: " + path.string() +
+                                 " (build the project, or set FARM_SERVICE_DIR)");
+      c.log = o.log_dir / (c.name + ".log");
+      c.pid = spawn(path, args, c.log);
+      out.children.push_back(c);
+    }
+  } catch (...) {
+    signal_all(SIGKILL);
+    reap(true, Clock::now() + std::chrono::seconds(10));
+    throw;
+  }
+
+  transport::lockstep::Identity identity{Role::kRecorder, 0, out.run_id, scenario_hash(s),
+                                         "recorder"};
+  transport::lockstep::Participant participant(*bus, identity,
+                                               signals ? &signals->requested() : nullptr);
+  participant.set_watchdog([&] {
+    reap(false, Clock::now());
+    for (const auto& c : out.children) {
+      if (c.exit.empty()) continue;
+      throw transport::lockstep::RunAborted(
+          transport::StopReason::kFailed,
+          (c.role == Role::kAgent ? "agent of turbine " + std::to_string(c.turbine_id)
+                                  : std::string(transport::lockstep::role_name(c.role))) +
+              " (pid " + std::to_string(c.pid) + ") ended with " + c.exit + " at step " +
+              std::to_string(current_step) + "; its log: " + c.log.string(),
+          current_step);
+    }
+  });
+  out.run = run_recorder_service(participant, s, o.settings, [&](long k, long n) {
+    current_step = k + 1;
+    if (progress) progress(k, n);
+  });
+
+  // Every child ends: after the Stop they leave by themselves; stragglers are terminated.
+  const auto grace = std::chrono::seconds(out.run.complete ? 30 : 10);
+  if (reap(true, Clock::now() + grace)) {
+    spdlog::warn("farmsim: {} still running {} s after the Stop, sending SIGTERM", "some services",
+                 grace.count());
+    signal_all(SIGTERM);
+    if (reap(true, Clock::now() + std::chrono::seconds(5))) {
+      signal_all(SIGKILL);
+      reap(true, Clock::now() + std::chrono::seconds(10));
+    }
+  }
+  if (signals) signals->attach(nullptr);
+  return out;
+}
+
+}  // namespace farm::sim

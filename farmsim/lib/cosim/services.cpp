@@ -1,0 +1,238 @@
+#include "farmsim/lib/cosim/services.h"
+
+#include <signal.h>
+#include <spdlog/spdlog.h>
+#include <xxhash.h>
+
+#include <string>
+
+#include "farmsim/lib/nodes/agent_node.h"
+#include "farmsim/lib/nodes/farm_controller_node.h"
+#include "farmsim/lib/nodes/plant_node.h"
+#include "transport/lockstep/step_inbox.h"
+
+namespace farm::sim {
+
+using transport::Topic;
+using namespace transport::lockstep;
+
+std::uint64_t scenario_hash(const FarmScenario& s) {
+  return XXH3_64bits(s.text.data(), s.text.size());
+}
+
+std::vector<std::uint16_t> turbine_ids(const FarmScenario& s) {
+  std::vector<std::uint16_t> ids;
+  for (const auto& t : s.farm.turbines) ids.push_back(static_cast<std::uint16_t>(t.id));
+  return ids;
+}
+
+namespace {
+
+std::string id_list(const std::vector<std::uint16_t>& ids) {
+  std::string out;
+  for (std::size_t i = 0; i < ids.size() && i < 8; ++i)
+    out += (i ? ", " : "") + std::to_string(ids[i]);
+  if (ids.size() > 8) out += " and " + std::to_string(ids.size() - 8) + " more";
+  return out;
+}
+
+// The Start must describe the run this participant loaded.
+void check_start(Participant& p, const transport::Start& start, const FarmScenario& s,
+                 long period_steps) {
+  const auto dt_ns = static_cast<std::int64_t>(std::llround(s.control_step_s * 1e9));
+  std::string bad;
+  if (start.step != 0) bad = "starts at step " + std::to_string(start.step) + ", not 0";
+  if (start.n_steps != s.steps)
+    bad =
+        "has " + std::to_string(start.n_steps) + " steps, the scenario " + std::to_string(s.steps);
+  if (start.n_turbines != s.farm.turbines.size())
+    bad = "has " + std::to_string(start.n_turbines) + " turbines, the scenario " +
+          std::to_string(s.farm.turbines.size());
+  if (start.dt_ns != dt_ns) bad = "has dt " + std::to_string(start.dt_ns) + " ns";
+  if (start.reference_period_steps != period_steps)
+    bad = "has reference period " + std::to_string(start.reference_period_steps) + " steps";
+  if (!bad.empty()) {
+    const std::string why = p.identity().name + ": the conductor's Start " + bad;
+    p.fail(transport::StopReason::kFailed, why, 0);
+    throw RunAborted(transport::StopReason::kFailed, why, 0);
+  }
+}
+
+template <class T>
+void drain_into(transport::Bus& bus, std::vector<T>& scratch, StepInbox<T>& inbox) {
+  scratch.clear();
+  bus.take_into(scratch);
+  inbox.offer_all(scratch);
+}
+
+}  // namespace
+
+// ---- plant ------------------------------------------------------------------------------------
+
+void run_plant_service(Participant& p, const FarmScenario& s, const ServiceSettings& st) {
+  auto& bus = p.bus();
+  const auto ids = turbine_ids(s);
+  const std::size_t n = ids.size();
+  // The trim (the farm's steady start) comes first, so that the run's deadlines never include it.
+  PlantNode plant(s);
+  FarmControllerNode reference_schedule(s);
+  bus.subscribe(Topic::kTurbineCommand);
+  bus.advertise(Topic::kTurbineMeasurement);
+  bus.advertise(Topic::kPlantTruth);
+  bus.advertise(Topic::kTurbineTrim);
+  p.join({{Topic::kTurbineCommand, true, n},
+          {Topic::kTurbineMeasurement, false, n + 1},
+          {Topic::kPlantTruth, false, 1},
+          {Topic::kTurbineTrim, false, n}},
+         st.start_timeout);
+  const auto start = p.wait_start(st.start_timeout);
+  check_start(p, start, s, reference_schedule.reference_period_steps());
+
+  RejectionCounts counts;
+  StepInbox<transport::TurbineCommand> commands("plant", ids, ids, check_command, counts);
+  std::vector<transport::TurbineCommand> scratch;
+  std::vector<transport::TurbineMeasurement> m;
+  std::vector<transport::PlantTruth> truth;
+  for (const auto& trim : plant.trims()) bus.publish(trim);
+  plant.outputs(0, m, truth);
+  for (std::size_t i = 0; i < n; ++i) {
+    bus.publish(m[i]);
+    bus.publish(truth[i]);
+  }
+  for (long k = 0; k <= s.steps; ++k) {
+    p.wait_until([&] { drain_into(bus, scratch, commands); }, [&] { return commands.complete(k); },
+                 st.step_timeout, k,
+                 [&] {
+                   return "plant: no TurbineCommand from turbine " + id_list(commands.missing(k)) +
+                          " for step " + std::to_string(k);
+                 });
+    const auto cmd = commands.take(k);
+    if (k == s.steps) break;
+    plant.advance(k, cmd);
+    plant.outputs(k + 1, m, truth);
+    for (std::size_t i = 0; i < n; ++i) {
+      bus.publish(m[i]);
+      bus.publish(truth[i]);
+    }
+  }
+  transport::ParticipantReport report;
+  plant.fill_report(report);
+  counts.add_to(report);
+  p.finish(report, s.steps, st.step_timeout);
+}
+
+// ---- turbine agent ----------------------------------------------------------------------------
+
+void run_agent_service(Participant& p, const FarmScenario& s, const ServiceSettings& st) {
+  auto& bus = p.bus();
+  const auto ids = turbine_ids(s);
+  const std::uint16_t id = p.identity().turbine_id;
+  AgentNode agent(s, id);
+  const long period_steps = FarmControllerNode(s).reference_period_steps();
+  bus.subscribe(Topic::kTurbineMeasurement);
+  bus.subscribe(Topic::kTurbineTrim);
+  bus.subscribe(Topic::kFarmReference);
+  bus.advertise(Topic::kTurbineCommand);
+  bus.advertise(Topic::kTurbineStatus);
+  p.join({{Topic::kTurbineMeasurement, true, 1},
+          {Topic::kTurbineTrim, true, 1},
+          {Topic::kFarmReference, true, 1},
+          {Topic::kTurbineCommand, false, 2},
+          {Topic::kTurbineStatus, false, 2 + static_cast<std::size_t>(st.observers)}},
+         st.start_timeout);
+  const auto start = p.wait_start(st.start_timeout);
+  check_start(p, start, s, period_steps);
+
+  RejectionCounts counts;
+  const std::string owner = p.identity().name;
+  StepInbox<transport::TurbineMeasurement> measurements(owner, {id}, ids, check_measurement,
+                                                        counts);
+  StepInbox<transport::TurbineTrim> trims(owner, {id}, ids, {}, counts);
+  StepInbox<transport::FarmReference> references(owner, {id}, ids, check_reference, counts);
+  std::vector<transport::TurbineMeasurement> m_scratch;
+  std::vector<transport::TurbineTrim> t_scratch;
+  std::vector<transport::FarmReference> r_scratch;
+  auto drain = [&] {
+    drain_into(bus, m_scratch, measurements);
+    drain_into(bus, t_scratch, trims);
+    drain_into(bus, r_scratch, references);
+  };
+  transport::FarmReference reference;
+  for (long k = 0; k <= s.steps; ++k) {
+    if (k == st.crash_at_step) {
+      spdlog::warn("{}: fault injection: killing myself (SIGKILL) at step {}", owner, k);
+      ::raise(SIGKILL);
+    }
+    const bool reference_due_now = reference_due(k, period_steps);
+    p.wait_until(
+        drain,
+        [&] {
+          return measurements.complete(k) && (!reference_due_now || references.complete(k)) &&
+                 (k > 0 || trims.complete(0));
+        },
+        st.step_timeout, k,
+        [&] {
+          std::string what;
+          if (!measurements.complete(k)) what = "TurbineMeasurement from the plant";
+          if (k == 0 && !trims.complete(0))
+            what += std::string(what.empty() ? "" : ", ") + "TurbineTrim from the plant";
+          if (reference_due_now && !references.complete(k))
+            what +=
+                std::string(what.empty() ? "" : ", ") + "FarmReference from the farm controller";
+          return owner + ": no " + what + " for step " + std::to_string(k);
+        });
+    const auto mk = measurements.take(k).front();
+    if (k == 0) agent.initialise(trims.take(0).front(), mk);
+    if (reference_due_now) reference = references.take(k).front();
+    const auto [command, status] = agent.step(k, mk, reference);
+    bus.publish(command);
+    bus.publish(status);
+  }
+  transport::ParticipantReport report;
+  agent.fill_report(report);
+  counts.add_to(report);
+  p.finish(report, s.steps, st.step_timeout);
+}
+
+// ---- farm controller --------------------------------------------------------------------------
+
+void run_farm_controller_service(Participant& p, const FarmScenario& s, const ServiceSettings& st) {
+  auto& bus = p.bus();
+  const auto ids = turbine_ids(s);
+  const std::size_t n = ids.size();
+  FarmControllerNode fc(s);
+  bus.subscribe(Topic::kTurbineStatus);
+  bus.advertise(Topic::kFarmReference);
+  std::vector<MatchNeed> needs = {{Topic::kTurbineStatus, true, n},
+                                  {Topic::kFarmReference, false, n}};
+  if (fc.dispatches()) {
+    bus.advertise(Topic::kFarmStatus);
+    needs.push_back({Topic::kFarmStatus, false, 1});
+  }
+  p.join(needs, st.start_timeout);
+  const auto start = p.wait_start(st.start_timeout);
+  check_start(p, start, s, fc.reference_period_steps());
+
+  RejectionCounts counts;
+  StepInbox<transport::TurbineStatus> statuses("farm controller", ids, ids, check_status, counts);
+  std::vector<transport::TurbineStatus> scratch;
+  for (const auto& r : fc.initial_references()) bus.publish(r);
+  for (long k = 0; k <= s.steps; ++k) {
+    if (!fc.steps_at(k)) continue;
+    p.wait_until([&] { drain_into(bus, scratch, statuses); }, [&] { return statuses.complete(k); },
+                 st.step_timeout, k,
+                 [&] {
+                   return "farm controller: no TurbineStatus from turbine " +
+                          id_list(statuses.missing(k)) + " for step " + std::to_string(k);
+                 });
+    const auto out = fc.step(k, statuses.take(k));
+    if (out.status) bus.publish(*out.status);
+    if (k < s.steps)
+      for (const auto& r : out.references) bus.publish(r);
+  }
+  transport::ParticipantReport report;
+  counts.add_to(report);
+  p.finish(report, s.steps, st.step_timeout);
+}
+
+}  // namespace farm::sim

@@ -1,0 +1,74 @@
+#pragma once
+// The lock-step loops of the co-simulation's participants, each the bus wiring of one node
+// (farmsim/lib/nodes/): the plant, one turbine agent, the farm controller, and the recorder that
+// also conducts the run (roster, Start, Stop). The service executables (plant/service,
+// turbine_agent/service, farm_controller/service) and `farmsim run --transport dds` call them;
+// tests run them in threads over one in-process bus.
+//
+// Data flow of step k (t_k = k dt), every edge a DDS topic stamped with k:
+//   plant   --TurbineMeasurement(k), PlantTruth(k)-->  agents, recorder
+//   agent i --TurbineCommand(k), TurbineStatus(k)-->   plant, farm controller, recorder
+//   farm controller, at k % M == 0 --FarmReference(effective k + 1), FarmStatus(k)--> agents,
+//   recorder plant integrates to k + 1 once it has every command of step k.
+// At the start the plant publishes each turbine's TurbineTrim and the farm controller the
+// references effective at step 0. Each participant waits for its complete input set of a step
+// (StepInbox), so the results do not depend on scheduling, load or vendor.
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "farmsim/lib/farm_scenario.h"
+#include "farmsim/lib/farm_simulation.h"
+#include "transport/lockstep/participant.h"
+
+namespace farm::sim {
+
+struct ServiceSettings {
+  std::chrono::nanoseconds start_timeout = std::chrono::seconds(120);
+  std::chrono::nanoseconds step_timeout = std::chrono::seconds(30);
+  int observers = 0;  // extra TurbineStatus subscribers (role OBSERVER) the run waits for
+  // Fault injection for tests: an agent kills itself (SIGKILL) before computing this step.
+  long crash_at_step = -1;
+};
+
+// Throws transport::lockstep::RunAborted when the run ends early (after publishing a Stop if the
+// failure was seen here), std::exception for other errors.
+void run_plant_service(transport::lockstep::Participant& p, const FarmScenario& s,
+                       const ServiceSettings& settings);
+void run_agent_service(transport::lockstep::Participant& p, const FarmScenario& s,
+                       const ServiceSettings& settings);
+void run_farm_controller_service(transport::lockstep::Participant& p, const FarmScenario& s,
+                                 const ServiceSettings& settings);
+
+// One process of the run as the conductor saw it announce itself.
+struct ProcessRecord {
+  transport::Role role = transport::Role::kPlant;
+  std::uint16_t turbine_id = 0;
+  std::string vendor;
+  std::uint32_t pid = 0;
+};
+
+struct RecordedRun {
+  FarmRunResult result;
+  bool complete = false;
+  std::string failure;  // why it ended early
+  transport::StopReason reason = transport::StopReason::kCompleted;
+  std::vector<ProcessRecord> processes;
+};
+
+// The recorder and conductor: waits for the roster (plant, every agent, farm controller,
+// `observers` observers), publishes Start, records every step, collects the reports and
+// publishes Stop. Never throws for a failed run: the RecordedRun says what happened, with the
+// series recorded so far. `progress(k, steps)` after every recorded step.
+RecordedRun run_recorder_service(transport::lockstep::Participant& p, const FarmScenario& s,
+                                 const ServiceSettings& settings,
+                                 const std::function<void(long, long)>& progress = {});
+
+// The scenario hash every participant announces (XXH3 of the scenario text).
+std::uint64_t scenario_hash(const FarmScenario& s);
+// Turbine ids in farm order.
+std::vector<std::uint16_t> turbine_ids(const FarmScenario& s);
+
+}  // namespace farm::sim

@@ -1,0 +1,62 @@
+#pragma once
+// FarmControllerNode: the farm controller's computation with the lock-step interface. Two modes:
+//  * scenario references (no `farm_controller:` block): it relays each turbine's power reference
+//    and thrust limit from the scenario's signals, for every step (M = 1): references effective
+//    at step k + 1 are the signals at t_{k+1};
+//  * dispatch (`farm_controller:` block): farm demand, health schedule and redistribution
+//    (farm_controller/dispatch/farm_controller.h), every M control steps: the statuses of a
+//    dispatch step k (k % M == 0) give references effective from step k + 1. Before the first,
+//    every turbine is greedy (rated power) without a limit.
+// Either way the references of step 0 come from initial_references(), and an agent at step j
+// uses the reference effective at j when j == 0 or (j - 1) % M == 0 (Start.reference_period_steps).
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "farmsim/lib/farm_scenario.h"
+#include "transport/bus.h"
+
+namespace farm::farmctl {
+class FarmController;
+}
+
+namespace farm::sim {
+
+class FarmControllerNode {
+ public:
+  explicit FarmControllerNode(const FarmScenario& scenario);
+  ~FarmControllerNode();
+  FarmControllerNode(const FarmControllerNode&) = delete;
+  FarmControllerNode& operator=(const FarmControllerNode&) = delete;
+
+  long reference_period_steps() const { return period_steps_; }
+  bool dispatches() const { return static_cast<bool>(controller_); }
+  // True if step k's statuses make references effective at k + 1 (and, when dispatching, a
+  // FarmStatus for step k).
+  bool steps_at(long k) const { return k % period_steps_ == 0; }
+
+  // References effective at step 0, one per turbine in farm order.
+  std::vector<transport::FarmReference> initial_references() const;
+
+  struct StepOutput {
+    std::vector<transport::FarmReference> references;  // effective k + 1, farm order
+    std::optional<transport::FarmStatus> status;       // when dispatching
+  };
+  // Step k (steps_at(k)), with step k's statuses in farm order.
+  StepOutput step(long k, const std::vector<transport::TurbineStatus>& statuses);
+
+ private:
+  transport::FarmReference scenario_reference(std::size_t i, long k) const;
+
+  const FarmScenario& s_;
+  long period_steps_ = 1;
+  std::unique_ptr<farmctl::FarmController> controller_;
+  std::vector<double> rated_power_w_;
+};
+
+// True when an agent at step j uses a reference effective at j (Start.reference_period_steps M).
+inline bool reference_due(long j, long period_steps) {
+  return j == 0 || (j - 1) % period_steps == 0;
+}
+
+}  // namespace farm::sim

@@ -1,0 +1,7 @@
+// farm_plant: the service executable (run `farm_plant --help`). The lock-step loop is in
+// farmsim/lib/cosim/services.cpp; the command line in farmsim/lib/cosim/service_main.h.
+#include "farmsim/lib/cosim/service_main.h"
+
+int main(int argc, char** argv) {
+  return farm::sim::service_main(argc, argv, farm::transport::Role::kPlant);
+}

@@ -1,0 +1,127 @@
+#pragma once
+// Participant: one process's side of the lock-step protocol (shared/DESIGN.md, "Lock-step
+// protocol"; shared/notes/lockstep.md), over any Bus:
+//   1. join: create the endpoints, announce STATE_JOINING, wait until discovery has matched every
+//      endpoint the run needs (readers with their writers, writers with their readers: a volatile
+//      sample sent before both sides matched is lost), announce STATE_READY;
+//   2. the conductor (the recorder) waits for the whole roster READY and publishes Start;
+//   3. steps: each participant waits, per step, for its complete input set (StepInbox), computes,
+//      publishes its outputs stamped with the step;
+//   4. end: publish the ParticipantReport, announce STATE_LEAVING, wait for the conductor's Stop
+//      (it comes once the recorder has everything), delete the endpoints.
+// Every wait has a deadline: a participant missing at start or silent during the run makes the
+// waiting side fail with RunAborted naming who and at which step, and it publishes a Stop so
+// that every other process ends too. A Stop from anyone ends every wait with RunAborted. An
+// interrupt (SIGINT/SIGTERM, see ShutdownSignals) ends it with reason kInterrupted.
+#include <atomic>
+#include <chrono>
+#include <cstdint>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "transport/bus.h"
+
+namespace farm::transport::lockstep {
+
+inline constexpr std::uint16_t kProtocolVersion = 1;
+
+// The run ended before its last step: a Stop arrived, a deadline passed or the user interrupted.
+class RunAborted : public std::runtime_error {
+ public:
+  RunAborted(StopReason reason, const std::string& what, std::int64_t step)
+      : std::runtime_error(what), reason_(reason), step_(step) {}
+  StopReason reason() const { return reason_; }
+  std::int64_t step() const { return step_; }
+
+ private:
+  StopReason reason_;
+  std::int64_t step_;
+};
+
+// One discovery condition of the join: at least `count` matched endpoints on `topic`'s reader
+// (matched writers) or writer (matched readers).
+struct MatchNeed {
+  Topic topic;
+  bool reader = true;
+  std::size_t count = 1;
+};
+
+struct Identity {
+  Role role = Role::kPlant;
+  std::uint16_t turbine_id = 0;
+  std::string run_id;
+  std::uint64_t scenario_hash = 0;
+  std::string name;  // for messages: "plant", "agent of turbine 3", ...
+};
+
+class Participant {
+ public:
+  // `stop_requested`: set by the signal thread (ShutdownSignals) before it interrupts the bus.
+  Participant(Bus& bus, Identity identity, const std::atomic<bool>* stop_requested = nullptr);
+
+  Bus& bus() { return bus_; }
+  const Identity& identity() const { return id_; }
+
+  void announce(ParticipantState state, std::int64_t step);
+
+  // Join: subscribes Start and Stop, announces JOINING, waits for the matches, announces READY.
+  void join(const std::vector<MatchNeed>& needs, std::chrono::nanoseconds timeout);
+  // Waits for the conductor's Start of this run.
+  Start wait_start(std::chrono::nanoseconds timeout);
+
+  // Waits until ready() is true, calling drain() (which takes the step's samples from the bus)
+  // after every wake-up and once before waiting. Throws RunAborted on a Stop of this run, on
+  // interrupt, or when `timeout` passes without ready() (the message is `describe_missing()`,
+  // and this participant publishes a Stop saying so).
+  void wait_until(const std::function<void()>& drain, const std::function<bool()>& ready,
+                  std::chrono::nanoseconds timeout, std::int64_t step,
+                  const std::function<std::string()>& describe_missing);
+
+  // The end of a completed run: publishes the report and LEAVING, then waits (up to `timeout`)
+  // for the conductor's Stop. Returns false if none came.
+  bool finish(ParticipantReport report, std::int64_t last_step, std::chrono::nanoseconds timeout);
+
+  // Publishes a Stop of this run (a failure seen here) and announces FAILED.
+  void fail(StopReason reason, const std::string& why, std::int64_t step);
+
+  // Called on every wake-up of wait_until and finish (e.g. the launcher checks its children).
+  void set_watchdog(std::function<void()> watchdog) { watchdog_ = std::move(watchdog); }
+
+ private:
+  void check_stop_and_interrupt(std::int64_t step);
+
+  Bus& bus_;
+  Identity id_;
+  const std::atomic<bool>* stop_requested_;
+  std::function<void()> watchdog_;
+  std::vector<Stop> stops_;
+};
+
+// Blocks SIGINT and SIGTERM in the calling thread (call it first in main, before any thread
+// starts, so every thread inherits the mask) and waits for them in a thread of its own, which
+// sets the flag and interrupts the bus: no work happens in a signal handler.
+class ShutdownSignals {
+ public:
+  ShutdownSignals();
+  ~ShutdownSignals();
+  ShutdownSignals(const ShutdownSignals&) = delete;
+  ShutdownSignals& operator=(const ShutdownSignals&) = delete;
+  // The bus to interrupt when a signal comes (set once it exists; nullptr to clear).
+  void attach(Bus* bus);
+  const std::atomic<bool>& requested() const { return requested_; }
+  int signal_number() const { return signal_.load(); }
+
+ private:
+  std::atomic<bool> requested_{false};
+  std::atomic<int> signal_{0};
+  std::atomic<Bus*> bus_{nullptr};
+  std::atomic<bool> quit_{false};
+  std::thread thread_;
+};
+
+std::string_view role_name(Role role);
+
+}  // namespace farm::transport::lockstep
