@@ -115,7 +115,8 @@ int run_dds_command(const fs::path& scenario_file, fs::path out_dir, bool plots,
                         {"transport", "dds"},
                         {"vendor", c.vendor},
                         {"pid", c.pid},
-                        {"exit", c.exit}};
+                        {"exit", c.exit},
+                        {"peak_rss_kib", c.peak_rss_kib}};
     if (c.role == transport::Role::kAgent) p["turbine"] = c.turbine_id;
     processes.push_back(p);
   }
@@ -136,7 +137,13 @@ int run_dds_command(const fs::path& scenario_file, fs::path out_dir, bool plots,
   }
   sim::WriteOptions w{plots, "dds"};
   w.processes = processes;
-  w.run = {{"run_id", r.run_id}, {"domain_id", r.domain_id}, {"wall_time_s", wall_s}};
+  w.run = {{"run_id", r.run_id},
+           {"domain_id", r.domain_id},
+           {"wall_time_s", wall_s},
+           {"join_wall_s", r.run.join_wall_s},
+           {"stepping_wall_s", r.run.stepping_wall_s},
+           {"real_time_factor",
+            r.run.stepping_wall_s > 0 ? scenario.duration_s / r.run.stepping_wall_s : 0.0}};
   w.complete = r.run.complete;
   w.failure = r.run.failure;
   const fs::path folder = sim::write_farm_results(out_dir, scenario, r.run.result, w);
@@ -410,6 +417,11 @@ int main(int argc, char** argv) {
                   "participants not started here (started elsewhere): plant, farm_controller, "
                   "agents, agent:N")
       ->delimiter(',');
+  std::vector<std::string> crash_agents;
+  run->add_option("--inject-agent-crash", crash_agents,
+                  "fault injection: TURBINE:STEP, that agent kills itself (SIGKILL) at that step")
+      ->group("Fault injection")
+      ->delimiter(',');
   run->add_option("--start-timeout-s", start_timeout_s,
                   "how long to wait for every participant at the start (default 120)")
       ->check(CLI::PositiveNumber);
@@ -511,6 +523,17 @@ int main(int argc, char** argv) {
           throw core::ConfigError("command line", "--external",
                                   "plant, farm_controller, agents or agent:N, got '" + e + "'");
         launch.external.insert(e);
+      }
+      for (const auto& c : crash_agents) {
+        const auto colon = c.find(':');
+        try {
+          if (colon == std::string::npos) throw std::invalid_argument(c);
+          launch.agent_crash_at_step[static_cast<std::uint16_t>(std::stoi(c.substr(0, colon)))] =
+              std::stol(c.substr(colon + 1));
+        } catch (const std::exception&) {
+          throw core::ConfigError("command line", "--inject-agent-crash",
+                                  "TURBINE:STEP, got '" + c + "'");
+        }
       }
       launch.settings.start_timeout =
           std::chrono::nanoseconds(static_cast<long long>(start_timeout_s * 1e9));

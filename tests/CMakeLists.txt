@@ -22,3 +22,17 @@ if(TARGET cli_tests)
   add_dependencies(cli_tests farmsim)
   target_compile_definitions(cli_tests PRIVATE FARMSIM_EXE="$<TARGET_FILE:farmsim>")
 endif()
+add_subdirectory(interop)
+
+# Multi-process runs over DDS: farmsim and the services as child processes. The runs hold one
+# resource lock so that at most one of these tests loads the 2 cores at a time.
+file(GLOB _mp_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/multiprocess/*.cpp)
+add_executable(multiprocess_tests ${_mp_sources})
+target_link_libraries(multiprocess_tests PRIVATE farm_transport nlohmann_json::nlohmann_json
+                                                 GTest::gtest GTest::gtest_main)
+target_include_directories(multiprocess_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_compile_definitions(multiprocess_tests PRIVATE FARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                                      FARMSIM_EXE="$<TARGET_FILE:farmsim>")
+add_dependencies(multiprocess_tests farmsim)
+gtest_discover_tests(multiprocess_tests DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 1200 RESOURCE_LOCK farm_cosim_runs)

@@ -74,6 +74,12 @@ void Participant::check_stop_and_interrupt(std::int64_t step) {
 
 void Participant::join(const std::vector<MatchNeed>& needs, std::chrono::nanoseconds timeout) {
   announce(ParticipantState::kJoining, 0);
+  wait_matched(needs, timeout);
+  announce(ParticipantState::kReady, 0);
+}
+
+void Participant::wait_matched(const std::vector<MatchNeed>& needs,
+                               std::chrono::nanoseconds timeout) {
   const auto deadline = Clock::now() + timeout;
   for (;;) {
     check_stop_and_interrupt(0);
@@ -96,7 +102,6 @@ void Participant::join(const std::vector<MatchNeed>& needs, std::chrono::nanosec
     }
     std::this_thread::sleep_for(kMatchPoll);
   }
-  announce(ParticipantState::kReady, 0);
 }
 
 Start Participant::wait_start(std::chrono::nanoseconds timeout) {

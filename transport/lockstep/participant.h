@@ -69,6 +69,9 @@ class Participant {
 
   // Join: subscribes Start and Stop, announces JOINING, waits for the matches, announces READY.
   void join(const std::vector<MatchNeed>& needs, std::chrono::nanoseconds timeout);
+  // Waits until discovery has matched `needs` (join's middle part), failing with a Stop after
+  // `timeout`.
+  void wait_matched(const std::vector<MatchNeed>& needs, std::chrono::nanoseconds timeout);
   // Waits for the conductor's Start of this run.
   Start wait_start(std::chrono::nanoseconds timeout);
 

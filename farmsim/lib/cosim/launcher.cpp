@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <cstring>
+#include <fstream>
 #include <stdexcept>
 #include <thread>
 
@@ -66,6 +67,15 @@ int spawn(const fs::path& exe, const std::vector<std::string>& args, const fs::p
     ::_exit(127);
   }
   return pid;
+}
+
+// VmHWM of a running process, KiB (0 if it is gone).
+long peak_rss_kib(int pid) {
+  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  while (std::getline(status, line))
+    if (line.rfind("VmHWM:", 0) == 0) return std::atol(line.c_str() + 6);
+  return 0;
 }
 
 std::string vendor_for(const LaunchOptions& o, Role role, std::size_t process_index) {
@@ -148,23 +158,18 @@ LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, cons
   };
   // The children, in process order: plant, agents, farm controller (the recorder is index 0).
   std::vector<ChildProcess> wanted;
-  wanted.push_back({Role::kPlant, 0, "plant", vendor_for(o, Role::kPlant, 1), 0, {}, {}});
-  for (std::size_t i = 0; i < ids.size(); ++i) {
-    wanted.push_back({Role::kAgent,
-                      ids[i],
-                      "agent_" + std::to_string(ids[i]),
-                      vendor_for(o, Role::kAgent, 2 + i),
-                      0,
-                      {},
-                      {}});
-  }
-  wanted.push_back({Role::kFarmController,
-                    0,
-                    "farm_controller",
-                    vendor_for(o, Role::kFarmController, 2 + ids.size()),
-                    0,
-                    {},
-                    {}});
+  auto child = [&](Role role, std::uint16_t id, std::string name, std::size_t index) {
+    ChildProcess c;
+    c.role = role;
+    c.turbine_id = id;
+    c.name = std::move(name);
+    c.vendor = vendor_for(o, role, index);
+    wanted.push_back(c);
+  };
+  child(Role::kPlant, 0, "plant", 1);
+  for (std::size_t i = 0; i < ids.size(); ++i)
+    child(Role::kAgent, ids[i], "agent_" + std::to_string(ids[i]), 2 + i);
+  child(Role::kFarmController, 0, "farm_controller", 2 + ids.size());
   auto is_external = [&](const ChildProcess& c) {
     if (c.role == Role::kPlant) return o.external.count("plant") > 0;
     if (c.role == Role::kFarmController) return o.external.count("farm_controller") > 0;
@@ -214,6 +219,10 @@ LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, cons
       if (c.role == Role::kAgent) {
         args.push_back("--turbine-id");
         args.push_back(std::to_string(c.turbine_id));
+        if (auto it = o.agent_crash_at_step.find(c.turbine_id); it != o.agent_crash_at_step.end()) {
+          args.push_back("--crash-at-step");
+          args.push_back(std::to_string(it->second));
+        }
       }
       const fs::path path = o.service_dir / exe;
       if (!fs::exists(path))
@@ -235,6 +244,8 @@ LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, cons
                                                signals ? &signals->requested() : nullptr);
   participant.set_watchdog([&] {
     reap(false, Clock::now());
+    for (auto& c : out.children)
+      if (c.exit.empty()) c.peak_rss_kib = std::max(c.peak_rss_kib, peak_rss_kib(c.pid));
     for (const auto& c : out.children) {
       if (c.exit.empty()) continue;
       throw transport::lockstep::RunAborted(

@@ -11,6 +11,7 @@
 // given, so concurrent runs never see each other.
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <optional>
 #include <set>
 #include <string>
@@ -32,6 +33,8 @@ struct LaunchOptions {
   // Participants this launcher does not start (they are started elsewhere, e.g. in a container
   // or a debugger): "plant", "farm_controller", "agent:N", "agents".
   std::set<std::string> external;
+  // Fault injection (tests): turbine id -> the step at which its agent kills itself (SIGKILL).
+  std::map<std::uint16_t, long> agent_crash_at_step;
   std::filesystem::path log_dir;      // required
   std::filesystem::path service_dir;  // where farm_plant, turbine_agent, farm_controller are
 };
@@ -42,7 +45,8 @@ struct ChildProcess {
   std::string name;
   std::string vendor;
   int pid = 0;
-  std::string exit;  // "exit 0", "signal 9 (Killed)", ...
+  std::string exit;       // "exit 0", "signal 9 (Killed)", ...
+  long peak_rss_kib = 0;  // VmHWM, sampled while it runs
   std::filesystem::path log;
 };
 

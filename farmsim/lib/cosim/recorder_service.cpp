@@ -160,8 +160,12 @@ RecordedRun run_recorder_service(Participant& p, const FarmScenario& s, const Se
     }
   };
 
+  const auto t_begin = std::chrono::steady_clock::now();
+  auto t_start = t_begin;
   try {
-    p.join(needs, st.start_timeout);
+    // Ready at once: what the recorder needs from discovery is checked after the roster, so
+    // that a missing participant is named rather than a missing endpoint.
+    p.join({}, st.start_timeout);
     // The roster: every participant READY (and the observers the run was told to wait for).
     p.wait_until(
         drain_control,
@@ -188,6 +192,7 @@ RecordedRun run_recorder_service(Participant& p, const FarmScenario& s, const Se
           if (missing.empty()) missing = "observers";
           return "recorder: missing at start: " + missing;
         });
+    p.wait_matched(needs, st.start_timeout);
     record_processes();
     transport::Start start;
     start.run_id = p.identity().run_id;
@@ -197,6 +202,8 @@ RecordedRun run_recorder_service(Participant& p, const FarmScenario& s, const Se
     start.dt_ns = static_cast<std::int64_t>(std::llround(s.control_step_s * 1e9));
     start.reference_period_steps = schedule.reference_period_steps();
     bus.publish(start);
+    t_start = std::chrono::steady_clock::now();
+    run.join_wall_s = std::chrono::duration<double>(t_start - t_begin).count();
     spdlog::info("recorder: run {} started: {} turbines, {} steps", start.run_id, n, s.steps);
 
     for (k = 0; k <= s.steps; ++k) {
@@ -227,6 +234,8 @@ RecordedRun run_recorder_service(Participant& p, const FarmScenario& s, const Se
       farm_status.erase(farm_status.begin(), farm_status.upper_bound(k));
       if (progress) progress(k, s.steps);
     }
+    run.stepping_wall_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
     k = s.steps;
     // Every participant's report (transient-local: it is there even if sent before we looked).
     p.wait_until(

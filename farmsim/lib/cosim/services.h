@@ -56,6 +56,8 @@ struct RecordedRun {
   std::string failure;  // why it ended early
   transport::StopReason reason = transport::StopReason::kCompleted;
   std::vector<ProcessRecord> processes;
+  double join_wall_s = 0;      // from the recorder's start to the Start (discovery, roster)
+  double stepping_wall_s = 0;  // from the Start to the last step recorded
 };
 
 // The recorder and conductor: waits for the roster (plant, every agent, farm controller,

@@ -1,0 +1,336 @@
+// The multi-process co-simulation over DDS (issue 5): bit-identity with the in-process run for
+// every vendor mix and under CPU load, failures that end the run with a clear message and no
+// orphan, bad samples rejected and counted, and two runs at once. Every farmsim run leases its
+// own DDS domain; each test uses its own run id and results folders.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <thread>
+
+#include "process_harness.h"
+#include "transport/bus.h"
+#include "transport/domain_lease.h"
+
+namespace fs = std::filesystem;
+using farm::test::ChildRun;
+
+namespace {
+
+std::string farmsim() {
+  return FARMSIM_EXE;
+}
+
+struct RunOutcome {
+  int exit_code = -1;
+  std::string output;
+  nlohmann::json manifest;
+  nlohmann::json summary;
+};
+
+RunOutcome run_farmsim(const fs::path& scenario, const fs::path& out,
+                       std::vector<std::string> extra, const std::string& run_id) {
+  std::vector<std::string> argv = {farmsim(), "run",        scenario.string(),
+                                   "--out",   out.string(), "--no-plots",
+                                   "--quiet", "--run-id",   run_id};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  ChildRun child(argv, out.string() + ".out");
+  RunOutcome r;
+  r.exit_code = child.wait();
+  r.output = child.output();
+  if (fs::exists(out / "manifest.json")) r.manifest = farm::test::read_json(out / "manifest.json");
+  if (fs::exists(out / "summary.json")) r.summary = farm::test::read_json(out / "summary.json");
+  return r;
+}
+
+std::string hash_of(const RunOutcome& r) {
+  return r.manifest.is_null() ? "" : r.manifest["output_hash"].get<std::string>();
+}
+
+// A short copy of the thrust-limited row (T1 derated at 300 s, limited from 600 s), for the tests
+// that are about the protocol rather than the physics.
+fs::path short_row(const fs::path& dir, double duration_s, double limit_from_s) {
+  auto p = farm::test::scenario_copy("farm_row5_derate_upstream.yaml", dir, "row.yaml");
+  std::string text = farm::test::read_file(p);
+  auto replace = [&](const std::string& a, const std::string& b) {
+    const auto pos = text.find(a);
+    ASSERT_NE(pos, std::string::npos) << a;
+    text.replace(pos, a.size(), b);
+  };
+  replace("duration_s: 900", "duration_s: " + std::to_string(duration_s));
+  replace("times_s: [300]", "times_s: [" + std::to_string(limit_from_s / 2) + "]");
+  replace("thrust_limit_from_s: 600", "thrust_limit_from_s: " + std::to_string(limit_from_s));
+  farm::test::write_file(p, text);
+  return p;
+}
+
+class Cosim : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    name_ = std::string(info->name());
+    dir_ = farm::test::temp_dir("cosim_" + name_);
+    run_id_ = "t" + std::to_string(::getpid()) + "-" + name_.substr(0, 30);
+  }
+  void TearDown() override {
+    // No process of the run is left, whatever happened.
+    EXPECT_TRUE(farm::test::processes_with(run_id_).empty()) << "orphans of run " << run_id_;
+    if (!HasFailure()) fs::remove_all(dir_);
+  }
+  std::string name_, run_id_;
+  fs::path dir_;
+};
+
+}  // namespace
+
+// ---- bit-identity -----------------------------------------------------------------------------
+
+TEST_F(Cosim, ThrustLimitedRowIsBitIdenticalInProcessAndOverEveryVendorMix) {
+  const fs::path scenario = farm::test::config("scenarios/farm_row5_derate_upstream.yaml");
+  const RunOutcome inproc =
+      run_farmsim(scenario, dir_ / "inproc", {"--transport", "inproc"}, run_id_);
+  ASSERT_EQ(inproc.exit_code, 0) << inproc.output;
+  for (const std::string vendor : {"cyclone", "fast", "mixed"}) {
+    const RunOutcome dds =
+        run_farmsim(scenario, dir_ / vendor, {"--dds", vendor}, run_id_ + vendor);
+    ASSERT_EQ(dds.exit_code, 0) << vendor << ": " << dds.output;
+    EXPECT_EQ(hash_of(dds), hash_of(inproc)) << vendor;
+    EXPECT_EQ(dds.manifest["transport"], "dds");
+    EXPECT_TRUE(dds.manifest["complete"].get<bool>());
+    // Every process is in the manifest with its vendor; mixed really mixes.
+    std::set<std::string> vendors;
+    std::size_t agents = 0;
+    for (const auto& p : dds.manifest["processes"]) {
+      vendors.insert(p["vendor"].get<std::string>());
+      agents += p["role"] == "agent";
+      if (p["role"] != "recorder") {
+        EXPECT_EQ(p["exit"], "exit 0") << p.dump();
+      }
+    }
+    EXPECT_EQ(agents, 5u);
+    EXPECT_EQ(dds.manifest["processes"].size(), 8u);  // recorder, plant, 5 agents, farm controller
+    if (vendor == "mixed") {
+      EXPECT_EQ(vendors, (std::set<std::string>{"cyclone", "fast"}));
+    } else {
+      EXPECT_EQ(vendors, std::set<std::string>{vendor});
+    }
+    EXPECT_EQ(dds.summary["rejected_samples"]["total"], 0);
+  }
+}
+
+TEST_F(Cosim, BitIdenticalWithACpuHogBesideIt) {
+  const fs::path scenario = farm::test::config("scenarios/farm_row5_derate_upstream.yaml");
+  const RunOutcome inproc =
+      run_farmsim(scenario, dir_ / "inproc", {"--transport", "inproc"}, run_id_);
+  ASSERT_EQ(inproc.exit_code, 0) << inproc.output;
+  // Two busy loops, one per core: the services are preempted all the time.
+  ChildRun hog1({"/bin/sh", "-c", "while :; do :; done"}, dir_ / "hog1.out");
+  ChildRun hog2({"/bin/sh", "-c", "while :; do :; done"}, dir_ / "hog2.out");
+  const RunOutcome dds = run_farmsim(scenario, dir_ / "mixed", {"--dds", "mixed"}, run_id_ + "m");
+  ASSERT_EQ(dds.exit_code, 0) << dds.output;
+  EXPECT_EQ(hash_of(dds), hash_of(inproc));
+}
+
+// The interop matrix (after the OMG DDS-RTPS interoperability suite): each role on each vendor.
+TEST_F(Cosim, InteropMatrixPlantAndAgentsOnDifferentVendors) {
+  const fs::path scenario = short_row(dir_, 120, 60);
+  const RunOutcome inproc =
+      run_farmsim(scenario, dir_ / "inproc", {"--transport", "inproc"}, run_id_);
+  ASSERT_EQ(inproc.exit_code, 0) << inproc.output;
+  const std::vector<std::vector<std::string>> matrix = {
+      {"--dds", "fast"},
+      {"--dds", "cyclone"},
+      {"--dds-plant", "fast", "--dds-agents", "cyclone", "--dds-farm-controller", "fast",
+       "--dds-recorder", "cyclone"},
+      {"--dds-plant", "cyclone", "--dds-agents", "fast", "--dds-farm-controller", "cyclone",
+       "--dds-recorder", "fast"},
+      {"--dds-plant", "fast", "--dds-agents", "fast", "--dds-farm-controller", "cyclone",
+       "--dds-recorder", "cyclone"}};
+  for (std::size_t i = 0; i < matrix.size(); ++i) {
+    const RunOutcome dds = run_farmsim(scenario, dir_ / ("m" + std::to_string(i)), matrix[i],
+                                       run_id_ + std::to_string(i));
+    ASSERT_EQ(dds.exit_code, 0) << i << ": " << dds.output;
+    EXPECT_EQ(hash_of(dds), hash_of(inproc)) << "combination " << i;
+    for (const auto& p : dds.manifest["processes"]) {
+      if (p["role"] == "plant") {
+        EXPECT_EQ(p["vendor"], matrix[i][1]);
+      }
+      if (p["role"] == "agent" && matrix[i].size() > 2) {
+        EXPECT_EQ(p["vendor"], matrix[i][3]);
+      }
+    }
+  }
+}
+
+// ---- failures ---------------------------------------------------------------------------------
+
+TEST_F(Cosim, AnAgentThatNeverStartsFailsTheRunNamingIt) {
+  const fs::path scenario = short_row(dir_, 60, 30);
+  const RunOutcome r = run_farmsim(scenario, dir_ / "out",
+                                   {"--external", "agent:3", "--start-timeout-s", "8"}, run_id_);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("agent of turbine 3"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("missing at start"), std::string::npos) << r.output;
+  ASSERT_FALSE(r.manifest.is_null()) << r.output;
+  EXPECT_FALSE(r.manifest["complete"].get<bool>());
+  EXPECT_NE(r.manifest["failure"].get<std::string>().find("turbine 3"), std::string::npos);
+  for (const auto& p : r.manifest["processes"]) {
+    if (p["role"] != "recorder") {
+      EXPECT_FALSE(p["exit"].get<std::string>().empty()) << p.dump();
+    }
+  }
+}
+
+TEST_F(Cosim, AnAgentKilledMidRunFailsTheRunNamingTurbineAndStep) {
+  const fs::path scenario = short_row(dir_, 60, 30);
+  const RunOutcome r =
+      run_farmsim(scenario, dir_ / "out", {"--inject-agent-crash", "2:300"}, run_id_);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("agent of turbine 2"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("signal 9"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("at step 300"), std::string::npos) << r.output;
+  ASSERT_FALSE(r.manifest.is_null());
+  EXPECT_FALSE(r.manifest["complete"].get<bool>());
+  // What was recorded before the failure is kept: steps 0..299.
+  EXPECT_EQ(r.summary["steps_recorded"], 300);
+}
+
+TEST_F(Cosim, AnAgentSilentMidRunTimesOutNamingTurbineAndStep) {
+  // Agent 4 is started by the test (not a child of farmsim, so only the timeout can see it go).
+  const fs::path scenario = short_row(dir_, 60, 30);
+  const auto lease = farm::transport::DomainLease::acquire(
+      farm::transport::kTestDomainFirst, farm::transport::kTestDomainLast, ::getpid());
+  const std::string domain = std::to_string(lease.id());
+  ChildRun agent({fs::path(farmsim()).parent_path() / "turbine_agent", "--scenario",
+                  scenario.string(), "--turbine-id", "4", "--dds", "fast", "--domain", domain,
+                  "--run-id", run_id_, "--crash-at-step", "250", "--step-timeout-s", "8"},
+                 dir_ / "agent4.log");
+  const RunOutcome r =
+      run_farmsim(scenario, dir_ / "out",
+                  {"--external", "agent:4", "--domain", domain, "--step-timeout-s", "8"}, run_id_);
+  EXPECT_EQ(agent.wait(), 128 + SIGKILL);
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  EXPECT_NE(r.output.find("turbine 4"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("step 250"), std::string::npos) << r.output;
+  EXPECT_FALSE(r.manifest["complete"].get<bool>());
+  bool external = false;
+  for (const auto& p : r.manifest["processes"]) external = external || p.value("external", false);
+  EXPECT_TRUE(external) << r.manifest["processes"].dump();
+}
+
+TEST_F(Cosim, InterruptStopsEveryProcessAndKeepsWhatWasRecorded) {
+  const fs::path scenario = farm::test::config("scenarios/farm_row5_derate_upstream.yaml");
+  ChildRun run({farmsim(), "run", scenario.string(), "--out", (dir_ / "out").string(), "--no-plots",
+                "--quiet", "--run-id", run_id_},
+               dir_ / "out.txt");
+  // Wait until the run is under way (the Start is logged), then Ctrl-C.
+  for (int i = 0; i < 1200 && run.output().find("started") == std::string::npos; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  run.signal(SIGINT);
+  EXPECT_EQ(run.wait(), 130) << run.output();
+  const auto manifest = farm::test::read_json(dir_ / "out" / "manifest.json");
+  EXPECT_FALSE(manifest["complete"].get<bool>());
+  for (const auto& p : manifest["processes"]) {
+    if (p["role"] != "recorder") {
+      EXPECT_FALSE(p["exit"].get<std::string>().empty()) << p.dump();
+    }
+  }
+}
+
+// ---- bad samples ------------------------------------------------------------------------------
+
+TEST_F(Cosim, BadSamplesAreRejectedCountedAndChangeNothing) {
+  const fs::path scenario = short_row(dir_, 300, 150);
+  const RunOutcome clean =
+      run_farmsim(scenario, dir_ / "clean", {"--transport", "inproc"}, run_id_);
+  ASSERT_EQ(clean.exit_code, 0) << clean.output;
+
+  const auto lease = farm::transport::DomainLease::acquire(
+      farm::transport::kTestDomainFirst, farm::transport::kTestDomainLast, ::getpid() + 7);
+  ChildRun run(
+      {farmsim(), "run", scenario.string(), "--out", (dir_ / "dirty").string(), "--no-plots",
+       "--quiet", "--run-id", run_id_, "--domain", std::to_string(lease.id()), "--dds", "mixed"},
+      dir_ / "dirty.txt");
+  // An intruder on the run's domain: it waits until the run is past step 100 (every
+  // participant has then completed step 99), then publishes one sample of each bad kind.
+  farm::transport::BusOptions o;
+  o.vendor = farm::transport::Vendor::kCyclone;
+  o.domain_id = lease.id();
+  o.participant_name = "intruder";
+  auto bus = farm::transport::make_bus(o);
+  bus->subscribe(farm::transport::Topic::kTurbineStatus);
+  bus->advertise(farm::transport::Topic::kTurbineCommand);
+  bus->advertise(farm::transport::Topic::kFarmReference);
+  long seen = -1;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(600);
+  while (seen < 100 && std::chrono::steady_clock::now() < deadline) {
+    bus->wait(std::chrono::milliseconds(200));
+    for (const auto& s : bus->take<farm::transport::TurbineStatus>())
+      seen = std::max<long>(seen, s.step);
+  }
+  ASSERT_GE(seen, 100);
+  // Wait until every reader of the run has matched the intruder's writers (plant + recorder
+  // read commands, the five agents read references).
+  while ((bus->matched_readers(farm::transport::Topic::kTurbineCommand) < 2 ||
+          bus->matched_readers(farm::transport::Topic::kFarmReference) < 5) &&
+         std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const std::int64_t future = 5000;
+  bus->publish(farm::transport::TurbineCommand{2, future, nan, 1e6});       // non-finite
+  bus->publish(farm::transport::TurbineCommand{2, future, 0.1, inf});       // non-finite
+  bus->publish(farm::transport::TurbineCommand{99, future, 0.1, 1e6});      // unknown turbine
+  bus->publish(farm::transport::TurbineCommand{2, 1, 0.1, 1e6});            // past step
+  bus->publish(farm::transport::FarmReference{3, 0, future, nan, 450e3});   // non-finite
+  bus->publish(farm::transport::FarmReference{3, 0, future, inf, 450e3});   // non-finite
+  bus->publish(farm::transport::FarmReference{3, 0, future, 3e6, -1.0});    // negative limit
+  bus->publish(farm::transport::FarmReference{77, 0, future, 3e6, 450e3});  // unknown turbine
+  bus->publish(farm::transport::FarmReference{3, 0, 1, 3e6, 450e3});        // past step
+  const int code = run.wait();
+  ASSERT_EQ(code, 0) << run.output();
+  const auto manifest = farm::test::read_json(dir_ / "dirty" / "manifest.json");
+  const auto summary = farm::test::read_json(dir_ / "dirty" / "summary.json");
+  // Nothing a bad sample carried reached a computation.
+  EXPECT_EQ(manifest["output_hash"], clean.manifest["output_hash"]);
+  const auto& r = summary["rejected_samples"];
+  // plant: 2 non-finite, 1 unknown, 1 past; agent 3: 2 non-finite, 1 out of range, 1 unknown,
+  // 1 past; agents 1, 2, 4, 5: 1 unknown each; recorder (reads commands): 2 non-finite,
+  // 1 unknown, 1 past or duplicate (it may lag behind the plant).
+  EXPECT_EQ(r["non_finite"], 6) << r.dump(1);
+  EXPECT_EQ(r["out_of_range"], 1) << r.dump(1);
+  EXPECT_EQ(r["unknown_turbine"], 7) << r.dump(1);
+  EXPECT_EQ(r["past_step"].get<int>() + r["duplicate"].get<int>(), 3) << r.dump(1);
+  EXPECT_EQ(r["total"], 17) << r.dump(1);
+  for (const auto& p : r["by_participant"]) {
+    if (p["role"] == "plant") {
+      EXPECT_EQ(p["total"], 4);
+    } else if (p["role"] == "agent") {
+      EXPECT_EQ(p["total"], p["turbine"] == 3 ? 5 : 1) << p.dump();
+    }
+  }
+}
+
+// ---- isolation --------------------------------------------------------------------------------
+
+TEST_F(Cosim, TwoRunsAtOnceDoNotInterfere) {
+  const fs::path scenario = short_row(dir_, 120, 60);
+  const RunOutcome inproc =
+      run_farmsim(scenario, dir_ / "inproc", {"--transport", "inproc"}, run_id_);
+  ASSERT_EQ(inproc.exit_code, 0) << inproc.output;
+  ChildRun a({farmsim(), "run", scenario.string(), "--out", (dir_ / "a").string(), "--no-plots",
+              "--quiet", "--run-id", run_id_ + "a", "--dds", "cyclone"},
+             dir_ / "a.txt");
+  ChildRun b({farmsim(), "run", scenario.string(), "--out", (dir_ / "b").string(), "--no-plots",
+              "--quiet", "--run-id", run_id_ + "b", "--dds", "fast"},
+             dir_ / "b.txt");
+  ASSERT_EQ(a.wait(), 0) << a.output();
+  ASSERT_EQ(b.wait(), 0) << b.output();
+  const auto ma = farm::test::read_json(dir_ / "a" / "manifest.json");
+  const auto mb = farm::test::read_json(dir_ / "b" / "manifest.json");
+  EXPECT_NE(ma["run"]["domain_id"], mb["run"]["domain_id"]);
+  EXPECT_EQ(ma["output_hash"], inproc.manifest["output_hash"]);
+  EXPECT_EQ(mb["output_hash"], inproc.manifest["output_hash"]);
+  EXPECT_EQ(farm::test::read_json(dir_ / "a" / "summary.json")["rejected_samples"]["total"], 0);
+  EXPECT_EQ(farm::test::read_json(dir_ / "b" / "summary.json")["rejected_samples"]["total"], 0);
+}
