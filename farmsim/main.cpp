@@ -410,6 +410,14 @@ int main(int argc, char** argv) {
   run->add_option("--domain", domain_id, "DDS domain id (default: a free one, leased for the run)")
       ->check(CLI::Range(0, transport::kMaxDomainId));
   run->add_option("--run-id", launch.run_id, "run id (default: scenario name and pid)");
+  std::string network = "loopback";
+  run->add_option("--network", network,
+                  "DDS discovery of every process: loopback (this host only), peers, multicast")
+      ->check(CLI::IsMember({"loopback", "peers", "multicast"}))
+      ->capture_default_str();
+  run->add_option("--peers", launch.peers,
+                  "hosts to discover with --network peers (IPv4 or names), comma separated")
+      ->delimiter(',');
   run->add_option("--observers", launch.settings.observers,
                   "extra TurbineStatus subscribers to wait for before the start")
       ->check(CLI::Range(0, 64));
@@ -518,6 +526,9 @@ int main(int argc, char** argv) {
   try {
     if (*run) {
       if (domain_id >= 0) launch.domain_id = domain_id;
+      launch.network = transport::parse_network(network);
+      if (launch.network == transport::Network::kPeers && launch.peers.empty())
+        throw core::ConfigError("command line", "--peers", "a list of hosts for --network peers");
       for (const auto& e : external) {
         if (e != "plant" && e != "farm_controller" && e != "agents" && e.rfind("agent:", 0) != 0)
           throw core::ConfigError("command line", "--external",

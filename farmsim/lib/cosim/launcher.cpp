@@ -154,6 +154,12 @@ LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, cons
         std::to_string(std::chrono::duration<double>(o.settings.start_timeout).count()),
         "--step-timeout-s",
         std::to_string(std::chrono::duration<double>(o.settings.step_timeout).count())};
+    if (!o.peers.empty()) {
+      std::string list;
+      for (const auto& p : o.peers) list += (list.empty() ? "" : ",") + p;
+      a.push_back("--peers");
+      a.push_back(list);
+    }
     return a;
   };
   // The children, in process order: plant, agents, farm controller (the recorder is index 0).
@@ -183,6 +189,8 @@ LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, cons
   bo.domain_id = out.domain_id;
   bo.participants_per_host = per_host;
   bo.participant_name = "recorder";
+  bo.network = o.network;
+  bo.peers = o.peers;
   auto bus = transport::make_bus(bo);
   if (signals) signals->attach(bus.get());
 

@@ -28,6 +28,10 @@ struct LaunchOptions {
   std::string vendor = "cyclone";
   std::optional<std::string> plant_vendor, agents_vendor, farm_controller_vendor, recorder_vendor;
   std::optional<int> domain_id;  // leased from the run range when empty
+  // DDS discovery of every process of the run (the children get the same): loopback (default),
+  // peers (unicast to `peers`, e.g. other hosts or network namespaces) or multicast.
+  transport::Network network = transport::Network::kLoopback;
+  std::vector<std::string> peers;
   std::string run_id;            // generated when empty
   ServiceSettings settings;
   // Participants this launcher does not start (they are started elsewhere, e.g. in a container
