@@ -155,7 +155,13 @@ int run_dds_command(const fs::path& scenario_file, fs::path out_dir, bool plots,
                  r.run.failure.c_str(), fs::absolute(folder).string().c_str());
     return r.run.reason == transport::StopReason::kInterrupted ? 130 : 1;
   }
-  if (!quiet) print_farm_summary(scenario, r.run.result.summary, wall_s);
+  if (!quiet) {
+    print_farm_summary(scenario, r.run.result.summary, wall_s);
+    std::printf("  over DDS (%s): %zu processes, start-up %.2f s, lock-step %.2f s (%.0fx real "
+                "time)\n",
+                options.vendor.c_str(), processes.size(), r.run.join_wall_s,
+                r.run.stepping_wall_s, scenario.duration_s / r.run.stepping_wall_s);
+  }
   std::printf("results: %s\n", fs::absolute(folder).string().c_str());
   return 0;
 }
