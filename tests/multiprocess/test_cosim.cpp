@@ -162,6 +162,33 @@ TEST_F(Cosim, InteropMatrixPlantAndAgentsOnDifferentVendors) {
   }
 }
 
+// Issue 6: the farm controller's dispatch (every M = 20 steps, references effective the step
+// after, FarmStatus to the recorder) gives the in-process result over both vendors.
+TEST_F(Cosim, FarmControllerScenarioIsBitIdenticalOverBothVendors) {
+  auto scenario = farm::test::scenario_copy("farm_row5_damaged_upstream.yaml", dir_, "fc.yaml");
+  std::string text = farm::test::read_file(scenario);
+  for (auto [a, b] : {std::pair<std::string, std::string>{"duration_s: 1200", "duration_s: 300"},
+                      {"from_s: 600", "from_s: 150"}}) {
+    const auto pos = text.find(a);
+    ASSERT_NE(pos, std::string::npos) << a;
+    text.replace(pos, a.size(), b);
+  }
+  farm::test::write_file(scenario, text);
+  const RunOutcome inproc =
+      run_farmsim(scenario, dir_ / "inproc", {"--transport", "inproc"}, run_id_);
+  ASSERT_EQ(inproc.exit_code, 0) << inproc.output;
+  ASSERT_TRUE(inproc.summary["farm"].contains("power_rmse_MW"));
+  for (const std::string vendor : {"cyclone", "fast"}) {
+    const RunOutcome dds =
+        run_farmsim(scenario, dir_ / vendor, {"--dds", vendor}, run_id_ + vendor);
+    ASSERT_EQ(dds.exit_code, 0) << vendor << ": " << dds.output;
+    EXPECT_EQ(hash_of(dds), hash_of(inproc)) << vendor;
+    EXPECT_EQ(dds.summary["farm"]["power_rmse_MW"], inproc.summary["farm"]["power_rmse_MW"]);
+    EXPECT_EQ(dds.summary["farm"]["available_at_start_MW"],
+              inproc.summary["farm"]["available_at_start_MW"]);
+  }
+}
+
 // ---- failures ---------------------------------------------------------------------------------
 
 TEST_F(Cosim, AnAgentThatNeverStartsFailsTheRunNamingIt) {
