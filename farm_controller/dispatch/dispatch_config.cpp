@@ -156,6 +156,7 @@ void parse_options(const core::YamlMap& block, DispatchConfig& c) {
       d->number_or("saturation_tolerance_w", o.saturation_tolerance_w, core::Range::non_negative());
   o.limited_turbines_take_over =
       d->boolean_or("limited_turbines_take_over", o.limited_turbines_take_over);
+  o.hold_at_limit = d->boolean_or("hold_at_limit", o.hold_at_limit);
   d->finish();
 }
 
@@ -249,6 +250,7 @@ PowerDispatcher::Parameters make_dispatcher_parameters(const DispatchOptions& o,
   p.saturation_tolerance_fraction = o.saturation_tolerance_fraction;
   p.saturation_tolerance_w = o.saturation_tolerance_w;
   p.limited_turbines_take_over = o.limited_turbines_take_over;
+  p.hold_at_limit = o.hold_at_limit;
   return p;
 }
 

@@ -5,11 +5,11 @@
 // (`farm_controller.health[0].states[1].thrust_limit_n`).
 //
 //   farm_controller:
-//     period_steps: 20           # M >= 1: the farm controller runs every M control steps (default
-//     1) demand: 30.0e6             # any core::parse_signal form (constant, steps, ramps, csv,
-//     agc),
-//                                # in W, >= 0 everywhere (checked at load, also inside CSV files),
-//                                or
+//     period_steps: 20           # M >= 1: the farm controller runs every M control steps
+//                                # (default 1)
+//     demand: 30.0e6             # any core::parse_signal form (constant, steps, ramps, csv, agc)
+//                                # in W, >= 0 and finite everywhere (checked at load, also inside
+//                                # CSV files), or
 //     # demand: {type: available}                    as much as available
 //     # demand: {type: fraction_of_available,        f P_av(t0) + a P_av(t0) r(t)
 //     #          base_fraction: 0.70, amplitude_fraction: 0.05,   # 0 <= a <= f
@@ -25,6 +25,9 @@
 //       saturation_tolerance_fraction: 0.01   # [0, 1)
 //       saturation_tolerance_w: 1.0e4         # >= 0
 //       limited_turbines_take_over: false     # true: thrust-limited turbines' headroom counts
+//       hold_at_limit: true      # a turbine that reaches its thrust limit keeps the reference
+//                                # that took it there, so it gives what its limit allows and the
+//                                # healthy ones the rest; false: it keeps its share
 //     health:                    # optional; at most one entry per turbine id of the farm
 //       - turbine: 1
 //         states:                # in time order, not overlapping
@@ -52,6 +55,7 @@ struct DispatchOptions {
   double saturation_tolerance_fraction = 0.01;
   double saturation_tolerance_w = 10.0e3;
   bool limited_turbines_take_over = false;
+  bool hold_at_limit = true;
 };
 
 struct DispatchConfig {

@@ -45,10 +45,11 @@ PowerDispatcher::PowerDispatcher(Parameters p) : p_(std::move(p)) {
   }
   const std::size_t n = p_.rated_power_w.size();
   state_.turbines.resize(n);
-  cls_.resize(n);
-  old_cls_.resize(n);
-  limited_.resize(n);
-  old_limited_.resize(n);
+  for (Classes* c : {&now_, &old_}) {
+    c->cls.resize(n);
+    c->limited.resize(n);
+    c->held.resize(n);
+  }
   for (auto* v : {&share_, &target_, &allocated_, &redistributed_, &capability_, &old_share_,
                   &old_target_, &old_allocated_, &old_redistributed_, &old_capability_}) {
     v->resize(n);
@@ -71,8 +72,8 @@ std::vector<DispatchEvent> PowerDispatcher::take_events() {
   return out;
 }
 
-bool PowerDispatcher::gives_headroom(Class c, bool limited) const {
-  return c == Class::kNormal && (p_.limited_turbines_take_over || !limited);
+bool PowerDispatcher::gives_headroom(Class c, bool limited, bool held) const {
+  return c == Class::kNormal && !held && (p_.limited_turbines_take_over || !limited);
 }
 
 double PowerDispatcher::capability_of(std::size_t i, Class c) const {
@@ -89,10 +90,12 @@ double PowerDispatcher::capability_of(std::size_t i, Class c) const {
   return clip(s.available_power_w, 0.0, rated);
 }
 
-PowerDispatcher::Allocation PowerDispatcher::allocate(
-    double command_w, const std::vector<Class>& cls, const std::vector<char>& limited,
-    std::vector<double>& share, std::vector<double>& target, std::vector<double>& allocated,
-    std::vector<double>& redistributed, std::vector<double>& capability) const {
+PowerDispatcher::Allocation PowerDispatcher::allocate(double command_w, const Classes& c,
+                                                      std::vector<double>& share,
+                                                      std::vector<double>& target,
+                                                      std::vector<double>& allocated,
+                                                      std::vector<double>& redistributed,
+                                                      std::vector<double>& capability) const {
   const std::size_t n = size();
   double weight_sum = 0;
   if (p_.split == Split::kProportional) {
@@ -109,28 +112,55 @@ PowerDispatcher::Allocation PowerDispatcher::allocate(
     weight_sum = static_cast<double>(n);
   }
   Allocation a;
+  double footroom_w = 0, held_w = 0;
   for (std::size_t i = 0; i < n; ++i) {
     share[i] = command_w * (share[i] / weight_sum);
-    capability[i] = capability_of(i, cls[i]);
-    if (cls[i] == Class::kLost) {
+    capability[i] = capability_of(i, c.cls[i]);
+    if (c.cls[i] == Class::kLost) {
       a.deficit_w += share[i];
+    } else if (c.held[i]) {
+      const double h = state_.turbines[i].held_reference_w;
+      target[i] =
+          clip(c.cls[i] == Class::kThrust ? h : std::max(h, share[i]), 0.0, p_.rated_power_w[i]);
+      allocated[i] = std::min(target[i], capability[i]);
+      a.deficit_w += share[i] - allocated[i];  // signed
+      held_w += allocated[i];
     } else {
       a.deficit_w += std::max(0.0, share[i] - capability[i]);
-      if (gives_headroom(cls[i], limited[i]))
+      if (gives_headroom(c.cls[i], c.limited[i], false)) {
         a.headroom_w += std::max(0.0, capability[i] - share[i]);
+        footroom_w += std::min(share[i], capability[i]);
+      }
     }
   }
-  a.redistributed_w = p_.redistribution ? std::min(a.deficit_w, a.headroom_w) : 0.0;
+  double excess_w = 0;  // E: what the held turbines give beyond C even with the givers at 0
+  if (p_.redistribution) {
+    if (a.deficit_w >= 0) {
+      a.redistributed_w = std::min(a.deficit_w, a.headroom_w);
+    } else {
+      a.redistributed_w = std::max(a.deficit_w, -footroom_w);
+      excess_w = std::max(0.0, -a.deficit_w - footroom_w);
+    }
+  }
+  const double held_scale = excess_w > 0 && held_w > 0 ? std::max(0.0, 1.0 - excess_w / held_w) : 1;
   for (std::size_t i = 0; i < n; ++i) {
     double x = 0;
-    if (p_.redistribution && gives_headroom(cls[i], limited[i]) && a.headroom_w > 0) {
-      const double h = std::max(0.0, capability[i] - share[i]);
-      x = a.redistributed_w * (h / a.headroom_w);
+    const bool giver = gives_headroom(c.cls[i], c.limited[i], c.held[i]);
+    if (p_.redistribution && giver) {
+      if (a.redistributed_w > 0 && a.headroom_w > 0) {
+        x = a.redistributed_w * (std::max(0.0, capability[i] - share[i]) / a.headroom_w);
+      } else if (a.redistributed_w < 0 && footroom_w > 0) {
+        x = a.redistributed_w * (std::min(share[i], capability[i]) / footroom_w);
+      }
     }
     redistributed[i] = x;
-    if (cls[i] == Class::kLost) {
+    if (c.cls[i] == Class::kLost) {
       target[i] = p_.redistribution ? 0.0 : share[i];
       allocated[i] = 0.0;
+    } else if (c.held[i]) {
+      if (held_scale < 1) target[i] = allocated[i] = allocated[i] * held_scale;
+    } else if (giver && a.redistributed_w < 0) {
+      target[i] = allocated[i] = std::max(0.0, std::min(share[i], capability[i]) + x);
     } else {
       target[i] = share[i] + x;
       allocated[i] = std::min(share[i], capability[i]) + x;
@@ -190,6 +220,7 @@ PowerDispatcher::Outputs PowerDispatcher::step(const Inputs& in, double dt_s) {
 
   // Statuses, thrust limits and classes.
   const bool first = !state_.started;
+  const bool hold = p_.redistribution && p_.hold_at_limit;
   std::size_t active = 0, saturated = 0;
   bool event = false;
   for (std::size_t i = 0; i < n; ++i) {
@@ -225,33 +256,52 @@ PowerDispatcher::Outputs PowerDispatcher::step(const Inputs& in, double dt_s) {
     const double c_normal = capability_of(i, Class::kNormal);
     const double tol =
         std::max(p_.saturation_tolerance_w, p_.saturation_tolerance_fraction * c_normal);
-    cls_[i] = lost                                                ? Class::kLost
-              : t.last_valid.mode == TurbineMode::kThrustTracking ? Class::kThrust
-                                                                  : Class::kNormal;
-    limited_[i] = std::isfinite(t.thrust_limit_n);
-    old_cls_[i] = first ? cls_[i] : t.cls;
-    old_limited_[i] = first ? limited_[i] : t.limited;
-    if (cls_[i] != old_cls_[i] || limited_[i] != old_limited_[i]) event = true;
+    now_.cls[i] = lost                                                ? Class::kLost
+                  : t.last_valid.mode == TurbineMode::kThrustTracking ? Class::kThrust
+                                                                      : Class::kNormal;
+    now_.limited[i] = std::isfinite(t.thrust_limit_n);
+    // Held from the first step it reports thrust tracking under a limit, while the limit stays
+    // and it is not lost; q_i is the reference in force then (its power when none applies).
+    bool held = false;
+    if (hold && !lost && now_.limited[i]) {
+      if (!first && t.held && t.cls != Class::kLost) {
+        held = true;
+      } else if (now_.cls[i] == Class::kThrust) {
+        held = true;
+        const bool fresh = first || t.cls == Class::kLost;
+        t.held_reference_w =
+            clip(fresh ? t.last_valid.power_w : t.reference_w, 0.0, p_.rated_power_w[i]);
+      }
+    }
+    now_.held[i] = held;
+    old_.cls[i] = first ? now_.cls[i] : t.cls;
+    old_.limited[i] = first ? now_.limited[i] : t.limited;
+    old_.held[i] = first ? now_.held[i] : t.held;
+    if (now_.cls[i] != old_.cls[i] || now_.limited[i] != old_.limited[i] ||
+        now_.held[i] != old_.held[i]) {
+      event = true;
+    }
     if (!lost) {
       ++active;
-      o.thrust_limited = cls_[i] == Class::kThrust;
+      o.thrust_limited = now_.cls[i] == Class::kThrust;
       o.saturated = o.thrust_limited || t.last_valid.power_w >= c_normal - tol;
       if (o.saturated) ++saturated;
     }
     o.lost = lost;
     o.thrust_limit_n = t.thrust_limit_n;
-    o.limited = limited_[i];
+    o.limited = now_.limited[i];
+    o.held = held;
   }
   const auto returning = [&](std::size_t i) {
-    return !first && old_cls_[i] == Class::kLost && cls_[i] != Class::kLost;
+    return !first && old_.cls[i] == Class::kLost && now_.cls[i] != Class::kLost;
   };
 
   // Measured farm power and capability.
   double sum_power_w = 0, capability_w = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    if (cls_[i] == Class::kLost) continue;
+    if (now_.cls[i] == Class::kLost) continue;
     sum_power_w += state_.turbines[i].last_valid.power_w;
-    capability_w += capability_of(i, cls_[i]);
+    capability_w += capability_of(i, now_.cls[i]);
   }
   double farm_power_w = sum_power_w;
   if (in.metered_farm_power_w.has_value()) {
@@ -268,11 +318,11 @@ PowerDispatcher::Outputs PowerDispatcher::step(const Inputs& in, double dt_s) {
   double model_sum_w = 0;
   for (std::size_t i = 0; i < n; ++i) {
     TurbineState& t = state_.turbines[i];
-    if (cls_[i] == Class::kLost) continue;
-    if (first || returning(i) || cls_[i] == Class::kThrust) {
+    if (now_.cls[i] == Class::kLost) continue;
+    if (first || returning(i) || now_.cls[i] == Class::kThrust) {
       t.model_w = t.last_valid.power_w;
     } else {
-      t.model_w += alpha * (std::min(t.reference_w, capability_of(i, cls_[i])) - t.model_w);
+      t.model_w += alpha * (std::min(t.reference_w, capability_of(i, now_.cls[i])) - t.model_w);
     }
     model_sum_w += t.model_w;
   }
@@ -295,10 +345,10 @@ PowerDispatcher::Outputs PowerDispatcher::step(const Inputs& in, double dt_s) {
 
   // Allocation, and the bumpless transfer on class changes.
   const Allocation a =
-      allocate(command_w, cls_, limited_, share_, target_, allocated_, redistributed_, capability_);
+      allocate(command_w, now_, share_, target_, allocated_, redistributed_, capability_);
   if (event) {
-    allocate(command_w, old_cls_, old_limited_, old_share_, old_target_, old_allocated_,
-             old_redistributed_, old_capability_);
+    allocate(command_w, old_, old_share_, old_target_, old_allocated_, old_redistributed_,
+             old_capability_);
   }
   const bool bumpless = p_.transfer_time_constant_s > 0;
   const double beta = bumpless ? std::exp(-dt_s / p_.transfer_time_constant_s) : 0.0;
@@ -309,10 +359,13 @@ PowerDispatcher::Outputs PowerDispatcher::step(const Inputs& in, double dt_s) {
     if (bumpless && event) {
       if (returning(i)) {  // back from lost: start from the power it gives now
         t.transfer_w = clip(t.last_valid.power_w, 0.0, rated) - target_[i];
+      } else if (now_.held[i] && !old_.held[i]) {  // q_i is the reference in force
+        t.transfer_w = 0;
       } else {
         t.transfer_w += old_target_[i] - target_[i];
       }
     }
+    if (now_.held[i]) t.held_reference_w = target_[i];  // follows the share up, the excess down
     double ref = clip(target_[i] + t.transfer_w, 0.0, rated);
     if (!std::isfinite(ref)) {  // cannot happen with validated inputs; never send it
       record(k, static_cast<int>(i), "non-finite reference replaced by the last one", ref);
@@ -320,8 +373,9 @@ PowerDispatcher::Outputs PowerDispatcher::step(const Inputs& in, double dt_s) {
       t.transfer_w = 0;
     }
     t.reference_w = ref;
-    t.cls = cls_[i];
-    t.limited = limited_[i] != 0;
+    t.cls = now_.cls[i];
+    t.limited = now_.limited[i] != 0;
+    t.held = now_.held[i] != 0;
 
     TurbineDispatch& o = out.turbines[i];
     o.power_reference_w = ref;
@@ -330,6 +384,7 @@ PowerDispatcher::Outputs PowerDispatcher::step(const Inputs& in, double dt_s) {
     o.redistributed_w = redistributed_[i];
     o.transfer_w = t.transfer_w;
     o.capability_w = capability_[i];
+    o.held_reference_w = t.held ? t.held_reference_w : 0.0;
   }
 
   const double eps_w = 1e-9 * std::max(1.0, command_w);

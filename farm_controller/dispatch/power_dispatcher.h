@@ -1,8 +1,10 @@
 #pragma once
 // PowerDispatcher: the farm controller's dispatch law (farm_power_tracking.md, issue 6).
-// Splits the farm command over the turbines, moves what saturated and lost turbines cannot
-// deliver to the others in proportion to their headroom, and closes the loop on the farm power
-// with integral action and anti-windup. One `step` per farm-controller period dt (M control steps).
+// Splits the farm command over the turbines, dispatches a load-constrained turbine at what it can
+// give at its thrust limit and the healthy ones the rest, moves what saturated and lost turbines
+// cannot deliver to the others in proportion to their headroom, and closes the loop on the farm
+// power with integral action and anti-windup. One `step` per farm-controller period dt (M control
+// steps). All powers in W.
 //
 // Per step, for turbine i (status: P_i measured power, P_av,i available-power estimate, mode):
 //  Classification
@@ -14,6 +16,9 @@
 //                   tol_i = max(tol_w, tol_fraction min(P_av,i, P_rated,i))   (reported; and
 //                   "every turbine saturated" freezes the integrator)
 //    limited_i    = a finite thrust limit is in force (the health schedule's F_lim,i)
+//    held_i       = (redistribution and hold_at_limit) and limited_i and not lost_i, from the
+//                   first step it reports thrust tracking until its limit is lifted or it is lost
+//                   (the load-constrained turbines, below)
 //  Capability (what i can deliver now)
 //    c_i = 0 (lost);  clip(P_i, 0, P_rated,i) (thrust: its limit allows what it gives now);
 //          min(max(P_av,i, 0), P_rated,i) (normal)
@@ -21,33 +26,62 @@
 //    C = D + u,  D the demand, u the integral correction (below; u = 0 without redistribution)
 //    s_i = C w_i / sum_j w_j,  w_i = P_av,i of its last valid status (split: proportional) or 1
 //          (split: equal), over every turbine of the farm; all w = 0 falls back to equal
+//  Load-constrained turbines: asked for what they give at their limit (hold_at_limit)
+//    A turbine that reaches its thrust limit keeps the reference that took it there:
+//      q_i = ref_i[k-1]  at the step held_i becomes true (clip(P_i, 0, P_rated,i) at the first
+//                        step or when it returns from lost: no earlier reference applies)
+//      t_i = q_i                (thrust tracking: the reference is held constant)
+//      t_i = max(q_i, s_i)      (limit in force, loop open: e.g. a gust raised what the limit
+//                               allows; it is asked for its share if that is more, and q_i
+//                               follows: q_i = t_i after every step)
+//      g_i = min(t_i, c_i)      expected delivery: P_i while thrust tracking
+//    Why: the turbine's own thrust loop gives P_dem = P_ref - u with u >= 0 (the seed paper's
+//    switching law, switching_thrust_controller.h) and opens once P_ref is below what the limit
+//    allows. Sent its share s_i, a constrained turbine falls out of thrust tracking whenever s_i
+//    drops under that (proportional split: the downstream P_av rise as its wake weakens; or the
+//    demand falls), and then gives less than it can (issue 6: T1 ended near 400 kN of 450 kN).
+//    Held at q_i >= P_i its loop stays closed and keeps it at its limit whatever its share does.
+//    Constant, not P_av,i or rated: every change of P_ref reaches P_dem at once and its integral
+//    (DTU 10 MW: K_I ~ 1.6 W/(N s)) removes it only over ~10 s, so a moving reference is a
+//    thrust error (a ramp r gives r / K_I); nor P_i + margin: that closes a second, undamped
+//    loop around the turbine's integrator. q_i is continuous with the reference in force (no
+//    jump at entry). On farm_row5_damaged_upstream T1's true thrust from 700 s averages 450.0 kN
+//    held, 423 kN (396 kN at the end) sent its share.
 //  Redistribution (water-filling in one pass)
-//    d_i = s_i (lost),  max(0, s_i - c_i) (otherwise)                deficit
-//    h_i = max(0, c_i - s_i) for normal turbines that are not limited (or all normal ones with
-//          limited_turbines_take_over), else 0     headroom, relative to the share: a turbine
-//          under a thrust limit is not asked to take over others' power. It is the healthy ones'
-//          job, and more power raises its thrust: a limited turbine that has just left thrust
-//          tracking and is handed headroom goes straight back into it, and chatters
-//          (DispatchRedistribution.LimitedTurbinesAreNotAskedToTakeOver shows both).
-//    R = sum d_i,  H = sum h_i,  X = min(R, H),  x_i = X h_i / H     (x_i <= h_i: nobody is asked
-//                                                                     for more than it has;
-//                                                                     infeasible when R > H)
-//    target t_i = 0 (lost),  s_i + x_i (otherwise)
-//    expected delivery g_i = min(s_i, c_i) + x_i (0 when lost);  sum g_i = C whenever R <= H.
-//  Without redistribution (the study's baseline) x_i = 0 and t_i = s_i for every turbine, lost
-//  ones included: each keeps its share, and u = 0.
+//    d_i = s_i (lost),  s_i - g_i (held: signed; < 0 when its limit allows more than its share),
+//          max(0, s_i - c_i) (otherwise)                               deficit
+//    givers = normal turbines that are not limited (or all normal, not held ones with
+//          limited_turbines_take_over); for them
+//      h_i = max(0, c_i - s_i)   headroom,   f_i = min(s_i, c_i)   what can be taken off
+//    A turbine under a thrust limit is not asked to take over others' power: it is the healthy
+//    ones' job, and more power raises its thrust (it would go into its limit on others' behalf).
+//    R = sum d_i,  H = sum h_i,  F = sum f_i
+//    R >= 0:  X = min(R, H),   x_i = X h_i / H  (x_i <= h_i: nobody is asked for more than it
+//                                                has; infeasible when R > H)
+//    R < 0:   X = max(R, -F),  x_i = X f_i / F  (the constrained turbines give more than their
+//                                                shares: the healthy ones give that much less,
+//                                                in proportion to what they give)
+//             and if R < -F (E = -R - F > 0: even with the healthy ones at 0 the constrained ones
+//             give more than C) the held ones are scaled down: g_i = t_i = g_i (1 - E / sum g_held)
+//    target t_i = 0 (lost),  as above (held),  min(s_i, c_i) + x_i (givers, R < 0),
+//                 s_i + x_i (otherwise)
+//    expected delivery g_i = 0 (lost), min(t_i, c_i);  sum g_i = C whenever R <= H (the sum
+//    rule), = C - (R - X) when R > H.
+//  Without redistribution (the study's baseline) x_i = 0, nobody is held and t_i = s_i for every
+//  turbine, lost ones included: each keeps its share, and u = 0.
 //  Bumpless transfer
 //    ref_i = clip(t_i + b_i, 0, P_rated,i),  b_i[k] = b_i[k-1] exp(-dt / T_b) + jump_i
-//    When any turbine's class (lost / thrust / normal) or limited flag changes,
+//    When any turbine's class (lost / thrust / normal), limited or held flag changes,
 //    jump_i = t_i(old classes) - t_i(new classes), both evaluated with this step's inputs, so no
 //    reference jumps at the event and the new allocation is reached with time constant T_b.
 //    A returning turbine (lost -> active) gets b_i = clip(P_i, 0, P_rated,i) - t_i: its
-//    reference starts at the power it gives now.
+//    reference starts at the power it gives now. A turbine becoming held gets b_i = 0: its
+//    reference q_i is the one in force.
 //    Per step a reference moves by at most |b_i| (1 - exp(-dt/T_b)) <= s_max dt / T_b beyond what
 //    the demand and capabilities move it. T_b = 0: immediate (no bumpless transfer).
-//    A saturated turbine keeps its share as reference (t_i = s_i): a thrust-limited one runs its
-//    own thrust loop below it and recovers by itself when its share falls under what the limit
-//    allows; a greedy one produces P_av,i. Neither chatters between classes.
+//    Saturated turbines that are not held keep their share as reference (t_i = s_i): a greedy
+//    one produces P_av,i, a thrust-limited one without hold_at_limit runs its own thrust loop
+//    below it. Neither chatters between classes.
 //  Integral action on the farm error (2-DOF: reference model, then integral)
 //    P     = metered farm power if given, else sum over active i of P_i
 //    m_i   = m_i + alpha (min(ref_i[k-1], c_i) - m_i),  alpha = 1 - exp(-dt / tau_m)
@@ -64,13 +98,15 @@
 //    is saturated or the previous allocation was infeasible (R > H), nor while e_I < 0 and C <= 0;
 //    (c) clamping: u in [-D, max(0, sum c_i - D)], so C = D + u stays in [0, max(D, sum c_i)]:
 //    the integral never asks for more than the farm can give, nor for less than nothing.
+//    A held turbine changes none of this: it is thrust-limited (saturated, m_i = P_i, c_i = P_i),
+//    so the integral acts through the healthy turbines only, as for any saturated one.
 //    Gains: e_I sees u only through the turbines' real response P, so for a first-order turbine
 //    lag tau the loop is tau s^2 + s + 1/T_I, stable for every T_I > 0 and critically damped at
 //    T_I = 4 tau (the defaults: tau_m = 5 s, T_I = 20 s; keep T_I well above dt, the loop is
 //    sampled). Without the reference model (e_I = D - P) the integral would also collect the
 //    transient of every demand change and every transfer and give it back as overshoot.
-//  Outputs: farm error e = D - P, per turbine ref_i, F_lim,i, s_i, g_i, x_i, b_i, flags; X is
-//  the redistributed power, R - X the shortfall nobody can deliver.
+//  Outputs: farm error e = D - P, per turbine ref_i, F_lim,i, s_i, g_i, x_i, b_i, q_i, flags; X is
+//  the redistributed power (signed), R - X the shortfall nobody can deliver.
 //
 // Bad inputs never reach a reference: a demand that is NaN, infinite or negative is rejected
 // (the last valid one is used, 0 at first); a status with a non-finite power or available power,
@@ -121,6 +157,8 @@ class PowerDispatcher {
     double saturation_tolerance_fraction = 0.01;  // of c_i, in [0, 1)
     double saturation_tolerance_w = 10.0e3;       // >= 0
     bool limited_turbines_take_over = false;      // headroom of thrust-limited turbines counts
+    bool hold_at_limit = true;  // a load-constrained turbine keeps the reference that took it
+                                // to its limit (q_i above); false: it keeps its share
   };
 
   enum class Class { kLost = 0, kNormal = 1, kThrust = 2 };
@@ -130,10 +168,12 @@ class PowerDispatcher {
     TurbineStatus last_valid;
     double thrust_limit_n = std::numeric_limits<double>::infinity();  // last valid
     Class cls = Class::kLost;
-    bool limited = false;    // a finite thrust limit was in force at the last step
-    double transfer_w = 0;   // b_i
-    double model_w = 0;      // m_i
-    double reference_w = 0;  // ref_i last sent
+    bool limited = false;         // a finite thrust limit was in force at the last step
+    bool held = false;            // held at its limit at the last step
+    double held_reference_w = 0;  // q_i
+    double transfer_w = 0;        // b_i
+    double model_w = 0;           // m_i
+    double reference_w = 0;       // ref_i last sent
     long rejected_statuses = 0;
     long rejected_thrust_limits = 0;
   };
@@ -164,9 +204,11 @@ class PowerDispatcher {
     double redistributed_w = 0;    // x_i, taken over from others
     double transfer_w = 0;         // b_i
     double capability_w = 0;       // c_i
+    double held_reference_w = 0;   // q_i (when held)
     bool saturated = false;
     bool thrust_limited = false;  // reports thrust tracking
     bool limited = false;         // a finite thrust limit is in force
+    bool held = false;            // load-constrained: dispatched at what its limit allows
     bool lost = false;
     bool status_rejected = false;  // this step's status was rejected
   };
@@ -178,9 +220,9 @@ class PowerDispatcher {
     double integral_w = 0;       // u
     double command_w = 0;        // C = D + u
     double capability_w = 0;     // sum c_i over active turbines
-    double deficit_w = 0;        // R
-    double redistributed_w = 0;  // X
-    double shortfall_w = 0;      // R - X
+    double deficit_w = 0;        // R (< 0: constrained turbines give more than their shares)
+    double redistributed_w = 0;  // X (< 0: the healthy turbines give that much less)
+    double shortfall_w = 0;      // max(0, R - X)
     int saturated_count = 0;
     int lost_count = 0;
     bool integrator_frozen = false;
@@ -209,22 +251,24 @@ class PowerDispatcher {
   struct Allocation {
     double deficit_w = 0, headroom_w = 0, redistributed_w = 0;
   };
+  struct Classes {
+    std::vector<Class> cls;
+    std::vector<char> limited, held;
+  };
   bool status_valid(std::size_t i, const TurbineStatus& s) const;
-  // Capability, share, target and expected delivery of every turbine for the classes `cls`.
-  Allocation allocate(double command_w, const std::vector<Class>& cls,
-                      const std::vector<char>& limited, std::vector<double>& share,
+  // Capability, share, target and expected delivery of every turbine for the classes `c`.
+  Allocation allocate(double command_w, const Classes& c, std::vector<double>& share,
                       std::vector<double>& target, std::vector<double>& allocated,
                       std::vector<double>& redistributed, std::vector<double>& capability) const;
   double capability_of(std::size_t i, Class c) const;
-  bool gives_headroom(Class c, bool limited) const;
+  bool gives_headroom(Class c, bool limited, bool held) const;
   void record(long step, int turbine, std::string what, double value);
 
   Parameters p_;
   State state_;
   std::vector<DispatchEvent> events_;
   // Scratch (not state: recomputed every step).
-  std::vector<Class> cls_, old_cls_;
-  std::vector<char> limited_, old_limited_;
+  Classes now_, old_;
   std::vector<double> share_, target_, allocated_, redistributed_, capability_;
   std::vector<double> old_share_, old_target_, old_allocated_, old_redistributed_, old_capability_;
 };

@@ -9,6 +9,7 @@
 #include "core/signals/signal.h"
 #include "farm_controller/dispatch/power_dispatcher.h"
 #include "sim_farm.h"
+#include "sum_rule.h"
 
 using namespace farm::farmctl;
 using namespace farm::farmctl::testing;
@@ -112,6 +113,7 @@ TEST(DispatchTracking, SumRuleAndRatedBound) {
       at_fraction(farm, 0.7));
   long feasible = 0;
   for (const auto& o : log.outputs) {
+    expect_sum_rule(o, farm.rated(), "sum rule");
     double allocated = 0;
     for (const auto& t : o.turbines) {
       allocated += t.allocated_w;
@@ -189,13 +191,18 @@ TEST(DispatchRedistribution, BaselineMissesDemandByConstrainedTurbinesLoss) {
   EXPECT_LT(mean_shortfall(redis, 400.0, 900.0), 0.01 * loss);
 }
 
-// Turbine 0 is thrust limited (5 MW allowed) and turbine 1 hard limited (2 MW of its 3.5 MW
-// share); at 300 s the demand falls so that turbine 0's share (4.8 MW) is under its limit and it
-// leaves thrust tracking. Handing it headroom for turbine 1's deficit would push it straight back
-// into its limit, and again once the transfer takes it away: it chatters. Not asked to take over
-// (the default), it stays out.
+// Turbine 0 is under a thrust limit that allows 5 MW, more than its 4.8 MW share, and turbine 1
+// is limited to 2 MW of its 3.0 MW share. By default turbine 0 is not handed part of turbine 1's
+// deficit: it keeps its share, below its limit, and the healthy ones carry it. Asked to take over
+// (limited_turbines_take_over), it is pushed into its limit, and is then held there (once, for
+// good: hold_at_limit). Without the hold it chatters: in its limit it stops giving headroom, its
+// reference falls back to its share, it leaves the limit, gives headroom again, and so on.
 TEST(DispatchRedistribution, LimitedTurbinesAreNotAskedToTakeOver) {
-  const auto switches = [](bool limited_turbines_take_over) {
+  struct Result {
+    int switches = 0;
+    RunLog log;
+  };
+  const auto run = [](bool limited_turbines_take_over, bool hold_at_limit) {
     auto turbines = row5();
     turbines[0].thrust_cap_w = 5.0e6;
     turbines[0].thrust_from_s = 100.0;
@@ -204,22 +211,110 @@ TEST(DispatchRedistribution, LimitedTurbinesAreNotAskedToTakeOver) {
     SimFarm farm(turbines);
     auto p = parameters_for(farm);
     p.limited_turbines_take_over = limited_turbines_take_over;
+    p.hold_at_limit = hold_at_limit;
     PowerDispatcher d(p);
-    const auto log = farm.run(
-        d, 900.0, [](double t, const auto&) { return t < 300.0 ? 21.7e6 : 18.6e6; },
-        at_fraction(farm, 0.7));
-    EXPECT_LT(relative_rms(log, 310.0), 0.01);
-    int n = 0;
-    for (std::size_t k = 1; k < log.t_s.size(); ++k) {
-      if (log.t_s[k] > 300.0 && log.outputs[k].turbines[0].thrust_limited !=
-                                    log.outputs[k - 1].turbines[0].thrust_limited) {
-        ++n;
+    Result r;
+    r.log = farm.run(
+        d, 900.0, [](double, const auto&) { return 18.6e6; }, at_fraction(farm, 0.6));
+    EXPECT_LT(relative_rms(r.log, 200.0), 0.01);
+    for (std::size_t k = 1; k < r.log.t_s.size(); ++k) {
+      if (r.log.t_s[k] > 100.0 && r.log.outputs[k].turbines[0].thrust_limited !=
+                                      r.log.outputs[k - 1].turbines[0].thrust_limited) {
+        ++r.switches;
       }
     }
-    return n;
+    return r;
   };
-  EXPECT_EQ(switches(false), 1);  // out of thrust tracking once, for good
-  EXPECT_GT(switches(true), 20);
+  const Result by_default = run(false, true);
+  EXPECT_EQ(by_default.switches, 0);  // never in its limit
+  const auto& last = by_default.log.outputs.back().turbines[0];
+  EXPECT_FALSE(last.held);
+  EXPECT_EQ(last.redistributed_w, 0.0);
+  EXPECT_NEAR(last.power_reference_w, 4.8e6, 1.0);  // its share
+  const Result take_over = run(true, true);
+  EXPECT_EQ(take_over.switches, 1);  // into its limit once, for good
+  EXPECT_TRUE(take_over.log.outputs.back().turbines[0].held);
+  EXPECT_NEAR(take_over.log.power_w.back()[0], 5.0e6, 1e3);  // what its limit allows
+  EXPECT_GT(run(true, false).switches, 20);
+}
+
+// Issue 6's known problem in miniature: turbine 0 is limited from 100 s to the 3 MW its thrust
+// limit allows, then the demand falls at 300 s so that its share (2.3 MW) is below that. Held at
+// the reference that took it to its limit, it stays there and gives its 3 MW, the healthy ones
+// the rest; sent its share instead (hold_at_limit: false), it leaves its limit and gives 2.3 MW.
+TEST(DispatchHold, ConstrainedTurbineStaysAtItsLimitWhenItsShareFalls) {
+  const auto run = [](bool hold_at_limit) {
+    auto turbines = row5();
+    turbines[0].thrust_cap_w = 3.0e6;
+    turbines[0].thrust_from_s = 100.0;
+    SimFarm farm(turbines);
+    auto p = parameters_for(farm);
+    p.hold_at_limit = hold_at_limit;
+    PowerDispatcher d(p);
+    const auto log = farm.run(
+        d, 600.0, [](double t, const auto&) { return t < 300.0 ? 21.7e6 : 9.0e6; },
+        at_fraction(farm, 0.7));
+    for (std::size_t k = 0; k < log.t_s.size(); ++k) {
+      expect_sum_rule(log.outputs[k], farm.rated(), "t = " + std::to_string(log.t_s[k]));
+    }
+    EXPECT_LT(relative_rms(log, 360.0), 0.002);
+    return log;
+  };
+  const RunLog held = run(true);
+  const auto& last = held.outputs.back();
+  EXPECT_TRUE(last.turbines[0].held);
+  EXPECT_TRUE(last.turbines[0].thrust_limited);
+  EXPECT_NEAR(last.turbines[0].share_w, 9.0e6 * 8.0 / 31.0, 0.01e6);
+  EXPECT_NEAR(held.power_w.back()[0], 3.0e6, 1e3);                    // what its limit allows
+  EXPECT_NEAR(last.turbines[0].power_reference_w, 0.7 * 8.0e6, 1.0);  // held since 100 s
+  EXPECT_LT(last.deficit_w, 0.0);  // it gives more than its share: the others give less
+  EXPECT_NEAR(last.redistributed_w, last.deficit_w, 1.0);
+  for (std::size_t k = 0; k < held.t_s.size(); ++k) {
+    if (held.t_s[k] >= 101.0) {
+      EXPECT_TRUE(held.outputs[k].turbines[0].thrust_limited) << "t = " << held.t_s[k];
+    }
+  }
+  const RunLog share = run(false);
+  EXPECT_FALSE(share.outputs.back().turbines[0].thrust_limited);
+  EXPECT_NEAR(share.power_w.back()[0], 9.0e6 * 8.0 / 31.0, 0.01e6);
+}
+
+// The demand falls to 2 MW, less than the 3 MW the held turbine gives at its limit: the healthy
+// ones go to 0 and the held one is scaled down to the demand (it leaves its limit), then follows
+// the demand back up.
+TEST(DispatchHold, HeldTurbineGivesWayWhenItAloneExceedsTheDemand) {
+  auto turbines = row5();
+  turbines[0].thrust_cap_w = 3.0e6;
+  turbines[0].thrust_from_s = 100.0;
+  SimFarm farm(turbines);
+  PowerDispatcher d(parameters_for(farm));
+  const auto log = farm.run(
+      d, 900.0,
+      [](double t, const auto&) {
+        if (t < 300.0) return 21.7e6;
+        return t < 600.0 ? 2.0e6 : 15.0e6;
+      },
+      at_fraction(farm, 0.7));
+  for (std::size_t k = 0; k < log.t_s.size(); ++k) {
+    const double t = log.t_s[k];
+    expect_sum_rule(log.outputs[k], farm.rated(), "t = " + std::to_string(t));
+    if (t >= 100.0) {
+      EXPECT_TRUE(log.outputs[k].turbines[0].held) << "t = " << t;
+    }
+  }
+  EXPECT_LT(relative_rms(log, 400.0, 600.0), 0.002);
+  EXPECT_LT(relative_rms(log, 700.0), 0.002);
+  std::size_t k599 = 0;
+  while (log.t_s[k599] < 599.0) ++k599;
+  const auto& low = log.outputs[k599];
+  EXPECT_FALSE(low.turbines[0].thrust_limited);
+  EXPECT_NEAR(low.turbines[0].power_reference_w, 2.0e6, 0.01e6);
+  for (std::size_t i = 1; i < 5; ++i) EXPECT_LT(low.turbines[i].power_reference_w, 0.01e6);
+  // Back up: its share (3.9 MW) is above its limit again, so it is asked for that and is back at
+  // its limit, held; the healthy ones carry the rest.
+  const auto& last = log.outputs.back();
+  EXPECT_TRUE(last.turbines[0].thrust_limited);
+  EXPECT_NEAR(log.power_w.back()[0], 3.0e6, 1e3);
 }
 
 // Equal split: waked turbines whose equal share exceeds their available power run greedy, and
@@ -354,15 +449,17 @@ TEST(DispatchLoss, ReturningTurbineTakesBackItsShareBumplessly) {
 }
 
 // Turbines saturate and recover: turbine 0 is thrust limited over [100, 700) s (2.5 MW of its
-// 4.8 MW share), turbine 1 over [300, 600) s, which takes the headroom it had away (a limited
-// turbine is not asked to take over), so what it carried for turbine 0 moves to turbines 2 and 3.
+// 4.8 MW share). Turbine 1 carries 1.15 MW of that deficit (6.55 MW) when its own limit, which
+// allows 6 MW, comes in over [300, 600) s: it goes into its limit and is held there at the
+// reference in force (a constrained turbine gives what its limit allows), and as its power falls
+// to 6 MW the rest of the deficit moves to turbines 2 and 3.
 // Justified bound on any reference step: the power that changes hands is at most the deficit
 // being redistributed, R_max = 4.8 - 2.5 = 2.3 MW. Per step the bumpless transfer releases at
 // most (1 - exp(-dt/T_b)) of what moved at an event, and between events the deficit moves no
-// faster than the constrained turbine's power, at most (1 - exp(-dt/tau)) of it per step. So
+// faster than the constrained turbines' power, at most (1 - exp(-dt/tau)) of it per step. So
 //   |ref_i[k] - ref_i[k-1]| <= [(1 - exp(-dt/T_b)) + (1 - exp(-dt/tau))] R_max = 0.83 MW
-// (dt = 1 s, T_b = tau = 5 s, demand constant). An immediate transfer (T_b = 0) moves turbine 1's
-// 1.15 MW of extra in one step when it becomes limited.
+// (dt = 1 s, T_b = tau = 5 s, demand constant). An immediate transfer (T_b = 0) moves the whole
+// redistributed deficit in one step when turbine 0 recovers at 700 s (turbine 1: 1.15 MW).
 TEST(DispatchBumpless, SaturationAndRecoveryWithoutReferenceJumps) {
   const auto run = [](double transfer_time_constant_s) {
     std::vector<SimTurbine> t(4);
@@ -386,7 +483,7 @@ TEST(DispatchBumpless, SaturationAndRecoveryWithoutReferenceJumps) {
   const RunLog bumpless = run(5.0);
   const RunLog immediate = run(0.0);
   EXPECT_LE(max_reference_jump(bumpless, 10.0, 900.0), bound);
-  EXPECT_GT(max_reference_jump(immediate, 295.0, 305.0), 1.3 * bound);
+  EXPECT_GT(max_reference_jump(immediate, 695.0, 705.0), 1.3 * bound);
   EXPECT_LT(relative_rms(bumpless, 60.0), 0.02);
   for (std::size_t k = 0; k < bumpless.t_s.size(); ++k) {
     const double t = bumpless.t_s[k];
@@ -397,10 +494,14 @@ TEST(DispatchBumpless, SaturationAndRecoveryWithoutReferenceJumps) {
     if (t >= 701.0) {
       EXPECT_FALSE(o.turbines[0].thrust_limited) << "t = " << t;
     }
-    if (t >= 360.0 && t < 600.0) {  // limited: no extra, only its share
+    if (t >= 301.0 && t < 600.0) {  // in its limit: held at the reference that took it there
       EXPECT_TRUE(o.turbines[1].limited);
+      EXPECT_TRUE(o.turbines[1].held);
       EXPECT_EQ(o.turbines[1].redistributed_w, 0.0);
-      EXPECT_NEAR(o.turbines[1].power_reference_w, 5.4e6, 1e3) << "t = " << t;
+      EXPECT_NEAR(o.turbines[1].power_reference_w, 6.55e6, 1e3) << "t = " << t;
+    }
+    if (t >= 360.0 && t < 600.0) {
+      EXPECT_NEAR(bumpless.power_w[k][1], 6.0e6, 0.01e6) << "t = " << t;
     }
   }
   // Everything back at its share once the limits are gone.

@@ -74,6 +74,12 @@ TEST(DispatchConfig, ParsesTheBlockAndItsDefaults) {
   EXPECT_EQ(d.dispatch.split, Split::kProportional);
   EXPECT_TRUE(d.dispatch.redistribution);
   EXPECT_EQ(d.dispatch.stale_after_steps, 3);
+  EXPECT_TRUE(d.dispatch.hold_at_limit);
+  EXPECT_TRUE(make_dispatcher_parameters(d.dispatch, std::vector<double>(5, 10.0e6)).hold_at_limit);
+  const auto no_hold = load_dispatch_config(
+      write_file(scratch_dir() / "h.yaml", block("  dispatch: {hold_at_limit: false}\n")), kRow);
+  EXPECT_FALSE(
+      make_dispatcher_parameters(no_hold.dispatch, std::vector<double>(5, 10.0e6)).hold_at_limit);
   const auto p = make_dispatcher_parameters(c.dispatch, std::vector<double>(5, 10.0e6));
   EXPECT_EQ(p.rated_power_w.size(), 5u);
   EXPECT_EQ(p.transfer_time_constant_s, 8.0);
@@ -100,6 +106,8 @@ TEST(DispatchConfig, ErrorsNameTheKey) {
   EXPECT_EQ(error_where(block("  dispatch: {integral_time: 20}\n")),
             "farm_controller.dispatch.integral_time");
   EXPECT_EQ(error_where(block("  health: {turbine: 1}\n")), "farm_controller.health");
+  EXPECT_EQ(error_where(block("  dispatch: {hold_at_limit: often}\n")),
+            "farm_controller.dispatch.hold_at_limit");
   // The file is named too.
   const auto file = write_file(scratch_dir() / "named.yaml", block("  dispatch: {split: x}\n"));
   try {
@@ -108,6 +116,52 @@ TEST(DispatchConfig, ErrorsNameTheKey) {
   } catch (const farm::core::ConfigError& e) {
     EXPECT_EQ(e.file(), file.string());
     EXPECT_NE(std::string(e.what()).find("proportional"), std::string::npos);
+  }
+}
+
+// Issue 6, acceptance item 5: bad input is a ConfigError at load time whose message names the
+// file and the key (and the bad value), for each kind the issue lists.
+TEST(DispatchConfig, BadInputNamesFileAndKey) {
+  struct Case {
+    std::string body, where, says;
+  };
+  const std::string health = "  demand: 20.0e6\n  health:\n    - turbine: ";
+  const std::vector<Case> cases = {
+      {"  demand: -5.0e6\n", "farm_controller.demand", "-5"},
+      {"  demand: .nan\n", "farm_controller.demand", "nan"},
+      {"  demand: {type: constant, value: .nan}\n", "farm_controller.demand.value", "nan"},
+      {"  demand: {type: steps, initial: 1.0e6, times_s: [100], values: [-2.0e6]}\n",
+       "farm_controller.demand.values[0]", "-2"},
+      {"  demand: {type: steps, initial: .nan, times_s: [100], values: [2.0e6]}\n",
+       "farm_controller.demand.initial", "nan"},
+      {health + "6\n      states: [{from_s: 600, thrust_limit_n: 4.5e5}]\n",
+       "farm_controller.health[0].turbine", "unknown turbine 6"},
+      {health + "1\n      states: [{from_s: 600, thrust_limit_n: 0}]\n",
+       "farm_controller.health[0].states[0].thrust_limit_n", "> 0"},
+      {health + "1\n      states: [{from_s: 600, thrust_limit_n: -4.5e5}]\n",
+       "farm_controller.health[0].states[0].thrust_limit_n", "> 0"},
+      {health + "1\n      states: [{from_s: 600, thrust_limit_n: .nan}]\n",
+       "farm_controller.health[0].states[0].thrust_limit_n", "> 0"},
+      {health + "2\n      states:\n        - {from_s: 600, until_s: 900, thrust_limit_n: 4.5e5}\n"
+                "        - {from_s: 800, thrust_limit_n: 4.0e5}\n",
+       "farm_controller.health[0].states[1].from_s", "overlaps"},
+      {health + "2\n      states:\n        - {from_s: 600, thrust_limit_n: 4.5e5}\n"
+                "        - {from_s: 600, thrust_limit_n: 4.0e5}\n",
+       "farm_controller.health[0].states[1].from_s", "overlaps"},
+  };
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const auto file = write_file(scratch_dir() / ("bad" + std::to_string(i) + ".yaml"),
+                                 "farm_controller:\n" + cases[i].body);
+    try {
+      load_dispatch_config(file, kRow);
+      ADD_FAILURE() << "no error for\n" << cases[i].body;
+    } catch (const farm::core::ConfigError& e) {
+      const std::string what = e.what();
+      EXPECT_EQ(e.file(), file.string()) << cases[i].body;
+      EXPECT_EQ(e.where(), cases[i].where) << cases[i].body;
+      EXPECT_EQ(what.rfind(file.string() + ": " + cases[i].where + ": ", 0), 0u) << what;
+      EXPECT_NE(what.find(cases[i].says), std::string::npos) << what;
+    }
   }
 }
 

@@ -10,6 +10,9 @@
 // (min(gain ref, P_av) > cap). A tripped turbine (from trip_from_s) produces nothing.
 // The outage hooks freeze a turbine's status (the bus keeps its last sample: same step) and can
 // stop it from receiving references (it keeps the last one).
+// The farm runs under a PowerDispatcher (thrust limits from the turbines' intervals above) or under
+// a whole FarmController (demand and thrust limits from its config; period and control step must
+// be the SimFarm's).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -20,6 +23,7 @@
 #include <string>
 #include <vector>
 
+#include "farm_controller/dispatch/farm_controller.h"
 #include "farm_controller/dispatch/power_dispatcher.h"
 
 namespace farm::farmctl::testing {
@@ -80,6 +84,37 @@ class SimFarm {
   RunLog run(PowerDispatcher& d, double duration_s,
              const std::function<double(double, const PowerDispatcher::Availability&)>& demand,
              const std::vector<double>& initial_power_w) {
+    const double period_s = kControlStepS * kPeriodSteps;
+    return run_with(duration_s, initial_power_w, [&](long k, const std::vector<TurbineStatus>& st) {
+      const double time_s = static_cast<double>(k) * kControlStepS;
+      const auto a = d.availability(k, st);
+      PowerDispatcher::Inputs in;
+      in.step = k;
+      in.demand_w = demand(time_s, a);
+      in.turbines = st;
+      // The health schedule's limit is in force while the turbine is thrust limited.
+      for (const auto& t : t_) {
+        in.thrust_limit_n.push_back(time_s >= t.thrust_from_s && time_s < t.thrust_until_s ? 450.0e3
+                                                                                           : kInf);
+      }
+      return d.step(in, period_s);
+    });
+  }
+
+  // The same under a FarmController (its demand, health schedule and dispatcher).
+  RunLog run(FarmController& fc, double duration_s, const std::vector<double>& initial_power_w) {
+    EXPECT_DOUBLE_EQ(fc.dispatch_period_s(), kControlStepS * kPeriodSteps);
+    return run_with(duration_s, initial_power_w, [&](long k, const std::vector<TurbineStatus>& st) {
+      EXPECT_TRUE(fc.is_dispatch_step(k));
+      return fc.step({k, st, std::nullopt}).dispatch;
+    });
+  }
+
+ private:
+  // The loop: `dispatch(k, statuses)` returns the dispatcher's outputs for control step k.
+  template <typename Dispatch>
+  RunLog run_with(double duration_s, const std::vector<double>& initial_power_w,
+                  Dispatch&& dispatch) {
     const std::size_t n = t_.size();
     std::vector<double> ref(n);
     for (std::size_t i = 0; i < n; ++i) ref[i] = t_[i].power_w = initial_power_w[i];
@@ -106,18 +141,7 @@ class SimFarm {
         st[i].step = k;
         frozen_[i] = {k, st[i]};
       }
-      const auto a = d.availability(k, st);
-      const double dem = demand(time_s, a);
-      PowerDispatcher::Inputs in;
-      in.step = k;
-      in.demand_w = dem;
-      in.turbines = st;
-      // The health schedule's limit is in force while the turbine is thrust limited.
-      for (const auto& t : t_) {
-        in.thrust_limit_n.push_back(time_s >= t.thrust_from_s && time_s < t.thrust_until_s ? 450.0e3
-                                                                                           : kInf);
-      }
-      const auto out = d.step(in, period_s);
+      const PowerDispatcher::Outputs out = dispatch(k, st);
 
       double farm = 0;
       std::vector<double> powers(n);
@@ -128,7 +152,7 @@ class SimFarm {
         if (!(frozen && t.deaf_while_frozen)) ref[i] = out.turbines[i].power_reference_w;
       }
       log.t_s.push_back(time_s);
-      log.demand_w.push_back(dem);
+      log.demand_w.push_back(out.demand_w);
       log.farm_power_w.push_back(farm);
       log.redistributed_w.push_back(out.redistributed_w);
       log.reference_w.push_back(ref);
@@ -148,7 +172,6 @@ class SimFarm {
     return log;
   }
 
- private:
   struct Frozen {
     long step = -1;
     TurbineStatus status;
