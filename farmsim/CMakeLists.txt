@@ -1,6 +1,6 @@
 # farm_sim: in-process simulation runner, results writer, studies. farmsim: the command line.
 file(GLOB FARM_SIM_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/lib/nodes/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/lib/nodes/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/lib/deploy/*.cpp)
 add_library(farm_sim STATIC ${FARM_SIM_SOURCES})
 target_link_libraries(farm_sim PUBLIC farm_dispatch farm_plant farm_control farm_core farm_transport nlohmann_json::nlohmann_json
                                       PkgConfig::XXHASH)

@@ -13,6 +13,7 @@
 #include "core/performance/performance_table.h"
 #include "core/signals/signal.h"
 #include "farmsim/lib/cosim/launcher.h"
+#include "farmsim/lib/deploy/deploy_cli.h"
 #include "farmsim/lib/farm_simulation.h"
 #include "farmsim/lib/identification.h"
 #include "farmsim/lib/results.h"
@@ -157,10 +158,11 @@ int run_dds_command(const fs::path& scenario_file, fs::path out_dir, bool plots,
   }
   if (!quiet) {
     print_farm_summary(scenario, r.run.result.summary, wall_s);
-    std::printf("  over DDS (%s): %zu processes, start-up %.2f s, lock-step %.2f s (%.0fx real "
-                "time)\n",
-                options.vendor.c_str(), processes.size(), r.run.join_wall_s,
-                r.run.stepping_wall_s, scenario.duration_s / r.run.stepping_wall_s);
+    std::printf(
+        "  over DDS (%s): %zu processes, start-up %.2f s, lock-step %.2f s (%.0fx real "
+        "time)\n",
+        options.vendor.c_str(), processes.size(), r.run.join_wall_s, r.run.stepping_wall_s,
+        scenario.duration_s / r.run.stepping_wall_s);
   }
   std::printf("results: %s\n", fs::absolute(folder).string().c_str());
   return 0;
@@ -528,6 +530,7 @@ int main(int argc, char** argv) {
   redis->add_option("--out", study_out, "output folder")->required();
   redis->add_flag("--no-plots", no_plots, "skip the PNG plots");
 
+  sim::deploy::DeployCli deploy_cli(app);
   CLI11_PARSE(app, argc, argv);
   try {
     if (*run) {
@@ -580,6 +583,7 @@ int main(int argc, char** argv) {
     if (*redis) return redistribution_command(redis_scenario, study_out, !no_plots);
     if (*table2) return table2_command(turbulent, study_out, !no_plots);
     if (*tune) return tune_estimator_command(scenario_file, tune_wind, tune_wn, tune_zeta);
+    if (deploy_cli.parsed()) return deploy_cli.run();
   } catch (const core::ConfigError& e) {
     std::fprintf(stderr, "error: %s\n", e.what());
     return core::kConfigErrorExitCode;

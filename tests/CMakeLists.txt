@@ -36,3 +36,4 @@ target_compile_definitions(multiprocess_tests PRIVATE FARM_SOURCE_DIR="${CMAKE_S
 add_dependencies(multiprocess_tests farmsim)
 gtest_discover_tests(multiprocess_tests DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 1200 RESOURCE_LOCK farm_cosim_runs)
+add_subdirectory(multihost)
