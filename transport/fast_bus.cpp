@@ -337,6 +337,10 @@ dds::DataWriterQos writer_qos(Topic topic) {
   w.destination_order().kind = dds::BY_RECEPTION_TIMESTAMP_DESTINATIONORDER_QOS;
   w.writer_data_lifecycle().autodispose_unregistered_instances = false;
   w.representation().m_value = {dds::XCDR_DATA_REPRESENTATION};
+  // A reliable writer frees its KEEP_ALL history only when its readers acknowledge, and they
+  // acknowledge on a heartbeat: with the 3 s default a writer of 100+ samples a second filled its
+  // 256-sample history and blocked until the next one (11 ms per lock-step step).
+  w.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50'000'000);
   return w;
 }
 
@@ -370,6 +374,11 @@ dds::DomainParticipantQos participant_qos(const BusOptions& o) {
       pq.wire_protocol().builtin.initialPeersList.push_back(locator);
     }
   }
+  // Fast DDS piggybacks a heartbeat on the data once per send-buffer's worth of bytes: 16 KiB
+  // (about 150 samples, fewer than the 256 a history holds) keeps the acknowledgements coming
+  // between the periodic heartbeats; it still holds Cyclone's largest datagram (14720 bytes).
+  udp->sendBufferSize = 16384;
+  udp->maxMessageSize = 16384;
   pq.transport().user_transports.push_back(udp);
   return pq;
 }
