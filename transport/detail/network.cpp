@@ -105,8 +105,13 @@ std::string cyclone_config_xml(const BusOptions& o) {
       general = "<AllowMulticast>true</AllowMulticast>";
       break;
   }
+  // ManySocketsMode none: no extra unicast socket on a kernel-chosen port per participant. Such a
+  // port can be another domain's well-known discovery port (domains 102..213 have theirs in the
+  // ephemeral range), and then two runs on one host found each other across domains.
   return "<CycloneDDS><Domain Id=\"any\"><General>" + general + "</General><Discovery>" +
-         discovery + "</Discovery></Domain></CycloneDDS>";
+         discovery +
+         "</Discovery><Compatibility><ManySocketsMode>none</ManySocketsMode></Compatibility>"
+         "</Domain></CycloneDDS>";
 }
 
 }  // namespace farm::transport::detail
