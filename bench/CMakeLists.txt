@@ -5,3 +5,18 @@ if(FARM_BENCH_SOURCES)
   target_link_libraries(farm_bench PRIVATE farm_sim farm_plant farm_control farm_core benchmark::benchmark)
   target_compile_definitions(farm_bench PRIVATE FARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()
+
+# cosim_scaling: the lock-step co-simulation for 1..100 turbines in-process and over each DDS
+# vendor, with a bare ping-pong per vendor (bench/README.md). It starts the service executables
+# built beside farmsim, so it depends on them; farm_bench depends on it, so that building the
+# benchmarks builds both.
+add_executable(cosim_scaling cosim/cosim_scaling.cpp)
+target_link_libraries(cosim_scaling PRIVATE farm_cosim farm_sim farm_transport CLI11::CLI11
+                                            nlohmann_json::nlohmann_json spdlog::spdlog)
+target_compile_definitions(cosim_scaling PRIVATE
+  FARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+  FARM_SERVICE_DIR_DEFAULT="$<TARGET_FILE_DIR:farm_plant_service>")
+add_dependencies(cosim_scaling farm_plant_service turbine_agent_service farm_controller_service)
+if(TARGET farm_bench)
+  add_dependencies(farm_bench cosim_scaling)
+endif()

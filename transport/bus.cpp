@@ -41,6 +41,15 @@ bool is_run_control(Topic topic) {
          topic == Topic::kParticipantReport;
 }
 
+bool is_per_turbine(Topic topic) {
+  return topic == Topic::kTurbineMeasurement || topic == Topic::kTurbineTrim ||
+         topic == Topic::kFarmReference;
+}
+
+std::string turbine_partition(std::uint16_t turbine_id) {
+  return "farm.turbine." + std::to_string(turbine_id);
+}
+
 std::string_view to_string(Vendor vendor) {
   switch (vendor) {
     case Vendor::kInProcess:

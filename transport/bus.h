@@ -24,6 +24,20 @@
 // KEEP_ALL (256 samples per instance in flight before publish blocks, up to 10 s); run control
 // RELIABLE + TRANSIENT_LOCAL, writers KEEP_LAST 1, readers KEEP_ALL.
 //
+// Per-turbine routing (BusOptions::turbines; the services set it): TurbineMeasurement,
+// TurbineTrim and FarmReference are one agent's inputs, but without it every agent receives
+// every turbine's (N x N samples a step). With it, each listed turbine gets its own writer in the
+// DDS partitions {"", farm.turbine.<id>} and its own reader in farm.turbine.<id>, so discovery
+// matches an agent with its own turbine's writers only and no other turbine's sample is ever sent
+// to it. A bus without `turbines` has one reader per topic in the default partition "", which
+// matches every writer (the default partition's readers of other programs, e.g. a monitor, get
+// every turbine's samples too), and writes a per-turbine topic in {"", farm.turbine.*}: the
+// wildcard matches every turbine's reader, so its samples reach every reader (a bus listing K
+// turbines gets each such sample once per listed turbine's reader). A program not using this
+// transport reaches the agents by writing in farm.turbine.<id> (or farm.turbine.*); in the default
+// partition alone it reaches the default partition only. Both vendors use the same partitions
+// (both match a wildcard on one side against a name on the other), so they match each other.
+//
 // Network (BusOptions::network): kLoopback (default) sends and announces on 127.0.0.1 only, with
 // unicast discovery; kPeers discovers the listed hosts by unicast; kMulticast uses the vendors'
 // default interfaces and multicast discovery. Two buses see each other only with the same
@@ -38,6 +52,7 @@
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <string_view>
@@ -240,6 +255,13 @@ std::string_view topic_name(Topic topic);
 // True for Announce, Start, Stop and ParticipantReport (transient-local: kept for late
 // subscribers).
 bool is_run_control(Topic topic);
+// True for TurbineMeasurement, TurbineTrim and FarmReference: what one agent reads of one turbine
+// (routed per turbine when BusOptions::turbines is set).
+bool is_per_turbine(Topic topic);
+// The DDS partition of a turbine's per-turbine samples: "farm.turbine.<id>".
+std::string turbine_partition(std::uint16_t turbine_id);
+// The partition (a wildcard) that a bus without turbines writes per-turbine samples in, besides "".
+inline constexpr const char* kEveryTurbinePartition = "farm.turbine.*";
 
 template <class T>
 struct TopicOf;
@@ -320,6 +342,19 @@ struct BusOptions {
   std::vector<std::string> peers;
   std::string participant_name = "farm";  // shown by DDS tools; <= kMaxStringBytes
   int participants_per_host = kDefaultParticipantsPerHost;
+  // Per-turbine routing of the per-turbine topics (is_per_turbine; see the header comment): the
+  // turbines this bus publishes or reads them for. The plant and the farm controller list every
+  // turbine of the run, an agent its own, the recorder every turbine (or none). Empty (the
+  // default): one writer and one reader per topic, the reader in the default partition, the
+  // writer of a per-turbine topic also in farm.turbine.* (see the header comment), so the reader
+  // gets every turbine's samples and the writer reaches every reader. When set:
+  //  * publishing a per-turbine sample of a turbine not listed throws std::invalid_argument;
+  //  * matched_readers()/matched_writers() of a per-turbine topic are the smallest count over
+  //    the listed turbines: every turbine's writer has matched at least that many readers (an
+  //    agent and the recorder for a measurement: 2), every turbine's reader that many writers;
+  //  * publish order holds per turbine; between turbines, samples are taken in arrival order.
+  // Ids must be distinct (make_bus throws std::invalid_argument otherwise).
+  std::vector<std::uint16_t> turbines;
 };
 
 // ---- the bus --------------------------------------------------------------------------------
@@ -393,6 +428,20 @@ class Bus {
   // variable that the receive path signals.
   virtual WaitResult wait(std::chrono::nanoseconds timeout) = 0;
   virtual void interrupt() = 0;
+
+  // Like wait(), but wakes the caller only when its input set is complete, not for every sample
+  // (a lock-step participant needs N samples a step; waking its thread for each costs two context
+  // switches, which on 2 cores are most of a step). While the caller blocks here, the receive path
+  // (a middleware thread, or the publisher's thread in-process) calls drain() then ready() after
+  // each delivery, one delivery at a time and never concurrently with the caller, and wakes the
+  // caller (kData) once ready() is true or a sample is still queued after drain() (a topic drain()
+  // does not take, e.g. a Stop). If drain() or ready() throws there, wait_ready() rethrows it in
+  // the caller. At once (kData) if a sample is queued on entry: the caller drains first.
+  // Like a DDS QueryCondition: what is computed does not change, only when the caller wakes.
+  // drain() and ready() must not block, publish or wait.
+  virtual WaitResult wait_ready(std::chrono::nanoseconds timeout,
+                                const std::function<void()>& drain,
+                                const std::function<bool()>& ready) = 0;
 
   // Diagnostics, from discovery (this bus's own endpoints included): how many readers the
   // writer of `topic` has matched (0 while not advertised), and how many writers its reader has

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <array>
 #include <cstring>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -441,58 +442,131 @@ class CycloneBus final : public QueuedBus {
 
   std::size_t matched_readers(Topic topic) const override {
     if (!has_writer(topic)) return 0;
-    dds_publication_matched_status_t st{};
-    if (dds_get_publication_matched_status(endpoints_[topic_index(topic)].writer, &st) < 0) {
-      return 0;
+    std::size_t fewest = std::numeric_limits<std::size_t>::max();
+    for (const auto& w : endpoints_[topic_index(topic)].writers) {
+      dds_publication_matched_status_t st{};
+      if (dds_get_publication_matched_status(w->writer, &st) < 0) return 0;
+      fewest = std::min<std::size_t>(fewest, st.current_count);
     }
-    return st.current_count;
+    return fewest;
   }
   std::size_t matched_writers(Topic topic) const override {
     if (!has_reader(topic)) return 0;
-    dds_subscription_matched_status_t st{};
-    if (dds_get_subscription_matched_status(endpoints_[topic_index(topic)].reader, &st) < 0) {
-      return 0;
+    std::size_t fewest = std::numeric_limits<std::size_t>::max();
+    for (const dds_entity_t r : endpoints_[topic_index(topic)].readers) {
+      dds_subscription_matched_status_t st{};
+      if (dds_get_subscription_matched_status(r, &st) < 0) return 0;
+      fewest = std::min<std::size_t>(fewest, st.current_count);
     }
-    return st.current_count;
+    return fewest;
   }
 
  protected:
   void create_reader(Topic topic) override {
     auto& e = endpoints_[topic_index(topic)];
-    dds_listener_t* listener = dds_create_listener(this);
-    dds_lset_data_available(listener, e.on_data_available);
-    const dds_entity_t reader =
-        dds_create_reader(participant_, e.topic, endpoint_qos(topic, false).get(), listener);
-    dds_delete_listener(listener);  // the reader keeps a copy
-    if (reader < 0) {
-      throw std::runtime_error("Cyclone DDS: cannot create the reader of " +
-                               std::string(topic_name(topic)) + " (" + rc_text(reader) + ")");
+    const std::size_t n = per_turbine(topic) ? options().turbines.size() : 1;
+    for (std::size_t slot = 0; slot < n; ++slot) {
+      const dds_entity_t parent = per_turbine(topic) ? turbine_subscriber(slot) : participant_;
+      dds_listener_t* listener = dds_create_listener(this);
+      dds_lset_data_available(listener, e.on_data_available);
+      const dds_entity_t reader =
+          dds_create_reader(parent, e.topic, endpoint_qos(topic, false).get(), listener);
+      dds_delete_listener(listener);  // the reader keeps a copy
+      if (reader < 0) {
+        throw std::runtime_error("Cyclone DDS: cannot create the reader of " +
+                                 std::string(topic_name(topic)) + " (" + rc_text(reader) + ")");
+      }
+      e.readers.push_back(reader);
     }
-    e.reader = reader;
   }
   void create_writer(Topic topic) override {
     auto& e = endpoints_[topic_index(topic)];
-    const dds_entity_t writer =
-        dds_create_writer(participant_, e.topic, endpoint_qos(topic, true).get(), nullptr);
-    if (writer < 0) {
-      throw std::runtime_error("Cyclone DDS: cannot create the writer of " +
-                               std::string(topic_name(topic)) + " (" + rc_text(writer) + ")");
+    const std::size_t n = per_turbine(topic) ? options().turbines.size() : 1;
+    for (std::size_t slot = 0; slot < n; ++slot) {
+      const dds_entity_t parent = per_turbine(topic)      ? turbine_publisher(slot)
+                                  : is_per_turbine(topic) ? every_turbine_publisher()
+                                                          : participant_;
+      auto w = std::make_unique<Writer>();
+      w->writer = dds_create_writer(parent, e.topic, endpoint_qos(topic, true).get(), nullptr);
+      if (w->writer < 0) {
+        throw std::runtime_error("Cyclone DDS: cannot create the writer of " +
+                                 std::string(topic_name(topic)) + " (" + rc_text(w->writer) + ")");
+      }
+      e.writers.push_back(std::move(w));
     }
-    e.writer = writer;
   }
-  void write(SampleRef sample) override {
-    std::visit([this](const auto* s) { write_one(*s); }, sample);
+  void write(SampleRef sample, std::size_t slot) override {
+    std::visit([this, slot](const auto* s) { write_one(*s, slot); }, sample);
   }
 
  private:
-  struct Endpoint {
-    dds_entity_t topic = 0;
-    dds_entity_t reader = 0;
+  struct Writer {
     dds_entity_t writer = 0;
-    dds_on_data_available_fn on_data_available = nullptr;
-    std::mutex write_mutex;  // one write at a time per writer: source times follow the order
+    std::mutex mutex;  // one write at a time per writer: source times follow the order
     std::int64_t last_source_time_ns = 0;
   };
+
+  struct Endpoint {
+    dds_entity_t topic = 0;
+    // One, or one per turbine (slot order) for a per_turbine() topic.
+    std::vector<dds_entity_t> readers;
+    std::vector<std::unique_ptr<Writer>> writers;
+    dds_on_data_available_fn on_data_available = nullptr;
+  };
+
+  // A turbine's publisher (subscriber): partitions {"", farm.turbine.<id>} ({farm.turbine.<id>}),
+  // shared by its per-turbine topics, made on first use (under the endpoint mutex).
+  dds_entity_t turbine_publisher(std::size_t slot) {
+    if (turbine_publishers_.empty()) turbine_publishers_.resize(options().turbines.size(), 0);
+    auto& pub = turbine_publishers_[slot];
+    if (pub == 0) {
+      const std::string name = turbine_partition(options().turbines[slot]);
+      const char* partitions[] = {"", name.c_str()};
+      QosPtr q(dds_create_qos());
+      dds_qset_partition(q.get(), 2, partitions);
+      pub = dds_create_publisher(participant_, q.get(), nullptr);
+      if (pub < 0) {
+        const auto rc = pub;
+        pub = 0;
+        throw std::runtime_error("Cyclone DDS: cannot create a turbine's publisher (" +
+                                 rc_text(rc) + ")");
+      }
+    }
+    return pub;
+  }
+  // The publisher of a per-turbine topic's writer on a bus without turbines: partitions
+  // {"", farm.turbine.*}, so its samples reach every reader (bus.h), made on first use.
+  dds_entity_t every_turbine_publisher() {
+    if (every_turbine_publisher_ == 0) {
+      const char* partitions[] = {"", kEveryTurbinePartition};
+      QosPtr q(dds_create_qos());
+      dds_qset_partition(q.get(), 2, partitions);
+      const dds_entity_t pub = dds_create_publisher(participant_, q.get(), nullptr);
+      if (pub < 0) {
+        throw std::runtime_error("Cyclone DDS: cannot create the every-turbine publisher (" +
+                                 rc_text(pub) + ")");
+      }
+      every_turbine_publisher_ = pub;
+    }
+    return every_turbine_publisher_;
+  }
+  dds_entity_t turbine_subscriber(std::size_t slot) {
+    if (turbine_subscribers_.empty()) turbine_subscribers_.resize(options().turbines.size(), 0);
+    auto& sub = turbine_subscribers_[slot];
+    if (sub == 0) {
+      const std::string name = turbine_partition(options().turbines[slot]);
+      QosPtr q(dds_create_qos());
+      dds_qset_partition1(q.get(), name.c_str());
+      sub = dds_create_subscriber(participant_, q.get(), nullptr);
+      if (sub < 0) {
+        const auto rc = sub;
+        sub = 0;
+        throw std::runtime_error("Cyclone DDS: cannot create a turbine's subscriber (" +
+                                 rc_text(rc) + ")");
+      }
+    }
+    return sub;
+  }
 
   // Runs on Cyclone's delivery thread (or the writer's, for a local writer).
   template <class T>
@@ -536,13 +610,13 @@ class CycloneBus final : public QueuedBus {
   }
 
   template <class T>
-  void write_one(const T& sample) {
-    auto& e = endpoints_[topic_index(topic_of<T>)];
+  void write_one(const T& sample, std::size_t slot) {
+    auto& w = *endpoints_[topic_index(topic_of<T>)].writers[slot];
     typename Wire<T>::Type wire{};
     to_wire(sample, wire);
-    std::lock_guard lock(e.write_mutex);
-    const std::int64_t t = monotonic_source_time_ns(e.last_source_time_ns);
-    const dds_return_t rc = dds_write_ts(e.writer, &wire, t);
+    std::lock_guard lock(w.mutex);
+    const std::int64_t t = monotonic_source_time_ns(w.last_source_time_ns);
+    const dds_return_t rc = dds_write_ts(w.writer, &wire, t);
     if (rc < 0) {
       throw std::runtime_error("Cyclone DDS: publish on " + std::string(topic_name(topic_of<T>)) +
                                " failed (" + rc_text(rc) + ")");
@@ -558,6 +632,9 @@ class CycloneBus final : public QueuedBus {
   }
 
   dds_entity_t participant_ = 0;
+  std::vector<dds_entity_t> turbine_publishers_;   // by slot; 0 until used
+  std::vector<dds_entity_t> turbine_subscribers_;  // by slot; 0 until used
+  dds_entity_t every_turbine_publisher_ = 0;       // 0 until used
   std::array<Endpoint, kTopicCount> endpoints_;
 };
 

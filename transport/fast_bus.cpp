@@ -18,7 +18,10 @@
 #include <fastdds/dds/topic/Topic.hpp>
 #include <fastdds/dds/topic/TypeSupport.hpp>
 
+#include <algorithm>
 #include <array>
+#include <chrono>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <stdexcept>
@@ -323,6 +326,12 @@ void set_limits(dds::ResourceLimitsQosPolicy& r, const TopicQos& q) {
   r.max_samples_per_instance = q.max_samples_per_instance;
 }
 
+eprosima::fastrtps::Duration_t duration_of(std::chrono::milliseconds d) {
+  const auto ns = std::chrono::duration_cast<std::chrono::nanoseconds>(d).count();
+  return eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(ns / 1000000000),
+                                        static_cast<std::uint32_t>(ns % 1000000000));
+}
+
 dds::DataWriterQos writer_qos(Topic topic) {
   const TopicQos q = topic_qos(topic);
   dds::DataWriterQos w = dds::DATAWRITER_QOS_DEFAULT;
@@ -339,8 +348,11 @@ dds::DataWriterQos writer_qos(Topic topic) {
   w.representation().m_value = {dds::XCDR_DATA_REPRESENTATION};
   // A reliable writer frees its KEEP_ALL history only when its readers acknowledge, and they
   // acknowledge on a heartbeat: with the 3 s default a writer of 100+ samples a second filled its
-  // 256-sample history and blocked until the next one (11 ms per lock-step step).
-  w.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 50'000'000);
+  // 256-sample history and blocked until the next one (11 ms per lock-step step). qos.h has the
+  // measured values of both timings.
+  w.reliable_writer_qos().times.heartbeatPeriod = duration_of(kHeartbeatPeriod);
+  // One event-thread wake-up per 10 ms and reader instead of one per sample sent (qos.h).
+  w.reliable_writer_qos().times.nackSupressionDuration = duration_of(kFastNackSuppression);
   return w;
 }
 
@@ -374,11 +386,12 @@ dds::DomainParticipantQos participant_qos(const BusOptions& o) {
       pq.wire_protocol().builtin.initialPeersList.push_back(locator);
     }
   }
-  // Fast DDS piggybacks a heartbeat on the data once per send-buffer's worth of bytes: 16 KiB
-  // (about 150 samples, fewer than the 256 a history holds) keeps the acknowledgements coming
-  // between the periodic heartbeats; it still holds Cyclone's largest datagram (14720 bytes).
-  udp->sendBufferSize = 16384;
-  udp->maxMessageSize = 16384;
+  // The heartbeat piggybacked on the data every kFastHeartbeatBytes (qos.h): Fast DDS counts
+  // against the send-buffer size, and its largest datagram may not exceed it (16 KiB still
+  // holds Cyclone's largest, 14720 bytes).
+  udp->sendBufferSize = kFastHeartbeatBytes;
+  udp->maxMessageSize = kFastHeartbeatBytes;
+  udp->receiveBufferSize = kSocketReceiveBufferBytes;  // capped by net.core.rmem_max
   pq.transport().user_transports.push_back(udp);
   return pq;
 }
@@ -429,37 +442,58 @@ class FastBus final : public QueuedBus {
 
   std::size_t matched_readers(Topic topic) const override {
     if (!has_writer(topic)) return 0;
-    dds::PublicationMatchedStatus st;
-    endpoints_[topic_index(topic)].writer->get_publication_matched_status(st);
-    return static_cast<std::size_t>(st.current_count);
+    std::size_t fewest = std::numeric_limits<std::size_t>::max();
+    for (const auto& w : endpoints_[topic_index(topic)].writers) {
+      dds::PublicationMatchedStatus st;
+      w->writer->get_publication_matched_status(st);
+      fewest = std::min(fewest, static_cast<std::size_t>(st.current_count));
+    }
+    return fewest;
   }
   std::size_t matched_writers(Topic topic) const override {
     if (!has_reader(topic)) return 0;
-    dds::SubscriptionMatchedStatus st;
-    endpoints_[topic_index(topic)].reader->get_subscription_matched_status(st);
-    return static_cast<std::size_t>(st.current_count);
+    std::size_t fewest = std::numeric_limits<std::size_t>::max();
+    for (const auto* r : endpoints_[topic_index(topic)].readers) {
+      dds::SubscriptionMatchedStatus st;
+      r->get_subscription_matched_status(st);
+      fewest = std::min(fewest, static_cast<std::size_t>(st.current_count));
+    }
+    return fewest;
   }
 
  protected:
   void create_reader(Topic topic) override {
     auto& e = endpoints_[topic_index(topic)];
-    e.reader = subscriber_->create_datareader(e.topic, reader_qos(topic), e.listener.get(),
-                                              dds::StatusMask::data_available());
-    if (e.reader == nullptr) {
-      throw std::runtime_error("Fast DDS: cannot create the reader of " +
-                               std::string(topic_name(topic)));
+    const std::size_t n = per_turbine(topic) ? options().turbines.size() : 1;
+    for (std::size_t slot = 0; slot < n; ++slot) {
+      dds::Subscriber* sub = per_turbine(topic) ? turbine_subscriber(slot) : subscriber_;
+      auto* reader = sub->create_datareader(e.topic, reader_qos(topic), e.listener.get(),
+                                            dds::StatusMask::data_available());
+      if (reader == nullptr) {
+        throw std::runtime_error("Fast DDS: cannot create the reader of " +
+                                 std::string(topic_name(topic)));
+      }
+      e.readers.push_back(reader);
     }
   }
   void create_writer(Topic topic) override {
     auto& e = endpoints_[topic_index(topic)];
-    e.writer = publisher_->create_datawriter(e.topic, writer_qos(topic));
-    if (e.writer == nullptr) {
-      throw std::runtime_error("Fast DDS: cannot create the writer of " +
-                               std::string(topic_name(topic)));
+    const std::size_t n = per_turbine(topic) ? options().turbines.size() : 1;
+    for (std::size_t slot = 0; slot < n; ++slot) {
+      dds::Publisher* pub = per_turbine(topic)      ? turbine_publisher(slot)
+                            : is_per_turbine(topic) ? every_turbine_publisher()
+                                                    : publisher_;
+      auto w = std::make_unique<Writer>();
+      w->writer = pub->create_datawriter(e.topic, writer_qos(topic));
+      if (w->writer == nullptr) {
+        throw std::runtime_error("Fast DDS: cannot create the writer of " +
+                                 std::string(topic_name(topic)));
+      }
+      e.writers.push_back(std::move(w));
     }
   }
-  void write(SampleRef sample) override {
-    std::visit([this](const auto* s) { write_one(*s); }, sample);
+  void write(SampleRef sample, std::size_t slot) override {
+    std::visit([this, slot](const auto* s) { write_one(*s, slot); }, sample);
   }
 
  private:
@@ -486,15 +520,61 @@ class FastBus final : public QueuedBus {
     FastBus& bus_;
   };
 
+  struct Writer {
+    dds::DataWriter* writer = nullptr;
+    std::mutex mutex;  // one write at a time per writer: source times follow the order
+    std::int64_t last_source_time_ns = 0;
+  };
+
   struct Endpoint {
     dds::TypeSupport type;
     dds::Topic* topic = nullptr;
-    dds::DataReader* reader = nullptr;
-    dds::DataWriter* writer = nullptr;
+    // One, or one per turbine (slot order) for a per_turbine() topic.
+    std::vector<dds::DataReader*> readers;
+    std::vector<std::unique_ptr<Writer>> writers;
     std::unique_ptr<dds::DataReaderListener> listener;
-    std::mutex write_mutex;  // one write at a time per writer: source times follow the order
-    std::int64_t last_source_time_ns = 0;
   };
+
+  // A turbine's publisher (subscriber): partitions {"", farm.turbine.<id>} ({farm.turbine.<id>}),
+  // shared by its per-turbine topics, made on first use (under the endpoint mutex).
+  dds::Publisher* turbine_publisher(std::size_t slot) {
+    if (turbine_publishers_.empty()) turbine_publishers_.resize(options().turbines.size());
+    auto& pub = turbine_publishers_[slot];
+    if (pub == nullptr) {
+      dds::PublisherQos q = dds::PUBLISHER_QOS_DEFAULT;
+      q.partition().push_back("");
+      q.partition().push_back(turbine_partition(options().turbines[slot]).c_str());
+      pub = participant_->create_publisher(q);
+      if (pub == nullptr) throw std::runtime_error("Fast DDS: cannot create a turbine's publisher");
+    }
+    return pub;
+  }
+  // The publisher of a per-turbine topic's writer on a bus without turbines: partitions
+  // {"", farm.turbine.*}, so its samples reach every reader (bus.h), made on first use.
+  dds::Publisher* every_turbine_publisher() {
+    if (every_turbine_publisher_ == nullptr) {
+      dds::PublisherQos q = dds::PUBLISHER_QOS_DEFAULT;
+      q.partition().push_back("");
+      q.partition().push_back(kEveryTurbinePartition);
+      every_turbine_publisher_ = participant_->create_publisher(q);
+      if (every_turbine_publisher_ == nullptr)
+        throw std::runtime_error("Fast DDS: cannot create the every-turbine publisher");
+    }
+    return every_turbine_publisher_;
+  }
+  dds::Subscriber* turbine_subscriber(std::size_t slot) {
+    if (turbine_subscribers_.empty()) turbine_subscribers_.resize(options().turbines.size());
+    auto& sub = turbine_subscribers_[slot];
+    if (sub == nullptr) {
+      dds::SubscriberQos q = dds::SUBSCRIBER_QOS_DEFAULT;
+      q.partition().push_back(turbine_partition(options().turbines[slot]).c_str());
+      sub = participant_->create_subscriber(q);
+      if (sub == nullptr) {
+        throw std::runtime_error("Fast DDS: cannot create a turbine's subscriber");
+      }
+    }
+    return sub;
+  }
 
   template <class T>
   void make_topic() {
@@ -513,15 +593,15 @@ class FastBus final : public QueuedBus {
   }
 
   template <class T>
-  void write_one(const T& sample) {
-    auto& e = endpoints_[topic_index(topic_of<T>)];
+  void write_one(const T& sample, std::size_t slot) {
+    auto& w = *endpoints_[topic_index(topic_of<T>)].writers[slot];
     typename Wire<T>::Type wire;
     to_wire(sample, wire);
-    std::lock_guard lock(e.write_mutex);
-    const std::int64_t t = monotonic_source_time_ns(e.last_source_time_ns);
+    std::lock_guard lock(w.mutex);
+    const std::int64_t t = monotonic_source_time_ns(w.last_source_time_ns);
     const eprosima::fastrtps::Time_t stamp(static_cast<std::int32_t>(t / 1000000000),
                                            static_cast<std::uint32_t>(t % 1000000000));
-    const auto rc = e.writer->write_w_timestamp(&wire, dds::HANDLE_NIL, stamp);
+    const auto rc = w.writer->write_w_timestamp(&wire, dds::HANDLE_NIL, stamp);
     if (rc != ReturnCode_t::RETCODE_OK) {
       throw std::runtime_error("Fast DDS: publish on " + std::string(topic_name(topic_of<T>)) +
                                " failed (" + rc_text(rc) + ")");
@@ -539,6 +619,9 @@ class FastBus final : public QueuedBus {
   dds::DomainParticipant* participant_ = nullptr;
   dds::Publisher* publisher_ = nullptr;
   dds::Subscriber* subscriber_ = nullptr;
+  std::vector<dds::Publisher*> turbine_publishers_;    // by slot; null until used
+  std::vector<dds::Subscriber*> turbine_subscribers_;  // by slot; null until used
+  dds::Publisher* every_turbine_publisher_ = nullptr;  // null until used
   std::array<Endpoint, kTopicCount> endpoints_;
 };
 

@@ -1,8 +1,11 @@
 // The in-process adapter: a process-local broker per domain id. It mirrors what the DDS adapters
 // do (reliable delivery to every subscribed bus of the domain, this one included; transient-local
 // run control replayed to late subscribers, the latest per instance and writer, in publish
-// order; volatile per-step data) without threads or sockets: publish() delivers synchronously.
+// order; volatile per-step data; the per-turbine partitions of BusOptions::turbines, with the
+// same matching and the same matched counts as the DDS endpoints) without threads or sockets:
+// publish() delivers synchronously.
 #include <algorithm>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -60,14 +63,10 @@ class Broker {
     for (auto& kept : kept_) std::erase_if(kept, [bus](const Kept& k) { return k.writer == bus; });
   }
   void publish(Topic topic, InProcessBus* writer, AnySample sample);
-  std::size_t readers(Topic topic) {
-    std::lock_guard lock(mutex_);
-    return readers_[topic_index(topic)].size();
-  }
-  std::size_t writers(Topic topic) {
-    std::lock_guard lock(mutex_);
-    return writers_[topic_index(topic)].size();
-  }
+  // What discovery would report for `bus`'s writer (reader) of `topic`, per-turbine partitions
+  // included (bus.h, BusOptions::turbines).
+  std::size_t readers(Topic topic, const InProcessBus* writer);
+  std::size_t writers(Topic topic, const InProcessBus* reader);
 
  private:
   struct Kept {
@@ -87,21 +86,39 @@ class InProcessBus final : public QueuedBus {
       : QueuedBus(options), broker_(Broker::for_domain(options.domain_id)) {}
   ~InProcessBus() override { broker_->remove(this); }
 
+  // Partitions of a per-turbine topic: this bus's endpoints are in its turbines' partitions
+  // (writers also in the default one), or in the default partition only.
+  bool partitioned(Topic topic) const { return per_turbine(topic); }
+  bool lists(std::uint16_t turbine_id) const {
+    for (auto id : options().turbines)
+      if (id == turbine_id) return true;
+    return false;
+  }
+  // Whether a sample of `topic` for `turbine_id` from `writer` reaches this bus's reader. Once
+  // per bus, where DDS delivers a sample of a writer without turbines once per listed turbine's
+  // reader (bus.h).
+  bool receives(Topic topic, const InProcessBus& writer, std::uint16_t turbine_id) const {
+    if (!is_per_turbine(topic)) return true;
+    if (!partitioned(topic)) return true;         // the default partition: every writer is in it
+    if (!writer.partitioned(topic)) return true;  // its farm.turbine.* matches every turbine
+    return lists(turbine_id);
+  }
+
   void receive(const AnySample& sample) {
     std::visit([this](const auto& s) { deliver_one(s); }, sample);
   }
 
   std::size_t matched_readers(Topic topic) const override {
-    return has_writer(topic) ? broker_->readers(topic) : 0;
+    return has_writer(topic) ? broker_->readers(topic, this) : 0;
   }
   std::size_t matched_writers(Topic topic) const override {
-    return has_reader(topic) ? broker_->writers(topic) : 0;
+    return has_reader(topic) ? broker_->writers(topic, this) : 0;
   }
 
  protected:
   void create_reader(Topic topic) override { broker_->add_reader(topic, this); }
   void create_writer(Topic topic) override { broker_->add_writer(topic, this); }
-  void write(SampleRef sample) override {
+  void write(SampleRef sample, std::size_t /*slot*/) override {
     std::visit(
         [this](const auto* s) {
           using T = std::remove_cvref_t<decltype(*s)>;
@@ -121,10 +138,55 @@ void Broker::add_reader(Topic topic, InProcessBus* bus) {
   for (const auto& k : kept_[i]) bus->receive(k.sample);  // transient-local replay
 }
 
+std::uint16_t turbine_of(const AnySample& s) {
+  if (const auto* m = std::get_if<TurbineMeasurement>(&s)) return m->turbine_id;
+  if (const auto* t = std::get_if<TurbineTrim>(&s)) return t->turbine_id;
+  if (const auto* r = std::get_if<FarmReference>(&s)) return r->turbine_id;
+  return 0;
+}
+
+std::size_t Broker::readers(Topic topic, const InProcessBus* writer) {
+  std::lock_guard lock(mutex_);
+  const auto& readers = readers_[topic_index(topic)];
+  if (!is_per_turbine(topic)) return readers.size();
+  if (!writer->partitioned(topic)) {  // {"", farm.turbine.*}: every reader of every bus
+    std::size_t n = 0;
+    for (const auto* r : readers) n += r->partitioned(topic) ? r->options().turbines.size() : 1;
+    return n;
+  }
+  std::size_t fewest = std::numeric_limits<std::size_t>::max();
+  for (auto id : writer->options().turbines) {
+    std::size_t n = 0;
+    for (const auto* r : readers) n += r->receives(topic, *writer, id);
+    fewest = std::min(fewest, n);
+  }
+  return fewest;
+}
+
+std::size_t Broker::writers(Topic topic, const InProcessBus* reader) {
+  std::lock_guard lock(mutex_);
+  const auto& writers = writers_[topic_index(topic)];
+  if (!is_per_turbine(topic)) return writers.size();
+  if (!reader->partitioned(topic)) {  // matches every writer: one per turbine of a partitioned bus
+    std::size_t n = 0;
+    for (const auto* w : writers) n += w->partitioned(topic) ? w->options().turbines.size() : 1;
+    return n;
+  }
+  std::size_t fewest = std::numeric_limits<std::size_t>::max();
+  for (auto id : reader->options().turbines) {
+    std::size_t n = 0;
+    for (const auto* w : writers) n += w->partitioned(topic) ? w->lists(id) : 1;
+    fewest = std::min(fewest, n);
+  }
+  return fewest;
+}
+
 void Broker::publish(Topic topic, InProcessBus* writer, AnySample sample) {
   std::lock_guard lock(mutex_);
   const auto i = topic_index(topic);
-  for (auto* reader : readers_[i]) reader->receive(sample);
+  const std::uint16_t turbine = turbine_of(sample);
+  for (auto* reader : readers_[i])
+    if (reader->receives(topic, *writer, turbine)) reader->receive(sample);
   if (is_run_control(topic)) {
     const long key = instance_key(sample);
     std::erase_if(kept_[i], [&](const Kept& k) { return k.writer == writer && k.key == key; });

@@ -5,6 +5,7 @@
 #include <netinet/in.h>
 #include <sys/socket.h>
 
+#include <algorithm>
 #include <stdexcept>
 
 namespace farm::transport::detail {
@@ -58,6 +59,13 @@ void validate_options(const BusOptions& o) {
       o.participant_name.find('\0') != std::string::npos) {
     throw std::invalid_argument("participant name '" + o.participant_name +
                                 "' is longer than 64 bytes or holds a NUL");
+  }
+  auto ids = o.turbines;
+  std::sort(ids.begin(), ids.end());
+  if (std::adjacent_find(ids.begin(), ids.end()) != ids.end()) {
+    throw std::invalid_argument("BusOptions::turbines lists turbine " +
+                                std::to_string(*std::adjacent_find(ids.begin(), ids.end())) +
+                                " twice");
   }
   if (o.network == Network::kPeers && o.peers.empty()) {
     throw std::invalid_argument("network 'peers' needs at least one peer");

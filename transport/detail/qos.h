@@ -22,6 +22,34 @@
 //    the total, so the limits are consistent. Nothing is preallocated from them.
 //  * autodispose_unregistered_instances off: we never dispose, and deleting a writer must not
 //    look like a signal (interop_pitfalls.md section 2).
+//
+// The reliable protocol's timing (not QoS: nothing a peer matches on, but it decides how fast a
+// lock-step runs). Data is delivered when it arrives; heartbeats and acknowledgments only free a
+// writer's history and repair a lost sample. A lock-step writer publishes one sample per instance
+// per step, so a keep-all history fills (and publish blocks) if acknowledgments come less often
+// than every kMaxSamplesPerInstance steps, and a lost sample stalls the whole run until the next
+// heartbeat repairs it:
+//  * kHeartbeatPeriod (Fast DDS): a writer with unacknowledged samples sends a heartbeat at least
+//    this often. Fast DDS defaults to 3 s: a writer of 100+ samples a second filled its 256-sample
+//    history and blocked until the next heartbeat (11 ms per lock-step step). 50 ms; measured
+//    (bench/README.md, issue 5): 20 ms gains nothing, 200 ms makes the join 3 to 5 times slower
+//    (run control's late-joiner repairs wait for it). Cyclone uses its own 100 ms default and
+//    adapts it to the unacknowledged data.
+//  * Fast DDS also piggybacks a heartbeat on the data once a writer has sent
+//    kFastHeartbeatBytes since the last one (its send-buffer size; the default, the socket's,
+//    is about 2000 samples, more than the history holds), so acknowledgments keep up with any
+//    step rate at a cost proportional to the data (Cyclone adapts its heartbeat rate by itself).
+//  * kFastNackSuppression (Fast DDS nackSupressionDuration): Fast DDS marks every sample it sends
+//    to a reliable reader "underway" and, with the default 0, arms a timer per send that moves it
+//    back to "unacknowledged" at once: a wake-up of the participant's event thread (a context
+//    switch) for every sample sent to every reader, about 4 per agent and step. With 10 ms the
+//    timer is armed at most once per 10 ms per reader; the only effect on the protocol is that a
+//    NACK for a sample sent in the last 10 ms is answered by the next heartbeat (50 ms) instead of
+//    at once, which on loopback (no loss) never happens. Measured: 19 -> 9 context switches per
+//    step at 1 turbine, 91 -> 64 at 10; 1 turbine 145x -> 195..216x real time (bench/README.md).
+//    5 ms and below keep most of the wake-ups; 50 ms is no faster than 10.
+//  * kSocketReceiveBufferBytes: a step's samples arrive in bursts (the recorder gets 4 per
+//    turbine at once); a datagram that overflows the socket buffer is lost and costs a repair.
 #include <chrono>
 #include <cstdint>
 
@@ -33,6 +61,11 @@ inline constexpr std::int32_t kMaxInstances = 65536;
 inline constexpr std::int32_t kMaxSamplesPerInstance = 256;
 inline constexpr std::int32_t kMaxSamples = kMaxInstances * kMaxSamplesPerInstance;
 inline constexpr std::chrono::seconds kMaxBlocking{10};
+
+inline constexpr std::chrono::milliseconds kHeartbeatPeriod{50};
+inline constexpr std::chrono::milliseconds kFastNackSuppression{10};
+inline constexpr std::uint32_t kFastHeartbeatBytes = 16384;
+inline constexpr std::uint32_t kSocketReceiveBufferBytes = 4 * 1024 * 1024;
 
 struct TopicQos {
   bool transient_local = false;  // else volatile

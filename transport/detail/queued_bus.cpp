@@ -1,7 +1,9 @@
 #include "transport/detail/queued_bus.h"
 
+#include <exception>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace farm::transport::detail {
 
@@ -25,7 +27,17 @@ void validate_string(const std::string& value, const char* field) {
   }
 }
 
-QueuedBus::QueuedBus(BusOptions options) : options_(std::move(options)) {}
+QueuedBus::QueuedBus(BusOptions options) : options_(std::move(options)) {
+  for (std::size_t i = 0; i < options_.turbines.size(); ++i)
+    turbine_slots_.emplace(options_.turbines[i], i);
+}
+
+std::size_t QueuedBus::turbine_slot(Topic topic, std::uint16_t turbine_id) const {
+  if (auto it = turbine_slots_.find(turbine_id); it != turbine_slots_.end()) return it->second;
+  throw std::invalid_argument(std::string(topic_name(topic)) + " for turbine " +
+                              std::to_string(turbine_id) +
+                              ": not one of this bus's turbines (BusOptions::turbines)");
+}
 
 void QueuedBus::subscribe(Topic topic) {
   if (has_reader(topic)) return;
@@ -77,11 +89,77 @@ WaitResult QueuedBus::wait(std::chrono::nanoseconds timeout) {
   const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(bounded);
   std::unique_lock lock(mutex_);
   const bool woke = cv_.wait_until(lock, deadline, [this] { return interrupted_ || pending_ > 0; });
+  return wait_result(woke);
+}
+
+WaitResult QueuedBus::wait_result(bool woke) {
   if (interrupted_) {
     interrupted_ = false;
     return WaitResult::kInterrupted;
   }
   return woke ? WaitResult::kData : WaitResult::kTimeout;
+}
+
+WaitResult QueuedBus::wait_ready(std::chrono::nanoseconds timeout,
+                                 const std::function<void()>& drain,
+                                 const std::function<bool()>& ready) {
+  using Clock = std::chrono::steady_clock;
+  constexpr std::chrono::nanoseconds kForever = std::chrono::hours(24 * 365);
+  const auto bounded = std::clamp(timeout, std::chrono::nanoseconds::zero(), kForever);
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(bounded);
+  {
+    std::lock_guard waiter_lock(waiter_mutex_);
+    std::lock_guard lock(mutex_);
+    // Arrived since the caller drained: it drains them itself.
+    if (interrupted_ || pending_ > 0) return wait_result(true);
+    waiter_ = {&drain, &ready};
+    waiter_woken_ = false;
+  }
+  bool woke = false;
+  {
+    std::unique_lock lock(mutex_);
+    woke = cv_.wait_until(lock, deadline, [this] { return interrupted_ || waiter_woken_; });
+  }
+  // Waits for a drain() in progress on the receive path to end: from here on only the caller
+  // runs its functions.
+  std::exception_ptr error;
+  WaitResult result = WaitResult::kTimeout;
+  {
+    std::lock_guard waiter_lock(waiter_mutex_);
+    waiter_ = {};
+    error = std::exchange(waiter_error_, nullptr);
+    std::lock_guard lock(mutex_);
+    result = wait_result(woke || waiter_woken_);
+  }
+  if (error) std::rethrow_exception(error);
+  return result;
+}
+
+void QueuedBus::wake_waiter() {
+  std::unique_lock waiter_lock(waiter_mutex_);
+  if (waiter_.drain == nullptr) {
+    waiter_lock.unlock();
+    cv_.notify_all();  // wait(), or nobody
+    return;
+  }
+  bool wake = true;
+  try {
+    (*waiter_.drain)();
+    wake = (*waiter_.ready)();
+  } catch (...) {
+    // The caller gets it from wait_ready(): what drain() took before it threw is not taken again.
+    waiter_error_ = std::current_exception();
+    waiter_ = {};  // not run again for this wait
+    wake = true;
+  }
+  {
+    std::lock_guard lock(mutex_);
+    wake = wake || pending_ > 0 || interrupted_;
+    if (!wake) return;
+    waiter_woken_ = true;
+  }
+  waiter_lock.unlock();
+  cv_.notify_all();
 }
 
 void QueuedBus::interrupt() {

@@ -11,8 +11,12 @@
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <exception>
+#include <functional>
 #include <mutex>
 #include <tuple>
+#include <type_traits>
+#include <unordered_map>
 #include <variant>
 #include <vector>
 
@@ -93,14 +97,25 @@ class QueuedBus : public Bus {
   std::size_t take_into(std::vector<ParticipantReport>& out) final { return take_queue(out); }
 
   WaitResult wait(std::chrono::nanoseconds timeout) final;
+  WaitResult wait_ready(std::chrono::nanoseconds timeout, const std::function<void()>& drain,
+                        const std::function<bool()>& ready) final;
   void interrupt() final;
 
  protected:
-  // Called once per topic, under the endpoint mutex, before any write() for it.
+  // Called once per topic, under the endpoint mutex, before any write() for it. For a
+  // per_turbine() topic, the adapter makes one reader (writer) per turbine of the options.
   virtual void create_reader(Topic topic) = 0;
   virtual void create_writer(Topic topic) = 0;
-  // Called after create_writer(topic) for the sample's topic, with a validated sample.
-  virtual void write(SampleRef sample) = 0;
+  // Called after create_writer(topic) for the sample's topic, with a validated sample. `slot`:
+  // for a per_turbine() topic, the index of the sample's turbine in options().turbines (its
+  // writer); 0 otherwise.
+  virtual void write(SampleRef sample, std::size_t slot) = 0;
+
+  // Whether `topic` is routed per turbine on this bus: a per-turbine topic (is_per_turbine) and
+  // BusOptions::turbines set.
+  bool per_turbine(Topic topic) const {
+    return !options_.turbines.empty() && is_per_turbine(topic);
+  }
 
   bool has_reader(Topic topic) const { return reader_[topic_index(topic)].load(); }
   bool has_writer(Topic topic) const { return writer_[topic_index(topic)].load(); }
@@ -115,7 +130,7 @@ class QueuedBus : public Bus {
       for (auto& s : batch) q.push_back(std::move(s));
       pending_ += batch.size();
     }
-    cv_.notify_all();
+    wake_waiter();
   }
   template <class T>
   void deliver_one(const T& sample) {
@@ -124,16 +139,23 @@ class QueuedBus : public Bus {
       std::get<std::deque<T>>(queues_).push_back(sample);
       ++pending_;
     }
-    cv_.notify_all();
+    wake_waiter();
   }
 
  private:
   template <class T>
   void publish_ref(const T& sample) {
+    std::size_t slot = 0;
+    if constexpr (std::is_same_v<T, TurbineMeasurement> || std::is_same_v<T, TurbineTrim> ||
+                  std::is_same_v<T, FarmReference>) {
+      if (per_turbine(topic_of<T>)) slot = turbine_slot(topic_of<T>, sample.turbine_id);
+    }
     ensure_writer(topic_of<T>);
-    write(SampleRef{&sample});
+    write(SampleRef{&sample}, slot);
   }
   void ensure_writer(Topic topic);
+  // The index of `turbine_id` in options().turbines; throws std::invalid_argument if absent.
+  std::size_t turbine_slot(Topic topic, std::uint16_t turbine_id) const;
 
   template <class T>
   std::size_t take_queue(std::vector<T>& out) {
@@ -148,14 +170,31 @@ class QueuedBus : public Bus {
     return n;
   }
   [[noreturn]] static void throw_not_subscribed(Topic topic);
+  // After a delivery: wakes wait(), or runs the wait_ready() caller's drain and ready and wakes
+  // it if they say so (see Bus::wait_ready).
+  void wake_waiter();
+  WaitResult wait_result(bool woke);  // under mutex_: consumes an interrupt
 
   const BusOptions options_;
+  std::unordered_map<std::uint16_t, std::size_t> turbine_slots_;  // options_.turbines inverted
 
   std::mutex endpoint_mutex_;  // serialises create_reader/create_writer
   std::array<std::atomic<bool>, kTopicCount> reader_{};
   std::array<std::atomic<bool>, kTopicCount> writer_{};
 
-  std::mutex mutex_;  // guards the queues, pending_, interrupted_
+  // The wait_ready() caller's functions while it blocks (null otherwise). The receive path holds
+  // waiter_mutex_ while it runs them, so the caller, which takes it to leave, never runs them at
+  // the same time. Lock order: waiter_mutex_, then mutex_ (drain() takes from the queues).
+  struct Waiter {
+    const std::function<void()>* drain = nullptr;
+    const std::function<bool()>* ready = nullptr;
+  };
+  std::mutex waiter_mutex_;
+  Waiter waiter_;                    // guarded by waiter_mutex_
+  std::exception_ptr waiter_error_;  // what its drain() or ready() threw; guarded by waiter_mutex_
+  bool waiter_woken_ = false;        // guarded by mutex_
+
+  std::mutex mutex_;  // guards the queues, pending_, interrupted_, waiter_woken_
   std::condition_variable cv_;
   std::tuple<std::deque<TurbineMeasurement>, std::deque<TurbineCommand>, std::deque<TurbineStatus>,
              std::deque<FarmReference>, std::deque<PlantTruth>, std::deque<TurbineTrim>,

@@ -6,16 +6,29 @@
 
 #include <spdlog/spdlog.h>
 
+#include <cstdlib>
+#include <fstream>
 #include <optional>
 
 namespace farm::transport::lockstep {
 
 namespace {
 using Clock = std::chrono::steady_clock;
-// Setup waits (matching) poll the discovery counters, which have no wake-up of their own.
-constexpr auto kMatchPoll = std::chrono::milliseconds(5);
+// Setup waits (matching) poll the discovery counters, which have no wake-up of their own: first
+// every kMatchPollFirst, then twice as long each time up to kMatchPollLongest, so that a hundred
+// processes joining on two cores do not take the CPU that discovery itself needs.
+constexpr auto kMatchPollFirst = std::chrono::milliseconds(1);
+constexpr auto kMatchPollLongest = std::chrono::milliseconds(50);
 // Data waits wake at least this often to run the watchdog and see an interrupt.
 constexpr auto kWatchdogPeriod = std::chrono::milliseconds(200);
+// ... and run the watchdog at most this often when data keeps waking them.
+constexpr auto kWatchdogMinInterval = std::chrono::milliseconds(50);
+// The recorder and observers take the samples at most this often (set_min_drain_interval).
+constexpr auto kOffCriticalPathDrainInterval = std::chrono::milliseconds(1);
+
+std::int64_t steady_ns(Clock::time_point t) {
+  return std::chrono::duration_cast<std::chrono::nanoseconds>(t.time_since_epoch()).count();
+}
 
 std::string vendor_name(const Bus& bus) {
   return std::string(to_string(bus.options().vendor));
@@ -39,11 +52,48 @@ std::string_view role_name(Role role) {
 }
 
 Participant::Participant(Bus& bus, Identity identity, const std::atomic<bool>* stop_requested)
-    : bus_(bus), id_(std::move(identity)), stop_requested_(stop_requested) {
+    : bus_(bus),
+      id_(std::move(identity)),
+      stop_requested_(stop_requested),
+      min_drain_interval_(id_.role == Role::kRecorder || id_.role == Role::kObserver
+                              ? kOffCriticalPathDrainInterval
+                              : std::chrono::nanoseconds::zero()) {
+  if (const char* dir = std::getenv("FARM_LOCKSTEP_TIMES"); dir && *dir) {
+    times_dir_ = dir;
+    record_times_ = true;
+  }
   bus_.subscribe(Topic::kStart);
   bus_.subscribe(Topic::kStop);
   bus_.advertise(Topic::kAnnounce);
   bus_.advertise(Topic::kStop);
+}
+
+Participant::~Participant() {
+  if (!times_dir_.empty()) write_step_times();
+}
+
+void Participant::write_step_times() const noexcept {
+  try {
+    std::string name(role_name(id_.role));
+    for (auto& c : name)
+      if (c == ' ') c = '_';
+    if (id_.role == Role::kAgent) name += "-" + std::to_string(id_.turbine_id);
+    const std::string path = times_dir_ + "/" + name + "-" + std::to_string(::getpid()) + ".csv";
+    std::ofstream out(path);
+    out << "step,ready_ns,blocked_ns\n";
+    for (const auto& t : times_) out << t.step << ',' << t.ready_ns << ',' << t.blocked_ns << '\n';
+    if (!out) spdlog::warn("{}: could not write the step times to {}", id_.name, path);
+  } catch (const std::exception& e) {
+    spdlog::warn("{}: could not write the step times: {}", id_.name, e.what());
+  }
+}
+
+void Participant::run_watchdog() {
+  if (!watchdog_) return;
+  const auto now = Clock::now();
+  if (now - last_watchdog_ < kWatchdogMinInterval) return;
+  last_watchdog_ = now;
+  watchdog_();
 }
 
 void Participant::announce(ParticipantState state, std::int64_t step) {
@@ -63,13 +113,23 @@ void Participant::announce(ParticipantState state, std::int64_t step) {
 void Participant::check_stop_and_interrupt(std::int64_t step) {
   if (stop_requested_ && stop_requested_->load())
     throw RunAborted(StopReason::kInterrupted, id_.name + ": interrupted", step);
-  bus_.take_into(stops_);
+  drain_own_topics();
   for (const auto& s : stops_) {
     if (s.run_id != id_.run_id) continue;
     throw RunAborted(s.reason_code, s.reason.empty() ? "stopped by the conductor" : s.reason,
                      s.step);
   }
   stops_.clear();
+}
+
+void Participant::drain_own_topics() {
+  // Start and Stop are this class's subscriptions, so it empties both before every wait: a
+  // sample left in any queue makes Bus::wait return at once, and a wait loop would spin (the
+  // conductor receives its own Start, which nobody else would take).
+  bus_.take_into(stops_);
+  bus_.take_into(starts_);
+  std::erase_if(starts_, [this](const Start& s) { return s.run_id != id_.run_id; });
+  if (starts_.size() > 1) starts_.erase(starts_.begin(), starts_.end() - 1);
 }
 
 void Participant::join(const std::vector<MatchNeed>& needs, std::chrono::nanoseconds timeout) {
@@ -81,6 +141,7 @@ void Participant::join(const std::vector<MatchNeed>& needs, std::chrono::nanosec
 void Participant::wait_matched(const std::vector<MatchNeed>& needs,
                                std::chrono::nanoseconds timeout) {
   const auto deadline = Clock::now() + timeout;
+  std::chrono::nanoseconds poll = kMatchPollFirst;
   for (;;) {
     check_stop_and_interrupt(0);
     std::string missing;
@@ -100,34 +161,55 @@ void Participant::wait_matched(const std::vector<MatchNeed>& needs,
       fail(StopReason::kTimeout, why, 0);
       throw RunAborted(StopReason::kTimeout, why, 0);
     }
-    std::this_thread::sleep_for(kMatchPoll);
+    std::this_thread::sleep_for(poll);
+    poll = std::min<std::chrono::nanoseconds>(2 * poll, kMatchPollLongest);
   }
 }
 
 Start Participant::wait_start(std::chrono::nanoseconds timeout) {
-  std::vector<Start> starts;
   std::optional<Start> start;
-  wait_until(
-      [&] {
-        bus_.take_into(starts);
-        for (const auto& s : starts)
-          if (s.run_id == id_.run_id) start = s;
-        starts.clear();
-      },
-      [&] { return start.has_value(); }, timeout, 0,
-      [&] { return id_.name + ": no Start from the conductor"; });
+  auto drain = [&] {
+    bus_.take_into(starts_);  // and what check_stop_and_interrupt kept
+    for (const auto& s : starts_)
+      if (s.run_id == id_.run_id) start = s;
+    starts_.clear();
+  };
+  wait_impl(
+      drain, [&] { return start.has_value(); }, timeout, 0,
+      [&] { return id_.name + ": no Start from the conductor"; }, false);
   return *start;
 }
 
 void Participant::wait_until(const std::function<void()>& drain, const std::function<bool()>& ready,
                              std::chrono::nanoseconds timeout, std::int64_t step,
                              const std::function<std::string()>& describe_missing) {
-  const auto deadline = Clock::now() + timeout;
+  wait_impl(drain, ready, timeout, step, describe_missing, true);
+}
+
+void Participant::wait_impl(const std::function<void()>& drain, const std::function<bool()>& ready,
+                            std::chrono::nanoseconds timeout, std::int64_t step,
+                            const std::function<std::string()>& describe_missing, bool timed) {
+  const auto begin = Clock::now();
+  const auto deadline = begin + timeout;
   for (;;) {
-    drain();
-    if (ready()) return;
+    const auto drained_at = Clock::now();
+    try {
+      drain();
+      if (ready()) {
+        if (timed && record_times_) {
+          const auto now = Clock::now();
+          times_.push_back({step, steady_ns(now), steady_ns(now) - steady_ns(begin)});
+        }
+        return;
+      }
+    } catch (const RunAborted&) {
+      // A drain that sees a failure (the recorder: an Announce FAILED) ends the run, but the
+      // failing participant's Stop, published just before, says why: it wins if it is here.
+      check_stop_and_interrupt(step);
+      throw;
+    }
     check_stop_and_interrupt(step);
-    if (watchdog_) watchdog_();
+    run_watchdog();
     const auto now = Clock::now();
     if (now >= deadline) {
       const std::string why =
@@ -138,7 +220,20 @@ void Participant::wait_until(const std::function<void()>& drain, const std::func
       fail(StopReason::kTimeout, why, step);
       throw RunAborted(StopReason::kTimeout, why, step);
     }
-    bus_.wait(std::min<std::chrono::nanoseconds>(deadline - now, kWatchdogPeriod));
+    if (now < drained_at + min_drain_interval_) {
+      // Off the critical path: let samples gather instead of waking for each one.
+      std::this_thread::sleep_until(std::min(drained_at + min_drain_interval_, deadline));
+      continue;
+    }
+    // The receive path checks ready() as samples arrive and wakes this thread once
+    // (Bus::wait_ready).
+    try {
+      bus_.wait_ready(std::min<std::chrono::nanoseconds>(deadline - now, kWatchdogPeriod), drain,
+                      ready);
+    } catch (const RunAborted&) {  // thrown by drain() on the receive path: as above
+      check_stop_and_interrupt(step);
+      throw;
+    }
   }
 }
 
@@ -153,11 +248,11 @@ bool Participant::finish(ParticipantReport report, std::int64_t last_step,
   const auto deadline = Clock::now() + timeout;
   for (;;) {
     if (stop_requested_ && stop_requested_->load()) return false;
-    bus_.take_into(stops_);
+    drain_own_topics();
     for (const auto& s : stops_)
       if (s.run_id == id_.run_id) return true;
     stops_.clear();
-    if (watchdog_) watchdog_();
+    run_watchdog();
     const auto now = Clock::now();
     if (now >= deadline) return false;
     bus_.wait(std::min<std::chrono::nanoseconds>(deadline - now, kWatchdogPeriod));

@@ -49,6 +49,14 @@ struct MatchNeed {
   std::size_t count = 1;
 };
 
+// One wait_until of a step, for the optional per-step timing (Participant::record_step_times).
+struct StepTiming {
+  std::int64_t step = 0;
+  std::int64_t ready_ns = 0;    // when the step's inputs were complete: steady clock (Linux
+                                // CLOCK_MONOTONIC, the same clock in every process of a host)
+  std::int64_t blocked_ns = 0;  // how long the wait took, from the call to ready_ns
+};
+
 struct Identity {
   Role role = Role::kPlant;
   std::uint16_t turbine_id = 0;
@@ -61,6 +69,9 @@ class Participant {
  public:
   // `stop_requested`: set by the signal thread (ShutdownSignals) before it interrupts the bus.
   Participant(Bus& bus, Identity identity, const std::atomic<bool>* stop_requested = nullptr);
+  ~Participant();
+  Participant(const Participant&) = delete;
+  Participant& operator=(const Participant&) = delete;
 
   Bus& bus() { return bus_; }
   const Identity& identity() const { return id_; }
@@ -90,17 +101,48 @@ class Participant {
   // Publishes a Stop of this run (a failure seen here) and announces FAILED.
   void fail(StopReason reason, const std::string& why, std::int64_t step);
 
-  // Called on every wake-up of wait_until and finish (e.g. the launcher checks its children).
+  // Called while wait_until and finish wait (e.g. the launcher checks its children): at most
+  // every 50 ms, on the first wake-up after that, and at least every 200 ms while nothing
+  // arrives. Not on every wake-up: a step wakes a participant several times, and a watchdog that
+  // reaps children or reads /proc would cost more than the step.
   void set_watchdog(std::function<void()> watchdog) { watchdog_ = std::move(watchdog); }
+
+  // The shortest time between two drains of wait_until (0: wait with Bus::wait_ready, which
+  // wakes the thread once its input set is complete). Nobody waits for the recorder and the
+  // observers (they only record), so theirs is 1 ms: they take what gathered, and leave the CPU
+  // to the participants on the lock-step's critical path (2 cores, N + 3 processes). Cheaper for
+  // them than wait_ready, which would check their whole step (4 samples per turbine) after each
+  // of its 4 N deliveries. Others: 0.
+  void set_min_drain_interval(std::chrono::nanoseconds interval) { min_drain_interval_ = interval; }
+
+  // Optional per-step timing (diagnostics, bench/cosim): while on, every wait_until (not
+  // wait_start) appends its step, when its condition held and how long it blocked. The
+  // environment variable FARM_LOCKSTEP_TIMES=DIR turns it on for every participant of the
+  // process, which then writes its records to DIR/<role>[-<turbine>]-<pid>.csv ("step,ready_ns,
+  // blocked_ns", one line per wait, in call order) when it is destroyed.
+  void record_step_times(bool on) { record_times_ = on; }
+  const std::vector<StepTiming>& step_times() const { return times_; }
 
  private:
   void check_stop_and_interrupt(std::int64_t step);
+  void drain_own_topics();
+  void run_watchdog();
+  void wait_impl(const std::function<void()>& drain, const std::function<bool()>& ready,
+                 std::chrono::nanoseconds timeout, std::int64_t step,
+                 const std::function<std::string()>& describe_missing, bool timed);
+  void write_step_times() const noexcept;
 
   Bus& bus_;
   Identity id_;
   const std::atomic<bool>* stop_requested_;
   std::function<void()> watchdog_;
   std::vector<Stop> stops_;
+  std::vector<Start> starts_;  // drained while waiting (the latest kept) until wait_start
+  std::chrono::nanoseconds min_drain_interval_;
+  std::chrono::steady_clock::time_point last_watchdog_{};
+  bool record_times_ = false;
+  std::string times_dir_;  // FARM_LOCKSTEP_TIMES
+  std::vector<StepTiming> times_;
 };
 
 // Blocks SIGINT and SIGTERM in the calling thread (call it first in main, before any thread

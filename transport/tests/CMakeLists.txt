@@ -1,4 +1,5 @@
-# transport_tests: the bus in-process and over both DDS vendors, every vendor pair in one process.
+# transport_tests: the bus in-process and over both DDS vendors, every vendor pair in one process
+# (basics, delivery, per-turbine partitions).
 # Each test runs in its own process (gtest_discover_tests) on its own DDS domain id, reserved with
 # DomainLease from kTestDomainFirst..kTestDomainLast, so tests run in parallel, with each other
 # and with other runs on the host, without seeing each other.
@@ -7,6 +8,7 @@ include(GoogleTest)
 
 add_executable(transport_tests
   test_bus_basics.cpp
-  test_bus_delivery.cpp)
+  test_bus_delivery.cpp
+  test_bus_partitions.cpp)
 target_link_libraries(transport_tests PRIVATE farm_transport GTest::gtest GTest::gtest_main)
 gtest_discover_tests(transport_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS transport)

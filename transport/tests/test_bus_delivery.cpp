@@ -5,7 +5,11 @@
 // another domain receives nothing.
 #include <gtest/gtest.h>
 
+#include <atomic>
+#include <functional>
+#include <stdexcept>
 #include <string>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -273,6 +277,61 @@ TEST_P(TransportDelivery, ABusOnAnotherDomainReceivesNothing) {
   EXPECT_EQ(s.total(), 0u);
   for (Topic t : kEveryTopic) EXPECT_EQ(stranger->matched_writers(t), 0u) << topic_name(t);
   EXPECT_EQ(pub->matched_readers(Topic::kTurbineStatus), 1u) << "only the same-domain reader";
+}
+
+// Bus::wait_ready: the receive path runs drain and ready as samples arrive and wakes the caller
+// once the set is complete, with every sample; what drain throws there reaches the caller.
+TEST_P(TransportDelivery, WaitReadyWakesOnceTheInputSetIsComplete) {
+  auto pub = make(GetParam().publisher, "pub");
+  auto sub = make(GetParam().subscriber, "sub");
+  sub->subscribe(Topic::kTurbineCommand);
+  pub->advertise(Topic::kTurbineCommand);
+  ASSERT_TRUE(eventually([&] { return connected(*pub, *sub, {Topic::kTurbineCommand}); }));
+  std::vector<TurbineCommand> got;
+  std::atomic<int> drains{0};
+  const std::function<void()> drain = [&] {
+    ++drains;
+    sub->take_into(got);
+  };
+  const std::function<bool()> ready = [&] { return got.size() >= 3; };
+  std::vector<TurbineCommand> sent = {command(1), command(2), command(3)};
+  std::atomic<bool> woke{false};
+  WaitResult result = WaitResult::kTimeout;
+  std::thread waiter([&] {
+    result = sub->wait_ready(10s, drain, ready);
+    woke = true;
+  });
+  for (const auto& c : sent) {
+    std::this_thread::sleep_for(20ms);
+    EXPECT_FALSE(woke.load()) << "woke before the set was complete";
+    pub->publish(c);
+  }
+  waiter.join();
+  EXPECT_EQ(result, WaitResult::kData);
+  expect_same_sequence(got, sent);
+  EXPECT_GE(drains.load(), 3);  // on the receive path, once per delivery (or batch)
+
+  const std::function<void()> failing = [] { throw std::runtime_error("drain failed"); };
+  std::atomic<bool> threw{false};
+  std::atomic<bool> done{false};
+  std::thread thrower([&] {
+    // A sample may already be queued when it starts waiting (then it returns at once, kData).
+    for (int i = 0; i < 200 && !threw; ++i) {
+      try {
+        sub->wait_ready(1s, failing, ready);
+        sub->take<TurbineCommand>();
+      } catch (const std::runtime_error&) {
+        threw = true;
+      }
+    }
+    done = true;
+  });
+  for (int i = 0; i < 200 && !done; ++i) {
+    pub->publish(command(4));
+    std::this_thread::sleep_for(20ms);
+  }
+  thrower.join();
+  EXPECT_TRUE(threw.load());
 }
 
 INSTANTIATE_TEST_SUITE_P(Pairs, TransportDelivery,

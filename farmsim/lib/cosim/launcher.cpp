@@ -189,6 +189,7 @@ LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, cons
   bo.domain_id = out.domain_id;
   bo.participants_per_host = per_host;
   bo.participant_name = "recorder";
+  bo.turbines = ids;  // per-turbine routing: a reader per turbine (transport/bus.h)
   bo.network = o.network;
   bo.peers = o.peers;
   auto bus = transport::make_bus(bo);

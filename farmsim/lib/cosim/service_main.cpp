@@ -134,6 +134,10 @@ int service_main(int argc, char** argv, Role role) {
     options.peers = peers;
     options.participants_per_host = participants_per_host;
     options.participant_name = identity.name;
+    // Per-turbine routing (transport/bus.h): an agent reads its own turbine's measurements,
+    // trims and references only; the plant and the farm controller write every turbine's.
+    options.turbines = role == Role::kAgent ? std::vector<std::uint16_t>{identity.turbine_id}
+                                            : turbine_ids(scenario);
     auto bus = transport::make_bus(options);
     signals.attach(bus.get());
     transport::lockstep::Participant participant(*bus, identity, &signals.requested());

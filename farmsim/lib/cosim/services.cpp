@@ -80,10 +80,13 @@ void run_plant_service(Participant& p, const FarmScenario& s, const ServiceSetti
   bus.advertise(Topic::kTurbineMeasurement);
   bus.advertise(Topic::kPlantTruth);
   bus.advertise(Topic::kTurbineTrim);
+  // With per-turbine routing (BusOptions::turbines) the counts are per turbine's writer: its
+  // agent (and the recorder); otherwise one writer has every agent.
+  const bool routed = !bus.options().turbines.empty();
   p.join({{Topic::kTurbineCommand, true, n},
-          {Topic::kTurbineMeasurement, false, n + 1},
+          {Topic::kTurbineMeasurement, false, routed ? 2 : n + 1},
           {Topic::kPlantTruth, false, 1},
-          {Topic::kTurbineTrim, false, n}},
+          {Topic::kTurbineTrim, false, routed ? 1 : n}},
          st.start_timeout);
   const auto start = p.wait_start(st.start_timeout);
   check_start(p, start, s, reference_schedule.reference_period_steps());
@@ -203,8 +206,10 @@ void run_farm_controller_service(Participant& p, const FarmScenario& s, const Se
   FarmControllerNode fc(s);
   bus.subscribe(Topic::kTurbineStatus);
   bus.advertise(Topic::kFarmReference);
+  // With per-turbine routing, per turbine's writer: its agent (see the plant).
+  const bool routed = !bus.options().turbines.empty();
   std::vector<MatchNeed> needs = {{Topic::kTurbineStatus, true, n},
-                                  {Topic::kFarmReference, false, n}};
+                                  {Topic::kFarmReference, false, routed ? 1 : n}};
   if (fc.dispatches()) {
     bus.advertise(Topic::kFarmStatus);
     needs.push_back({Topic::kFarmStatus, false, 1});

@@ -1,0 +1,755 @@
+// cosim_scaling: the lock-step co-simulation's speed for 1..100 turbines, in one run, side by side
+// (bench/README.md "Lock-step co-simulation over DDS"):
+//   inproc     the farm in one thread (farmsim run --transport inproc): the simulation's own cost;
+//   lockstep   the lock-step services in threads of this process over the in-process bus: the
+//              protocol without DDS;
+//   cyclone, fast, mixed   the services as processes over DDS (farmsim run --transport dds),
+//              recorded and conducted in this process, like farmsim does.
+// For each: real-time factor (simulated time over the plant's stepping time, and over the time
+// until the recorder held the last step), per-step latency (median, 99th percentile: the plant's
+// step period, from its FARM_LOCKSTEP_TIMES record), resident memory of the service processes
+// (VmHWM), CPU per step of each role and context switches per step (/proc, while stepping),
+// and whether the run gave the in-process output hash. Per vendor, a bare ping-pong round trip over
+// the Bus (two processes, one topic, the project's QoS) gives the 1-turbine ratio step / RTT.
+//
+// The farms are near-square grids of DTU 10 MW at 5 D (generated in a temporary folder), 9 m/s
+// from the west, a reference every step (no farm_controller block: the farm controller publishes
+// every turbine's FarmReference every step, the heaviest traffic).
+#include <signal.h>
+#include <spdlog/spdlog.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "farmsim/lib/cosim/launcher.h"
+#include "farmsim/lib/cosim/services.h"
+#include "farmsim/lib/farm_scenario.h"
+#include "farmsim/lib/farm_simulation.h"
+#include "transport/bus.h"
+#include "transport/domain_lease.h"
+
+namespace fs = std::filesystem;
+using namespace farm;
+using Clock = std::chrono::steady_clock;
+
+namespace {
+
+// ---- statistics ---------------------------------------------------------------------------------
+
+double quantile(std::vector<double> v, double q) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  const double pos = q * static_cast<double>(v.size() - 1);
+  const auto lo = static_cast<std::size_t>(std::floor(pos));
+  const auto hi = std::min(lo + 1, v.size() - 1);
+  return v[lo] + (pos - static_cast<double>(lo)) * (v[hi] - v[lo]);
+}
+
+struct Stats {
+  double mean_ms = 0, median_ms = 0, p99_ms = 0, max_ms = 0;
+};
+
+Stats stats_ms(const std::vector<double>& seconds) {
+  Stats s;
+  if (seconds.empty()) return s;
+  double sum = 0;
+  for (double x : seconds) sum += x;
+  s.mean_ms = 1e3 * sum / static_cast<double>(seconds.size());
+  s.median_ms = 1e3 * quantile(seconds, 0.5);
+  s.p99_ms = 1e3 * quantile(seconds, 0.99);
+  s.max_ms = 1e3 * *std::max_element(seconds.begin(), seconds.end());
+  return s;
+}
+
+// Step k's latency: from the plant completing step k - 1 (every command in) to completing step
+// k: the lock-step period, on the critical path (the recorder is not: it may lag and catch up).
+struct StepClock {
+  std::vector<std::int64_t> done_ns;
+  void reserve(long steps) { done_ns.reserve(static_cast<std::size_t>(steps) + 1); }
+  void mark() {
+    done_ns.push_back(
+        std::chrono::duration_cast<std::chrono::nanoseconds>(Clock::now().time_since_epoch())
+            .count());
+  }
+  std::vector<double> intervals() const {
+    std::vector<double> out;
+    for (std::size_t i = 1; i < done_ns.size(); ++i)
+      out.push_back(1e-9 * static_cast<double>(done_ns[i] - done_ns[i - 1]));
+    return out;
+  }
+  double span_s() const {
+    return done_ns.size() < 2 ? 0 : 1e-9 * static_cast<double>(done_ns.back() - done_ns.front());
+  }
+};
+
+// The plant's step times from its FARM_LOCKSTEP_TIMES file (Participant::record_step_times): its
+// waits are the steps 0..n in order.
+StepClock plant_clock_from(const fs::path& dir) {
+  StepClock c;
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.path().filename().string().rfind("plant-", 0) != 0) continue;
+    std::ifstream in(e.path());
+    std::string line;
+    std::getline(in, line);  // header
+    while (std::getline(in, line)) {
+      const auto a = line.find(',');
+      const auto b = line.find(',', a + 1);
+      if (a == std::string::npos || b == std::string::npos) continue;
+      c.done_ns.push_back(std::stoll(line.substr(a + 1, b - a - 1)));
+    }
+  }
+  return c;
+}
+
+// ---- memory
+// ---------------------------------------------------------------------------------------
+
+long status_kib(pid_t pid, const char* key) {
+  std::ifstream in("/proc/" + std::to_string(pid) + "/status");
+  std::string line;
+  const std::string k = std::string(key) + ":";
+  while (std::getline(in, line))
+    if (line.rfind(k, 0) == 0) return std::atol(line.c_str() + k.size());
+  return 0;
+}
+
+struct ChildMemory {
+  std::string name;
+  long hwm_kib = 0;
+  double cpu_s = 0;           // user + system, every thread, since the process started
+  long context_switches = 0;  // voluntary + involuntary, every thread: about its wake-ups
+};
+
+// CPU time (user + system) of a process from /proc/PID/stat, in seconds.
+double cpu_seconds(const std::string& stat_content) {
+  const auto close = stat_content.rfind(')');
+  if (close == std::string::npos) return 0;
+  std::istringstream rest(stat_content.substr(close + 2));
+  std::string field;
+  double ticks = 0;
+  for (int i = 3; i <= 15 && rest >> field; ++i)
+    if (i >= 14) ticks += std::atof(field.c_str());  // utime (14), stime (15)
+  return ticks / static_cast<double>(::sysconf(_SC_CLK_TCK));
+}
+
+double self_cpu_seconds() {
+  std::ifstream stat("/proc/self/stat");
+  return cpu_seconds(
+      std::string((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>()));
+}
+
+// Context switches of every thread of a process (/proc/PID/task/*/status).
+long context_switches(const fs::path& proc_dir) {
+  long sum = 0;
+  std::error_code ec;
+  for (const auto& t : fs::directory_iterator(proc_dir / "task", ec)) {
+    std::ifstream in(t.path() / "status");
+    std::string line;
+    while (std::getline(in, line))
+      if (line.rfind("voluntary_ctxt_switches:", 0) == 0 ||
+          line.rfind("nonvoluntary_ctxt_switches:", 0) == 0)
+        sum += std::atol(line.c_str() + line.find(':') + 1);
+  }
+  return sum;
+}
+
+// VmHWM of every live child of this process (the services, while they wait for the Stop).
+std::vector<ChildMemory> children_memory() {
+  std::vector<ChildMemory> out;
+  const pid_t self = ::getpid();
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator("/proc", ec)) {
+    const std::string pid_s = e.path().filename().string();
+    if (pid_s.empty() || !std::all_of(pid_s.begin(), pid_s.end(), ::isdigit)) continue;
+    std::ifstream stat(e.path() / "stat");
+    std::string content((std::istreambuf_iterator<char>(stat)), std::istreambuf_iterator<char>());
+    const auto close = content.rfind(')');
+    const auto open = content.find('(');
+    if (close == std::string::npos || open == std::string::npos) continue;
+    std::istringstream rest(content.substr(close + 2));
+    char state = 0;
+    long ppid = 0;
+    rest >> state >> ppid;
+    if (ppid != self) continue;
+    out.push_back({content.substr(open + 1, close - open - 1),
+                   status_kib(static_cast<pid_t>(std::atol(pid_s.c_str())), "VmHWM"),
+                   cpu_seconds(content), context_switches(e.path())});
+  }
+  return out;
+}
+
+// ---- scenarios
+// --------------------------------------------------------------------------------------
+
+fs::path source_path(const std::string& relative) {
+  return fs::path(FARM_SOURCE_DIR) / relative;
+}
+
+// A near-square grid (rows <= columns) of n DTU 10 MW at 5 D and its 9 m/s scenario.
+fs::path write_scenario(const fs::path& dir, int n, double duration_s) {
+  int rows = 1;
+  for (int r = 1; r * r <= n; ++r)
+    if (n % r == 0) rows = r;
+  const int columns = n / rows;
+  const fs::path farm = dir / ("farm_" + std::to_string(n) + ".yaml");
+  std::ofstream f(farm);
+  f << "name: bench_grid_" << n << "\n"
+    << "description: " << rows << " x " << columns << " DTU 10 MW at 5 D (cosim_scaling)\n"
+    << "turbine_library: " << source_path("configs/turbines").string() << "\n"
+    << "grid:\n  type: dtu10mw\n  rows: " << rows << "\n  columns: " << columns
+    << "\n  spacing_x_d: 5.0\n  spacing_y_d: 5.0\n  origin_x_m: 0.0\n  origin_y_m: 0.0\n"
+    << "ambient:\n  wind_speed_m_s: 9.0\n  direction_deg: 270.0\n  turbulence_intensity: 0.06\n"
+    << "  shear_exponent: 0.0\n  reference_height_m: -1\n  air_density_kg_m3: 1.225\n"
+    << "wake:\n  velocity_model: gauss\n  rotor_points: 3\n";
+  f.close();
+  const fs::path scenario = dir / ("scenario_" + std::to_string(n) + ".yaml");
+  std::ofstream s(scenario);
+  s << "name: bench_cosim_" << n << "\n"
+    << "description: cosim_scaling, " << n << " turbines\n"
+    << "farm: " << farm.string() << "\n"
+    << "controller: " << source_path("configs/controllers/dtu10mw.yaml").string() << "\n"
+    << "duration_s: " << duration_s << "\ncontrol_step_s: 0.05\noutput_every: 2\nseed: 1\n"
+    << "wake_dynamics:\n  wake_step_s: 1.0\n  ct_filter_time_constant_s: 5.0\n"
+    << "  advection_factor: 1.0\n"
+    << "wind:\n  speed_m_s: 9.0\n  direction_deg: 270.0\n";
+  return scenario;
+}
+
+// ---- one lock-step run
+// ---------------------------------------------------------------------------
+
+struct RunRecord {
+  std::string mode;
+  int turbines = 0;
+  long steps = 0;
+  bool ok = false;
+  std::string failure;
+  double dt_s = 0;
+  double stepping_s = 0;
+  double recorder_stepping_s = 0;  // from the Start to the recorder holding the last step
+  double join_s = 0;
+  Stats step;
+  std::uint64_t hash = 0;
+  std::optional<bool> same_hash;
+  long agent_hwm_kib_max = 0;
+  long agent_hwm_kib_median = 0;
+  long plant_hwm_kib = 0;
+  long controller_hwm_kib = 0;
+  // CPU (user + system) per step while stepping, per role, and context switches per step of
+  // every process: what a step costs the 2 cores besides its latency.
+  double plant_cpu_ms = 0, agents_cpu_ms = 0, controller_cpu_ms = 0, recorder_cpu_ms = 0;
+  double switches_per_step = 0;
+};
+
+void fill_timing(RunRecord& r, const StepClock& clock) {
+  r.stepping_s = clock.span_s();
+  r.step = stats_ms(clock.intervals());
+}
+
+RunRecord run_inproc(const sim::FarmScenario& s) {
+  RunRecord r;
+  r.mode = "inproc";
+  StepClock clock;
+  clock.reserve(s.steps);
+  const auto result = sim::run_farm_scenario(s, [&](long, long) { clock.mark(); });
+  fill_timing(r, clock);
+  r.hash = result.hash();
+  r.ok = true;
+  return r;
+}
+
+// Every participant in a thread of this process, each with its own in-process bus.
+RunRecord run_lockstep_threads(const sim::FarmScenario& s) {
+  RunRecord r;
+  r.mode = "lockstep";
+  const auto ids = sim::turbine_ids(s);
+  const std::string run_id = "bench-" + std::to_string(::getpid());
+  const std::uint64_t hash = sim::scenario_hash(s);
+  transport::BusOptions bo;
+  bo.vendor = transport::Vendor::kInProcess;
+  bo.domain_id = 7;
+  sim::ServiceSettings settings;
+  struct Member {
+    std::unique_ptr<transport::Bus> bus;
+    std::unique_ptr<transport::lockstep::Participant> participant;
+  };
+  auto make = [&](transport::Role role, std::uint16_t id, std::string name) {
+    Member m;
+    // The services' per-turbine routing (service_main.cpp): an agent its own turbine.
+    bo.turbines = role == transport::Role::kAgent ? std::vector<std::uint16_t>{id} : ids;
+    m.bus = transport::make_bus(bo);
+    m.participant = std::make_unique<transport::lockstep::Participant>(
+        *m.bus, transport::lockstep::Identity{role, id, run_id, hash, std::move(name)});
+    return m;
+  };
+  Member recorder = make(transport::Role::kRecorder, 0, "recorder");
+  std::vector<Member> members;
+  members.push_back(make(transport::Role::kPlant, 0, "plant"));
+  for (auto id : ids)
+    members.push_back(make(transport::Role::kAgent, id, "agent of turbine " + std::to_string(id)));
+  members.push_back(make(transport::Role::kFarmController, 0, "farm controller"));
+  members.front().participant->record_step_times(true);  // the plant
+  std::vector<std::thread> threads;
+  for (auto& m : members) {
+    threads.emplace_back([&s, &settings, p = m.participant.get()] {
+      try {
+        const auto role = p->identity().role;
+        if (role == transport::Role::kPlant) sim::run_plant_service(*p, s, settings);
+        if (role == transport::Role::kAgent) sim::run_agent_service(*p, s, settings);
+        if (role == transport::Role::kFarmController)
+          sim::run_farm_controller_service(*p, s, settings);
+      } catch (const std::exception& e) {
+        spdlog::error("{}: {}", p->identity().name, e.what());
+      }
+    });
+  }
+  const auto run = sim::run_recorder_service(*recorder.participant, s, settings);
+  for (auto& t : threads) t.join();
+  StepClock clock;
+  for (const auto& t : members.front().participant->step_times())
+    clock.done_ns.push_back(t.ready_ns);
+  fill_timing(r, clock);
+  r.join_s = run.join_wall_s;
+  r.recorder_stepping_s = run.stepping_wall_s;
+  r.ok = run.complete;
+  r.failure = run.failure;
+  r.hash = run.result.hash();
+  return r;
+}
+
+RunRecord run_dds(const sim::FarmScenario& s, const fs::path& file, const std::string& mode,
+                  const fs::path& work, const fs::path& service_dir, double start_timeout_s,
+                  transport::lockstep::ShutdownSignals& signals) {
+  RunRecord r;
+  r.mode = mode;
+  sim::LaunchOptions o;
+  o.settings.start_timeout =
+      std::chrono::nanoseconds(static_cast<long long>(start_timeout_s * 1e9));
+  const auto plus = mode.find('+');
+  o.vendor = mode.substr(0, plus);
+  o.log_dir = work / ("logs_" + mode + "_" + std::to_string(s.farm.turbines.size()));
+  o.service_dir = service_dir;
+  const fs::path times = o.log_dir.string() + ".times";
+  fs::remove_all(times);
+  fs::create_directories(times);
+  ::setenv("FARM_LOCKSTEP_TIMES", times.c_str(), 1);  // the services inherit it
+  std::vector<ChildMemory> memory, first;
+  long first_k = -1, last_k = -1;
+  double self_first = 0, self_last = 0;
+  const auto launched = sim::launch_and_record(
+      s, file, o,
+      [&](long k, long n) {
+        if (first_k < 0) {
+          first = children_memory();
+          self_first = self_cpu_seconds();
+          first_k = k;
+        }
+        if (k == n) {  // they wait for the Stop: still there
+          memory = children_memory();
+          self_last = self_cpu_seconds();
+          last_k = k;
+        }
+      },
+      &signals);
+  ::unsetenv("FARM_LOCKSTEP_TIMES");
+  fill_timing(r, plant_clock_from(times));
+  r.join_s = launched.run.join_wall_s;
+  r.recorder_stepping_s = launched.run.stepping_wall_s;
+  r.ok = launched.run.complete;
+  r.failure = launched.run.failure;
+  r.hash = launched.run.result.hash();
+  if (last_k > first_k && first.size() == memory.size()) {
+    const double steps = static_cast<double>(last_k - first_k);
+    double switches = 0;
+    for (std::size_t i = 0; i < memory.size(); ++i) {
+      const double ms = 1e3 * (memory[i].cpu_s - first[i].cpu_s) / steps;
+      switches += static_cast<double>(memory[i].context_switches - first[i].context_switches);
+      if (memory[i].name == "turbine_agent") r.agents_cpu_ms += ms;
+      if (memory[i].name == "farm_plant") r.plant_cpu_ms = ms;
+      if (memory[i].name == "farm_controller") r.controller_cpu_ms = ms;
+    }
+    r.recorder_cpu_ms = 1e3 * (self_last - self_first) / steps;
+    r.switches_per_step = switches / steps;
+  }
+  std::vector<long> agents;
+  for (const auto& m : memory) {
+    if (m.name == "turbine_agent") agents.push_back(m.hwm_kib);
+    if (m.name == "farm_plant") r.plant_hwm_kib = m.hwm_kib;
+    if (m.name == "farm_controller") r.controller_hwm_kib = m.hwm_kib;
+  }
+  if (!agents.empty()) {
+    std::sort(agents.begin(), agents.end());
+    r.agent_hwm_kib_max = agents.back();
+    r.agent_hwm_kib_median = agents[agents.size() / 2];
+  }
+  return r;
+}
+
+// ---- ping-pong over the Bus
+// ----------------------------------------------------------------------
+
+// The echo side (a child process): every TurbineCommand from turbine 1 goes back as turbine 2.
+// A negative step ends it; so do 60 s of silence and the parent's death.
+int pong_main(const std::string& vendor, int domain) {
+  ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+  transport::BusOptions bo;
+  bo.vendor = transport::parse_vendor(vendor);
+  bo.domain_id = domain;
+  bo.participant_name = "pong";
+  auto bus = transport::make_bus(bo);
+  bus->subscribe(transport::Topic::kTurbineCommand);
+  bus->advertise(transport::Topic::kTurbineCommand);
+  std::vector<transport::TurbineCommand> in;
+  auto last = Clock::now();
+  for (;;) {
+    if (bus->wait(std::chrono::milliseconds(200)) != transport::WaitResult::kData) {
+      if (Clock::now() - last > std::chrono::seconds(60)) return 1;
+      continue;
+    }
+    in.clear();
+    bus->take_into(in);
+    for (auto c : in) {
+      if (c.turbine_id != 1) continue;
+      if (c.step < 0) return 0;
+      last = Clock::now();
+      c.turbine_id = 2;
+      bus->publish(c);
+    }
+  }
+}
+
+struct PingResult {
+  std::string vendor;
+  bool ok = false;
+  Stats rtt;
+  long round_trips = 0;
+};
+
+PingResult ping(const std::string& vendor, long round_trips, const std::string& self_exe) {
+  PingResult out;
+  out.vendor = vendor;
+  auto lease = transport::DomainLease::acquire(transport::kRunDomainFirst,
+                                               transport::kRunDomainLast, ::getpid() + 17);
+  transport::BusOptions bo;
+  bo.vendor = transport::parse_vendor(vendor);
+  bo.domain_id = lease.id();
+  bo.participant_name = "ping";
+  auto bus = transport::make_bus(bo);
+  bus->subscribe(transport::Topic::kTurbineCommand);
+  bus->advertise(transport::Topic::kTurbineCommand);
+  const std::string domain_s = std::to_string(lease.id());
+  const pid_t child = ::fork();
+  if (child == 0) {
+    ::execl(self_exe.c_str(), self_exe.c_str(), "--pong", vendor.c_str(), "--domain",
+            domain_s.c_str(), static_cast<char*>(nullptr));
+    ::_exit(127);
+  }
+  std::vector<transport::TurbineCommand> in;
+  auto echoed = [&](std::int64_t step) {
+    in.clear();
+    bus->take_into(in);
+    for (const auto& c : in)
+      if (c.turbine_id == 2 && c.step == step) return true;
+    return false;
+  };
+  // Matching (own endpoints included), then probes until one comes back: a volatile sample sent
+  // before the other side matched is not delivered.
+  const auto deadline = Clock::now() + std::chrono::seconds(30);
+  while ((bus->matched_readers(transport::Topic::kTurbineCommand) < 2 ||
+          bus->matched_writers(transport::Topic::kTurbineCommand) < 2) &&
+         Clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  std::int64_t step = 1;
+  transport::TurbineCommand c;
+  c.turbine_id = 1;
+  bool alive = false;
+  while (!alive && Clock::now() < deadline) {
+    c.step = ++step;
+    bus->publish(c);
+    const auto until = Clock::now() + std::chrono::milliseconds(50);
+    while (!alive && Clock::now() < until) {
+      bus->wait(std::chrono::milliseconds(10));
+      alive = echoed(step);
+    }
+  }
+  std::vector<double> rtt;
+  if (alive) {
+    const long warmup = std::max<long>(200, round_trips / 10);
+    rtt.reserve(static_cast<std::size_t>(round_trips));
+    for (long i = 0; i < warmup + round_trips; ++i) {
+      c.step = ++step;
+      const auto t0 = Clock::now();
+      bus->publish(c);
+      bool back = false;
+      while (!back) {
+        if (bus->wait(std::chrono::seconds(5)) != transport::WaitResult::kData) break;
+        back = echoed(step);
+      }
+      if (!back) {
+        alive = false;
+        break;
+      }
+      if (i >= warmup) rtt.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+    }
+  }
+  c.step = -1;
+  bus->publish(c);
+  int status = 0;
+  for (int i = 0; i < 200 && ::waitpid(child, &status, WNOHANG) == 0; ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  if (::waitpid(child, &status, WNOHANG) == 0) {
+    ::kill(child, SIGKILL);
+    ::waitpid(child, &status, 0);
+  }
+  out.ok = alive;
+  out.round_trips = static_cast<long>(rtt.size());
+  out.rtt = stats_ms(rtt);
+  return out;
+}
+
+// ---- report
+// -----------------------------------------------------------------------------------------
+
+std::string num(const char* f, double v) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, f, v);
+  return buf;
+}
+
+std::vector<std::string> split(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  std::string item;
+  while (std::getline(in, item, ','))
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  // Pong mode first: a child of the ping, nothing else in it.
+  if (argc == 5 && std::string(argv[1]) == "--pong") return pong_main(argv[2], std::atoi(argv[4]));
+  transport::lockstep::ShutdownSignals signals;  // before any thread (launcher.h)
+
+  CLI::App app{
+      "cosim_scaling: lock-step co-simulation speed for 1..100 turbines, in-process and over each "
+      "DDS vendor, with a bare ping-pong round trip per vendor (bench/README.md)"};
+  std::string turbines_s = "1,3,10,30,100";
+  std::string modes_s = "inproc,lockstep,cyclone,fast";
+  double duration_s = 30;
+  long round_trips = 5000;
+  double start_timeout_s = 600;
+  std::string work_s, json_s;
+  std::string service_dir_s = FARM_SERVICE_DIR_DEFAULT;
+  if (const char* d = std::getenv("FARM_SERVICE_DIR"); d && *d) service_dir_s = d;
+  bool keep = false;
+  app.add_option("--turbines", turbines_s, "farm sizes, comma separated")->capture_default_str();
+  app.add_option("--modes", modes_s, "inproc, lockstep, cyclone, fast, mixed (comma separated)")
+      ->capture_default_str();
+  app.add_option("--duration-s", duration_s, "simulated seconds per run (0.05 s steps)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--round-trips", round_trips, "ping-pong round trips per vendor (0: none)")
+      ->capture_default_str();
+  app.add_option("--start-timeout-s", start_timeout_s,
+                 "how long the DDS runs may take to discover each other (103 processes on 2 cores "
+                 "take minutes)")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--work-dir", work_s,
+                 "where the farms, scenarios and logs go (default: a new "
+                 "folder in $TMPDIR)");
+  app.add_option("--json", json_s, "also write every figure to this JSON file");
+  app.add_option("--service-dir", service_dir_s,
+                 "where farm_plant, turbine_agent, "
+                 "farm_controller are (env FARM_SERVICE_DIR)")
+      ->capture_default_str();
+  app.add_flag("--keep", keep, "keep the work folder");
+  CLI11_PARSE(app, argc, argv);
+  spdlog::set_level(spdlog::level::warn);
+
+  fs::path work;
+  if (work_s.empty()) {
+    const char* tmp = std::getenv("TMPDIR");
+    std::string tmpl = (fs::path(tmp && *tmp ? tmp : "/tmp") / "cosim_scaling.XXXXXX").string();
+    if (!::mkdtemp(tmpl.data())) {
+      std::fprintf(stderr, "cannot make a work folder\n");
+      return 1;
+    }
+    work = tmpl;
+  } else {
+    work = work_s;
+    fs::create_directories(work);
+  }
+  const std::string self_exe = fs::read_symlink("/proc/self/exe").string();
+  const auto modes = split(modes_s);
+  std::vector<int> sizes;
+  for (const auto& t : split(turbines_s)) sizes.push_back(std::stoi(t));
+
+  std::vector<PingResult> pings;
+  if (round_trips > 0) {
+    for (const char* v : {"cyclone", "fast"}) {
+      bool used = false;
+      for (const auto& m : modes) used = used || m.substr(0, m.find('+')) == v || m == "mixed";
+      if (!used) continue;
+      std::fprintf(stderr, "ping-pong over %s ...\n", v);
+      pings.push_back(ping(v, round_trips, self_exe));
+    }
+  }
+
+  std::vector<RunRecord> runs;
+  for (int n : sizes) {
+    const fs::path file = write_scenario(work, n, duration_s);
+    const sim::FarmScenario s = sim::load_farm_scenario(file);
+    std::optional<std::uint64_t> reference_hash;
+    for (const auto& m : modes) {
+      std::fprintf(stderr, "%d turbines, %s ...\n", n, m.c_str());
+      RunRecord r;
+      try {
+        if (m == "inproc") {
+          r = run_inproc(s);
+        } else if (m == "lockstep") {
+          r = run_lockstep_threads(s);
+        } else if (m == "cyclone" || m == "fast" || m == "mixed") {
+          r = run_dds(s, file, m, work, service_dir_s, start_timeout_s, signals);
+        } else {
+          throw std::invalid_argument("unknown mode " + m);
+        }
+      } catch (const std::exception& e) {
+        r.mode = m;
+        r.failure = e.what();
+      }
+      r.turbines = n;
+      r.steps = s.steps;
+      r.dt_s = s.control_step_s;
+      if (m == "inproc" && r.ok) reference_hash = r.hash;
+      if (m != "inproc" && reference_hash && r.ok) r.same_hash = r.hash == *reference_hash;
+      if (!r.ok) std::fprintf(stderr, "  failed: %s\n", r.failure.c_str());
+      runs.push_back(r);
+      if (signals.requested().load()) break;
+    }
+    if (signals.requested().load()) break;
+  }
+
+  // ---- the table ----
+  std::printf("\nLock-step co-simulation, %.0f s simulated at 0.05 s per step; %s\n", duration_s,
+              "per-step latency: the plant's step period (all commands of step k in)");
+  std::printf(
+      "| turbines | mode | real-time factor | RTF to the recorder | step mean ms | step p50 ms |"
+      " step p99 ms | step max ms | join s | agent VmHWM MiB | plant VmHWM MiB | same hash |"
+      " CPU ms/step plant, agents, ctrl, recorder | ctx sw/step |\n");
+  std::printf("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|---:|\n");
+  for (const auto& r : runs) {
+    if (!r.ok) {
+      std::printf("| %d | %s | failed: %s |||||||||||\n", r.turbines, r.mode.c_str(),
+                  r.failure.c_str());
+      continue;
+    }
+    const double sim_s = r.dt_s * static_cast<double>(r.steps);
+    const std::string rtf = r.stepping_s > 0 ? num("%.0f", sim_s / r.stepping_s) : "-";
+    const std::string rtf_recorder =
+        r.recorder_stepping_s > 0 ? num("%.0f", sim_s / r.recorder_stepping_s) : "-";
+    const std::string cpu =
+        r.plant_cpu_ms > 0
+            ? num("%.2f", r.plant_cpu_ms) + ", " + num("%.2f", r.agents_cpu_ms) + ", " +
+                  num("%.2f", r.controller_cpu_ms) + ", " + num("%.2f", r.recorder_cpu_ms)
+            : std::string("-");
+    std::printf("| %d | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n",
+                r.turbines, r.mode.c_str(), rtf.c_str(), rtf_recorder.c_str(),
+                num("%.3f", r.step.mean_ms).c_str(), num("%.3f", r.step.median_ms).c_str(),
+                num("%.3f", r.step.p99_ms).c_str(), num("%.2f", r.step.max_ms).c_str(),
+                r.mode == "inproc" ? "-" : num("%.2f", r.join_s).c_str(),
+                r.agent_hwm_kib_max ? num("%.1f", r.agent_hwm_kib_max / 1024.0).c_str() : "-",
+                r.plant_hwm_kib ? num("%.1f", r.plant_hwm_kib / 1024.0).c_str() : "-",
+                r.same_hash ? (*r.same_hash ? "yes" : "NO") : "-", cpu.c_str(),
+                r.switches_per_step > 0 ? num("%.0f", r.switches_per_step).c_str() : "-");
+  }
+  if (!pings.empty()) {
+    std::printf("\nBare ping-pong over the Bus (two processes, one topic, the project's QoS)\n");
+    std::printf(
+        "| vendor | RTT p50 ms | RTT p99 ms | RTT mean ms | RTT max ms |"
+        " 1-turbine step p50 / RTT p50 | step mean / RTT mean |\n"
+        "|---|---:|---:|---:|---:|---:|---:|\n");
+    for (const auto& p : pings) {
+      if (!p.ok) {
+        std::printf("| %s | failed ||||||\n", p.vendor.c_str());
+        continue;
+      }
+      std::string ratio_p50 = "-", ratio_mean = "-";
+      for (const auto& r : runs) {
+        if (r.mode.substr(0, r.mode.find('+')) != p.vendor || r.turbines != 1 || !r.ok) continue;
+        ratio_p50 = num("%.2f", r.step.median_ms / p.rtt.median_ms);
+        ratio_mean = num("%.2f", r.step.mean_ms / p.rtt.mean_ms);
+      }
+      std::printf("| %s | %s | %s | %s | %s | %s | %s |\n", p.vendor.c_str(),
+                  num("%.3f", p.rtt.median_ms).c_str(), num("%.3f", p.rtt.p99_ms).c_str(),
+                  num("%.3f", p.rtt.mean_ms).c_str(), num("%.2f", p.rtt.max_ms).c_str(),
+                  ratio_p50.c_str(), ratio_mean.c_str());
+    }
+  }
+
+  if (!json_s.empty()) {
+    nlohmann::json j;
+    j["duration_s"] = duration_s;
+    for (const auto& r : runs) {
+      nlohmann::json x = {{"turbines", r.turbines},
+                          {"mode", r.mode},
+                          {"ok", r.ok},
+                          {"failure", r.failure},
+                          {"steps", r.steps},
+                          {"stepping_s", r.stepping_s},
+                          {"recorder_stepping_s", r.recorder_stepping_s},
+                          {"join_s", r.join_s},
+                          {"step_mean_ms", r.step.mean_ms},
+                          {"step_p50_ms", r.step.median_ms},
+                          {"step_p99_ms", r.step.p99_ms},
+                          {"step_max_ms", r.step.max_ms},
+                          {"agent_vmhwm_kib_max", r.agent_hwm_kib_max},
+                          {"agent_vmhwm_kib_median", r.agent_hwm_kib_median},
+                          {"plant_vmhwm_kib", r.plant_hwm_kib},
+                          {"farm_controller_vmhwm_kib", r.controller_hwm_kib},
+                          {"plant_cpu_ms_per_step", r.plant_cpu_ms},
+                          {"agents_cpu_ms_per_step", r.agents_cpu_ms},
+                          {"farm_controller_cpu_ms_per_step", r.controller_cpu_ms},
+                          {"recorder_cpu_ms_per_step", r.recorder_cpu_ms},
+                          {"context_switches_per_step", r.switches_per_step}};
+      if (r.same_hash) x["same_hash_as_inproc"] = *r.same_hash;
+      j["runs"].push_back(x);
+    }
+    for (const auto& p : pings)
+      j["ping_pong"].push_back({{"vendor", p.vendor},
+                                {"ok", p.ok},
+                                {"round_trips", p.round_trips},
+                                {"rtt_p50_ms", p.rtt.median_ms},
+                                {"rtt_p99_ms", p.rtt.p99_ms},
+                                {"rtt_mean_ms", p.rtt.mean_ms},
+                                {"rtt_max_ms", p.rtt.max_ms}});
+    std::ofstream(json_s) << j.dump(2) << "\n";
+  }
+  if (!keep) {
+    std::error_code ec;
+    fs::remove_all(work, ec);
+  } else {
+    std::printf("\nwork folder: %s\n", work.string().c_str());
+  }
+  bool all_ok = true;
+  for (const auto& r : runs) all_ok = all_ok && r.ok && (!r.same_hash || *r.same_hash);
+  return all_ok ? 0 : 1;
+}
