@@ -139,6 +139,7 @@ int run_dds_command(const fs::path& scenario_file, fs::path out_dir, bool plots,
   sim::WriteOptions w{plots, "dds"};
   w.processes = processes;
   w.run = {{"run_id", r.run_id},
+           {"mode", options.settings.real_time ? "real_time" : "lock_step"},
            {"domain_id", r.domain_id},
            {"wall_time_s", wall_s},
            {"join_wall_s", r.run.join_wall_s},
@@ -158,6 +159,13 @@ int run_dds_command(const fs::path& scenario_file, fs::path out_dir, bool plots,
   }
   if (!quiet) {
     print_farm_summary(scenario, r.run.result.summary, wall_s);
+    if (const auto rt = r.run.result.summary.find("real_time"); rt != r.run.result.summary.end()) {
+      std::printf(
+          "real time: %llu late inputs, %u safe-mode entries, %u hand-backs, %zu gap samples\n",
+          static_cast<unsigned long long>((*rt)["late_inputs_total"].get<std::uint64_t>()),
+          (*rt)["safe_mode_entries"].get<unsigned>(), (*rt)["retakes"].get<unsigned>(),
+          (*rt)["gap_samples"].get<std::size_t>());
+    }
     std::printf(
         "  over DDS (%s): %zu processes, start-up %.2f s, lock-step %.2f s (%.0fx real "
         "time)\n",
@@ -206,6 +214,10 @@ int steady_command(const fs::path& farm_file, const std::string& speeds, const s
 
 int run_command(const fs::path& scenario_file, fs::path out_dir, bool plots, bool quiet,
                 const std::string& transport, const sim::LaunchOptions& launch) {
+  if (launch.settings.real_time && transport == "inproc")
+    throw core::ConfigError("command line", "--real-time",
+                            "--transport dds: real time paces processes that can be lost; an "
+                            "in-process run has none");
   if (sim::is_farm_scenario(scenario_file)) {
     if (transport == "inproc") return run_farm_command(scenario_file, out_dir, plots, quiet);
     return run_dds_command(scenario_file, out_dir, plots, quiet, launch);
@@ -442,8 +454,12 @@ int main(int argc, char** argv) {
                   "how long to wait for every participant at the start (default 120)")
       ->check(CLI::PositiveNumber);
   run->add_option("--step-timeout-s", step_timeout_s,
-                  "how long a step may wait for a participant before the run fails (default 30)")
+                  "how long a step may wait for a participant before the run fails (default 30; "
+                  "real time: how long without a sign of the plant)")
       ->check(CLI::PositiveNumber);
+  run->add_flag("--real-time", launch.settings.real_time,
+                "real-time mode (DDS only): steps paced to the wall clock, late inputs held and "
+                "counted, lost agents and farm controller survived (scenario `real_time:` block)");
 
   fs::path rosco_file, perf_out;
   std::string source_note;

@@ -58,6 +58,7 @@ struct TurbineMeasurement {
   double generator_torque_n_m = 0;
   double pitch_rad = 0;
   double electrical_power_w = 0;
+  bool local_control = false;  // real time: under the turbine's local safe-mode controller
   bool operator==(const TurbineMeasurement&) const = default;
 };
 
@@ -171,6 +172,8 @@ struct Start {
   std::uint16_t n_turbines = 0;
   std::int64_t dt_ns = 0;
   std::int64_t reference_period_steps = 1;
+  bool real_time = false;          // paced to the wall clock (else lock-step)
+  std::int64_t start_wall_ns = 0;  // real time: step 0 begins, ns since the Unix epoch
   bool operator==(const Start&) const = default;
 };
 
@@ -197,6 +200,9 @@ struct ParticipantReport {
   std::uint32_t controller_rejections = 0;
   std::uint64_t solver_rhs_evaluations = 0;
   std::uint64_t solver_internal_steps = 0;
+  std::uint32_t late_inputs = 0;        // real time: inputs missing at their deadline
+  std::uint32_t safe_mode_entries = 0;  // plant, real time: falls back to local control
+  std::uint32_t retakes = 0;            // plant, real time: hand-backs to an agent
   bool operator==(const ParticipantReport&) const = default;
 };
 
@@ -320,6 +326,10 @@ struct BusOptions {
   std::vector<std::string> peers;
   std::string participant_name = "farm";  // shown by DDS tools; <= kMaxStringBytes
   int participants_per_host = kDefaultParticipantsPerHost;
+  // Real-time mode's QoS (detail/qos.h): per-step writers KEEP_LAST, so a lost reader never
+  // blocks them; FarmReference transient-local for agents that join mid-run. Every participant
+  // of a run uses the same mode (Start.real_time), else the durabilities do not match.
+  bool real_time = false;
 };
 
 // ---- the bus --------------------------------------------------------------------------------

@@ -159,6 +159,7 @@ void to_wire(const TurbineMeasurement& s, farm_TurbineMeasurement& w) {
   w.generator_torque_n_m = s.generator_torque_n_m;
   w.pitch_rad = s.pitch_rad;
   w.electrical_power_w = s.electrical_power_w;
+  w.local_control = s.local_control;
 }
 void from_wire(const farm_TurbineMeasurement& w, TurbineMeasurement& s) {
   s.turbine_id = w.turbine_id;
@@ -168,6 +169,7 @@ void from_wire(const farm_TurbineMeasurement& w, TurbineMeasurement& s) {
   s.generator_torque_n_m = w.generator_torque_n_m;
   s.pitch_rad = w.pitch_rad;
   s.electrical_power_w = w.electrical_power_w;
+  s.local_control = w.local_control;
 }
 
 void to_wire(const TurbineCommand& s, farm_TurbineCommand& w) {
@@ -312,6 +314,8 @@ void to_wire(const Start& s, farm_Start& w) {
   w.n_turbines = s.n_turbines;
   w.dt_ns = s.dt_ns;
   w.reference_period_steps = s.reference_period_steps;
+  w.real_time = s.real_time;
+  w.start_wall_ns = s.start_wall_ns;
 }
 void from_wire(const farm_Start& w, Start& s) {
   s.run_id = from_c_string(w.run_id);
@@ -320,6 +324,8 @@ void from_wire(const farm_Start& w, Start& s) {
   s.n_turbines = w.n_turbines;
   s.dt_ns = w.dt_ns;
   s.reference_period_steps = w.reference_period_steps;
+  s.real_time = w.real_time;
+  s.start_wall_ns = w.start_wall_ns;
 }
 
 void to_wire(const Stop& s, farm_Stop& w) {
@@ -349,6 +355,9 @@ void to_wire(const ParticipantReport& s, farm_ParticipantReport& w) {
   w.controller_rejections = s.controller_rejections;
   w.solver_rhs_evaluations = s.solver_rhs_evaluations;
   w.solver_internal_steps = s.solver_internal_steps;
+  w.late_inputs = s.late_inputs;
+  w.safe_mode_entries = s.safe_mode_entries;
+  w.retakes = s.retakes;
 }
 void from_wire(const farm_ParticipantReport& w, ParticipantReport& s) {
   s.role = static_cast<Role>(w.role);
@@ -364,6 +373,9 @@ void from_wire(const farm_ParticipantReport& w, ParticipantReport& s) {
   s.controller_rejections = w.controller_rejections;
   s.solver_rhs_evaluations = w.solver_rhs_evaluations;
   s.solver_internal_steps = w.solver_internal_steps;
+  s.late_inputs = w.late_inputs;
+  s.safe_mode_entries = w.safe_mode_entries;
+  s.retakes = w.retakes;
 }
 
 // ---- QoS --------------------------------------------------------------------------------------
@@ -373,8 +385,8 @@ struct QosDeleter {
 };
 using QosPtr = std::unique_ptr<dds_qos_t, QosDeleter>;
 
-QosPtr endpoint_qos(Topic topic, bool writer) {
-  const TopicQos q = topic_qos(topic);
+QosPtr endpoint_qos(Topic topic, bool writer, bool real_time) {
+  const TopicQos q = topic_qos(topic, real_time);
   QosPtr qos(dds_create_qos());
   dds_qset_reliability(qos.get(), DDS_RELIABILITY_RELIABLE,
                        DDS_SECS(static_cast<std::int64_t>(kMaxBlocking.count())));
@@ -462,7 +474,7 @@ class CycloneBus final : public QueuedBus {
     dds_listener_t* listener = dds_create_listener(this);
     dds_lset_data_available(listener, e.on_data_available);
     const dds_entity_t reader =
-        dds_create_reader(participant_, e.topic, endpoint_qos(topic, false).get(), listener);
+        dds_create_reader(participant_, e.topic, endpoint_qos(topic, false, options().real_time).get(), listener);
     dds_delete_listener(listener);  // the reader keeps a copy
     if (reader < 0) {
       throw std::runtime_error("Cyclone DDS: cannot create the reader of " +
@@ -473,7 +485,7 @@ class CycloneBus final : public QueuedBus {
   void create_writer(Topic topic) override {
     auto& e = endpoints_[topic_index(topic)];
     const dds_entity_t writer =
-        dds_create_writer(participant_, e.topic, endpoint_qos(topic, true).get(), nullptr);
+        dds_create_writer(participant_, e.topic, endpoint_qos(topic, true, options().real_time).get(), nullptr);
     if (writer < 0) {
       throw std::runtime_error("Cyclone DDS: cannot create the writer of " +
                                std::string(topic_name(topic)) + " (" + rc_text(writer) + ")");

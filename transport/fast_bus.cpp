@@ -108,6 +108,7 @@ void to_wire(const TurbineMeasurement& s, ::farm::TurbineMeasurement& w) {
   w.generator_torque_n_m(s.generator_torque_n_m);
   w.pitch_rad(s.pitch_rad);
   w.electrical_power_w(s.electrical_power_w);
+  w.local_control(s.local_control);
 }
 void from_wire(const ::farm::TurbineMeasurement& w, TurbineMeasurement& s) {
   s.turbine_id = w.turbine_id();
@@ -117,6 +118,7 @@ void from_wire(const ::farm::TurbineMeasurement& w, TurbineMeasurement& s) {
   s.generator_torque_n_m = w.generator_torque_n_m();
   s.pitch_rad = w.pitch_rad();
   s.electrical_power_w = w.electrical_power_w();
+  s.local_control = w.local_control();
 }
 
 void to_wire(const TurbineCommand& s, ::farm::TurbineCommand& w) {
@@ -261,6 +263,8 @@ void to_wire(const Start& s, ::farm::Start& w) {
   w.n_turbines(s.n_turbines);
   w.dt_ns(s.dt_ns);
   w.reference_period_steps(s.reference_period_steps);
+  w.real_time(s.real_time);
+  w.start_wall_ns(s.start_wall_ns);
 }
 void from_wire(const ::farm::Start& w, Start& s) {
   s.run_id = w.run_id().to_string();
@@ -269,6 +273,8 @@ void from_wire(const ::farm::Start& w, Start& s) {
   s.n_turbines = w.n_turbines();
   s.dt_ns = w.dt_ns();
   s.reference_period_steps = w.reference_period_steps();
+  s.real_time = w.real_time();
+  s.start_wall_ns = w.start_wall_ns();
 }
 
 void to_wire(const Stop& s, ::farm::Stop& w) {
@@ -298,6 +304,9 @@ void to_wire(const ParticipantReport& s, ::farm::ParticipantReport& w) {
   w.controller_rejections(s.controller_rejections);
   w.solver_rhs_evaluations(s.solver_rhs_evaluations);
   w.solver_internal_steps(s.solver_internal_steps);
+  w.late_inputs(s.late_inputs);
+  w.safe_mode_entries(s.safe_mode_entries);
+  w.retakes(s.retakes);
 }
 void from_wire(const ::farm::ParticipantReport& w, ParticipantReport& s) {
   s.role = static_cast<Role>(w.role());
@@ -313,6 +322,9 @@ void from_wire(const ::farm::ParticipantReport& w, ParticipantReport& s) {
   s.controller_rejections = w.controller_rejections();
   s.solver_rhs_evaluations = w.solver_rhs_evaluations();
   s.solver_internal_steps = w.solver_internal_steps();
+  s.late_inputs = w.late_inputs();
+  s.safe_mode_entries = w.safe_mode_entries();
+  s.retakes = w.retakes();
 }
 
 // ---- QoS and participant ----------------------------------------------------------------------
@@ -323,8 +335,8 @@ void set_limits(dds::ResourceLimitsQosPolicy& r, const TopicQos& q) {
   r.max_samples_per_instance = q.max_samples_per_instance;
 }
 
-dds::DataWriterQos writer_qos(Topic topic) {
-  const TopicQos q = topic_qos(topic);
+dds::DataWriterQos writer_qos(Topic topic, bool real_time) {
+  const TopicQos q = topic_qos(topic, real_time);
   dds::DataWriterQos w = dds::DATAWRITER_QOS_DEFAULT;
   w.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
   w.reliability().max_blocking_time =
@@ -344,8 +356,8 @@ dds::DataWriterQos writer_qos(Topic topic) {
   return w;
 }
 
-dds::DataReaderQos reader_qos(Topic topic) {
-  const TopicQos q = topic_qos(topic);
+dds::DataReaderQos reader_qos(Topic topic, bool real_time) {
+  const TopicQos q = topic_qos(topic, real_time);
   dds::DataReaderQos r = dds::DATAREADER_QOS_DEFAULT;
   r.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
   r.durability().kind =
@@ -443,7 +455,7 @@ class FastBus final : public QueuedBus {
  protected:
   void create_reader(Topic topic) override {
     auto& e = endpoints_[topic_index(topic)];
-    e.reader = subscriber_->create_datareader(e.topic, reader_qos(topic), e.listener.get(),
+    e.reader = subscriber_->create_datareader(e.topic, reader_qos(topic, options().real_time), e.listener.get(),
                                               dds::StatusMask::data_available());
     if (e.reader == nullptr) {
       throw std::runtime_error("Fast DDS: cannot create the reader of " +
@@ -452,7 +464,7 @@ class FastBus final : public QueuedBus {
   }
   void create_writer(Topic topic) override {
     auto& e = endpoints_[topic_index(topic)];
-    e.writer = publisher_->create_datawriter(e.topic, writer_qos(topic));
+    e.writer = publisher_->create_datawriter(e.topic, writer_qos(topic, options().real_time));
     if (e.writer == nullptr) {
       throw std::runtime_error("Fast DDS: cannot create the writer of " +
                                std::string(topic_name(topic)));

@@ -251,6 +251,7 @@ PowerDispatcher::Parameters make_dispatcher_parameters(const DispatchOptions& o,
   p.saturation_tolerance_w = o.saturation_tolerance_w;
   p.limited_turbines_take_over = o.limited_turbines_take_over;
   p.hold_at_limit = o.hold_at_limit;
+  p.lost_power_fraction = o.lost_power_fraction;
   return p;
 }
 

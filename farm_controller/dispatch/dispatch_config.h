@@ -56,6 +56,9 @@ struct DispatchOptions {
   double saturation_tolerance_w = 10.0e3;
   bool limited_turbines_take_over = false;
   bool hold_at_limit = true;
+  // What a lost turbine still gives, as a fraction of rated (PowerDispatcher::Parameters): not a
+  // key of the block; real-time runs set it to the scenario's real_time.safe_power_fraction.
+  double lost_power_fraction = 0.0;
 };
 
 struct DispatchConfig {

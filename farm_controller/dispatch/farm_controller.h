@@ -44,6 +44,10 @@ class FarmController {
   Outputs step(const Inputs& in);
 
   std::vector<DispatchEvent> take_events() { return dispatcher_.take_events(); }
+  // PowerDispatcher::set_references_in_force.
+  void set_references_in_force(const std::vector<double>& reference_w) {
+    dispatcher_.set_references_in_force(reference_w);
+  }
   const FarmDemand& demand() const { return demand_; }
   const HealthSchedule& health() const { return health_; }
   const PowerDispatcher& dispatcher() const { return dispatcher_; }

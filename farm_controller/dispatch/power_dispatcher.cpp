@@ -43,6 +43,9 @@ PowerDispatcher::PowerDispatcher(Parameters p) : p_(std::move(p)) {
   if (!std::isfinite(p_.saturation_tolerance_w) || p_.saturation_tolerance_w < 0) {
     throw std::invalid_argument(who + "saturation_tolerance_w must be finite and >= 0");
   }
+  if (!(p_.lost_power_fraction >= 0 && p_.lost_power_fraction <= 1)) {
+    throw std::invalid_argument(who + "lost_power_fraction must be in [0, 1]");
+  }
   const std::size_t n = p_.rated_power_w.size();
   state_.turbines.resize(n);
   for (Classes* c : {&now_, &old_}) {
@@ -72,6 +75,17 @@ std::vector<DispatchEvent> PowerDispatcher::take_events() {
   return out;
 }
 
+void PowerDispatcher::set_references_in_force(const std::vector<double>& reference_w) {
+  if (reference_w.size() != size() || state_.started) {
+    throw std::invalid_argument(
+        "PowerDispatcher::set_references_in_force: one reference per turbine, before the first "
+        "step");
+  }
+  for (std::size_t i = 0; i < size(); ++i)
+    state_.turbines[i].reference_w = clip(reference_w[i], 0.0, p_.rated_power_w[i]);
+  state_.references_known = true;
+}
+
 bool PowerDispatcher::gives_headroom(Class c, bool limited, bool held) const {
   return c == Class::kNormal && !held && (p_.limited_turbines_take_over || !limited);
 }
@@ -81,7 +95,9 @@ double PowerDispatcher::capability_of(std::size_t i, Class c) const {
   const TurbineStatus& s = state_.turbines[i].last_valid;
   switch (c) {
     case Class::kLost:
-      return 0.0;
+      return state_.turbines[i].ever_valid
+                 ? std::min(clip(s.power_w, 0.0, rated), p_.lost_power_fraction * rated)
+                 : 0.0;
     case Class::kThrust:
       return clip(s.power_w, 0.0, rated);
     case Class::kNormal:
@@ -117,7 +133,7 @@ PowerDispatcher::Allocation PowerDispatcher::allocate(double command_w, const Cl
     share[i] = command_w * (share[i] / weight_sum);
     capability[i] = capability_of(i, c.cls[i]);
     if (c.cls[i] == Class::kLost) {
-      a.deficit_w += share[i];
+      a.deficit_w += share[i] - capability[i];  // signed; capability 0 unless f_lost > 0
     } else if (c.held[i]) {
       const double h = state_.turbines[i].held_reference_w;
       target[i] =
@@ -155,8 +171,8 @@ PowerDispatcher::Allocation PowerDispatcher::allocate(double command_w, const Cl
     }
     redistributed[i] = x;
     if (c.cls[i] == Class::kLost) {
-      target[i] = p_.redistribution ? 0.0 : share[i];
-      allocated[i] = 0.0;
+      target[i] = p_.redistribution ? capability[i] : share[i];
+      allocated[i] = capability[i];
     } else if (c.held[i]) {
       if (held_scale < 1) target[i] = allocated[i] = allocated[i] * held_scale;
     } else if (giver && a.redistributed_w < 0) {
@@ -268,7 +284,7 @@ PowerDispatcher::Outputs PowerDispatcher::step(const Inputs& in, double dt_s) {
         held = true;
       } else if (now_.cls[i] == Class::kThrust) {
         held = true;
-        const bool fresh = first || t.cls == Class::kLost;
+        const bool fresh = first ? !state_.references_known : t.cls == Class::kLost;
         t.held_reference_w =
             clip(fresh ? t.last_valid.power_w : t.reference_w, 0.0, p_.rated_power_w[i]);
       }
@@ -299,9 +315,9 @@ PowerDispatcher::Outputs PowerDispatcher::step(const Inputs& in, double dt_s) {
   // Measured farm power and capability.
   double sum_power_w = 0, capability_w = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    if (now_.cls[i] == Class::kLost) continue;
-    sum_power_w += state_.turbines[i].last_valid.power_w;
     capability_w += capability_of(i, now_.cls[i]);
+    sum_power_w += now_.cls[i] == Class::kLost ? capability_of(i, Class::kLost)
+                                               : state_.turbines[i].last_valid.power_w;
   }
   double farm_power_w = sum_power_w;
   if (in.metered_farm_power_w.has_value()) {
@@ -318,7 +334,11 @@ PowerDispatcher::Outputs PowerDispatcher::step(const Inputs& in, double dt_s) {
   double model_sum_w = 0;
   for (std::size_t i = 0; i < n; ++i) {
     TurbineState& t = state_.turbines[i];
-    if (now_.cls[i] == Class::kLost) continue;
+    if (now_.cls[i] == Class::kLost) {
+      t.model_w = capability_of(i, Class::kLost);  // l_i: the same on both sides of e_I
+      model_sum_w += t.model_w;
+      continue;
+    }
     if (first || returning(i) || now_.cls[i] == Class::kThrust) {
       t.model_w = t.last_valid.power_w;
     } else {

@@ -20,16 +20,22 @@
 //                   first step it reports thrust tracking until its limit is lifted or it is lost
 //                   (the load-constrained turbines, below)
 //  Capability (what i can deliver now)
-//    c_i = 0 (lost);  clip(P_i, 0, P_rated,i) (thrust: its limit allows what it gives now);
+//    c_i = l_i (lost);  clip(P_i, 0, P_rated,i) (thrust: its limit allows what it gives now);
 //          min(max(P_av,i, 0), P_rated,i) (normal)
+//    l_i = min(clip(P_i, 0, P_rated,i), f_lost P_rated,i), P_i of its last valid status: what a
+//          lost turbine still gives. f_lost = 0 (default): nothing. Real-time runs set it to the
+//          turbines' safe derating (a turbine whose farm link drops holds min(its last demand,
+//          f_safe P_rated) under its local controller), so the others do not make up for power
+//          it still delivers, and the reference it finds when its agent comes back is that power.
 //  Command and split
 //    C = D + u,  D the demand, u the integral correction (below; u = 0 without redistribution)
 //    s_i = C w_i / sum_j w_j,  w_i = P_av,i of its last valid status (split: proportional) or 1
 //          (split: equal), over every turbine of the farm; all w = 0 falls back to equal
 //  Load-constrained turbines: asked for what they give at their limit (hold_at_limit)
 //    A turbine that reaches its thrust limit keeps the reference that took it there:
-//      q_i = ref_i[k-1]  at the step held_i becomes true (clip(P_i, 0, P_rated,i) at the first
-//                        step or when it returns from lost: no earlier reference applies)
+//      q_i = ref_i[k-1]  at the step held_i becomes true (clip(P_i, 0, P_rated,i) when it
+//                        returns from lost, or at the first step unless the references in force
+//                        were given: set_references_in_force)
 //      t_i = q_i                (thrust tracking: the reference is held constant)
 //      t_i = max(q_i, s_i)      (limit in force, loop open: e.g. a gust raised what the limit
 //                               allows; it is asked for its share if that is more, and q_i
@@ -48,7 +54,8 @@
 //    jump at entry). On farm_row5_damaged_upstream T1's true thrust from 700 s averages 450.0 kN
 //    held, 423 kN (396 kN at the end) sent its share.
 //  Redistribution (water-filling in one pass)
-//    d_i = s_i (lost),  s_i - g_i (held: signed; < 0 when its limit allows more than its share),
+//    d_i = s_i - l_i (lost: signed),  s_i - g_i (held: signed; < 0 when its limit allows more
+//          than its share),
 //          max(0, s_i - c_i) (otherwise)                               deficit
 //    givers = normal turbines that are not limited (or all normal, not held ones with
 //          limited_turbines_take_over); for them
@@ -63,9 +70,9 @@
 //                                                in proportion to what they give)
 //             and if R < -F (E = -R - F > 0: even with the healthy ones at 0 the constrained ones
 //             give more than C) the held ones are scaled down: g_i = t_i = g_i (1 - E / sum g_held)
-//    target t_i = 0 (lost),  as above (held),  min(s_i, c_i) + x_i (givers, R < 0),
+//    target t_i = l_i (lost),  as above (held),  min(s_i, c_i) + x_i (givers, R < 0),
 //                 s_i + x_i (otherwise)
-//    expected delivery g_i = 0 (lost), min(t_i, c_i);  sum g_i = C whenever R <= H (the sum
+//    expected delivery g_i = l_i (lost), min(t_i, c_i);  sum g_i = C whenever R <= H (the sum
 //    rule), = C - (R - X) when R > H.
 //  Without redistribution (the study's baseline) x_i = 0, nobody is held and t_i = s_i for every
 //  turbine, lost ones included: each keeps its share, and u = 0.
@@ -83,7 +90,8 @@
 //    one produces P_av,i, a thrust-limited one without hold_at_limit runs its own thrust loop
 //    below it. Neither chatters between classes.
 //  Integral action on the farm error (2-DOF: reference model, then integral)
-//    P     = metered farm power if given, else sum over active i of P_i
+//    P     = metered farm power if given, else sum over active i of P_i, plus sum over lost i of
+//            l_i (modelled as delivered: m_i = l_i, so a lost turbine moves neither side of e_I)
 //    m_i   = m_i + alpha (min(ref_i[k-1], c_i) - m_i),  alpha = 1 - exp(-dt / tau_m)
 //            (first-order model of turbine i's power response; m_i = P_i when thrust-limited or
 //            returning, and at the first step)
@@ -159,6 +167,7 @@ class PowerDispatcher {
     bool limited_turbines_take_over = false;      // headroom of thrust-limited turbines counts
     bool hold_at_limit = true;  // a load-constrained turbine keeps the reference that took it
                                 // to its limit (q_i above); false: it keeps its share
+    double lost_power_fraction = 0.0;  // f_lost in [0, 1]: a lost turbine gives l_i (above)
   };
 
   enum class Class { kLost = 0, kNormal = 1, kThrust = 2 };
@@ -179,6 +188,7 @@ class PowerDispatcher {
   };
   struct State {
     bool started = false;
+    bool references_known = false;  // set_references_in_force before the first step
     double integral_w = 0;        // u
     double integral_model_w = 0;  // u_hat
     double demand_w = 0;          // last valid demand
@@ -231,6 +241,12 @@ class PowerDispatcher {
 
   explicit PowerDispatcher(Parameters p);
   Outputs step(const Inputs& in, double dt_s);
+
+  // The references the turbines run on before the first step (ref_i[-1]; e.g. the co-simulation's
+  // start references): a turbine held at its limit at the first step then keeps that one (q_i)
+  // instead of its power, so a farm that starts at its limits starts at rest. Before the first
+  // step only; sizes must match (std::invalid_argument).
+  void set_references_in_force(const std::vector<double>& reference_w);
 
   // Sum over the turbines that would be active at control step k of min(max(P_av,i, 0), P_rated,i)
   // (a rejected status falls back on the stored one), and whether all N are active. For demands

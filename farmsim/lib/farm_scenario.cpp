@@ -143,6 +143,19 @@ FarmScenario load_farm_scenario(const std::filesystem::path& file) {
     for (const auto& t : s.farm.turbines) ids.push_back(t.id);
     s.farm_controller = farmctl::parse_dispatch_config(top.map("farm_controller"), ids);
   }
+  if (const auto rt = top.optional_map("real_time")) {
+    auto& r = s.real_time;
+    r.agent_hold_time_s = rt->number_or("agent_hold_time_s", r.agent_hold_time_s, {0.0, 600.0});
+    if (r.agent_hold_time_s < s.control_step_s) {
+      top.fail("real_time.agent_hold_time_s",
+               "expected at least one control step (" + std::to_string(s.control_step_s) + " s)");
+    }
+    r.safe_power_fraction =
+        rt->number_or("safe_power_fraction", r.safe_power_fraction, {0.0, 1.0});
+    r.start_lead_s = rt->number_or("start_lead_s", r.start_lead_s, {0.1, 600.0});
+    r.recorder_grace_s = rt->number_or("recorder_grace_s", r.recorder_grace_s, {0.0, 600.0});
+    rt->finish();
+  }
   for (auto& r : s.references) {
     r.thrust_limit_from_step =
         std::lround(std::ceil(r.thrust_limit_from_s / s.control_step_s - 1e-9));

@@ -18,6 +18,11 @@
 //     turbines:
 //       - {id: 1, power_w: <signal>, thrust_limit_n: <signal>, thrust_limit_from_s: 600}
 //   farm_controller: {...}               # optional; farm_controller/dispatch/dispatch_config.h
+//   real_time:                           # optional; the fault model of `farmsim run --real-time`
+//     agent_hold_time_s: 1.0             # plant: commands missing this long -> local safe mode
+//     safe_power_fraction: 0.5           # safe mode P_ref = min(last P_dem, fraction * rated)
+//     start_lead_s: 2.0                  # step 0 begins this long after the Start
+//     recorder_grace_s: 1.0              # the recorder closes a step this long after its end
 // A thrust limit with `thrust_limit_from_s: T` is no limit before T.
 #include <cstdint>
 #include <filesystem>
@@ -38,6 +43,18 @@ struct TurbineReferenceSignals {
   core::SignalPtr thrust_limit_n;  // null: no limit
   double thrust_limit_from_s = 0;
   long thrust_limit_from_step = 0;  // the same as a control step index, for exact comparisons
+};
+
+// Real-time mode's fault model (issue 7). Lock-step runs ignore it.
+struct RealTimeSettings {
+  // The plant holds a turbine's last command while its agent is late; after this long without
+  // one the turbine falls back to its own local controller (a turbine whose farm link drops).
+  double agent_hold_time_s = 1.0;
+  // The local controller's safe derating: P_ref = min(last P_dem, safe_power_fraction P_rated),
+  // with the thrust limit last in force. The farm controller expects that much of a lost turbine.
+  double safe_power_fraction = 0.5;
+  double start_lead_s = 2.0;      // the Start announces step 0 this long ahead (discovery margin)
+  double recorder_grace_s = 1.0;  // after a step's end; what has not come by then is a gap
 };
 
 struct FarmScenario {
@@ -62,6 +79,7 @@ struct FarmScenario {
   // The farm controller (`farm_controller:` block): when given, it sets every turbine's power
   // reference and thrust limit every M control steps, in place of `references`.
   std::optional<farmctl::DispatchConfig> farm_controller;
+  RealTimeSettings real_time;
 };
 
 FarmScenario load_farm_scenario(const std::filesystem::path& file);

@@ -42,12 +42,25 @@ struct TopicQos {
   std::int32_t max_samples_per_instance = kMaxSamplesPerInstance;  // KEEP_ALL bound
 };
 
-inline TopicQos topic_qos(Topic topic) {
+// Real-time mode (BusOptions::real_time) trades completeness for liveness: a lost reader (an
+// agent killed or cut off) stays matched until its participant's lease expires (10 s Cyclone,
+// 20 s Fast DDS by default), and a keep-all writer would fill its history for it and block the
+// plant. So per-step data is KEEP_LAST kRealTimeDepth: a writer never blocks, and a reader that
+// lags by more than that many samples of one turbine loses the oldest (counted as late; the
+// recorder lists the gap). FarmReference is also TRANSIENT_LOCAL, so an agent started again mid-run
+// gets its turbine's references in force at once (issue 7: late joiners get them).
+inline constexpr std::int32_t kRealTimeDepth = 8;
+
+inline TopicQos topic_qos(Topic topic, bool real_time) {
   TopicQos q;
   if (is_run_control(topic)) {
     q.transient_local = true;
     q.writer_keep_all = false;
     q.writer_depth = 1;
+  } else if (real_time) {
+    q.writer_keep_all = false;
+    q.writer_depth = kRealTimeDepth;
+    q.transient_local = topic == Topic::kFarmReference;
   }
   return q;
 }

@@ -142,6 +142,21 @@ void Participant::wait_until(const std::function<void()>& drain, const std::func
   }
 }
 
+bool Participant::wait_until_deadline(const std::function<void()>& drain,
+                                      const std::function<bool()>& ready,
+                                      std::chrono::steady_clock::time_point deadline,
+                                      std::int64_t step) {
+  for (;;) {
+    drain();
+    if (ready()) return true;
+    check_stop_and_interrupt(step);
+    if (watchdog_) watchdog_();
+    const auto now = Clock::now();
+    if (now >= deadline) return false;
+    bus_.wait(std::min<std::chrono::nanoseconds>(deadline - now, kWatchdogPeriod));
+  }
+}
+
 bool Participant::finish(ParticipantReport report, std::int64_t last_step,
                          std::chrono::nanoseconds timeout) {
   report.role = id_.role;

@@ -83,6 +83,12 @@ class Participant {
                   std::chrono::nanoseconds timeout, std::int64_t step,
                   const std::function<std::string()>& describe_missing);
 
+  // Real time: waits until ready() or until `deadline`, whichever first (true: ready), calling
+  // drain() as wait_until does. Throws RunAborted on a Stop of this run or on interrupt; a
+  // deadline is not a failure here (the caller holds the last inputs and counts them late).
+  bool wait_until_deadline(const std::function<void()>& drain, const std::function<bool()>& ready,
+                           std::chrono::steady_clock::time_point deadline, std::int64_t step);
+
   // The end of a completed run: publishes the report and LEAVING, then waits (up to `timeout`)
   // for the conductor's Stop. Returns false if none came.
   bool finish(ParticipantReport report, std::int64_t last_step, std::chrono::nanoseconds timeout);

@@ -84,7 +84,13 @@ class StepInbox {
     if (auto bad = validator_ ? validator_(s) : std::nullopt)
       return reject(s, bad->first, bad->second);
     const std::int64_t step = step_of(s);
-    if (step < next_step_) return reject(s, Rejection::kPastStep, "step already completed");
+    if (step < next_step_) {
+      if (late_) {  // real time: it missed its deadline, which is not a fault of the sample
+        ++*late_;
+        return;
+      }
+      return reject(s, Rejection::kPastStep, "step already completed");
+    }
     auto& row = pending_[step];
     if (row.empty()) row.resize(expected_.size());
     if (row[*slot]) return reject(s, Rejection::kDuplicate, "a second sample for this step");
@@ -119,6 +125,18 @@ class StepInbox {
     skip_to(step + 1);
     return out;
   }
+  // Real time: hands out what arrived for `step` by its deadline (farm order, nullopt where a
+  // turbine's sample is missing); like take, earlier steps are dropped and later arrivals for it
+  // are late.
+  std::vector<std::optional<T>> take_available(std::int64_t step) {
+    std::vector<std::optional<T>> out(expected_.size());
+    if (auto it = pending_.find(step); it != pending_.end()) out = std::move(it->second);
+    skip_to(step + 1);
+    return out;
+  }
+  // Real time: a sample for a step already handed out increments *counter (late) instead of
+  // being rejected as from the past (nullptr: rejected, the lock-step rule).
+  void count_past_as_late(std::uint32_t* counter) { late_ = counter; }
   // Drops every step before `step` (a participant that does not need them).
   void skip_to(std::int64_t step) {
     pending_.erase(pending_.begin(), pending_.lower_bound(step));
@@ -144,6 +162,7 @@ class StepInbox {
   Validator<T> validator_;
   RejectionCounts& counts_;
   std::int64_t next_step_ = 0;
+  std::uint32_t* late_ = nullptr;
   std::map<std::int64_t, std::vector<std::optional<T>>> pending_;
 };
 

@@ -80,7 +80,8 @@ inline TurbineMeasurement measurement(int seed, bool special_values = false) {
                             v(2),
                             v(3),
                             v(4),
-                            v(5)};
+                            v(5),
+                            seed % 2 == 1};
 }
 inline TurbineCommand command(int seed, bool special_values = false) {
   auto v = [&](int f) { return special_values ? special(seed + f) : value(seed, f); };
@@ -151,7 +152,9 @@ inline Start start(int seed) {
                987654321LL + seed,
                static_cast<std::uint16_t>(65535 - seed % 7),
                50000000LL + seed,
-               (std::int64_t{1} << 35) + 3 * seed};
+               (std::int64_t{1} << 35) + 3 * seed,
+               seed % 2 == 0,
+               1797000000000000000LL + 7 * seed};
 }
 inline Stop stop(int seed) {
   return Stop{text(seed + 2, 1), 13LL * seed,
@@ -178,6 +181,9 @@ inline ParticipantReport report(int seed) {
   p.controller_rejections = u32(7);
   p.solver_rhs_evaluations = 0x8000000000000001ULL + static_cast<std::uint64_t>(seed);
   p.solver_internal_steps = 0xffffffff00000000ULL + static_cast<std::uint64_t>(seed);
+  p.late_inputs = u32(8);
+  p.safe_mode_entries = u32(9);
+  p.retakes = u32(10);
   return p;
 }
 
@@ -205,6 +211,7 @@ inline void expect_same(const TurbineMeasurement& a, const TurbineMeasurement& b
   FARM_EXPECT_SAME_DOUBLE(a, b, generator_torque_n_m)
   FARM_EXPECT_SAME_DOUBLE(a, b, pitch_rad)
   FARM_EXPECT_SAME_DOUBLE(a, b, electrical_power_w)
+  FARM_EXPECT_SAME(a, b, local_control)
 }
 inline void expect_same(const TurbineCommand& a, const TurbineCommand& b) {
   FARM_EXPECT_SAME(a, b, turbine_id)
@@ -277,6 +284,8 @@ inline void expect_same(const Start& a, const Start& b) {
   FARM_EXPECT_SAME(a, b, n_turbines)
   FARM_EXPECT_SAME(a, b, dt_ns)
   FARM_EXPECT_SAME(a, b, reference_period_steps)
+  FARM_EXPECT_SAME(a, b, real_time)
+  FARM_EXPECT_SAME(a, b, start_wall_ns)
 }
 inline void expect_same(const Stop& a, const Stop& b) {
   FARM_EXPECT_SAME(a, b, run_id)
@@ -298,6 +307,9 @@ inline void expect_same(const ParticipantReport& a, const ParticipantReport& b) 
   FARM_EXPECT_SAME(a, b, controller_rejections)
   FARM_EXPECT_SAME(a, b, solver_rhs_evaluations)
   FARM_EXPECT_SAME(a, b, solver_internal_steps)
+  FARM_EXPECT_SAME(a, b, late_inputs)
+  FARM_EXPECT_SAME(a, b, safe_mode_entries)
+  FARM_EXPECT_SAME(a, b, retakes)
 }
 
 // Field by field, bit for bit (expect_same), and with the struct's operator== (every field,

@@ -160,6 +160,7 @@ LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, cons
       a.push_back("--peers");
       a.push_back(list);
     }
+    if (o.settings.real_time) a.push_back("--real-time");
     return a;
   };
   // The children, in process order: plant, agents, farm controller (the recorder is index 0).
@@ -191,6 +192,7 @@ LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, cons
   bo.participant_name = "recorder";
   bo.network = o.network;
   bo.peers = o.peers;
+  bo.real_time = o.settings.real_time;
   auto bus = transport::make_bus(bo);
   if (signals) signals->attach(bus.get());
 
@@ -250,12 +252,20 @@ LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, cons
                                          "recorder"};
   transport::lockstep::Participant participant(*bus, identity,
                                                signals ? &signals->requested() : nullptr);
+  std::set<int> tolerated;  // real time: agents and the farm controller may be lost
   participant.set_watchdog([&] {
     reap(false, Clock::now());
     for (auto& c : out.children)
       if (c.exit.empty()) c.peak_rss_kib = std::max(c.peak_rss_kib, peak_rss_kib(c.pid));
     for (const auto& c : out.children) {
-      if (c.exit.empty()) continue;
+      if (c.exit.empty() || tolerated.count(c.pid)) continue;
+      if (o.settings.real_time && c.role != Role::kPlant) {
+        spdlog::warn("farmsim: {} (pid {}) ended with {} at step {}; real-time mode: the run goes "
+                     "on without it (its log: {})",
+                     c.name, c.pid, c.exit, current_step, c.log.string());
+        tolerated.insert(c.pid);
+        continue;
+      }
       throw transport::lockstep::RunAborted(
           transport::StopReason::kFailed,
           (c.role == Role::kAgent ? "agent of turbine " + std::to_string(c.turbine_id)

@@ -6,6 +6,9 @@
 #include <optional>
 #include <set>
 
+#include <nlohmann/json.hpp>
+
+#include "farmsim/lib/cosim/real_time_clock.h"
 #include "farmsim/lib/cosim/services.h"
 #include "farmsim/lib/nodes/farm_controller_node.h"
 #include "farmsim/lib/nodes/recorder.h"
@@ -31,6 +34,42 @@ std::string participant_name(Role role, std::uint16_t turbine_id) {
   if (role == Role::kAgent) return "agent of turbine " + std::to_string(turbine_id);
   return std::string(role_name(role));
 }
+
+// Runs of consecutive steps, per (topic, turbine): the real-time gaps and local-control spells.
+class StepRanges {
+ public:
+  void add(const std::string& what, std::uint16_t turbine, long k) {
+    auto& v = ranges_[{what, turbine}];
+    if (!v.empty() && v.back().second == k - 1) {
+      v.back().second = k;
+    } else {
+      v.emplace_back(k, k);
+    }
+    ++count_;
+  }
+  std::size_t count() const { return count_; }
+  nlohmann::json to_json(const char* what_key, double dt_s) const {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& [key, v] : ranges_) {
+      for (const auto& [a, b] : v) {
+        nlohmann::json j;
+        if (what_key) j[what_key] = key.first;
+        j["turbine"] = key.second;
+        j["from_step"] = a;
+        j["to_step"] = b;
+        j["steps"] = b - a + 1;
+        j["from_s"] = static_cast<double>(a) * dt_s;
+        j["to_s"] = static_cast<double>(b) * dt_s;
+        out.push_back(j);
+      }
+    }
+    return out;
+  }
+
+ private:
+  std::map<std::pair<std::string, std::uint16_t>, std::vector<std::pair<long, long>>> ranges_;
+  std::size_t count_ = 0;
+};
 
 }  // namespace
 
@@ -120,6 +159,12 @@ RecordedRun run_recorder_service(Participant& p, const FarmScenario& s, const Se
   };
 
   RejectionCounts counts;
+  std::uint32_t late = 0;  // real time: samples that came after their step was closed
+  StepRanges gaps, local_control;
+  std::optional<RealTimeClock> clock;
+  const auto grace = std::chrono::nanoseconds(std::llround(s.real_time.recorder_grace_s * 1e9));
+  std::vector<std::optional<transport::TurbineCommand>> last_cmd(n);
+  std::vector<std::optional<transport::TurbineStatus>> last_st(n);
   StepInbox<transport::TurbineMeasurement> m_in("recorder", ids, ids, check_measurement, counts);
   StepInbox<transport::PlantTruth> truth_in("recorder", ids, ids, {}, counts);
   StepInbox<transport::TurbineCommand> cmd_in("recorder", ids, ids, check_command, counts);
@@ -130,6 +175,10 @@ RecordedRun run_recorder_service(Participant& p, const FarmScenario& s, const Se
   std::vector<transport::TurbineCommand> cmd_scratch;
   std::vector<transport::TurbineStatus> st_scratch;
   std::vector<transport::FarmStatus> fs_scratch;
+  if (st.real_time) {
+    cmd_in.count_past_as_late(&late);
+    st_in.count_past_as_late(&late);
+  }
   long k = 0;
   auto drain_data = [&] {
     drain_control();
@@ -201,12 +250,60 @@ RecordedRun run_recorder_service(Participant& p, const FarmScenario& s, const Se
     start.n_turbines = static_cast<std::uint16_t>(n);
     start.dt_ns = static_cast<std::int64_t>(std::llround(s.control_step_s * 1e9));
     start.reference_period_steps = schedule.reference_period_steps();
+    start.real_time = st.real_time;
+    if (st.real_time) {
+      start.start_wall_ns = RealTimeClock::start_in(
+          std::chrono::nanoseconds(std::llround(s.real_time.start_lead_s * 1e9)));
+      clock.emplace(start);
+    }
     bus.publish(start);
     t_start = std::chrono::steady_clock::now();
     run.join_wall_s = std::chrono::duration<double>(t_start - t_begin).count();
     spdlog::info("recorder: run {} started: {} turbines, {} steps", start.run_id, n, s.steps);
 
-    for (k = 0; k <= s.steps; ++k) {
+    for (k = 0; k <= s.steps && st.real_time; ++k) {
+      // Real time: the plant sets the pace (a silent plant fails the run after the step
+      // timeout); what the others have not sent by the step's end plus the grace is a gap, filled
+      // with their last sample so that every series keeps one row per step.
+      const bool wants_fs = recorder.expects_farm_status(k);
+      p.wait_until_deadline(
+          drain_data,
+          [&] {
+            return m_in.complete(k) && truth_in.complete(k) && cmd_in.complete(k) &&
+                   st_in.complete(k) && (!wants_fs || farm_status.count(k));
+          },
+          clock->step_begin(k + 1) + grace, k);
+      p.wait_until(
+          drain_data, [&] { return m_in.complete(k) && truth_in.complete(k); }, st.step_timeout,
+          k, [&] { return "recorder: plant lost: no TurbineMeasurement or PlantTruth of step " +
+                          std::to_string(k); });
+      auto m = m_in.take(k);
+      auto cmds = cmd_in.take_available(k);
+      auto sts = st_in.take_available(k);
+      std::vector<transport::TurbineCommand> cmd(n);
+      std::vector<transport::TurbineStatus> stv(n);
+      for (std::size_t i = 0; i < n; ++i) {
+        if (cmds[i]) last_cmd[i] = cmds[i];
+        else gaps.add("TurbineCommand", ids[i], k);
+        if (sts[i]) last_st[i] = sts[i];
+        else gaps.add("TurbineStatus", ids[i], k);
+        cmd[i] = last_cmd[i].value_or(transport::TurbineCommand{ids[i], k, 0.0, 0.0});
+        if (last_st[i]) {
+          stv[i] = *last_st[i];
+        } else {
+          stv[i].turbine_id = ids[i];
+        }
+        cmd[i].step = stv[i].step = k;
+        if (m[i].local_control) local_control.add("local_control", ids[i], k);
+      }
+      const auto fs = farm_status.find(k);
+      if (wants_fs && fs == farm_status.end()) gaps.add("FarmStatus", 0, k);
+      recorder.add(k, m, truth_in.take(k), cmd, stv,
+                   fs != farm_status.end() ? &fs->second : nullptr);
+      farm_status.erase(farm_status.begin(), farm_status.upper_bound(k));
+      if (progress) progress(k, s.steps);
+    }
+    for (k = 0; k <= s.steps && !st.real_time; ++k) {
       const bool wants_fs = recorder.expects_farm_status(k);
       p.wait_until(
           drain_data,
@@ -238,6 +335,27 @@ RecordedRun run_recorder_service(Participant& p, const FarmScenario& s, const Se
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
     k = s.steps;
     // Every participant's report (transient-local: it is there even if sent before we looked).
+    // Real time: a participant lost for good sends none; after a while the run ends without it.
+    if (st.real_time) {
+      p.wait_until_deadline(
+          drain_control,
+          [&] {
+            for (const auto& e : roster)
+              if (!e.report) return false;
+            return true;
+          },
+          std::chrono::steady_clock::now() + std::min<std::chrono::nanoseconds>(
+                                                 st.step_timeout, std::chrono::seconds(10)),
+          s.steps);
+      for (auto& e : roster) {
+        if (e.report) continue;
+        spdlog::warn("recorder: no ParticipantReport from {} (lost in the run)", e.name);
+        run.missing_reports.push_back(e.name);
+        e.report = transport::ParticipantReport{};
+        e.report->role = e.role;
+        e.report->turbine_id = e.turbine_id;
+      }
+    }
     p.wait_until(
         drain_control,
         [&] {
@@ -277,6 +395,29 @@ RecordedRun run_recorder_service(Participant& p, const FarmScenario& s, const Se
   run.result = recorder.finish(collected, run.complete);
   if (!run.complete) {
     run.result.summary["failure"] = run.failure;
+  }
+  if (st.real_time) {
+    nlohmann::json rt;
+    std::uint64_t late_total = late;
+    std::uint32_t entries = 0, retakes = 0;
+    nlohmann::json late_by = nlohmann::json::object();
+    for (const auto& e : roster) {
+      if (!e.report) continue;
+      late_by[e.name] = e.report->late_inputs;
+      late_total += e.report->late_inputs;
+      entries += e.report->safe_mode_entries;
+      retakes += e.report->retakes;
+    }
+    late_by["recorder"] = late;
+    rt["late_inputs"] = late_by;
+    rt["late_inputs_total"] = late_total;
+    rt["safe_mode_entries"] = entries;
+    rt["retakes"] = retakes;
+    rt["gap_samples"] = gaps.count();
+    rt["gaps"] = gaps.to_json("topic", s.control_step_s);
+    rt["local_control"] = local_control.to_json(nullptr, s.control_step_s);
+    rt["missing_reports"] = run.missing_reports;
+    run.result.summary["real_time"] = rt;
   }
   return run;
 }

@@ -89,12 +89,16 @@ int service_main(int argc, char** argv, Role role) {
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--step-timeout-s", step_timeout_s,
-                 "how long a step may wait for its inputs before the run fails")
+                 "how long a step may wait for its inputs before the run fails (real time: how "
+                 "long an agent or the farm controller goes without a sign of the plant)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
   app.add_option("--log-level", log_level, "trace | debug | info | warn | error")
       ->check(CLI::IsMember({"trace", "debug", "info", "warn", "error"}))
       ->capture_default_str();
+  app.add_flag("--real-time", settings.real_time,
+               "real-time mode: steps paced to the wall clock, late inputs held and counted, lost "
+               "agents and farm controller survived (every process of the run, or none)");
   if (role == Role::kAgent)
     app.add_option("--crash-at-step", settings.crash_at_step,
                    "fault injection: kill this process (SIGKILL) at this step")
@@ -134,6 +138,7 @@ int service_main(int argc, char** argv, Role role) {
     options.peers = peers;
     options.participants_per_host = participants_per_host;
     options.participant_name = identity.name;
+    options.real_time = settings.real_time;
     auto bus = transport::make_bus(options);
     signals.attach(bus.get());
     transport::lockstep::Participant participant(*bus, identity, &signals.requested());
@@ -148,8 +153,13 @@ int service_main(int argc, char** argv, Role role) {
       if (e.reason() == transport::StopReason::kInterrupted) {
         spdlog::warn("{}: interrupted (signal {}), leaving", identity.name,
                      signals.signal_number());
-        participant.fail(transport::StopReason::kInterrupted, identity.name + " interrupted",
-                         e.step());
+        if (settings.real_time && role != Role::kPlant) {
+          // A lost agent or farm controller is survived in real time: leave, stop nobody.
+          participant.announce(transport::ParticipantState::kLeaving, e.step());
+        } else {
+          participant.fail(transport::StopReason::kInterrupted, identity.name + " interrupted",
+                           e.step());
+        }
         rc = 130;
       } else {
         spdlog::error("{}: run ended at step {}: {}", identity.name, e.step(), e.what());

@@ -1,5 +1,7 @@
 #include "farmsim/lib/cosim/services.h"
 
+#include "farmsim/lib/cosim/service_checks.h"
+
 #include <signal.h>
 #include <spdlog/spdlog.h>
 #include <xxhash.h>
@@ -26,8 +28,6 @@ std::vector<std::uint16_t> turbine_ids(const FarmScenario& s) {
   return ids;
 }
 
-namespace {
-
 std::string id_list(const std::vector<std::uint16_t>& ids) {
   std::string out;
   for (std::size_t i = 0; i < ids.size() && i < 8; ++i)
@@ -36,9 +36,8 @@ std::string id_list(const std::vector<std::uint16_t>& ids) {
   return out;
 }
 
-// The Start must describe the run this participant loaded.
 void check_start(Participant& p, const transport::Start& start, const FarmScenario& s,
-                 long period_steps) {
+                 long period_steps, bool real_time) {
   const auto dt_ns = static_cast<std::int64_t>(std::llround(s.control_step_s * 1e9));
   std::string bad;
   if (start.step != 0) bad = "starts at step " + std::to_string(start.step) + ", not 0";
@@ -51,12 +50,17 @@ void check_start(Participant& p, const transport::Start& start, const FarmScenar
   if (start.dt_ns != dt_ns) bad = "has dt " + std::to_string(start.dt_ns) + " ns";
   if (start.reference_period_steps != period_steps)
     bad = "has reference period " + std::to_string(start.reference_period_steps) + " steps";
+  if (start.real_time != real_time)
+    bad = std::string("is ") + (start.real_time ? "real-time" : "lock-step") + ", this process " +
+          (real_time ? "real-time" : "lock-step") + " (--real-time on every process or none)";
   if (!bad.empty()) {
     const std::string why = p.identity().name + ": the conductor's Start " + bad;
     p.fail(transport::StopReason::kFailed, why, 0);
     throw RunAborted(transport::StopReason::kFailed, why, 0);
   }
 }
+
+namespace {
 
 template <class T>
 void drain_into(transport::Bus& bus, std::vector<T>& scratch, StepInbox<T>& inbox) {
@@ -70,6 +74,7 @@ void drain_into(transport::Bus& bus, std::vector<T>& scratch, StepInbox<T>& inbo
 // ---- plant ------------------------------------------------------------------------------------
 
 void run_plant_service(Participant& p, const FarmScenario& s, const ServiceSettings& st) {
+  if (st.real_time) return run_plant_real_time(p, s, st);
   auto& bus = p.bus();
   const auto ids = turbine_ids(s);
   const std::size_t n = ids.size();
@@ -86,7 +91,7 @@ void run_plant_service(Participant& p, const FarmScenario& s, const ServiceSetti
           {Topic::kTurbineTrim, false, n}},
          st.start_timeout);
   const auto start = p.wait_start(st.start_timeout);
-  check_start(p, start, s, reference_schedule.reference_period_steps());
+  check_start(p, start, s, reference_schedule.reference_period_steps(), false);
 
   RejectionCounts counts;
   StepInbox<transport::TurbineCommand> commands("plant", ids, ids, check_command, counts);
@@ -124,6 +129,7 @@ void run_plant_service(Participant& p, const FarmScenario& s, const ServiceSetti
 // ---- turbine agent ----------------------------------------------------------------------------
 
 void run_agent_service(Participant& p, const FarmScenario& s, const ServiceSettings& st) {
+  if (st.real_time) return run_agent_real_time(p, s, st);
   auto& bus = p.bus();
   const auto ids = turbine_ids(s);
   const std::uint16_t id = p.identity().turbine_id;
@@ -141,7 +147,7 @@ void run_agent_service(Participant& p, const FarmScenario& s, const ServiceSetti
           {Topic::kTurbineStatus, false, 2 + static_cast<std::size_t>(st.observers)}},
          st.start_timeout);
   const auto start = p.wait_start(st.start_timeout);
-  check_start(p, start, s, period_steps);
+  check_start(p, start, s, period_steps, false);
 
   RejectionCounts counts;
   const std::string owner = p.identity().name;
@@ -197,6 +203,7 @@ void run_agent_service(Participant& p, const FarmScenario& s, const ServiceSetti
 // ---- farm controller --------------------------------------------------------------------------
 
 void run_farm_controller_service(Participant& p, const FarmScenario& s, const ServiceSettings& st) {
+  if (st.real_time) return run_farm_controller_real_time(p, s, st);
   auto& bus = p.bus();
   const auto ids = turbine_ids(s);
   const std::size_t n = ids.size();
@@ -211,7 +218,7 @@ void run_farm_controller_service(Participant& p, const FarmScenario& s, const Se
   }
   p.join(needs, st.start_timeout);
   const auto start = p.wait_start(st.start_timeout);
-  check_start(p, start, s, fc.reference_period_steps());
+  check_start(p, start, s, fc.reference_period_steps(), false);
 
   RejectionCounts counts;
   StepInbox<transport::TurbineStatus> statuses("farm controller", ids, ids, check_status, counts);

@@ -31,6 +31,11 @@ struct ServiceSettings {
   int observers = 0;  // extra TurbineStatus subscribers (role OBSERVER) the run waits for
   // Fault injection for tests: an agent kills itself (SIGKILL) before computing this step.
   long crash_at_step = -1;
+  // Real-time mode (real_time_services.cpp): steps paced to the wall clock, late inputs held and
+  // counted, lost participants survived (the scenario's `real_time:` fault model). Every
+  // participant of a run must agree (Start.real_time). step_timeout is then how long an agent or
+  // the farm controller waits without a sign of the plant before it leaves.
+  bool real_time = false;
 };
 
 // Throws transport::lockstep::RunAborted when the run ends early (after publishing a Stop if the
@@ -41,6 +46,15 @@ void run_agent_service(transport::lockstep::Participant& p, const FarmScenario& 
                        const ServiceSettings& settings);
 void run_farm_controller_service(transport::lockstep::Participant& p, const FarmScenario& s,
                                  const ServiceSettings& settings);
+
+// The real-time loops (real_time_services.cpp); the functions above call them when
+// settings.real_time.
+void run_plant_real_time(transport::lockstep::Participant& p, const FarmScenario& s,
+                         const ServiceSettings& settings);
+void run_agent_real_time(transport::lockstep::Participant& p, const FarmScenario& s,
+                         const ServiceSettings& settings);
+void run_farm_controller_real_time(transport::lockstep::Participant& p, const FarmScenario& s,
+                                   const ServiceSettings& settings);
 
 // One process of the run as the conductor saw it announce itself.
 struct ProcessRecord {
@@ -58,6 +72,7 @@ struct RecordedRun {
   std::vector<ProcessRecord> processes;
   double join_wall_s = 0;      // from the recorder's start to the Start (discovery, roster)
   double stepping_wall_s = 0;  // from the Start to the last step recorded
+  std::vector<std::string> missing_reports;  // real time: participants lost for good
 };
 
 // The recorder and conductor: waits for the roster (plant, every agent, farm controller,

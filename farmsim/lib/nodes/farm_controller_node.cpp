@@ -9,12 +9,16 @@
 
 namespace farm::sim {
 
-FarmControllerNode::FarmControllerNode(const FarmScenario& s) : s_(s) {
+FarmControllerNode::FarmControllerNode(const FarmScenario& s, bool real_time) : s_(s) {
   for (const auto& t : s.farm.turbines)
     rated_power_w_.push_back(t.type->dynamics->generator.rated_power_w);
   if (s.farm_controller) {
+    farmctl::DispatchConfig config = *s.farm_controller;
+    if (real_time) config.dispatch.lost_power_fraction = s.real_time.safe_power_fraction;
     controller_ = std::make_unique<farmctl::FarmController>(
-        farmctl::FarmController::Parameters{*s.farm_controller, rated_power_w_, s.control_step_s});
+        farmctl::FarmController::Parameters{config, rated_power_w_, s.control_step_s});
+    // The agents start on initial_references(): rated power.
+    controller_->set_references_in_force(rated_power_w_);
     period_steps_ = s.farm_controller->period_steps;
   }
 }
@@ -31,8 +35,10 @@ std::vector<transport::FarmReference> FarmControllerNode::initial_references() c
   std::vector<transport::FarmReference> out;
   for (std::size_t i = 0; i < s_.farm.turbines.size(); ++i) {
     if (controller_) {
+      // Greedy, under the thrust limit the health schedule has in force at t = 0 (a turbine
+      // damaged from the start begins at its limit: the plant trims it there).
       out.push_back({static_cast<std::uint16_t>(s_.farm.turbines[i].id), 0, 0, rated_power_w_[i],
-                     std::numeric_limits<double>::infinity()});
+                     controller_->health().thrust_limit_n(i, 0.0)});
     } else {
       out.push_back(scenario_reference(i, 0));
     }
@@ -51,12 +57,37 @@ FarmControllerNode::StepOutput FarmControllerNode::step(
     }
     return out;
   }
-  farmctl::FarmController::Inputs in;
-  in.step = k;
+  std::vector<farmctl::TurbineStatus> turbines;
   for (const auto& st : statuses) {
-    in.turbines.push_back(
+    turbines.push_back(
         {st.power_w, st.available_power_w, static_cast<farmctl::TurbineMode>(st.mode), k, true});
   }
+  return dispatch(k, turbines);
+}
+
+FarmControllerNode::StepOutput FarmControllerNode::step_latest(
+    long k, const std::vector<std::optional<transport::TurbineStatus>>& latest) {
+  if (!controller_) return step(k, {});
+  std::vector<farmctl::TurbineStatus> turbines;
+  for (const auto& st : latest) {
+    if (st) {
+      turbines.push_back({st->power_w, st->available_power_w,
+                          static_cast<farmctl::TurbineMode>(st->mode), static_cast<long>(st->step),
+                          true});
+    } else {
+      turbines.push_back({0.0, 0.0, farmctl::TurbineMode::kPowerTracking, k, false});
+    }
+  }
+  return dispatch(k, turbines);
+}
+
+FarmControllerNode::StepOutput FarmControllerNode::dispatch(
+    long k, const std::vector<farmctl::TurbineStatus>& turbines) {
+  StepOutput out;
+  const std::size_t n = s_.farm.turbines.size();
+  farmctl::FarmController::Inputs in;
+  in.step = k;
+  in.turbines = turbines;
   const auto o = controller_->step(in);
   for (std::size_t i = 0; i < n; ++i) {
     out.references.push_back({static_cast<std::uint16_t>(s_.farm.turbines[i].id), k, k + 1,

@@ -6,7 +6,7 @@
 //  * dispatch (`farm_controller:` block): farm demand, health schedule and redistribution
 //    (farm_controller/dispatch/farm_controller.h), every M control steps: the statuses of a
 //    dispatch step k (k % M == 0) give references effective from step k + 1. Before the first,
-//    every turbine is greedy (rated power) without a limit.
+//    every turbine is greedy (rated power) under the health schedule's thrust limit at t = 0.
 // Either way the references of step 0 come from initial_references(), and an agent at step j
 // uses the reference effective at j when j == 0 or (j - 1) % M == 0 (Start.reference_period_steps).
 #include <memory>
@@ -18,13 +18,16 @@
 
 namespace farm::farmctl {
 class FarmController;
+struct TurbineStatus;
 }
 
 namespace farm::sim {
 
 class FarmControllerNode {
  public:
-  explicit FarmControllerNode(const FarmScenario& scenario);
+  // real_time: a lost turbine is expected to give its safe derating (RealTimeSettings,
+  // DispatchOptions::lost_power_fraction); lock-step runs never lose one.
+  explicit FarmControllerNode(const FarmScenario& scenario, bool real_time = false);
   ~FarmControllerNode();
   FarmControllerNode(const FarmControllerNode&) = delete;
   FarmControllerNode& operator=(const FarmControllerNode&) = delete;
@@ -44,8 +47,14 @@ class FarmControllerNode {
   };
   // Step k (steps_at(k)), with step k's statuses in farm order.
   StepOutput step(long k, const std::vector<transport::TurbineStatus>& statuses);
+  // Real time: step k with each turbine's latest status (farm order; nullopt: none yet), of
+  // whatever step it came: one older than the dispatch's stale_after_steps makes that turbine
+  // lost, and its share goes to the others.
+  StepOutput step_latest(long k,
+                         const std::vector<std::optional<transport::TurbineStatus>>& latest);
 
  private:
+  StepOutput dispatch(long k, const std::vector<farmctl::TurbineStatus>& turbines);
   transport::FarmReference scenario_reference(std::size_t i, long k) const;
 
   const FarmScenario& s_;

@@ -1,5 +1,7 @@
 #include "farmsim/lib/nodes/plant_node.h"
 
+#include "farmsim/lib/nodes/farm_controller_node.h"
+
 #include <cmath>
 #include <optional>
 
@@ -62,12 +64,14 @@ PlantNode::PlantNode(const FarmScenario& s) : s_(std::make_unique<State>(s)) {
     ambient.assign(n, s.wind_speed_m_s);
   }
 
-  // Steady start of the whole farm.
+  // Steady start of the whole farm, at the references in force at step 0 (the scenario's, or
+  // the farm controller's first ones).
   const core::AmbientConditions a0 = ambient_at(s, 0.0);
+  const auto start_references = FarmControllerNode(s).initial_references();
   auto trim_at = [&](std::size_t i, double wind) {
     return trim_closed_loop(s_->dynamics[i], *controllers[i], wind,
-                            s.references[i].power_w->at(0.0),
-                            thrust_limit_at(s.references[i], 0, 0.0));
+                            start_references[i].power_reference_w,
+                            start_references[i].thrust_limit_n);
   };
   std::vector<std::optional<std::pair<double, ClosedLoopTrim>>> steady_trims(n);
   const plant::WakeSolution steady = coupling.model().evaluate_steady(a0, [&](int i, double u) {

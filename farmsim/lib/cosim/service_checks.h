@@ -1,0 +1,21 @@
+#pragma once
+// Checks and messages shared by the lock-step and real-time loops (services.cpp,
+// real_time_services.cpp).
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "farmsim/lib/farm_scenario.h"
+#include "transport/lockstep/participant.h"
+
+namespace farm::sim {
+
+// "1, 2, 3" (the first eight, then "and N more").
+std::string id_list(const std::vector<std::uint16_t>& ids);
+
+// The Start must describe the run this participant loaded (steps, turbines, dt, reference
+// period, mode); otherwise it publishes a Stop and throws RunAborted.
+void check_start(transport::lockstep::Participant& p, const transport::Start& start,
+                 const FarmScenario& s, long period_steps, bool real_time);
+
+}  // namespace farm::sim
