@@ -140,6 +140,7 @@ int run_dds_command(const fs::path& scenario_file, fs::path out_dir, bool plots,
   w.processes = processes;
   w.run = {{"run_id", r.run_id},
            {"mode", options.settings.real_time ? "real_time" : "lock_step"},
+           {"start_wall_ns", r.run.start_wall_ns},
            {"domain_id", r.domain_id},
            {"wall_time_s", wall_s},
            {"join_wall_s", r.run.join_wall_s},

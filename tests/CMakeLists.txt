@@ -36,4 +36,16 @@ target_compile_definitions(multiprocess_tests PRIVATE FARM_SOURCE_DIR="${CMAKE_S
 add_dependencies(multiprocess_tests farmsim)
 gtest_discover_tests(multiprocess_tests DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 1200 RESOURCE_LOCK farm_cosim_runs)
+# Real-time mode's fault model (issue 7): agent, farm controller and plant killed mid-run.
+add_executable(fault_tests faults/test_real_time_faults.cpp)
+target_link_libraries(fault_tests PRIVATE farm_transport nlohmann_json::nlohmann_json GTest::gtest
+                                          GTest::gtest_main)
+target_include_directories(fault_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support
+                                               ${CMAKE_CURRENT_SOURCE_DIR}/multiprocess)
+target_compile_definitions(fault_tests PRIVATE FARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                               FARMSIM_EXE="$<TARGET_FILE:farmsim>")
+add_dependencies(fault_tests farmsim farm_plant_service turbine_agent_service
+                 farm_controller_service)
+gtest_discover_tests(fault_tests DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 600 RESOURCE_LOCK farm_cosim_runs LABELS "faults;dds")
 add_subdirectory(multihost)

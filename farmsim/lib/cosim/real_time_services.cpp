@@ -29,6 +29,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <map>
 #include <memory>
@@ -53,19 +54,23 @@ namespace {
 
 constexpr long kHeartbeatEverySteps = 20;  // the plant's Announce: every second at 0.05 s
 
-void sleep_until(Participant& p, Steady::time_point t, long step) {
-  // Through the bus, so that a Stop or a signal still ends the wait at once.
-  p.wait_until_deadline([] {}, [] { return false; }, t, step);
+// Waits for t through the bus, taking what arrives (a bus with samples pending does not block),
+// so that a Stop or a signal still ends the wait at once.
+void sleep_until(Participant& p, const std::function<void()>& drain, Steady::time_point t,
+                 long step) {
+  p.wait_until_deadline(drain, [] { return false; }, t, step);
 }
 
-// The newest valid sample per turbine (farm order), whatever its step. Older or equal steps than
-// the one held are superseded (counted late); invalid ones rejected and counted as everywhere.
+// The newest valid sample per expected turbine (farm order), whatever its step. Older or equal
+// steps than the one held are superseded (counted late); invalid ones and unknown turbines are
+// rejected and counted as everywhere; known turbines not expected here are another's.
 template <class T>
 class Latest {
  public:
-  Latest(std::vector<std::uint16_t> ids, Validator<T> validator, RejectionCounts& counts,
-         std::uint32_t& late, std::string owner)
+  Latest(std::vector<std::uint16_t> ids, std::vector<std::uint16_t> known,
+         Validator<T> validator, RejectionCounts& counts, std::uint32_t& late, std::string owner)
       : ids_(std::move(ids)),
+        known_(std::move(known)),
         validator_(std::move(validator)),
         counts_(counts),
         late_(late),
@@ -77,6 +82,7 @@ class Latest {
   void offer(const T& s) {
     const auto it = std::find(ids_.begin(), ids_.end(), s.turbine_id);
     if (it == ids_.end()) {
+      if (std::find(known_.begin(), known_.end(), s.turbine_id) != known_.end()) return;
       counts_.count(Rejection::kUnknownTurbine);
       spdlog::warn("{}: rejected {} for unknown turbine {}", owner_, transport::topic_name(transport::topic_of<T>),
                    s.turbine_id);
@@ -102,6 +108,7 @@ class Latest {
 
  private:
   std::vector<std::uint16_t> ids_;
+  std::vector<std::uint16_t> known_;
   Validator<T> validator_;
   RejectionCounts& counts_;
   std::uint32_t& late_;
@@ -137,6 +144,8 @@ void run_plant_real_time(Participant& p, const FarmScenario& s, const ServiceSet
   const std::size_t n = ids.size();
   PlantNode plant(s);
   const FarmControllerNode reference_schedule(s);
+  // What the safe mode falls back on before an agent's first status: the start references.
+  const auto start_references = reference_schedule.initial_references();
   bus.subscribe(Topic::kTurbineCommand);
   bus.subscribe(Topic::kTurbineStatus);  // the safe mode's last P_dem and thrust limit
   bus.advertise(Topic::kTurbineMeasurement);
@@ -160,7 +169,8 @@ void run_plant_real_time(Participant& p, const FarmScenario& s, const ServiceSet
   StepInbox<transport::TurbineCommand> commands("plant", ids, ids, check_command, counts);
   commands.count_past_as_late(&late);
   std::uint32_t superseded_statuses = 0;  // not inputs of a step: not counted as late
-  Latest<transport::TurbineStatus> statuses(ids, check_status, counts, superseded_statuses, "plant");
+  Latest<transport::TurbineStatus> statuses(ids, ids, check_status, counts, superseded_statuses,
+                                            "plant");
   std::vector<transport::TurbineCommand> c_scratch;
   std::vector<transport::TurbineStatus> s_scratch;
   auto drain = [&] {
@@ -179,6 +189,24 @@ void run_plant_real_time(Participant& p, const FarmScenario& s, const ServiceSet
     applied[i] = {ids[i], 0, m[i].pitch_rad, m[i].generator_torque_n_m};
   std::vector<long> last_command_step(n, 0);
   std::vector<std::unique_ptr<LocalControl>> local(n);
+  // Until its agent's first command, a turbine's trim goes out with every measurement, so that an
+  // agent that missed step 0 (slow to start, or started late) starts from the step it sees.
+  std::vector<bool> awaiting(n, true);
+  auto publish_step = [&](long k) {
+    for (std::size_t i = 0; i < n; ++i) {
+      m[i].local_control = local[i] != nullptr;
+      if (local[i]) {
+        bus.publish(transport::TurbineTrim{ids[i], k, local[i]->last.wind_estimate_m_s,
+                                           local[i]->last.u_w});
+      } else if (awaiting[i]) {
+        auto trim = plant.trims()[i];
+        trim.step = k;
+        bus.publish(trim);
+      }
+      bus.publish(m[i]);
+      bus.publish(truth[i]);
+    }
+  };
 
   auto enter_local = [&](std::size_t i, long k) {
     auto lc = std::make_unique<LocalControl>();
@@ -188,9 +216,10 @@ void run_plant_real_time(Participant& p, const FarmScenario& s, const ServiceSet
     lc->controller->initialise({ids[i], k, truth[i].wind_m_s, 0.0}, m[i]);
     const double rated = s.farm.turbines[i].type->dynamics->generator.rated_power_w;
     const auto& last = statuses.at(i);
-    const double p_dem = last ? last->demanded_power_w : rated;
-    lc->reference = {ids[i], k, k, std::clamp(std::min(p_dem, rt.safe_power_fraction * rated), 0.0, rated),
-                     last ? last->thrust_limit_n : std::numeric_limits<double>::infinity()};
+    const double p_dem = last ? last->demanded_power_w : start_references[i].power_reference_w;
+    lc->reference = {ids[i], k, k,
+                     std::clamp(std::min(p_dem, rt.safe_power_fraction * rated), 0.0, rated),
+                     last ? last->thrust_limit_n : start_references[i].thrust_limit_n};
     spdlog::warn(
         "plant: turbine {}: no command for {} steps: local safe mode at step {} (t = {} s), "
         "P_ref {:.3f} MW, thrust limit {:.1f} kN",
@@ -200,12 +229,8 @@ void run_plant_real_time(Participant& p, const FarmScenario& s, const ServiceSet
     ++safe_entries;
   };
 
-  sleep_until(p, clock.step_begin(0), 0);
-  for (const auto& trim : plant.trims()) bus.publish(trim);
-  for (std::size_t i = 0; i < n; ++i) {
-    bus.publish(m[i]);
-    bus.publish(truth[i]);
-  }
+  sleep_until(p, drain, clock.step_begin(0), 0);
+  publish_step(0);
   for (long k = 0; k < s.steps; ++k) {
     p.wait_until_deadline(drain, [&] { return commands.complete(k); }, clock.step_begin(k + 1),
                           k);
@@ -216,6 +241,7 @@ void run_plant_real_time(Participant& p, const FarmScenario& s, const ServiceSet
           spdlog::info("plant: turbine {}: agent back in control at step {} (t = {} s)", ids[i], k,
                        static_cast<double>(k) * s.control_step_s);
           local[i].reset();
+          awaiting[i] = false;
           ++retakes;
           applied[i] = *got[i];
           last_command_step[i] = k;
@@ -227,6 +253,7 @@ void run_plant_real_time(Participant& p, const FarmScenario& s, const ServiceSet
       } else if (got[i]) {
         applied[i] = *got[i];
         last_command_step[i] = k;
+        awaiting[i] = false;
       } else {
         ++late;
         if (k - last_command_step[i] >= hold_steps) {
@@ -239,16 +266,8 @@ void run_plant_real_time(Participant& p, const FarmScenario& s, const ServiceSet
     }
     plant.advance(k, applied);
     plant.outputs(k + 1, m, truth);
-    sleep_until(p, clock.step_begin(k + 1), k);
-    for (std::size_t i = 0; i < n; ++i) {
-      m[i].local_control = local[i] != nullptr;
-      if (local[i]) {
-        bus.publish(transport::TurbineTrim{ids[i], k + 1, local[i]->last.wind_estimate_m_s,
-                                           local[i]->last.u_w});
-      }
-      bus.publish(m[i]);
-      bus.publish(truth[i]);
-    }
+    sleep_until(p, drain, clock.step_begin(k + 1), k);
+    publish_step(k + 1);
     if ((k + 1) % kHeartbeatEverySteps == 0) p.announce(transport::ParticipantState::kReady, k + 1);
   }
   transport::ParticipantReport report;
@@ -287,7 +306,8 @@ void run_agent_real_time(Participant& p, const FarmScenario& s, const ServiceSet
 
   RejectionCounts counts;
   std::uint32_t late = 0, mode_switches = 0, controller_rejections = 0;
-  Latest<transport::TurbineMeasurement> measurement({id}, check_measurement, counts, late, owner);
+  Latest<transport::TurbineMeasurement> measurement({id}, ids, check_measurement, counts, late,
+                                                    owner);
   std::vector<transport::TurbineMeasurement> m_scratch;
   std::vector<transport::TurbineTrim> t_scratch;
   std::vector<transport::FarmReference> r_scratch;
@@ -411,7 +431,8 @@ void run_farm_controller_real_time(Participant& p, const FarmScenario& s,
 
   RejectionCounts counts;
   std::uint32_t late = 0;
-  Latest<transport::TurbineStatus> statuses(ids, check_status, counts, late, "farm controller");
+  Latest<transport::TurbineStatus> statuses(ids, ids, check_status, counts, late,
+                                            "farm controller");
   std::vector<transport::TurbineStatus> s_scratch;
   std::vector<transport::Announce> a_scratch;
   std::int64_t plant_step = -1;
@@ -438,16 +459,17 @@ void run_farm_controller_real_time(Participant& p, const FarmScenario& s,
   };
 
   const long period = fc.reference_period_steps();
-  const long now_step = clock.current_step();
-  long k = 0;
-  if (now_step <= 0) {
+  const long now_step = std::max(0L, clock.current_step());
+  const bool restarted = clock.current_step() > 0;
+  if (!restarted) {
     for (const auto& r : fc.initial_references()) bus.publish(r);
-  } else {
-    // Restarted: the agents kept their references; resume at the next dispatch step from what
-    // they report, once every turbine has (or the dispatch's lost rule would apply).
-    k = (now_step / period + 1) * period;
-    spdlog::info("farm controller: joined a running real-time run at step {}; resuming at step {}",
-                 now_step, k);
+  }
+  long k = 0;
+  if (fc.dispatches()) {
+    // The first dispatch waits for a status of every turbine (at most the dispatch's lost
+    // window): one not heard of yet would count as lost and be sent nothing. Restarted, the
+    // agents kept their references meanwhile; it resumes from what they report.
+    const long window = s.farm_controller->dispatch.stale_after_steps;
     p.wait_until_deadline(
         drain,
         [&] {
@@ -455,7 +477,14 @@ void run_farm_controller_real_time(Participant& p, const FarmScenario& s,
             if (!x) return false;
           return true;
         },
-        clock.step_begin(k), k);
+        clock.step_begin(now_step + window), now_step);
+    const long at = std::max(0L, clock.current_step());
+    k = at == 0 ? 0 : (at / period + 1) * period;
+    if (restarted)
+      spdlog::info("farm controller: joined a running real-time run at step {}; resuming at "
+                   "step {} from the agents' statuses",
+                   now_step, k);
+    if (k > 0) sleep_until(p, drain, clock.step_begin(k), k);
   }
   for (; k <= s.steps; k += period) {
     // Step k's statuses come just after t_k; those missing by t_k+1 are taken at their latest.
@@ -473,7 +502,7 @@ void run_farm_controller_real_time(Participant& p, const FarmScenario& s,
     if (out.status) bus.publish(*out.status);
     if (k < s.steps)
       for (const auto& r : out.references) bus.publish(r);
-    if (k + period <= s.steps) sleep_until(p, clock.step_begin(k + period), k);
+    if (k + period <= s.steps) sleep_until(p, drain, clock.step_begin(k + period), k);
   }
   transport::ParticipantReport report;
   counts.add_to(report);

@@ -255,6 +255,7 @@ RecordedRun run_recorder_service(Participant& p, const FarmScenario& s, const Se
       start.start_wall_ns = RealTimeClock::start_in(
           std::chrono::nanoseconds(std::llround(s.real_time.start_lead_s * 1e9)));
       clock.emplace(start);
+      run.start_wall_ns = start.start_wall_ns;
     }
     bus.publish(start);
     t_start = std::chrono::steady_clock::now();

@@ -73,6 +73,7 @@ struct RecordedRun {
   double join_wall_s = 0;      // from the recorder's start to the Start (discovery, roster)
   double stepping_wall_s = 0;  // from the Start to the last step recorded
   std::vector<std::string> missing_reports;  // real time: participants lost for good
+  std::int64_t start_wall_ns = 0;            // real time: when step 0 began (Start)
 };
 
 // The recorder and conductor: waits for the roster (plant, every agent, farm controller,
