@@ -134,7 +134,13 @@ RecordedRun run_recorder_service(Participant& p, const FarmScenario& s, const Se
               0);
         }
         if (a.state == transport::ParticipantState::kFailed) {
-          throw RunAborted(transport::StopReason::kFailed, e.name + " failed", a.step);
+          // Real time survives a lost agent or farm controller (the plant's loss shows as its
+          // silence, with the step); lock-step does not.
+          if (!st.real_time || e.role == Role::kPlant)
+            throw RunAborted(transport::StopReason::kFailed, e.name + " failed", a.step);
+          if (!e.announce || e.announce->state != transport::ParticipantState::kFailed)
+            spdlog::warn("recorder: {} (pid {}) failed at step {}; real time: the run goes on",
+                         e.name, a.pid, a.step);
         }
         e.announce = a;
       }
