@@ -20,7 +20,7 @@ if(NOT MULTIHOST_PYTHON)
   find_program(MULTIHOST_PYTHON python3 REQUIRED)
 endif()
 
-foreach(_case cyclone plant_fast_agents_cyclone)
+foreach(_case cyclone plant_fast_agents_cyclone realtime_link_cut)
   add_test(
     NAME multihost.${_case}
     COMMAND

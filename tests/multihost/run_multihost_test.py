@@ -18,6 +18,10 @@ Cases:
   cyclone                    every process on Cyclone DDS
   plant_fast_agents_cyclone  the plant and the farm controller on Fast DDS, the agents and the
                              recorder on Cyclone DDS (both vendors on both sides of every topic)
+  realtime_link_cut          real-time mode (issue 7) on configs/scenarios/farm_row3_faults.yaml:
+                             agent 1's link is cut for 20 s and restored; its turbine runs the
+                             plant's local safe mode meanwhile (thrust within 3 % of its limit, the
+                             farm within 5 % of its demand) and the agent takes it back after
   fast                       every process on Fast DDS
 
 Cleanup: every process and namespace this test made is removed on every exit path (pass, failure,
@@ -55,7 +59,12 @@ CASES = {
     "plant_fast_agents_cyclone": {"recorder": "cyclone", "plant": "fast",
                                   "farm_controller": "fast", "agents": "cyclone"},
     "fast": {"recorder": "fast", "plant": "fast", "farm_controller": "fast", "agents": "fast"},
+    # Real time (issue 7): agent 1's link is cut for 20 s and restored; see test_link_cut.
+    "realtime_link_cut": {"recorder": "cyclone", "plant": "cyclone", "farm_controller": "cyclone",
+                          "agents": "cyclone", "real_time": True},
 }
+CUT_FROM_S, CUT_FOR_S = 15.0, 20.0  # realtime_link_cut: simulated time of the cut, its length
+THRUST_LIMIT_N = 450e3
 
 
 class Skip(Exception):
@@ -327,8 +336,47 @@ def read_manifest(folder):
         return json.load(f)
 
 
+def read_csv(path):
+    with open(path) as f:
+        rows = [line for line in f if not line.startswith("#")]
+    names = rows[0].strip().split(",")
+    return [dict(zip(names, map(float, r.strip().split(",")))) for r in rows[1:]]
+
+
+def check_link_cut(dds_dir, cut_at_s, restored_at_s):
+    """What the run recorded while agent 1 was cut off: its turbine under the plant's local
+    safe mode (thrust within 3 % of its limit), the farm within 5 % of its demand, and the agent
+    back in control after the link came back."""
+    with open(os.path.join(dds_dir, "summary.json")) as f:
+        rt = json.load(f)["real_time"]
+    spells = [s for s in rt["local_control"] if s["turbine"] == 1]
+    if len(spells) != 1:
+        raise Failure(f"expected one local-control spell of turbine 1, got {spells}")
+    spell = spells[0]
+    if not (cut_at_s < spell["from_s"] < restored_at_s < spell["to_s"] < 59.0):
+        raise Failure(f"turbine 1 local from {spell['from_s']} s to {spell['to_s']} s; link cut "
+                      f"from {cut_at_s:.2f} s to {restored_at_s:.2f} s")
+    if rt["retakes"] < 1:
+        raise Failure(f"no hand-back: {rt}")
+    t1 = read_csv(os.path.join(dds_dir, "turbine_01.csv"))
+    thrust = max(r["RotThrust_kN"] * 1e3 for r in t1
+                 if cut_at_s <= r["Time_s"] <= spell["to_s"] + 5)
+    if thrust > 1.03 * THRUST_LIMIT_N:
+        raise Failure(f"turbine 1 thrust {thrust / 1e3:.1f} kN while cut off (limit 450 kN)")
+    farm = read_csv(os.path.join(dds_dir, "farm.csv"))
+    error = max(abs(r["FarmPwr_kW"] - r["FarmDemand_kW"]) / r["FarmDemand_kW"] for r in farm
+                if r["Time_s"] >= 10)
+    if error > 0.05:
+        raise Failure(f"farm power {100 * error:.2f} % off its demand")
+    log(f"link cut {cut_at_s:.2f} s .. {restored_at_s:.2f} s: turbine 1 local from "
+        f"{spell['from_s']:.2f} s (detected after {spell['from_s'] - cut_at_s:.2f} s), back at "
+        f"{spell['to_s']:.2f} s ({spell['to_s'] - restored_at_s:.2f} s after the link); max thrust "
+        f"{thrust / 1e3:.1f} kN; farm power error max {100 * error:.2f} % of demand from 10 s")
+
+
 def test(args, state):
     case = CASES[args.case]
+    real_time = case.get("real_time", False)
     farmsim = os.path.join(args.bin_dir, "farmsim")
     for exe in ("farmsim", "farm_plant", "turbine_agent", "farm_controller"):
         if not os.access(os.path.join(args.bin_dir, exe), os.X_OK):
@@ -342,9 +390,13 @@ def test(args, state):
 
     shutil.rmtree(args.work_dir, ignore_errors=True)
     os.makedirs(args.work_dir)
-    scenario = os.path.join(args.work_dir, "multihost_row3.yaml")
-    write_scenario(scenario, args.source_dir, args.duration_s)
+    if real_time:
+        scenario = os.path.join(args.source_dir, "configs", "scenarios", "farm_row3_faults.yaml")
+    else:
+        scenario = os.path.join(args.work_dir, "multihost_row3.yaml")
+        write_scenario(scenario, args.source_dir, args.duration_s)
     turbines = [1, 2, 3]
+    rt_flag = ["--real-time"] if real_time else []
 
     # The reference: the same scenario in one process.
     t0 = time.monotonic()
@@ -368,7 +420,7 @@ def test(args, state):
     common = ["--scenario", scenario, "--domain", str(DOMAIN), "--network", "peers", "--peers",
               peers, "--participants-per-host", str(PARTICIPANTS_PER_HOST), "--run-id", run_id,
               "--start-timeout-s", str(args.start_timeout_s), "--step-timeout-s",
-              str(args.step_timeout_s)]
+              str(args.step_timeout_s)] + rt_flag
     logs = os.path.join(args.work_dir, "logs")
     os.makedirs(logs)
     procs = state["procs"]
@@ -390,14 +442,32 @@ def test(args, state):
          "plant,farm_controller,agents", "--dds", case["recorder"], "--domain", str(DOMAIN),
          "--network", "peers", "--peers", peers, "--run-id", run_id, "--out", dds_dir,
          "--no-plots", "--start-timeout-s", str(args.start_timeout_s), "--step-timeout-s",
-         str(args.step_timeout_s)],
+         str(args.step_timeout_s)] + rt_flag,
         os.path.join(logs, "recorder.log"), net)
     procs.append(recorder)
 
+    # realtime_link_cut: agent 1's veth port on the bridge goes down at CUT_FROM_S of simulated
+    # time and up again CUT_FOR_S later (step 0 begins start_lead_s = 2 s after the Start).
+    cut = {"port": f"p{hosts.index('agent-1')}", "started": None, "down": None, "up": None}
     deadline = time.monotonic() + args.timeout_s
     while recorder.poll() is None:
         for p in procs:
             p.sample()
+        if real_time:
+            now = time.time()
+            if cut["started"] is None:
+                with open(recorder.log_path) as f:
+                    if "started:" in f.read():
+                        cut["started"] = now
+            elif cut["down"] is None and now >= cut["started"] + 2 + CUT_FROM_S:
+                run(["ip", "-n", net.switch, "link", "set", cut["port"], "down"])
+                cut["down"] = time.time()
+                log(f"agent-1's link cut ({cut['port']} down)")
+            elif (cut["down"] is not None and cut["up"] is None and
+                  now >= cut["down"] + CUT_FOR_S):
+                run(["ip", "-n", net.switch, "link", "set", cut["port"], "up"])
+                cut["up"] = time.time()
+                log(f"agent-1's link restored ({cut['port']} up)")
         if time.monotonic() > deadline:
             raise Failure(f"the run did not end within {args.timeout_s} s; recorder log:\n"
                           f"{recorder.tail()}")
@@ -434,6 +504,12 @@ def test(args, state):
     want.update({f"agent:{i}": case["agents"] for i in turbines})
     if seen != want:
         raise Failure(f"processes and vendors of the run: {seen}, expected {want}")
+    if real_time:
+        if cut["up"] is None:
+            raise Failure("the run ended before the link was restored")
+        t0_wall = m["run"]["start_wall_ns"] * 1e-9
+        check_link_cut(dds_dir, cut["down"] - t0_wall, cut["up"] - t0_wall)
+        return
     if m["output_hash"] != ref["output_hash"]:
         raise Failure(f"output_hash over {len(hosts)} hosts {m['output_hash']} != in-process "
                       f"{ref['output_hash']}")
