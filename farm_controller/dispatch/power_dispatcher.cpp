@@ -379,9 +379,11 @@ PowerDispatcher::Outputs PowerDispatcher::step(const Inputs& in, double dt_s) {
     if (bumpless && event) {
       if (returning(i)) {  // back from lost: start from the power it gives now
         t.transfer_w = clip(t.last_valid.power_w, 0.0, rated) - target_[i];
-      } else if (now_.cls[i] == Class::kLost) {
-        // Nobody follows a lost turbine's reference: it is what it gives (l_i), so that an agent
-        // that comes back finds the demand its turbine runs at, not a transfer in progress.
+      } else if (now_.cls[i] == Class::kLost && p_.lost_power_fraction > 0) {
+        // A lost turbine in its local safe mode follows no reference: its reference is what it
+        // gives (l_i), so that an agent that comes back finds the demand its turbine runs at,
+        // not a transfer in progress. (f_lost = 0: a turbine whose statuses are lost may still
+        // follow its references, which then move bumplessly.)
         t.transfer_w = 0;
       } else if (now_.held[i] && !old_.held[i]) {  // q_i is the reference in force
         t.transfer_w = 0;

@@ -82,8 +82,8 @@
 //    jump_i = t_i(old classes) - t_i(new classes), both evaluated with this step's inputs, so no
 //    reference jumps at the event and the new allocation is reached with time constant T_b.
 //    A returning turbine (lost -> active) gets b_i = clip(P_i, 0, P_rated,i) - t_i: its
-//    reference starts at the power it gives now. A lost one gets b_i = 0: nobody follows its
-//    reference, which is l_i, what a returning agent should find. A turbine becoming held gets b_i = 0: its
+//    reference starts at the power it gives now. With f_lost > 0 a lost one gets b_i = 0: in
+//    its local safe mode it follows no reference, which is l_i, what a returning agent finds. A turbine becoming held gets b_i = 0: its
 //    reference q_i is the one in force.
 //    Per step a reference moves by at most |b_i| (1 - exp(-dt/T_b)) <= s_max dt / T_b beyond what
 //    the demand and capabilities move it. T_b = 0: immediate (no bumpless transfer).
