@@ -143,6 +143,8 @@ void check_compose(const fs::path& scenario, int turbines, const DeployOptions& 
     const auto peers = split(arg(cmd, "--peers"));
     EXPECT_EQ(std::set<std::string>(peers.begin(), peers.end()), hostnames);
     EXPECT_EQ(arg(cmd, "--network"), "peers");
+    // Every process in the same mode (Start.real_time must match).
+    EXPECT_EQ(std::count(cmd.begin(), cmd.end(), "--real-time"), o.real_time ? 1 : 0);
     const YAML::Node env = s["environment"];
     EXPECT_EQ(env["FARM_DDS_VENDOR"].as<std::string>(), vendors.at(role));
     EXPECT_EQ(env["FARM_DDS_DOMAIN"].as<std::string>(), std::to_string(o.domain_id));
@@ -392,6 +394,12 @@ TEST_F(DeployTest, PlantOnFastAgentsOnCyclone) {
   const auto s = scenario(3);
   check_compose(s, 3, o, v);
   check_k8s(s, 3, o, v);
+}
+
+TEST_F(DeployTest, RealTimeOnEveryProcess) {
+  DeployOptions o;
+  o.real_time = true;
+  check_compose(scenario(3), 3, o, kAllCyclone);
 }
 
 TEST_F(DeployTest, ShippedScenarioUsesTheImageConfigs) {

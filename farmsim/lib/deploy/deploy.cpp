@@ -230,6 +230,7 @@ std::string command_line(const std::string& kind, const fs::path& scenario,
   opt("--configs", o.configs.string(), d.configs.string());
   opt("--start-timeout-s", number_text(o.start_timeout_s), number_text(d.start_timeout_s));
   opt("--step-timeout-s", number_text(o.step_timeout_s), number_text(d.step_timeout_s));
+  if (o.real_time) a.push_back("--real-time");
   return join(a, " ");
 }
 
@@ -351,7 +352,7 @@ DeployPlan plan_deployment(const std::string& kind, const fs::path& scenario_fil
   for (const auto& q : procs) p.peers.push_back(q.host);
   const std::string peers = join(p.peers, ",");
 
-  const std::vector<std::string> service_args = {"--scenario",
+  std::vector<std::string> service_args = {"--scenario",
                                                  p.scenario_in_container,
                                                  "--network",
                                                  "peers",
@@ -363,6 +364,7 @@ DeployPlan plan_deployment(const std::string& kind, const fs::path& scenario_fil
                                                  number_text(o.start_timeout_s),
                                                  "--step-timeout-s",
                                                  number_text(o.step_timeout_s)};
+  if (o.real_time) service_args.push_back("--real-time");
   for (auto& q : procs) {
     if (q.role == "recorder") {
       q.command = {"recorder",
@@ -388,6 +390,7 @@ DeployPlan plan_deployment(const std::string& kind, const fs::path& scenario_fil
                    number_text(o.start_timeout_s),
                    "--step-timeout-s",
                    number_text(o.step_timeout_s)};
+      if (o.real_time) q.command.push_back("--real-time");
       continue;
     }
     q.command = {q.role};

@@ -67,6 +67,7 @@ struct DeployOptions {
   std::filesystem::path configs;
   double start_timeout_s = 600;  // containers start in any order, images may need pulling
   double step_timeout_s = 30;
+  bool real_time = false;  // --real-time on every process (the mode that survives a lost pod)
   std::string results_storage = "1Gi";  // Kubernetes: the recorder's PersistentVolumeClaim
 };
 

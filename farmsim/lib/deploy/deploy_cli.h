@@ -89,6 +89,9 @@ class DeployCli {
     s->add_option("--step-timeout-s", options_.step_timeout_s,
                   "how long a step may wait for its inputs")
         ->capture_default_str();
+    s->add_flag("--real-time", options_.real_time,
+                "real-time mode on every process: a lost agent or farm controller is survived "
+                "(docs/deployment.md)");
   }
 
   CLI::App* deploy_ = nullptr;
