@@ -473,8 +473,8 @@ class CycloneBus final : public QueuedBus {
     auto& e = endpoints_[topic_index(topic)];
     dds_listener_t* listener = dds_create_listener(this);
     dds_lset_data_available(listener, e.on_data_available);
-    const dds_entity_t reader =
-        dds_create_reader(participant_, e.topic, endpoint_qos(topic, false, options().real_time).get(), listener);
+    const dds_entity_t reader = dds_create_reader(
+        participant_, e.topic, endpoint_qos(topic, false, options().real_time).get(), listener);
     dds_delete_listener(listener);  // the reader keeps a copy
     if (reader < 0) {
       throw std::runtime_error("Cyclone DDS: cannot create the reader of " +
@@ -484,8 +484,8 @@ class CycloneBus final : public QueuedBus {
   }
   void create_writer(Topic topic) override {
     auto& e = endpoints_[topic_index(topic)];
-    const dds_entity_t writer =
-        dds_create_writer(participant_, e.topic, endpoint_qos(topic, true, options().real_time).get(), nullptr);
+    const dds_entity_t writer = dds_create_writer(
+        participant_, e.topic, endpoint_qos(topic, true, options().real_time).get(), nullptr);
     if (writer < 0) {
       throw std::runtime_error("Cyclone DDS: cannot create the writer of " +
                                std::string(topic_name(topic)) + " (" + rc_text(writer) + ")");

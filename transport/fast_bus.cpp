@@ -455,8 +455,8 @@ class FastBus final : public QueuedBus {
  protected:
   void create_reader(Topic topic) override {
     auto& e = endpoints_[topic_index(topic)];
-    e.reader = subscriber_->create_datareader(e.topic, reader_qos(topic, options().real_time), e.listener.get(),
-                                              dds::StatusMask::data_available());
+    e.reader = subscriber_->create_datareader(e.topic, reader_qos(topic, options().real_time),
+                                              e.listener.get(), dds::StatusMask::data_available());
     if (e.reader == nullptr) {
       throw std::runtime_error("Fast DDS: cannot create the reader of " +
                                std::string(topic_name(topic)));

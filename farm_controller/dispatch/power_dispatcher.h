@@ -83,13 +83,13 @@
 //    reference jumps at the event and the new allocation is reached with time constant T_b.
 //    A returning turbine (lost -> active) gets b_i = clip(P_i, 0, P_rated,i) - t_i: its
 //    reference starts at the power it gives now. With f_lost > 0 a lost one gets b_i = 0: in
-//    its local safe mode it follows no reference, which is l_i, what a returning agent finds. A turbine becoming held gets b_i = 0: its
-//    reference q_i is the one in force.
-//    Per step a reference moves by at most |b_i| (1 - exp(-dt/T_b)) <= s_max dt / T_b beyond what
-//    the demand and capabilities move it. T_b = 0: immediate (no bumpless transfer).
-//    Saturated turbines that are not held keep their share as reference (t_i = s_i): a greedy
-//    one produces P_av,i, a thrust-limited one without hold_at_limit runs its own thrust loop
-//    below it. Neither chatters between classes.
+//    its local safe mode it follows no reference, which is l_i, what a returning agent finds. A
+//    turbine becoming held gets b_i = 0: its reference q_i is the one in force. Per step a
+//    reference moves by at most |b_i| (1 - exp(-dt/T_b)) <= s_max dt / T_b beyond what the demand
+//    and capabilities move it. T_b = 0: immediate (no bumpless transfer). Saturated turbines that
+//    are not held keep their share as reference (t_i = s_i): a greedy one produces P_av,i, a
+//    thrust-limited one without hold_at_limit runs its own thrust loop below it. Neither chatters
+//    between classes.
 //  Integral action on the farm error (2-DOF: reference model, then integral)
 //    P     = metered farm power if given, else sum over active i of P_i, plus sum over lost i of
 //            l_i (modelled as delivered: m_i = l_i, so a lost turbine moves neither side of e_I)
@@ -190,11 +190,11 @@ class PowerDispatcher {
   struct State {
     bool started = false;
     bool references_known = false;  // set_references_in_force before the first step
-    double integral_w = 0;        // u
-    double integral_model_w = 0;  // u_hat
-    double demand_w = 0;          // last valid demand
-    bool infeasible = false;      // R > H at the last step
-    double command_w = 0;         // C at the last step
+    double integral_w = 0;          // u
+    double integral_model_w = 0;    // u_hat
+    double demand_w = 0;            // last valid demand
+    bool infeasible = false;        // R > H at the last step
+    double command_w = 0;           // C at the last step
     long rejected_demands = 0;
     long steps = 0;
     std::vector<TurbineState> turbines;

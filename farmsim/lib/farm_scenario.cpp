@@ -150,8 +150,7 @@ FarmScenario load_farm_scenario(const std::filesystem::path& file) {
       top.fail("real_time.agent_hold_time_s",
                "expected at least one control step (" + std::to_string(s.control_step_s) + " s)");
     }
-    r.safe_power_fraction =
-        rt->number_or("safe_power_fraction", r.safe_power_fraction, {0.0, 1.0});
+    r.safe_power_fraction = rt->number_or("safe_power_fraction", r.safe_power_fraction, {0.0, 1.0});
     r.start_lead_s = rt->number_or("start_lead_s", r.start_lead_s, {0.1, 600.0});
     r.recorder_grace_s = rt->number_or("recorder_grace_s", r.recorder_grace_s, {0.0, 600.0});
     rt->finish();

@@ -85,17 +85,16 @@ class RealTimeFaults : public ::testing::Test {
   }
 
   std::vector<std::string> common() const {
-    return {"--scenario", scenario_.string(), "--dds",    "cyclone", "--domain",
-            domain(),     "--run-id",         run_id_,    "--real-time"};
+    return {"--scenario", scenario_.string(), "--dds", "cyclone",    "--domain",
+            domain(),     "--run-id",         run_id_, "--real-time"};
   }
   std::string domain() const { return std::to_string(lease_->id()); }
 
   std::unique_ptr<ChildRun> start_farmsim(const std::string& external,
                                           std::vector<std::string> extra = {}) {
-    std::vector<std::string> argv = {FARMSIM_EXE, "run",      scenario_.string(), "--out",
-                                     out().string(), "--no-plots", "--quiet",    "--run-id",
-                                     run_id_,    "--domain", domain(),           "--real-time",
-                                     "--external",   external};
+    std::vector<std::string> argv = {
+        FARMSIM_EXE, "run",   scenario_.string(), "--out",  out().string(), "--no-plots", "--quiet",
+        "--run-id",  run_id_, "--domain",         domain(), "--real-time",  "--external", external};
     argv.insert(argv.end(), extra.begin(), extra.end());
     return std::make_unique<ChildRun>(argv, dir_ / "farmsim.txt");
   }
@@ -119,8 +118,8 @@ class RealTimeFaults : public ::testing::Test {
   // start_lead_s = 2 s after it; the exact sim time of each event is computed afterwards from
   // the manifest's start_wall_ns).
   static void sleep_until_sim(Clock::time_point started, double t_s) {
-    std::this_thread::sleep_until(started + std::chrono::milliseconds(
-                                                static_cast<long>((2.0 + t_s) * 1000)));
+    std::this_thread::sleep_until(started +
+                                  std::chrono::milliseconds(static_cast<long>((2.0 + t_s) * 1000)));
   }
   double sim_time_of(Clock::time_point when) const {
     const auto manifest = farm::test::read_json(out() / "manifest.json");
@@ -182,8 +181,7 @@ TEST_F(RealTimeFaults, AgentKilledAndRestartedTheTurbineStaysUnderItsLimitAndIsT
   EXPECT_LT(spell->second, 59.0) << "the restarted agent never took the turbine back";
   EXPECT_GE(rt["safe_mode_entries"].get<int>(), 1);
   EXPECT_GE(rt["retakes"].get<int>(), 1);
-  EXPECT_NE(again->output().find("taking the turbine back"), std::string::npos)
-      << again->output();
+  EXPECT_NE(again->output().find("taking the turbine back"), std::string::npos) << again->output();
 
   // While its agent is away (kill to hand-back + 5 s) the true thrust stays within 3 % of the
   // limit, and the farm within 5 % of the demand from the end of the start-up.
@@ -270,11 +268,10 @@ TEST_F(RealTimeFaults, PlantKilledEveryoneLeavesWithAClearMessage) {
     if (p.value("external", false)) continue;
     if (p["role"] == "recorder") continue;
     EXPECT_FALSE(p["exit"].get<std::string>().empty()) << p.dump();
-    const std::string log =
-        farm::test::read_file(out() / "logs" /
-                              (p["role"] == "agent"
-                                   ? "agent_" + std::to_string(p["turbine"].get<int>()) + ".log"
-                                   : std::string("farm_controller.log")));
+    const std::string log = farm::test::read_file(
+        out() / "logs" /
+        (p["role"] == "agent" ? "agent_" + std::to_string(p["turbine"].get<int>()) + ".log"
+                              : std::string("farm_controller.log")));
     EXPECT_NE(log.find("plant lost"), std::string::npos) << p.dump() << "\n" << log;
     agents += p["role"] == "agent";
   }

@@ -260,9 +260,10 @@ LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, cons
     for (const auto& c : out.children) {
       if (c.exit.empty() || tolerated.count(c.pid)) continue;
       if (o.settings.real_time && c.role != Role::kPlant) {
-        spdlog::warn("farmsim: {} (pid {}) ended with {} at step {}; real-time mode: the run goes "
-                     "on without it (its log: {})",
-                     c.name, c.pid, c.exit, current_step, c.log.string());
+        spdlog::warn(
+            "farmsim: {} (pid {}) ended with {} at step {}; real-time mode: the run goes "
+            "on without it (its log: {})",
+            c.name, c.pid, c.exit, current_step, c.log.string());
         tolerated.insert(c.pid);
         continue;
       }

@@ -30,9 +30,8 @@ class RealTimeClock {
   long current_step() const {
     const auto since = Steady::now() - t0_;
     const long k = static_cast<long>(since / dt_);
-    return since < std::chrono::nanoseconds(0) && since % dt_ != std::chrono::nanoseconds(0)
-               ? k - 1
-               : k;
+    return since < std::chrono::nanoseconds(0) && since % dt_ != std::chrono::nanoseconds(0) ? k - 1
+                                                                                             : k;
   }
   std::chrono::nanoseconds dt() const { return dt_; }
 

@@ -58,7 +58,8 @@ constexpr long kHeartbeatEverySteps = 20;  // the plant's Announce: every second
 // so that a Stop or a signal still ends the wait at once.
 void sleep_until(Participant& p, const std::function<void()>& drain, Steady::time_point t,
                  long step) {
-  p.wait_until_deadline(drain, [] { return false; }, t, step);
+  p.wait_until_deadline(
+      drain, [] { return false; }, t, step);
 }
 
 // The newest valid sample per expected turbine (farm order), whatever its step. Older or equal
@@ -67,8 +68,8 @@ void sleep_until(Participant& p, const std::function<void()>& drain, Steady::tim
 template <class T>
 class Latest {
  public:
-  Latest(std::vector<std::uint16_t> ids, std::vector<std::uint16_t> known,
-         Validator<T> validator, RejectionCounts& counts, std::uint32_t& late, std::string owner)
+  Latest(std::vector<std::uint16_t> ids, std::vector<std::uint16_t> known, Validator<T> validator,
+         RejectionCounts& counts, std::uint32_t& late, std::string owner)
       : ids_(std::move(ids)),
         known_(std::move(known)),
         validator_(std::move(validator)),
@@ -84,15 +85,16 @@ class Latest {
     if (it == ids_.end()) {
       if (std::find(known_.begin(), known_.end(), s.turbine_id) != known_.end()) return;
       counts_.count(Rejection::kUnknownTurbine);
-      spdlog::warn("{}: rejected {} for unknown turbine {}", owner_, transport::topic_name(transport::topic_of<T>),
-                   s.turbine_id);
+      spdlog::warn("{}: rejected {} for unknown turbine {}", owner_,
+                   transport::topic_name(transport::topic_of<T>), s.turbine_id);
       return;
     }
     if (validator_) {
       if (auto bad = validator_(s)) {
         counts_.count(bad->first);
         spdlog::warn("{}: rejected {} for turbine {} at step {}: {}", owner_,
-                     transport::topic_name(transport::topic_of<T>), s.turbine_id, s.step, bad->second);
+                     transport::topic_name(transport::topic_of<T>), s.turbine_id, s.step,
+                     bad->second);
         return;
       }
     }
@@ -161,8 +163,7 @@ void run_plant_real_time(Participant& p, const FarmScenario& s, const ServiceSet
   check_start(p, start, s, reference_schedule.reference_period_steps(), true);
   const RealTimeClock clock(start);
   const auto& rt = s.real_time;
-  const long hold_steps =
-      std::max(1L, std::lround(rt.agent_hold_time_s / s.control_step_s));
+  const long hold_steps = std::max(1L, std::lround(rt.agent_hold_time_s / s.control_step_s));
 
   RejectionCounts counts;
   std::uint32_t late = 0, safe_entries = 0, retakes = 0;
@@ -232,8 +233,8 @@ void run_plant_real_time(Participant& p, const FarmScenario& s, const ServiceSet
   sleep_until(p, drain, clock.step_begin(0), 0);
   publish_step(0);
   for (long k = 0; k < s.steps; ++k) {
-    p.wait_until_deadline(drain, [&] { return commands.complete(k); }, clock.step_begin(k + 1),
-                          k);
+    p.wait_until_deadline(
+        drain, [&] { return commands.complete(k); }, clock.step_begin(k + 1), k);
     const auto got = commands.take_available(k);
     for (std::size_t i = 0; i < n; ++i) {
       if (local[i]) {
@@ -311,8 +312,8 @@ void run_agent_real_time(Participant& p, const FarmScenario& s, const ServiceSet
   std::vector<transport::TurbineMeasurement> m_scratch;
   std::vector<transport::TurbineTrim> t_scratch;
   std::vector<transport::FarmReference> r_scratch;
-  std::map<std::int64_t, transport::TurbineTrim> trims;                 // by step, own turbine
-  std::map<std::int64_t, transport::FarmReference> references;          // by effective step
+  std::map<std::int64_t, transport::TurbineTrim> trims;         // by step, own turbine
+  std::map<std::int64_t, transport::FarmReference> references;  // by effective step
   auto drain = [&] {
     drain_latest(bus, m_scratch, measurement);
     t_scratch.clear();
@@ -364,8 +365,8 @@ void run_agent_real_time(Participant& p, const FarmScenario& s, const ServiceSet
     if (mk.local_control || !agent) {
       // (Re)start from the plant's trim of this very step; it comes with the measurement, so
       // wait for it no longer than the step lasts.
-      p.wait_until_deadline(drain, [&] { return trims.count(k) > 0; }, clock.step_begin(k + 1),
-                            k);
+      p.wait_until_deadline(
+          drain, [&] { return trims.count(k) > 0; }, clock.step_begin(k + 1), k);
       const auto trim = trims.find(k);
       if (trim == trims.end()) {
         ++late;
@@ -481,9 +482,10 @@ void run_farm_controller_real_time(Participant& p, const FarmScenario& s,
     const long at = std::max(0L, clock.current_step());
     k = at == 0 ? 0 : (at / period + 1) * period;
     if (restarted)
-      spdlog::info("farm controller: joined a running real-time run at step {}; resuming at "
-                   "step {} from the agents' statuses",
-                   now_step, k);
+      spdlog::info(
+          "farm controller: joined a running real-time run at step {}; resuming at "
+          "step {} from the agents' statuses",
+          now_step, k);
     if (k > 0) sleep_until(p, drain, clock.step_begin(k), k);
   }
   for (; k <= s.steps; k += period) {

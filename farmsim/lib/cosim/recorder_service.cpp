@@ -281,19 +281,25 @@ RecordedRun run_recorder_service(Participant& p, const FarmScenario& s, const Se
           },
           clock->step_begin(k + 1) + grace, k);
       p.wait_until(
-          drain_data, [&] { return m_in.complete(k) && truth_in.complete(k); }, st.step_timeout,
-          k, [&] { return "recorder: plant lost: no TurbineMeasurement or PlantTruth of step " +
-                          std::to_string(k); });
+          drain_data, [&] { return m_in.complete(k) && truth_in.complete(k); }, st.step_timeout, k,
+          [&] {
+            return "recorder: plant lost: no TurbineMeasurement or PlantTruth of step " +
+                   std::to_string(k);
+          });
       auto m = m_in.take(k);
       auto cmds = cmd_in.take_available(k);
       auto sts = st_in.take_available(k);
       std::vector<transport::TurbineCommand> cmd(n);
       std::vector<transport::TurbineStatus> stv(n);
       for (std::size_t i = 0; i < n; ++i) {
-        if (cmds[i]) last_cmd[i] = cmds[i];
-        else gaps.add("TurbineCommand", ids[i], k);
-        if (sts[i]) last_st[i] = sts[i];
-        else gaps.add("TurbineStatus", ids[i], k);
+        if (cmds[i])
+          last_cmd[i] = cmds[i];
+        else
+          gaps.add("TurbineCommand", ids[i], k);
+        if (sts[i])
+          last_st[i] = sts[i];
+        else
+          gaps.add("TurbineStatus", ids[i], k);
         cmd[i] = last_cmd[i].value_or(transport::TurbineCommand{ids[i], k, 0.0, 0.0});
         if (last_st[i]) {
           stv[i] = *last_st[i];
@@ -351,8 +357,8 @@ RecordedRun run_recorder_service(Participant& p, const FarmScenario& s, const Se
               if (!e.report) return false;
             return true;
           },
-          std::chrono::steady_clock::now() + std::min<std::chrono::nanoseconds>(
-                                                 st.step_timeout, std::chrono::seconds(10)),
+          std::chrono::steady_clock::now() +
+              std::min<std::chrono::nanoseconds>(st.step_timeout, std::chrono::seconds(10)),
           s.steps);
       for (auto& e : roster) {
         if (e.report) continue;

@@ -353,17 +353,17 @@ DeployPlan plan_deployment(const std::string& kind, const fs::path& scenario_fil
   const std::string peers = join(p.peers, ",");
 
   std::vector<std::string> service_args = {"--scenario",
-                                                 p.scenario_in_container,
-                                                 "--network",
-                                                 "peers",
-                                                 "--peers",
-                                                 peers,
-                                                 "--participants-per-host",
-                                                 std::to_string(o.participants_per_host),
-                                                 "--start-timeout-s",
-                                                 number_text(o.start_timeout_s),
-                                                 "--step-timeout-s",
-                                                 number_text(o.step_timeout_s)};
+                                           p.scenario_in_container,
+                                           "--network",
+                                           "peers",
+                                           "--peers",
+                                           peers,
+                                           "--participants-per-host",
+                                           std::to_string(o.participants_per_host),
+                                           "--start-timeout-s",
+                                           number_text(o.start_timeout_s),
+                                           "--step-timeout-s",
+                                           number_text(o.step_timeout_s)};
   if (o.real_time) service_args.push_back("--real-time");
   for (auto& q : procs) {
     if (q.role == "recorder") {

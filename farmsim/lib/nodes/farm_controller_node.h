@@ -19,7 +19,7 @@
 namespace farm::farmctl {
 class FarmController;
 struct TurbineStatus;
-}
+}  // namespace farm::farmctl
 
 namespace farm::sim {
 
