@@ -193,12 +193,22 @@ void run_plant_real_time(Participant& p, const FarmScenario& s, const ServiceSet
   // Until its agent's first command, a turbine's trim goes out with every measurement, so that an
   // agent that missed step 0 (slow to start, or started late) starts from the step it sees.
   std::vector<bool> awaiting(n, true);
+  // The hand-back's u: the agent comes back on its own power reference (its last status's; the
+  // farm controller's transient-local one), typically above what the turbine delivers (a turbine
+  // held at its thrust limit keeps the reference that took it there, P_dem = P_ref - u). With the
+  // local controller's u it would demand P_ref at once and overshoot its limit; this u continues
+  // the local demand: P_dem = P_ref,agent - u = P_dem,local.
+  auto handback_u = [&](std::size_t i) {
+    const auto& last = statuses.at(i);
+    const double p_ref = last ? last->power_reference_w : start_references[i].power_reference_w;
+    return std::max(0.0, p_ref - local[i]->last.demanded_power_w);
+  };
   auto publish_step = [&](long k) {
     for (std::size_t i = 0; i < n; ++i) {
       m[i].local_control = local[i] != nullptr;
       if (local[i]) {
         bus.publish(transport::TurbineTrim{ids[i], k, local[i]->last.wind_estimate_m_s,
-                                           local[i]->last.u_w});
+                                           handback_u(i)});
       } else if (awaiting[i]) {
         auto trim = plant.trims()[i];
         trim.step = k;
