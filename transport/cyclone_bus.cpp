@@ -160,6 +160,7 @@ void to_wire(const TurbineMeasurement& s, farm_TurbineMeasurement& w) {
   w.generator_torque_n_m = s.generator_torque_n_m;
   w.pitch_rad = s.pitch_rad;
   w.electrical_power_w = s.electrical_power_w;
+  w.local_control = s.local_control;
 }
 void from_wire(const farm_TurbineMeasurement& w, TurbineMeasurement& s) {
   s.turbine_id = w.turbine_id;
@@ -169,6 +170,7 @@ void from_wire(const farm_TurbineMeasurement& w, TurbineMeasurement& s) {
   s.generator_torque_n_m = w.generator_torque_n_m;
   s.pitch_rad = w.pitch_rad;
   s.electrical_power_w = w.electrical_power_w;
+  s.local_control = w.local_control;
 }
 
 void to_wire(const TurbineCommand& s, farm_TurbineCommand& w) {
@@ -262,12 +264,14 @@ void to_wire(const TurbineTrim& s, farm_TurbineTrim& w) {
   w.step = s.step;
   w.wind_m_s = s.wind_m_s;
   w.u_w = s.u_w;
+  w.demanded_power_w = s.demanded_power_w;
 }
 void from_wire(const farm_TurbineTrim& w, TurbineTrim& s) {
   s.turbine_id = w.turbine_id;
   s.step = w.step;
   s.wind_m_s = w.wind_m_s;
   s.u_w = w.u_w;
+  s.demanded_power_w = w.demanded_power_w;
 }
 
 void to_wire(const FarmStatus& s, farm_FarmStatus& w) {
@@ -313,6 +317,8 @@ void to_wire(const Start& s, farm_Start& w) {
   w.n_turbines = s.n_turbines;
   w.dt_ns = s.dt_ns;
   w.reference_period_steps = s.reference_period_steps;
+  w.real_time = s.real_time;
+  w.start_wall_ns = s.start_wall_ns;
 }
 void from_wire(const farm_Start& w, Start& s) {
   s.run_id = from_c_string(w.run_id);
@@ -321,6 +327,8 @@ void from_wire(const farm_Start& w, Start& s) {
   s.n_turbines = w.n_turbines;
   s.dt_ns = w.dt_ns;
   s.reference_period_steps = w.reference_period_steps;
+  s.real_time = w.real_time;
+  s.start_wall_ns = w.start_wall_ns;
 }
 
 void to_wire(const Stop& s, farm_Stop& w) {
@@ -350,6 +358,9 @@ void to_wire(const ParticipantReport& s, farm_ParticipantReport& w) {
   w.controller_rejections = s.controller_rejections;
   w.solver_rhs_evaluations = s.solver_rhs_evaluations;
   w.solver_internal_steps = s.solver_internal_steps;
+  w.late_inputs = s.late_inputs;
+  w.safe_mode_entries = s.safe_mode_entries;
+  w.retakes = s.retakes;
 }
 void from_wire(const farm_ParticipantReport& w, ParticipantReport& s) {
   s.role = static_cast<Role>(w.role);
@@ -365,6 +376,9 @@ void from_wire(const farm_ParticipantReport& w, ParticipantReport& s) {
   s.controller_rejections = w.controller_rejections;
   s.solver_rhs_evaluations = w.solver_rhs_evaluations;
   s.solver_internal_steps = w.solver_internal_steps;
+  s.late_inputs = w.late_inputs;
+  s.safe_mode_entries = w.safe_mode_entries;
+  s.retakes = w.retakes;
 }
 
 // ---- QoS --------------------------------------------------------------------------------------
@@ -374,8 +388,8 @@ struct QosDeleter {
 };
 using QosPtr = std::unique_ptr<dds_qos_t, QosDeleter>;
 
-QosPtr endpoint_qos(Topic topic, bool writer) {
-  const TopicQos q = topic_qos(topic);
+QosPtr endpoint_qos(Topic topic, bool writer, bool real_time) {
+  const TopicQos q = topic_qos(topic, real_time);
   QosPtr qos(dds_create_qos());
   dds_qset_reliability(qos.get(), DDS_RELIABILITY_RELIABLE,
                        DDS_SECS(static_cast<std::int64_t>(kMaxBlocking.count())));
@@ -469,8 +483,8 @@ class CycloneBus final : public QueuedBus {
       const dds_entity_t parent = per_turbine(topic) ? turbine_subscriber(slot) : participant_;
       dds_listener_t* listener = dds_create_listener(this);
       dds_lset_data_available(listener, e.on_data_available);
-      const dds_entity_t reader =
-          dds_create_reader(parent, e.topic, endpoint_qos(topic, false).get(), listener);
+      const dds_entity_t reader = dds_create_reader(
+          parent, e.topic, endpoint_qos(topic, false, options().real_time).get(), listener);
       dds_delete_listener(listener);  // the reader keeps a copy
       if (reader < 0) {
         throw std::runtime_error("Cyclone DDS: cannot create the reader of " +
@@ -487,7 +501,8 @@ class CycloneBus final : public QueuedBus {
                                   : is_per_turbine(topic) ? every_turbine_publisher()
                                                           : participant_;
       auto w = std::make_unique<Writer>();
-      w->writer = dds_create_writer(parent, e.topic, endpoint_qos(topic, true).get(), nullptr);
+      w->writer = dds_create_writer(parent, e.topic,
+                                    endpoint_qos(topic, true, options().real_time).get(), nullptr);
       if (w->writer < 0) {
         throw std::runtime_error("Cyclone DDS: cannot create the writer of " +
                                  std::string(topic_name(topic)) + " (" + rc_text(w->writer) + ")");

@@ -111,6 +111,7 @@ void to_wire(const TurbineMeasurement& s, ::farm::TurbineMeasurement& w) {
   w.generator_torque_n_m(s.generator_torque_n_m);
   w.pitch_rad(s.pitch_rad);
   w.electrical_power_w(s.electrical_power_w);
+  w.local_control(s.local_control);
 }
 void from_wire(const ::farm::TurbineMeasurement& w, TurbineMeasurement& s) {
   s.turbine_id = w.turbine_id();
@@ -120,6 +121,7 @@ void from_wire(const ::farm::TurbineMeasurement& w, TurbineMeasurement& s) {
   s.generator_torque_n_m = w.generator_torque_n_m();
   s.pitch_rad = w.pitch_rad();
   s.electrical_power_w = w.electrical_power_w();
+  s.local_control = w.local_control();
 }
 
 void to_wire(const TurbineCommand& s, ::farm::TurbineCommand& w) {
@@ -213,12 +215,14 @@ void to_wire(const TurbineTrim& s, ::farm::TurbineTrim& w) {
   w.step(s.step);
   w.wind_m_s(s.wind_m_s);
   w.u_w(s.u_w);
+  w.demanded_power_w(s.demanded_power_w);
 }
 void from_wire(const ::farm::TurbineTrim& w, TurbineTrim& s) {
   s.turbine_id = w.turbine_id();
   s.step = w.step();
   s.wind_m_s = w.wind_m_s();
   s.u_w = w.u_w();
+  s.demanded_power_w = w.demanded_power_w();
 }
 
 void to_wire(const FarmStatus& s, ::farm::FarmStatus& w) {
@@ -264,6 +268,8 @@ void to_wire(const Start& s, ::farm::Start& w) {
   w.n_turbines(s.n_turbines);
   w.dt_ns(s.dt_ns);
   w.reference_period_steps(s.reference_period_steps);
+  w.real_time(s.real_time);
+  w.start_wall_ns(s.start_wall_ns);
 }
 void from_wire(const ::farm::Start& w, Start& s) {
   s.run_id = w.run_id().to_string();
@@ -272,6 +278,8 @@ void from_wire(const ::farm::Start& w, Start& s) {
   s.n_turbines = w.n_turbines();
   s.dt_ns = w.dt_ns();
   s.reference_period_steps = w.reference_period_steps();
+  s.real_time = w.real_time();
+  s.start_wall_ns = w.start_wall_ns();
 }
 
 void to_wire(const Stop& s, ::farm::Stop& w) {
@@ -301,6 +309,9 @@ void to_wire(const ParticipantReport& s, ::farm::ParticipantReport& w) {
   w.controller_rejections(s.controller_rejections);
   w.solver_rhs_evaluations(s.solver_rhs_evaluations);
   w.solver_internal_steps(s.solver_internal_steps);
+  w.late_inputs(s.late_inputs);
+  w.safe_mode_entries(s.safe_mode_entries);
+  w.retakes(s.retakes);
 }
 void from_wire(const ::farm::ParticipantReport& w, ParticipantReport& s) {
   s.role = static_cast<Role>(w.role());
@@ -316,6 +327,9 @@ void from_wire(const ::farm::ParticipantReport& w, ParticipantReport& s) {
   s.controller_rejections = w.controller_rejections();
   s.solver_rhs_evaluations = w.solver_rhs_evaluations();
   s.solver_internal_steps = w.solver_internal_steps();
+  s.late_inputs = w.late_inputs();
+  s.safe_mode_entries = w.safe_mode_entries();
+  s.retakes = w.retakes();
 }
 
 // ---- QoS and participant ----------------------------------------------------------------------
@@ -332,8 +346,8 @@ eprosima::fastrtps::Duration_t duration_of(std::chrono::milliseconds d) {
                                         static_cast<std::uint32_t>(ns % 1000000000));
 }
 
-dds::DataWriterQos writer_qos(Topic topic) {
-  const TopicQos q = topic_qos(topic);
+dds::DataWriterQos writer_qos(Topic topic, bool real_time) {
+  const TopicQos q = topic_qos(topic, real_time);
   dds::DataWriterQos w = dds::DATAWRITER_QOS_DEFAULT;
   w.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
   w.reliability().max_blocking_time =
@@ -356,8 +370,8 @@ dds::DataWriterQos writer_qos(Topic topic) {
   return w;
 }
 
-dds::DataReaderQos reader_qos(Topic topic) {
-  const TopicQos q = topic_qos(topic);
+dds::DataReaderQos reader_qos(Topic topic, bool real_time) {
+  const TopicQos q = topic_qos(topic, real_time);
   dds::DataReaderQos r = dds::DATAREADER_QOS_DEFAULT;
   r.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
   r.durability().kind =
@@ -467,8 +481,8 @@ class FastBus final : public QueuedBus {
     const std::size_t n = per_turbine(topic) ? options().turbines.size() : 1;
     for (std::size_t slot = 0; slot < n; ++slot) {
       dds::Subscriber* sub = per_turbine(topic) ? turbine_subscriber(slot) : subscriber_;
-      auto* reader = sub->create_datareader(e.topic, reader_qos(topic), e.listener.get(),
-                                            dds::StatusMask::data_available());
+      auto* reader = sub->create_datareader(e.topic, reader_qos(topic, options().real_time),
+                                            e.listener.get(), dds::StatusMask::data_available());
       if (reader == nullptr) {
         throw std::runtime_error("Fast DDS: cannot create the reader of " +
                                  std::string(topic_name(topic)));
@@ -484,7 +498,7 @@ class FastBus final : public QueuedBus {
                             : is_per_turbine(topic) ? every_turbine_publisher()
                                                     : publisher_;
       auto w = std::make_unique<Writer>();
-      w->writer = pub->create_datawriter(e.topic, writer_qos(topic));
+      w->writer = pub->create_datawriter(e.topic, writer_qos(topic, options().real_time));
       if (w->writer == nullptr) {
         throw std::runtime_error("Fast DDS: cannot create the writer of " +
                                  std::string(topic_name(topic)));

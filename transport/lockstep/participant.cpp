@@ -237,6 +237,32 @@ void Participant::wait_impl(const std::function<void()>& drain, const std::funct
   }
 }
 
+bool Participant::wait_until_deadline(const std::function<void()>& drain,
+                                      const std::function<bool()>& ready,
+                                      std::chrono::steady_clock::time_point deadline,
+                                      std::int64_t step) {
+  for (;;) {
+    try {
+      drain();
+      if (ready()) return true;
+    } catch (const RunAborted&) {  // as in wait_impl: the failing participant's Stop says why
+      check_stop_and_interrupt(step);
+      throw;
+    }
+    check_stop_and_interrupt(step);
+    run_watchdog();
+    const auto now = Clock::now();
+    if (now >= deadline) return false;
+    try {
+      bus_.wait_ready(std::min<std::chrono::nanoseconds>(deadline - now, kWatchdogPeriod), drain,
+                      ready);
+    } catch (const RunAborted&) {
+      check_stop_and_interrupt(step);
+      throw;
+    }
+  }
+}
+
 bool Participant::finish(ParticipantReport report, std::int64_t last_step,
                          std::chrono::nanoseconds timeout) {
   report.role = id_.role;
