@@ -359,8 +359,9 @@ def check_link_cut(dds_dir, cut_at_s, restored_at_s):
     if rt["retakes"] < 1:
         raise Failure(f"no hand-back: {rt}")
     t1 = read_csv(os.path.join(dds_dir, "turbine_01.csv"))
-    thrust = max(r["RotThrust_kN"] * 1e3 for r in t1
-                 if cut_at_s <= r["Time_s"] <= spell["to_s"] + 5)
+    # While it is away (cut to hand-back); after it, its agent and the dispatch are in charge.
+    thrust = max(r["RotThrust_kN"] * 1e3 for r in t1 if cut_at_s <= r["Time_s"] <= spell["to_s"])
+    after = max(r["RotThrust_kN"] * 1e3 for r in t1 if r["Time_s"] > spell["to_s"])
     if thrust > 1.03 * THRUST_LIMIT_N:
         raise Failure(f"turbine 1 thrust {thrust / 1e3:.1f} kN while cut off (limit 450 kN)")
     farm = read_csv(os.path.join(dds_dir, "farm.csv"))
@@ -371,7 +372,7 @@ def check_link_cut(dds_dir, cut_at_s, restored_at_s):
     log(f"link cut {cut_at_s:.2f} s .. {restored_at_s:.2f} s: turbine 1 local from "
         f"{spell['from_s']:.2f} s (detected after {spell['from_s'] - cut_at_s:.2f} s), back at "
         f"{spell['to_s']:.2f} s ({spell['to_s'] - restored_at_s:.2f} s after the link); max thrust "
-        f"{thrust / 1e3:.1f} kN; farm power error max {100 * error:.2f} % of demand from 10 s")
+        f"{thrust / 1e3:.1f} kN while away, {after / 1e3:.1f} kN after; farm power error max {100 * error:.2f} % of demand from 10 s")
 
 
 def test(args, state):

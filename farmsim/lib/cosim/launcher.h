@@ -32,7 +32,7 @@ struct LaunchOptions {
   // peers (unicast to `peers`, e.g. other hosts or network namespaces) or multicast.
   transport::Network network = transport::Network::kLoopback;
   std::vector<std::string> peers;
-  std::string run_id;            // generated when empty
+  std::string run_id;  // generated when empty
   ServiceSettings settings;
   // Participants this launcher does not start (they are started elsewhere, e.g. in a container
   // or a debugger): "plant", "farm_controller", "agent:N", "agents".

@@ -292,20 +292,7 @@ void run_agent_real_time(Participant& p, const FarmScenario& s, const ServiceSet
   const std::uint16_t id = p.identity().turbine_id;
   const std::string owner = p.identity().name;
   const long period_steps = FarmControllerNode(s).reference_period_steps();
-  bus.subscribe(Topic::kTurbineMeasurement);
-  bus.subscribe(Topic::kTurbineTrim);
-  bus.subscribe(Topic::kFarmReference);
-  bus.advertise(Topic::kTurbineCommand);
-  bus.advertise(Topic::kTurbineStatus);
-  p.join({{Topic::kTurbineMeasurement, true, 1},
-          {Topic::kTurbineTrim, true, 1},
-          {Topic::kFarmReference, true, 1},
-          {Topic::kTurbineCommand, false, 2},
-          {Topic::kTurbineStatus, false, 2 + static_cast<std::size_t>(st.observers)}},
-         st.start_timeout);
-  const auto start = p.wait_start(st.start_timeout);
-  check_start(p, start, s, period_steps, true);
-  const RealTimeClock clock(start);
+  const RealTimeClock clock(join_agent(p, s, st, period_steps));
 
   RejectionCounts counts;
   std::uint32_t late = 0, mode_switches = 0, controller_rejections = 0;
@@ -356,6 +343,7 @@ void run_agent_real_time(Participant& p, const FarmScenario& s, const ServiceSet
     agent.reset();
   };
   long done = -1;
+  long retake_from = -1;  // the step the agent first saw it has to take the turbine over
   for (;;) {
     if (done + 1 == st.crash_at_step) {
       spdlog::warn("{}: fault injection: killing myself (SIGKILL) at step {}", owner, done + 1);
@@ -385,6 +373,18 @@ void run_agent_real_time(Participant& p, const FarmScenario& s, const ServiceSet
         ++late;
         continue;
       }
+      // Take over on the farm controller's current reference, not one from before the agent
+      // was cut off (its u would be computed for a reference about to change): one issued in
+      // the last two dispatch periods. A farm controller that is itself away does not keep
+      // the turbine local for ever: after three periods the latest reference is taken.
+      if (retake_from < 0) retake_from = k;
+      const auto in_force = reference_at(k);
+      const bool current = in_force && in_force->step >= k - 2 * period_steps;
+      if (!current && k < retake_from + 3 * period_steps && k > 0) {
+        ++late;
+        continue;
+      }
+      retake_from = -1;
       const bool retake = agent != nullptr || k > 0;
       retire();
       agent = std::make_unique<AgentNode>(s, id);

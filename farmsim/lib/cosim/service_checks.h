@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "farmsim/lib/cosim/services.h"
 #include "farmsim/lib/farm_scenario.h"
 #include "transport/lockstep/participant.h"
 
@@ -17,5 +18,9 @@ std::string id_list(const std::vector<std::uint16_t>& ids);
 // period, mode); otherwise it publishes a Stop and throws RunAborted.
 void check_start(transport::lockstep::Participant& p, const transport::Start& start,
                  const FarmScenario& s, long period_steps, bool real_time);
+
+// An agent's endpoints, join and Start (checked): the same in both modes.
+transport::Start join_agent(transport::lockstep::Participant& p, const FarmScenario& s,
+                            const ServiceSettings& st, long period_steps);
 
 }  // namespace farm::sim

@@ -60,6 +60,25 @@ void check_start(Participant& p, const transport::Start& start, const FarmScenar
   }
 }
 
+transport::Start join_agent(Participant& p, const FarmScenario& s, const ServiceSettings& st,
+                            long period_steps) {
+  auto& bus = p.bus();
+  bus.subscribe(Topic::kTurbineMeasurement);
+  bus.subscribe(Topic::kTurbineTrim);
+  bus.subscribe(Topic::kFarmReference);
+  bus.advertise(Topic::kTurbineCommand);
+  bus.advertise(Topic::kTurbineStatus);
+  p.join({{Topic::kTurbineMeasurement, true, 1},
+          {Topic::kTurbineTrim, true, 1},
+          {Topic::kFarmReference, true, 1},
+          {Topic::kTurbineCommand, false, 2},
+          {Topic::kTurbineStatus, false, 2 + static_cast<std::size_t>(st.observers)}},
+         st.start_timeout);
+  const auto start = p.wait_start(st.start_timeout);
+  check_start(p, start, s, period_steps, st.real_time);
+  return start;
+}
+
 namespace {
 
 template <class T>
@@ -138,19 +157,7 @@ void run_agent_service(Participant& p, const FarmScenario& s, const ServiceSetti
   const std::uint16_t id = p.identity().turbine_id;
   AgentNode agent(s, id);
   const long period_steps = FarmControllerNode(s).reference_period_steps();
-  bus.subscribe(Topic::kTurbineMeasurement);
-  bus.subscribe(Topic::kTurbineTrim);
-  bus.subscribe(Topic::kFarmReference);
-  bus.advertise(Topic::kTurbineCommand);
-  bus.advertise(Topic::kTurbineStatus);
-  p.join({{Topic::kTurbineMeasurement, true, 1},
-          {Topic::kTurbineTrim, true, 1},
-          {Topic::kFarmReference, true, 1},
-          {Topic::kTurbineCommand, false, 2},
-          {Topic::kTurbineStatus, false, 2 + static_cast<std::size_t>(st.observers)}},
-         st.start_timeout);
-  const auto start = p.wait_start(st.start_timeout);
-  check_start(p, start, s, period_steps, false);
+  join_agent(p, s, st, period_steps);
 
   RejectionCounts counts;
   const std::string owner = p.identity().name;
