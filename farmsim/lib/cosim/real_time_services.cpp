@@ -12,9 +12,11 @@
 //  * an agent computes a command for every measurement it gets, with the references in force
 //    (the latest FarmReference; transient-local, so a restarted agent has them at once). It
 //    (re)starts its controller from the plant's TurbineTrim of the same step: at the start, and
-//    whenever the measurement says local_control. The plant hands the turbine back on the first
-//    command it gets for a local step, which by that rule was computed from the trim of that
-//    step: bumpless, the agent continues the local controller's estimator and thrust loop;
+//    whenever the measurement says local_control, on the farm controller's current reference
+//    with u = P_ref - P_dem(trim), so that its first demand is the turbine's. The plant hands
+//    the turbine back on the first command it gets for a local step, which by that rule was
+//    computed from the trim of that step: bumpless, the agent continues the local controller's
+//    estimator and demand;
 //  * the farm controller dispatches every M steps with each turbine's latest status; a status
 //    older than the dispatch's stale_after_steps makes the turbine lost (a deadline on its
 //    samples), and the others take its share less what it gives in safe mode. Restarted, it
