@@ -248,6 +248,16 @@ RecordedRun run_recorder_service(Participant& p, const FarmScenario& s, const Se
           return "recorder: missing at start: " + missing;
         });
     p.wait_matched(needs, st.start_timeout);
+    // Matched is not ready: a reader drops data that arrives before the first heartbeat of a
+    // writer it has just matched (cross-vendor, interop_pitfalls.md section 4; seen here: an
+    // agent on Cyclone lost the Fast farm controller's step-0 reference once in a CI run, and
+    // the run failed on its timeout). Every READY process has matched all it needs; one
+    // heartbeat period of each vendor (50 ms Fast, 100 ms Cyclone) several times over lets those
+    // heartbeats land before the first data. A stalled machine can still lose the race: then the
+    // run fails loudly on its step timeout, it never computes from a missing sample.
+    p.wait_until_deadline(
+        drain_control, [] { return false; },
+        std::chrono::steady_clock::now() + std::chrono::milliseconds(500), 0);
     record_processes();
     transport::Start start;
     start.run_id = p.identity().run_id;
