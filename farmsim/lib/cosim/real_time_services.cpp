@@ -431,22 +431,9 @@ void run_farm_controller_real_time(Participant& p, const FarmScenario& s,
                                    const ServiceSettings& st) {
   auto& bus = p.bus();
   const auto ids = turbine_ids(s);
-  const std::size_t n = ids.size();
   FarmControllerNode fc(s, true);
-  bus.subscribe(Topic::kTurbineStatus);
   bus.subscribe(Topic::kAnnounce);  // the plant's heartbeat
-  bus.advertise(Topic::kFarmReference);
-  const bool routed = !bus.options().turbines.empty();
-  std::vector<MatchNeed> needs = {{Topic::kTurbineStatus, true, n},
-                                  {Topic::kFarmReference, false, routed ? 1 : n}};
-  if (fc.dispatches()) {
-    bus.advertise(Topic::kFarmStatus);
-    needs.push_back({Topic::kFarmStatus, false, 1});
-  }
-  p.join(needs, st.start_timeout);
-  const auto start = p.wait_start(st.start_timeout);
-  check_start(p, start, s, fc.reference_period_steps(), true);
-  const RealTimeClock clock(start);
+  const RealTimeClock clock(join_farm_controller(p, s, st, fc));
 
   RejectionCounts counts;
   std::uint32_t late = 0;

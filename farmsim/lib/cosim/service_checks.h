@@ -7,6 +7,7 @@
 
 #include "farmsim/lib/cosim/services.h"
 #include "farmsim/lib/farm_scenario.h"
+#include "farmsim/lib/nodes/farm_controller_node.h"
 #include "transport/lockstep/participant.h"
 
 namespace farm::sim {
@@ -18,6 +19,10 @@ std::string id_list(const std::vector<std::uint16_t>& ids);
 // period, mode); otherwise it publishes a Stop and throws RunAborted.
 void check_start(transport::lockstep::Participant& p, const transport::Start& start,
                  const FarmScenario& s, long period_steps, bool real_time);
+
+// The farm controller's endpoints, join and Start (checked): the same in both modes.
+transport::Start join_farm_controller(transport::lockstep::Participant& p, const FarmScenario& s,
+                                      const ServiceSettings& st, const FarmControllerNode& fc);
 
 // An agent's endpoints, join and Start (checked): the same in both modes.
 transport::Start join_agent(transport::lockstep::Participant& p, const FarmScenario& s,

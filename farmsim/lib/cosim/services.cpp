@@ -79,6 +79,26 @@ transport::Start join_agent(Participant& p, const FarmScenario& s, const Service
   return start;
 }
 
+transport::Start join_farm_controller(Participant& p, const FarmScenario& s,
+                                      const ServiceSettings& st, const FarmControllerNode& fc) {
+  auto& bus = p.bus();
+  const std::size_t n = s.farm.turbines.size();
+  bus.subscribe(Topic::kTurbineStatus);
+  bus.advertise(Topic::kFarmReference);
+  // With per-turbine routing, per turbine's writer: its agent (see the plant).
+  const bool routed = !bus.options().turbines.empty();
+  std::vector<MatchNeed> needs = {{Topic::kTurbineStatus, true, n},
+                                  {Topic::kFarmReference, false, routed ? 1 : n}};
+  if (fc.dispatches()) {
+    bus.advertise(Topic::kFarmStatus);
+    needs.push_back({Topic::kFarmStatus, false, 1});
+  }
+  p.join(needs, st.start_timeout);
+  const auto start = p.wait_start(st.start_timeout);
+  check_start(p, start, s, fc.reference_period_steps(), st.real_time);
+  return start;
+}
+
 namespace {
 
 template <class T>
@@ -216,21 +236,8 @@ void run_farm_controller_service(Participant& p, const FarmScenario& s, const Se
   if (st.real_time) return run_farm_controller_real_time(p, s, st);
   auto& bus = p.bus();
   const auto ids = turbine_ids(s);
-  const std::size_t n = ids.size();
   FarmControllerNode fc(s);
-  bus.subscribe(Topic::kTurbineStatus);
-  bus.advertise(Topic::kFarmReference);
-  // With per-turbine routing, per turbine's writer: its agent (see the plant).
-  const bool routed = !bus.options().turbines.empty();
-  std::vector<MatchNeed> needs = {{Topic::kTurbineStatus, true, n},
-                                  {Topic::kFarmReference, false, routed ? 1 : n}};
-  if (fc.dispatches()) {
-    bus.advertise(Topic::kFarmStatus);
-    needs.push_back({Topic::kFarmStatus, false, 1});
-  }
-  p.join(needs, st.start_timeout);
-  const auto start = p.wait_start(st.start_timeout);
-  check_start(p, start, s, fc.reference_period_steps(), false);
+  join_farm_controller(p, s, st, fc);
 
   RejectionCounts counts;
   StepInbox<transport::TurbineStatus> statuses("farm controller", ids, ids, check_status, counts);
