@@ -15,7 +15,7 @@ function(farm_test_folder name folder)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-farm_test_folder(unit_tests unit farm_sim farm_plant farm_control farm_core)
+farm_test_folder(unit_tests unit farm_cosim farm_sim farm_plant farm_control farm_core)
 farm_test_folder(closed_loop_tests closed_loop farm_sim farm_plant farm_control farm_core)
 farm_test_folder(cli_tests cli farm_core)
 if(TARGET cli_tests)

@@ -24,6 +24,8 @@ std::string_view topic_name(Topic topic) {
       return "farm/TurbineTrim";
     case Topic::kFarmStatus:
       return "farm/FarmStatus";
+    case Topic::kPlantRecord:
+      return "farm/PlantRecord";
     case Topic::kAnnounce:
       return "farm/Announce";
     case Topic::kStart:

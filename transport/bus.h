@@ -13,9 +13,9 @@
 // Every adapter behaves the same: a bus receives its own samples on topics it subscribed to (as
 // DDS does); run control (Announce, Start, Stop, ParticipantReport) is kept for late subscribers
 // (transient-local, the latest per instance and writer); per-step data (TurbineMeasurement,
-// TurbineCommand, TurbineStatus, FarmReference, PlantTruth, TurbineTrim, FarmStatus) is not
-// (volatile); a reader that has matched a writer gets every sample the writer publishes from
-// then on (reliable, keep-all: nothing is overwritten).
+// TurbineCommand, TurbineStatus, FarmReference, PlantTruth, TurbineTrim, FarmStatus, PlantRecord)
+// is not (volatile); a reader that has matched a writer gets every sample the writer publishes
+// from then on (reliable, keep-all: nothing is overwritten).
 // Per publisher, samples are taken in publish order, across instances; between publishers, in
 // arrival order. (Both middlewares hand samples out grouped by instance; the DDS adapters take
 // them as they arrive and restore each writer's order from its source timestamps.)
@@ -140,6 +140,24 @@ struct TurbineTrim {
   bool operator==(const TurbineTrim&) const = default;
 };
 
+// The plant's record of one step for up to kPlantRecordTurbines turbines, for the recorder
+// (lock-step mode): the measurements and truths at t_k and the commands the plant applied over
+// [t_k, t_k+1), in farm order. A step's Measurement, PlantTruth and Command otherwise reach the
+// recorder as three datagrams per turbine, more than a third of a lock-step step's traffic; in
+// blocks they are one datagram per kPlantRecordTurbines turbines (a block stays under Cyclone's
+// 1344-byte fragment size, so no vendor fragments it). Keyed by block: block b holds the farm-
+// order turbines 6 b .. 6 b + count - 1; entries from `count` on are zero.
+inline constexpr std::size_t kPlantRecordTurbines = 6;
+struct PlantRecord {
+  std::uint16_t block = 0;  // key
+  std::int64_t step = 0;
+  std::uint8_t count = 0;  // 1..kPlantRecordTurbines
+  std::array<TurbineMeasurement, kPlantRecordTurbines> measurements{};
+  std::array<TurbineCommand, kPlantRecordTurbines> commands{};
+  std::array<PlantTruth, kPlantRecordTurbines> truths{};
+  bool operator==(const PlantRecord&) const = default;
+};
+
 // The farm controller's farm-level view at a dispatch step (keyless).
 struct FarmStatus {
   std::int64_t step = 0;
@@ -232,12 +250,13 @@ enum class Topic : std::uint8_t {
   kPlantTruth,
   kTurbineTrim,
   kFarmStatus,
+  kPlantRecord,
   kAnnounce,
   kStart,
   kStop,
   kParticipantReport,
 };
-inline constexpr std::size_t kTopicCount = 11;
+inline constexpr std::size_t kTopicCount = 12;
 inline constexpr std::array<Topic, kTopicCount> kAllTopics = {Topic::kTurbineMeasurement,
                                                               Topic::kTurbineCommand,
                                                               Topic::kTurbineStatus,
@@ -245,6 +264,7 @@ inline constexpr std::array<Topic, kTopicCount> kAllTopics = {Topic::kTurbineMea
                                                               Topic::kPlantTruth,
                                                               Topic::kTurbineTrim,
                                                               Topic::kFarmStatus,
+                                                              Topic::kPlantRecord,
                                                               Topic::kAnnounce,
                                                               Topic::kStart,
                                                               Topic::kStop,
@@ -299,6 +319,10 @@ struct TopicOf<TurbineTrim> {
 template <>
 struct TopicOf<FarmStatus> {
   static constexpr Topic value = Topic::kFarmStatus;
+};
+template <>
+struct TopicOf<PlantRecord> {
+  static constexpr Topic value = Topic::kPlantRecord;
 };
 template <>
 struct TopicOf<Announce> {
@@ -407,6 +431,7 @@ class Bus {
   virtual void publish(const PlantTruth& sample) = 0;
   virtual void publish(const TurbineTrim& sample) = 0;
   virtual void publish(const FarmStatus& sample) = 0;
+  virtual void publish(const PlantRecord& sample) = 0;
   virtual void publish(const Announce& sample) = 0;
   virtual void publish(const Start& sample) = 0;
   virtual void publish(const Stop& sample) = 0;
@@ -421,6 +446,7 @@ class Bus {
   virtual std::size_t take_into(std::vector<PlantTruth>& out) = 0;
   virtual std::size_t take_into(std::vector<TurbineTrim>& out) = 0;
   virtual std::size_t take_into(std::vector<FarmStatus>& out) = 0;
+  virtual std::size_t take_into(std::vector<PlantRecord>& out) = 0;
   virtual std::size_t take_into(std::vector<Announce>& out) = 0;
   virtual std::size_t take_into(std::vector<Start>& out) = 0;
   virtual std::size_t take_into(std::vector<Stop>& out) = 0;

@@ -15,6 +15,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "cyclone/farm.h"
@@ -118,6 +119,11 @@ template <>
 struct Wire<FarmStatus> {
   using Type = farm_FarmStatus;
   static const dds_topic_descriptor_t* desc() { return &farm_FarmStatus_desc; }
+};
+template <>
+struct Wire<PlantRecord> {
+  using Type = farm_PlantRecord;
+  static const dds_topic_descriptor_t* desc() { return &farm_PlantRecord_desc; }
 };
 template <>
 struct Wire<Announce> {
@@ -287,6 +293,34 @@ void from_wire(const farm_FarmStatus& w, FarmStatus& s) {
   s.available_at_start_w = w.available_at_start_w;
 }
 
+// farm.idl's arrays have bus.h's length, so entry j is entry j on both sides.
+static_assert(std::extent_v<decltype(farm_PlantRecord::measurements)> == kPlantRecordTurbines);
+static_assert(std::extent_v<decltype(farm_PlantRecord::commands)> == kPlantRecordTurbines);
+static_assert(std::extent_v<decltype(farm_PlantRecord::truths)> == kPlantRecordTurbines);
+
+// Every entry, those from `count` on too (zero by bus.h's contract): the record travels as it was
+// published, like every other sample.
+void to_wire(const PlantRecord& s, farm_PlantRecord& w) {
+  w.block = s.block;
+  w.step = s.step;
+  w.count = s.count;
+  for (std::size_t j = 0; j < kPlantRecordTurbines; ++j) {
+    to_wire(s.measurements[j], w.measurements[j]);
+    to_wire(s.commands[j], w.commands[j]);
+    to_wire(s.truths[j], w.truths[j]);
+  }
+}
+void from_wire(const farm_PlantRecord& w, PlantRecord& s) {
+  s.block = w.block;
+  s.step = w.step;
+  s.count = w.count;
+  for (std::size_t j = 0; j < kPlantRecordTurbines; ++j) {
+    from_wire(w.measurements[j], s.measurements[j]);
+    from_wire(w.commands[j], s.commands[j]);
+    from_wire(w.truths[j], s.truths[j]);
+  }
+}
+
 void to_wire(const Announce& s, farm_Announce& w) {
   w.role = static_cast<std::uint8_t>(s.role);
   w.turbine_id = s.turbine_id;
@@ -438,6 +472,7 @@ class CycloneBus final : public QueuedBus {
       make_topic<PlantTruth>();
       make_topic<TurbineTrim>();
       make_topic<FarmStatus>();
+      make_topic<PlantRecord>();
       make_topic<Announce>();
       make_topic<Start>();
       make_topic<Stop>();

@@ -26,6 +26,7 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "fast/farmPubSubTypes.h"
@@ -80,6 +81,11 @@ template <>
 struct Wire<FarmStatus> {
   using Type = ::farm::FarmStatus;
   using Support = ::farm::FarmStatusPubSubType;
+};
+template <>
+struct Wire<PlantRecord> {
+  using Type = ::farm::PlantRecord;
+  using Support = ::farm::PlantRecordPubSubType;
 };
 template <>
 struct Wire<Announce> {
@@ -236,6 +242,36 @@ void from_wire(const ::farm::FarmStatus& w, FarmStatus& s) {
   s.demand_w = w.demand_w();
   s.redistributed_w = w.redistributed_w();
   s.available_at_start_w = w.available_at_start_w();
+}
+
+// farm.idl's arrays have bus.h's length, so entry j is entry j on both sides.
+template <class Array>
+inline constexpr std::size_t kLength = std::tuple_size_v<std::remove_cvref_t<Array>>;
+static_assert(kLength<decltype(::farm::PlantRecord{}.measurements())> == kPlantRecordTurbines);
+static_assert(kLength<decltype(::farm::PlantRecord{}.commands())> == kPlantRecordTurbines);
+static_assert(kLength<decltype(::farm::PlantRecord{}.truths())> == kPlantRecordTurbines);
+
+// Every entry, those from `count` on too (zero by bus.h's contract): the record travels as it was
+// published, like every other sample.
+void to_wire(const PlantRecord& s, ::farm::PlantRecord& w) {
+  w.block(s.block);
+  w.step(s.step);
+  w.count(s.count);
+  for (std::size_t j = 0; j < kPlantRecordTurbines; ++j) {
+    to_wire(s.measurements[j], w.measurements()[j]);
+    to_wire(s.commands[j], w.commands()[j]);
+    to_wire(s.truths[j], w.truths()[j]);
+  }
+}
+void from_wire(const ::farm::PlantRecord& w, PlantRecord& s) {
+  s.block = w.block();
+  s.step = w.step();
+  s.count = w.count();
+  for (std::size_t j = 0; j < kPlantRecordTurbines; ++j) {
+    from_wire(w.measurements()[j], s.measurements[j]);
+    from_wire(w.commands()[j], s.commands[j]);
+    from_wire(w.truths()[j], s.truths[j]);
+  }
 }
 
 void to_wire(const Announce& s, ::farm::Announce& w) {
@@ -438,6 +474,7 @@ class FastBus final : public QueuedBus {
       make_topic<PlantTruth>();
       make_topic<TurbineTrim>();
       make_topic<FarmStatus>();
+      make_topic<PlantRecord>();
       make_topic<Announce>();
       make_topic<Start>();
       make_topic<Stop>();

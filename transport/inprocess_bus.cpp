@@ -21,7 +21,7 @@ namespace {
 
 using AnySample =
     std::variant<TurbineMeasurement, TurbineCommand, TurbineStatus, FarmReference, PlantTruth,
-                 TurbineTrim, FarmStatus, Announce, Start, Stop, ParticipantReport>;
+                 TurbineTrim, FarmStatus, PlantRecord, Announce, Start, Stop, ParticipantReport>;
 
 // The DDS instance a sample belongs to (its key fields), for keep-last-1 of run control.
 long instance_key(const AnySample& s) {

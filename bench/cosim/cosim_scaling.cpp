@@ -13,8 +13,13 @@
 // the Bus (two processes, one topic, the project's QoS) gives the 1-turbine ratio step / RTT.
 //
 // The farms are near-square grids of DTU 10 MW at 5 D (generated in a temporary folder), 9 m/s
-// from the west, a reference every step (no farm_controller block: the farm controller publishes
-// every turbine's FarmReference every step, the heaviest traffic).
+// from the west. Two kinds of farm control (--references):
+//   relay     no farm_controller block: the farm controller relays the scenario's references,
+//             every turbine's FarmReference every step (sent kRelayLeadSteps ahead), the heaviest
+//             traffic;
+//   dispatch  a farm_controller block: demand 90 % of the available power, dispatched every 20
+//             steps (1 s), as the project's farm scenarios do: the agents wait for the dispatch
+//             step's references.
 #include <signal.h>
 #include <spdlog/spdlog.h>
 #include <sys/prctl.h>
@@ -202,7 +207,7 @@ fs::path source_path(const std::string& relative) {
 }
 
 // A near-square grid (rows <= columns) of n DTU 10 MW at 5 D and its 9 m/s scenario.
-fs::path write_scenario(const fs::path& dir, int n, double duration_s) {
+fs::path write_scenario(const fs::path& dir, int n, double duration_s, bool dispatch) {
   int rows = 1;
   for (int r = 1; r * r <= n; ++r)
     if (n % r == 0) rows = r;
@@ -218,7 +223,8 @@ fs::path write_scenario(const fs::path& dir, int n, double duration_s) {
     << "  shear_exponent: 0.0\n  reference_height_m: -1\n  air_density_kg_m3: 1.225\n"
     << "wake:\n  velocity_model: gauss\n  rotor_points: 3\n";
   f.close();
-  const fs::path scenario = dir / ("scenario_" + std::to_string(n) + ".yaml");
+  const fs::path scenario =
+      dir / ("scenario_" + std::to_string(n) + (dispatch ? "_dispatch" : "") + ".yaml");
   std::ofstream s(scenario);
   s << "name: bench_cosim_" << n << "\n"
     << "description: cosim_scaling, " << n << " turbines\n"
@@ -228,6 +234,10 @@ fs::path write_scenario(const fs::path& dir, int n, double duration_s) {
     << "wake_dynamics:\n  wake_step_s: 1.0\n  ct_filter_time_constant_s: 5.0\n"
     << "  advection_factor: 1.0\n"
     << "wind:\n  speed_m_s: 9.0\n  direction_deg: 270.0\n";
+  if (dispatch)
+    s << "farm_controller:\n  period_steps: 20\n"
+      << "  demand: {type: fraction_of_available, base_fraction: 0.90, amplitude_fraction: 0.05}\n"
+      << "  dispatch: {split: proportional, redistribution: true}\n";
   return scenario;
 }
 
@@ -236,6 +246,7 @@ fs::path write_scenario(const fs::path& dir, int n, double duration_s) {
 
 struct RunRecord {
   std::string mode;
+  std::string references;  // relay | dispatch
   int turbines = 0;
   long steps = 0;
   bool ok = false;
@@ -560,7 +571,12 @@ int main(int argc, char** argv) {
   std::string service_dir_s = FARM_SERVICE_DIR_DEFAULT;
   if (const char* d = std::getenv("FARM_SERVICE_DIR"); d && *d) service_dir_s = d;
   bool keep = false;
+  std::string references_s = "relay";
   app.add_option("--turbines", turbines_s, "farm sizes, comma separated")->capture_default_str();
+  app.add_option("--references", references_s,
+                 "relay (a FarmReference every step), dispatch (a farm_controller block, every "
+                 "20 steps), or both, comma separated")
+      ->capture_default_str();
   app.add_option("--modes", modes_s, "inproc, lockstep, cyclone, fast, mixed (comma separated)")
       ->capture_default_str();
   app.add_option("--duration-s", duration_s, "simulated seconds per run (0.05 s steps)")
@@ -615,51 +631,62 @@ int main(int argc, char** argv) {
   }
 
   std::vector<RunRecord> runs;
+  const auto references = split(references_s);
+  for (const auto& ref : references)
+    if (ref != "relay" && ref != "dispatch") {
+      std::fprintf(stderr, "--references: '%s' is neither relay nor dispatch\n", ref.c_str());
+      return 2;
+    }
   for (int n : sizes) {
-    const fs::path file = write_scenario(work, n, duration_s);
-    const sim::FarmScenario s = sim::load_farm_scenario(file);
-    std::optional<std::uint64_t> reference_hash;
-    for (const auto& m : modes) {
-      std::fprintf(stderr, "%d turbines, %s ...\n", n, m.c_str());
-      RunRecord r;
-      try {
-        if (m == "inproc") {
-          r = run_inproc(s);
-        } else if (m == "lockstep") {
-          r = run_lockstep_threads(s);
-        } else if (m == "cyclone" || m == "fast" || m == "mixed") {
-          r = run_dds(s, file, m, work, service_dir_s, start_timeout_s, signals);
-        } else {
-          throw std::invalid_argument("unknown mode " + m);
+    if (signals.requested().load()) break;
+    for (const auto& ref : references) {
+      const fs::path file = write_scenario(work, n, duration_s, ref == "dispatch");
+      const sim::FarmScenario s = sim::load_farm_scenario(file);
+      std::optional<std::uint64_t> reference_hash;
+      for (const auto& m : modes) {
+        std::fprintf(stderr, "%d turbines, %s, %s ...\n", n, ref.c_str(), m.c_str());
+        RunRecord r;
+        try {
+          if (m == "inproc") {
+            r = run_inproc(s);
+          } else if (m == "lockstep") {
+            r = run_lockstep_threads(s);
+          } else if (m == "cyclone" || m == "fast" || m == "mixed") {
+            r = run_dds(s, file, m, work, service_dir_s, start_timeout_s, signals);
+          } else {
+            throw std::invalid_argument("unknown mode " + m);
+          }
+        } catch (const std::exception& e) {
+          r.mode = m;
+          r.failure = e.what();
         }
-      } catch (const std::exception& e) {
-        r.mode = m;
-        r.failure = e.what();
+        r.turbines = n;
+        r.references = ref;
+        r.steps = s.steps;
+        r.dt_s = s.control_step_s;
+        if (m == "inproc" && r.ok) reference_hash = r.hash;
+        if (m != "inproc" && reference_hash && r.ok) r.same_hash = r.hash == *reference_hash;
+        if (!r.ok) std::fprintf(stderr, "  failed: %s\n", r.failure.c_str());
+        runs.push_back(r);
+        if (signals.requested().load()) break;
       }
-      r.turbines = n;
-      r.steps = s.steps;
-      r.dt_s = s.control_step_s;
-      if (m == "inproc" && r.ok) reference_hash = r.hash;
-      if (m != "inproc" && reference_hash && r.ok) r.same_hash = r.hash == *reference_hash;
-      if (!r.ok) std::fprintf(stderr, "  failed: %s\n", r.failure.c_str());
-      runs.push_back(r);
       if (signals.requested().load()) break;
     }
-    if (signals.requested().load()) break;
   }
 
   // ---- the table ----
   std::printf("\nLock-step co-simulation, %.0f s simulated at 0.05 s per step; %s\n", duration_s,
               "per-step latency: the plant's step period (all commands of step k in)");
   std::printf(
-      "| turbines | mode | real-time factor | RTF to the recorder | step mean ms | step p50 ms |"
-      " step p99 ms | step max ms | join s | agent VmHWM MiB | plant VmHWM MiB | same hash |"
+      "| turbines | references | mode | real-time factor | RTF to the recorder | step mean ms |"
+      " step p50 ms | step p99 ms | step max ms | join s | agent VmHWM MiB | plant VmHWM MiB | "
+      "same hash |"
       " CPU ms/step plant, agents, ctrl, recorder | ctx sw/step |\n");
-  std::printf("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|---:|\n");
+  std::printf("|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|---:|\n");
   for (const auto& r : runs) {
     if (!r.ok) {
-      std::printf("| %d | %s | failed: %s |||||||||||\n", r.turbines, r.mode.c_str(),
-                  r.failure.c_str());
+      std::printf("| %d | %s | %s | failed: %s |||||||||||\n", r.turbines, r.references.c_str(),
+                  r.mode.c_str(), r.failure.c_str());
       continue;
     }
     const double sim_s = r.dt_s * static_cast<double>(r.steps);
@@ -671,8 +698,8 @@ int main(int argc, char** argv) {
             ? num("%.2f", r.plant_cpu_ms) + ", " + num("%.2f", r.agents_cpu_ms) + ", " +
                   num("%.2f", r.controller_cpu_ms) + ", " + num("%.2f", r.recorder_cpu_ms)
             : std::string("-");
-    std::printf("| %d | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n",
-                r.turbines, r.mode.c_str(), rtf.c_str(), rtf_recorder.c_str(),
+    std::printf("| %d | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n",
+                r.turbines, r.references.c_str(), r.mode.c_str(), rtf.c_str(), rtf_recorder.c_str(),
                 num("%.3f", r.step.mean_ms).c_str(), num("%.3f", r.step.median_ms).c_str(),
                 num("%.3f", r.step.p99_ms).c_str(), num("%.2f", r.step.max_ms).c_str(),
                 r.mode == "inproc" ? "-" : num("%.2f", r.join_s).c_str(),
@@ -694,7 +721,9 @@ int main(int argc, char** argv) {
       }
       std::string ratio_p50 = "-", ratio_mean = "-";
       for (const auto& r : runs) {
-        if (r.mode.substr(0, r.mode.find('+')) != p.vendor || r.turbines != 1 || !r.ok) continue;
+        if (r.mode.substr(0, r.mode.find('+')) != p.vendor || r.turbines != 1 || !r.ok ||
+            r.references != references.front())
+          continue;
         ratio_p50 = num("%.2f", r.step.median_ms / p.rtt.median_ms);
         ratio_mean = num("%.2f", r.step.mean_ms / p.rtt.mean_ms);
       }
@@ -711,6 +740,7 @@ int main(int argc, char** argv) {
     for (const auto& r : runs) {
       nlohmann::json x = {{"turbines", r.turbines},
                           {"mode", r.mode},
+                          {"references", r.references},
                           {"ok", r.ok},
                           {"failure", r.failure},
                           {"steps", r.steps},

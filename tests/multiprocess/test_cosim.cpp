@@ -288,6 +288,7 @@ TEST_F(Cosim, BadSamplesAreRejectedCountedAndChangeNothing) {
   bus->subscribe(farm::transport::Topic::kTurbineStatus);
   bus->advertise(farm::transport::Topic::kTurbineCommand);
   bus->advertise(farm::transport::Topic::kFarmReference);
+  bus->advertise(farm::transport::Topic::kPlantRecord);
   long seen = -1;
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(600);
   while (seen < 100 && std::chrono::steady_clock::now() < deadline) {
@@ -296,10 +297,11 @@ TEST_F(Cosim, BadSamplesAreRejectedCountedAndChangeNothing) {
       seen = std::max<long>(seen, s.step);
   }
   ASSERT_GE(seen, 100);
-  // Wait until every reader of the run has matched the intruder's writers (plant + recorder
-  // read commands, the five agents read references).
-  while ((bus->matched_readers(farm::transport::Topic::kTurbineCommand) < 2 ||
-          bus->matched_readers(farm::transport::Topic::kFarmReference) < 5) &&
+  // Wait until every reader of the run has matched the intruder's writers (the plant reads
+  // commands, the five agents references, the recorder the plant's records).
+  while ((bus->matched_readers(farm::transport::Topic::kTurbineCommand) < 1 ||
+          bus->matched_readers(farm::transport::Topic::kFarmReference) < 5 ||
+          bus->matched_readers(farm::transport::Topic::kPlantRecord) < 1) &&
          std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -314,6 +316,25 @@ TEST_F(Cosim, BadSamplesAreRejectedCountedAndChangeNothing) {
   bus->publish(farm::transport::FarmReference{3, 0, future, 3e6, -1.0});    // negative limit
   bus->publish(farm::transport::FarmReference{77, 0, future, 3e6, 450e3});  // unknown turbine
   bus->publish(farm::transport::FarmReference{3, 0, 1, 3e6, 450e3});        // past step
+  // Plant records of the farm's one block (turbines 1..5), well formed but for one defect each.
+  auto record = [](std::uint16_t block, std::int64_t step) {
+    farm::transport::PlantRecord rec;
+    rec.block = block;
+    rec.step = step;
+    rec.count = 5;
+    for (std::uint16_t j = 0; j < 5; ++j) {
+      rec.measurements[j] = {static_cast<std::uint16_t>(j + 1), step, 1.0, 50.0, 1e7, 0.0, 5e6};
+      rec.commands[j] = {static_cast<std::uint16_t>(j + 1), step, 0.0, 1e7};
+      rec.truths[j].turbine_id = static_cast<std::uint16_t>(j + 1);
+      rec.truths[j].step = step;
+    }
+    return rec;
+  };
+  auto nan_record = record(0, future);
+  nan_record.measurements[2].rotor_speed_rad_s = nan;
+  bus->publish(nan_record);         // non-finite
+  bus->publish(record(7, future));  // unknown block (turbines the farm does not have)
+  bus->publish(record(0, 1));       // past step
   const int code = run.wait();
   ASSERT_EQ(code, 0) << run.output();
   const auto manifest = farm::test::read_json(dir_ / "dirty" / "manifest.json");
@@ -322,20 +343,25 @@ TEST_F(Cosim, BadSamplesAreRejectedCountedAndChangeNothing) {
   EXPECT_EQ(manifest["output_hash"], clean.manifest["output_hash"]);
   const auto& r = summary["rejected_samples"];
   // plant: 2 non-finite, 1 unknown, 1 past; agent 3: 2 non-finite, 1 out of range, 1 unknown,
-  // 1 past; agents 1, 2, 4, 5: 1 unknown each; recorder (reads commands): 2 non-finite,
-  // 1 unknown, 1 past or duplicate (it may lag behind the plant).
-  EXPECT_EQ(r["non_finite"], 6) << r.dump(1);
+  // 1 past; agents 1, 2, 4, 5: 1 unknown each; recorder (reads the records, each rejected
+  // whole, once): 1 non-finite, 1 unknown, 1 past.
+  EXPECT_EQ(r["non_finite"], 5) << r.dump(1);
   EXPECT_EQ(r["out_of_range"], 1) << r.dump(1);
   EXPECT_EQ(r["unknown_turbine"], 7) << r.dump(1);
   EXPECT_EQ(r["past_step"].get<int>() + r["duplicate"].get<int>(), 3) << r.dump(1);
-  EXPECT_EQ(r["total"], 17) << r.dump(1);
+  EXPECT_EQ(r["total"], 16) << r.dump(1);
+  bool recorder_counted = false;
   for (const auto& p : r["by_participant"]) {
     if (p["role"] == "plant") {
       EXPECT_EQ(p["total"], 4);
     } else if (p["role"] == "agent") {
       EXPECT_EQ(p["total"], p["turbine"] == 3 ? 5 : 1) << p.dump();
+    } else if (p["role"] == "recorder") {
+      EXPECT_EQ(p["total"], 3) << p.dump();
+      recorder_counted = true;
     }
   }
+  EXPECT_TRUE(recorder_counted) << r.dump(1);
 }
 
 // ---- isolation --------------------------------------------------------------------------------

@@ -28,7 +28,8 @@ namespace farm::transport::detail {
 using SampleRef =
     std::variant<const TurbineMeasurement*, const TurbineCommand*, const TurbineStatus*,
                  const FarmReference*, const PlantTruth*, const TurbineTrim*, const FarmStatus*,
-                 const Announce*, const Start*, const Stop*, const ParticipantReport*>;
+                 const PlantRecord*, const Announce*, const Start*, const Stop*,
+                 const ParticipantReport*>;
 
 // A received sample with its writer's source timestamp (ns since the epoch).
 template <class T>
@@ -79,6 +80,7 @@ class QueuedBus : public Bus {
   void publish(const PlantTruth& sample) final { publish_ref(sample); }
   void publish(const TurbineTrim& sample) final { publish_ref(sample); }
   void publish(const FarmStatus& sample) final { publish_ref(sample); }
+  void publish(const PlantRecord& sample) final { publish_ref(sample); }
   void publish(const Announce& sample) final;
   void publish(const Start& sample) final;
   void publish(const Stop& sample) final;
@@ -91,6 +93,7 @@ class QueuedBus : public Bus {
   std::size_t take_into(std::vector<PlantTruth>& out) final { return take_queue(out); }
   std::size_t take_into(std::vector<TurbineTrim>& out) final { return take_queue(out); }
   std::size_t take_into(std::vector<FarmStatus>& out) final { return take_queue(out); }
+  std::size_t take_into(std::vector<PlantRecord>& out) final { return take_queue(out); }
   std::size_t take_into(std::vector<Announce>& out) final { return take_queue(out); }
   std::size_t take_into(std::vector<Start>& out) final { return take_queue(out); }
   std::size_t take_into(std::vector<Stop>& out) final { return take_queue(out); }
@@ -198,8 +201,8 @@ class QueuedBus : public Bus {
   std::condition_variable cv_;
   std::tuple<std::deque<TurbineMeasurement>, std::deque<TurbineCommand>, std::deque<TurbineStatus>,
              std::deque<FarmReference>, std::deque<PlantTruth>, std::deque<TurbineTrim>,
-             std::deque<FarmStatus>, std::deque<Announce>, std::deque<Start>, std::deque<Stop>,
-             std::deque<ParticipantReport>>
+             std::deque<FarmStatus>, std::deque<PlantRecord>, std::deque<Announce>,
+             std::deque<Start>, std::deque<Stop>, std::deque<ParticipantReport>>
       queues_;
   std::size_t pending_ = 0;
   bool interrupted_ = false;

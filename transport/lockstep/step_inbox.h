@@ -107,6 +107,13 @@ class StepInbox {
       if (!s) return false;
     return true;
   }
+  // True if turbine `id`'s sample for `step` is filed (or the step is already handed out).
+  bool has(std::int64_t step, std::uint16_t id) const {
+    if (step < next_step_) return true;
+    const auto slot = slot_of(id);
+    auto it = pending_.find(step);
+    return slot && it != pending_.end() && it->second[*slot].has_value();
+  }
   // The expected turbines whose sample for `step` has not arrived.
   std::vector<std::uint16_t> missing(std::int64_t step) const {
     std::vector<std::uint16_t> out;

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "transport/bus.h"
+#include "transport/detail/qos.h"
 #include "transport_test_support.h"
 
 namespace farm::transport::testing {
@@ -123,6 +124,7 @@ TEST_P(TransportBasics, TakeFromATopicNotSubscribedThrows) {
   EXPECT_THROW(bus->take_into(stops), std::logic_error);
   EXPECT_THROW(bus->take<TurbineTrim>(), std::logic_error);
   EXPECT_THROW(bus->take<FarmStatus>(), std::logic_error);
+  EXPECT_THROW(bus->take<PlantRecord>(), std::logic_error);
   EXPECT_THROW(bus->take<ParticipantReport>(), std::logic_error);
 }
 
@@ -198,6 +200,7 @@ TEST(TransportOptions, EveryTopicHasItsWireNameAndQosClass) {
       {Topic::kPlantTruth, "farm/PlantTruth", false},
       {Topic::kTurbineTrim, "farm/TurbineTrim", false},
       {Topic::kFarmStatus, "farm/FarmStatus", false},
+      {Topic::kPlantRecord, "farm/PlantRecord", false},
       {Topic::kAnnounce, "farm/Announce", true},
       {Topic::kStart, "farm/Start", true},
       {Topic::kStop, "farm/Stop", true},
@@ -212,7 +215,34 @@ TEST(TransportOptions, EveryTopicHasItsWireNameAndQosClass) {
   }
   EXPECT_EQ(topic_of<TurbineTrim>, Topic::kTurbineTrim);
   EXPECT_EQ(topic_of<FarmStatus>, Topic::kFarmStatus);
+  EXPECT_EQ(topic_of<PlantRecord>, Topic::kPlantRecord);
   EXPECT_EQ(topic_of<ParticipantReport>, Topic::kParticipantReport);
+}
+
+TEST(TransportOptions, PlantRecordHasThePerStepQosInBothModes) {
+  // farm.idl's table: PlantRecord is per-step data like PlantTruth, FarmStatus and
+  // TurbineCommand (every vendor's endpoints are made from detail::topic_qos), in lock-step
+  // mode (VOLATILE, KEEP_ALL) and in real-time mode (VOLATILE, writers KEEP_LAST).
+  for (bool real_time : {false, true}) {
+    SCOPED_TRACE(real_time ? "real time" : "lock-step");
+    const detail::TopicQos q = detail::topic_qos(Topic::kPlantRecord, real_time);
+    EXPECT_FALSE(q.transient_local);
+    EXPECT_EQ(q.writer_keep_all, !real_time);
+    if (real_time) {
+      EXPECT_EQ(q.writer_depth, detail::kRealTimeDepth);
+    }
+    EXPECT_TRUE(q.reader_keep_all);
+    EXPECT_EQ(q.max_samples_per_instance, detail::kMaxSamplesPerInstance);
+    for (Topic other : {Topic::kPlantTruth, Topic::kFarmStatus, Topic::kTurbineCommand}) {
+      SCOPED_TRACE(std::string(topic_name(other)));
+      const detail::TopicQos o = detail::topic_qos(other, real_time);
+      EXPECT_EQ(q.transient_local, o.transient_local);
+      EXPECT_EQ(q.writer_keep_all, o.writer_keep_all);
+      EXPECT_EQ(q.writer_depth, o.writer_depth);
+      EXPECT_EQ(q.reader_keep_all, o.reader_keep_all);
+      EXPECT_EQ(q.max_samples_per_instance, o.max_samples_per_instance);
+    }
+  }
 }
 
 TEST(TransportOptions, BadOptionsAreRefusedForEveryVendor) {

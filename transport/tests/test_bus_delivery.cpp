@@ -68,7 +68,9 @@ TEST_P(TransportDelivery, EveryTypeWithEveryFieldArrivesBitIdentical) {
   // keeps one sample per instance and writer, so the two samples are distinct instances. The
   // types with few doubles (TurbineTrim, FarmStatus) get enough awkward samples between them to
   // carry every awkward value in every field position; ParticipantReport has three instances,
-  // one with a role this program does not know.
+  // one with a role this program does not know. PlantRecord: a full block of ordinary values,
+  // two of awkward ones (between them every awkward value in every field of every entry type),
+  // and two short blocks (a farm's last) whose unused entries must arrive as zeros.
   const std::vector<TurbineMeasurement> measurements = {measurement(1), measurement(2, true)};
   const std::vector<TurbineCommand> commands = {command(3), command(4, true)};
   const std::vector<TurbineStatus> statuses = {status(5), status(6, true)};
@@ -82,6 +84,9 @@ TEST_P(TransportDelivery, EveryTypeWithEveryFieldArrivesBitIdentical) {
   const std::vector<FarmStatus> farm_statuses = {farm_status(41), farm_status(40, true),
                                                  farm_status(43, true), farm_status(46, true)};
   const std::vector<ParticipantReport> reports = {report(16), report(17), report(18)};
+  const std::vector<PlantRecord> plant_records = {
+      plant_record(51), plant_record(52, true), plant_record(53, true), plant_record(54, false, 1),
+      plant_record(55, true, 5)};
   for (std::size_t i = 0; i < 2; ++i) {
     pub->publish(measurements[i]);
     pub->publish(commands[i]);
@@ -93,13 +98,14 @@ TEST_P(TransportDelivery, EveryTypeWithEveryFieldArrivesBitIdentical) {
   for (const auto& s : trims) pub->publish(s);
   for (const auto& s : farm_statuses) pub->publish(s);
   for (const auto& s : reports) pub->publish(s);
+  for (const auto& s : plant_records) pub->publish(s);
   pub->publish(starts[0]);
   pub->publish(stops[0]);
 
   const std::size_t expected = measurements.size() + commands.size() + statuses.size() +
                                references.size() + truths.size() + announces.size() +
                                starts.size() + stops.size() + trims.size() + farm_statuses.size() +
-                               reports.size();
+                               reports.size() + plant_records.size();
   ASSERT_TRUE(receive_until(*sub, r, [&] { return r.total() >= expected; }))
       << "received " << r.total() << " of " << expected;
   expect_same_sequence(r.measurements, measurements);
@@ -113,17 +119,23 @@ TEST_P(TransportDelivery, EveryTypeWithEveryFieldArrivesBitIdentical) {
   expect_same_sequence(r.trims, trims);
   expect_same_sequence(r.farm_statuses, farm_statuses);
   expect_same_sequence(r.reports, reports);
+  expect_same_sequence(r.plant_records, plant_records);
+  ASSERT_EQ(r.plant_records.size(), 5u);
+  EXPECT_EQ(r.plant_records[3].count, 1);
+  EXPECT_EQ(r.plant_records[4].count, 5);
+  for (const auto& p : r.plant_records) expect_unused_entries_zero(p);
 }
 
 TEST_P(TransportDelivery, SamplesArriveInPublishOrderAcrossInstances) {
   // 24 turbines (more instances than Fast DDS's default limit of 10) x 12 steps, interleaved
-  // over four topics: take() must give each topic's samples in publish order, although both
+  // over five topics: take() must give each topic's samples in publish order, although both
   // middlewares hand samples out grouped by instance. FarmStatus is keyless (one instance):
-  // its samples, several per step, arrive in publish order too.
+  // its samples, several per step, arrive in publish order too. PlantRecord's 4 blocks (its
+  // instances) go out in another order every step.
   auto pub = make(GetParam().publisher, "pub");
   auto sub = make(GetParam().subscriber, "sub");
   const std::vector<Topic> topics = {Topic::kTurbineStatus, Topic::kTurbineMeasurement,
-                                     Topic::kTurbineTrim, Topic::kFarmStatus};
+                                     Topic::kTurbineTrim, Topic::kFarmStatus, Topic::kPlantRecord};
   Received r = subscribe(*sub, topics);
   for (Topic t : topics) pub->advertise(t);
   ASSERT_TRUE(eventually([&] { return connected(*pub, *sub, topics); }));
@@ -132,6 +144,7 @@ TEST_P(TransportDelivery, SamplesArriveInPublishOrderAcrossInstances) {
   std::vector<TurbineMeasurement> measurements;
   std::vector<TurbineTrim> trims;
   std::vector<FarmStatus> farm_statuses;
+  std::vector<PlantRecord> plant_records;
   for (int step = 1; step <= 12; ++step) {
     for (int k = 0; k < 24; ++k) {
       const std::uint16_t id = static_cast<std::uint16_t>(k % 2 == 0 ? 24 - k : k);  // not sorted
@@ -160,6 +173,13 @@ TEST_P(TransportDelivery, SamplesArriveInPublishOrderAcrossInstances) {
         farm_statuses.push_back(f);
         pub->publish(f);
       }
+      if (k % 6 == 5) {
+        PlantRecord p = plant_record(step * 100 + k);
+        p.block = static_cast<std::uint16_t>((k / 6 + step) % 4);
+        p.step = step;
+        plant_records.push_back(p);
+        pub->publish(p);
+      }
     }
   }
   ASSERT_TRUE(receive_until(*sub, r,
@@ -167,15 +187,17 @@ TEST_P(TransportDelivery, SamplesArriveInPublishOrderAcrossInstances) {
                               return r.statuses.size() >= statuses.size() &&
                                      r.measurements.size() >= measurements.size() &&
                                      r.trims.size() >= trims.size() &&
-                                     r.farm_statuses.size() >= farm_statuses.size();
+                                     r.farm_statuses.size() >= farm_statuses.size() &&
+                                     r.plant_records.size() >= plant_records.size();
                             }))
       << "received " << r.statuses.size() << " statuses, " << r.measurements.size()
       << " measurements, " << r.trims.size() << " trims, " << r.farm_statuses.size()
-      << " farm statuses";
+      << " farm statuses, " << r.plant_records.size() << " plant records";
   expect_same_sequence(r.statuses, statuses);
   expect_same_sequence(r.measurements, measurements);
   expect_same_sequence(r.trims, trims);
   expect_same_sequence(r.farm_statuses, farm_statuses);
+  expect_same_sequence(r.plant_records, plant_records);
 }
 
 TEST_P(TransportDelivery, RunControlReachesALateSubscriberAndPerStepDataDoesNot) {
@@ -221,6 +243,7 @@ TEST_P(TransportDelivery, RunControlReachesALateSubscriberAndPerStepDataDoesNot)
   pub->publish(command(27));
   pub->publish(trim(33));
   pub->publish(farm_status(34));
+  pub->publish(plant_record(35));
 
   auto sub = make(GetParam().subscriber, "late");
   Received r = subscribe(*sub, kEveryTopic);
@@ -241,6 +264,7 @@ TEST_P(TransportDelivery, RunControlReachesALateSubscriberAndPerStepDataDoesNot)
   EXPECT_TRUE(r.commands.empty());
   EXPECT_TRUE(r.trims.empty());
   EXPECT_TRUE(r.farm_statuses.empty());
+  EXPECT_TRUE(r.plant_records.empty());
   // In the writer's publish order of the samples kept: agent1, agent2, then plant's update.
   expect_same_sequence(r.announces, {agent1, agent2, plant});
   expect_same_sequence(r.starts, {start(23)});
@@ -265,10 +289,11 @@ TEST_P(TransportDelivery, ABusOnAnotherDomainReceivesNothing) {
     pub->publish(announce(i));
     pub->publish(farm_status(i));
     pub->publish(report(i));
+    pub->publish(plant_record(i));
   }
   pub->publish(start(9));
   pub->publish(stop(9));
-  ASSERT_TRUE(receive_until(*sub, r, [&] { return r.total() >= 27; }));
+  ASSERT_TRUE(receive_until(*sub, r, [&] { return r.total() >= 32; }));
 
   // The stranger's domain has no writer at all; by now the data has reached the same-domain
   // subscriber, so anything leaking across domains would have had its chance.

@@ -148,6 +148,44 @@ TEST_P(TransportPartitions, OnlyPerTurbineTopicsArePartitioned) {
   expect_same_sequence(p.statuses, s);
 }
 
+TEST_P(TransportPartitions, PlantRecordsHaveOneWriterAndOneReaderInTheDefaultPartition) {
+  // Like PlantTruth: not per-turbine, so a bus with turbines has one writer and one reader of it
+  // in the default partition. The recorder (every turbine listed) and an agent's bus that
+  // subscribed both get every block, whatever turbines its entries hold (none of them the
+  // plant's here: a record is never refused for its entries' turbines).
+  auto plant = make(GetParam().publisher, "plant", kFarm);
+  auto recorder = make(GetParam().subscriber, "recorder", kFarm);
+  auto agent = make(GetParam().subscriber, "agent-2", {2});
+  const std::vector<Topic> topics = {Topic::kPlantRecord, Topic::kPlantTruth};
+  Received r = subscribe(*recorder, topics);
+  Received a = subscribe(*agent, topics);
+  for (Topic t : topics) plant->advertise(t);
+  ASSERT_TRUE(eventually([&] {
+    for (Topic t : topics) {
+      if (plant->matched_readers(t) < 2 || recorder->matched_writers(t) < 1 ||
+          agent->matched_writers(t) < 1)
+        return false;
+    }
+    return true;
+  }));
+  for (Topic t : topics) {
+    EXPECT_EQ(plant->matched_readers(t), 2u) << topic_name(t) << ": one writer, both readers";
+    EXPECT_EQ(recorder->matched_writers(t), 1u) << topic_name(t) << ": one reader, one writer";
+    EXPECT_EQ(agent->matched_writers(t), 1u) << topic_name(t);
+  }
+  const std::vector<PlantRecord> records = {plant_record(1), plant_record(2, true),
+                                            plant_record(3, false, 2)};
+  const std::vector<PlantTruth> truths = {for_turbine(truth(4), 2), for_turbine(truth(5), 77)};
+  for (const auto& x : records) plant->publish(x);
+  for (const auto& x : truths) plant->publish(x);
+  ASSERT_TRUE(receive_until(*recorder, r, [&] { return r.total() >= 5; }));
+  ASSERT_TRUE(receive_until(*agent, a, [&] { return a.total() >= 5; }));
+  for (const Received* x : {&r, &a}) {
+    expect_same_sequence(x->plant_records, records);
+    expect_same_sequence(x->truths, truths);
+  }
+}
+
 TEST_P(TransportPartitions, AWriterWithoutTurbinesReachesEveryReader) {
   // Its writer is in {"", farm.turbine.*}: the default partition's readers and, through the
   // wildcard, every turbine's (an intruder or a test feeding agents, as a plant of any version

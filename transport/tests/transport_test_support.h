@@ -127,11 +127,31 @@ inline PlantTruth truth(int seed, bool special_values = false) {
 }
 inline TurbineTrim trim(int seed, bool special_values = false) {
   auto v = [&](int f) { return special_values ? special(seed + f) : value(seed, f); };
-  return TurbineTrim{static_cast<std::uint16_t>(seed % 65535 + 6), -17LL * seed - 5, v(1), v(2), v(3)};
+  return TurbineTrim{static_cast<std::uint16_t>(seed % 65535 + 6), -17LL * seed - 5, v(1), v(2),
+                     v(3)};
 }
 inline FarmStatus farm_status(int seed, bool special_values = false) {
   auto v = [&](int f) { return special_values ? special(seed + f) : value(seed, f); };
   return FarmStatus{(std::int64_t{1} << 45) - seed, v(1), v(2), v(3)};
+}
+// Entries 0..count-1 are the per-topic generators' samples, seeds 6 seed + entry (distinct
+// across records, so a swapped entry or record shows; their ids and steps are not the record's,
+// which the wire does not care about); the entries from `count` on are zero, as bus.h requires.
+// With special_values, the 12 entries of two consecutive seeds carry every awkward double in
+// every field of every entry type.
+inline PlantRecord plant_record(int seed, bool special_values = false,
+                                std::size_t count = kPlantRecordTurbines) {
+  PlantRecord r;
+  r.block = static_cast<std::uint16_t>(65535 - seed % 65535);
+  r.step = std::numeric_limits<std::int64_t>::min() / 3 + 23LL * seed;
+  r.count = static_cast<std::uint8_t>(count);
+  for (std::size_t j = 0; j < count; ++j) {
+    const int s = 6 * seed + static_cast<int>(j);
+    r.measurements[j] = measurement(s, special_values);
+    r.commands[j] = command(s, special_values);
+    r.truths[j] = truth(s, special_values);
+  }
+  return r;
 }
 inline Announce announce(int seed) {
   Announce a;
@@ -267,6 +287,26 @@ inline void expect_same(const FarmStatus& a, const FarmStatus& b) {
   FARM_EXPECT_SAME_DOUBLE(a, b, redistributed_w)
   FARM_EXPECT_SAME_DOUBLE(a, b, available_at_start_w)
 }
+inline void expect_same(const PlantRecord& a, const PlantRecord& b) {
+  FARM_EXPECT_SAME(a, b, block)
+  FARM_EXPECT_SAME(a, b, step)
+  FARM_EXPECT_SAME(a, b, count)
+  for (std::size_t j = 0; j < kPlantRecordTurbines; ++j) {
+    SCOPED_TRACE("entry " + std::to_string(j));
+    expect_same(a.measurements[j], b.measurements[j]);
+    expect_same(a.commands[j], b.commands[j]);
+    expect_same(a.truths[j], b.truths[j]);
+  }
+}
+// The entries from `count` on are zero, bit for bit (a -0.0 is not zero).
+inline void expect_unused_entries_zero(const PlantRecord& r) {
+  for (std::size_t j = r.count; j < kPlantRecordTurbines; ++j) {
+    SCOPED_TRACE("unused entry " + std::to_string(j) + " of block " + std::to_string(r.block));
+    expect_same(r.measurements[j], TurbineMeasurement{});
+    expect_same(r.commands[j], TurbineCommand{});
+    expect_same(r.truths[j], PlantTruth{});
+  }
+}
 inline void expect_same(const Announce& a, const Announce& b) {
   FARM_EXPECT_SAME(a, b, role)
   FARM_EXPECT_SAME(a, b, turbine_id)
@@ -354,6 +394,7 @@ struct Received {
   std::vector<PlantTruth> truths;
   std::vector<TurbineTrim> trims;
   std::vector<FarmStatus> farm_statuses;
+  std::vector<PlantRecord> plant_records;
   std::vector<Announce> announces;
   std::vector<Start> starts;
   std::vector<Stop> stops;
@@ -361,8 +402,8 @@ struct Received {
 
   std::size_t total() const {
     return measurements.size() + commands.size() + statuses.size() + references.size() +
-           truths.size() + trims.size() + farm_statuses.size() + announces.size() + starts.size() +
-           stops.size() + reports.size();
+           truths.size() + trims.size() + farm_statuses.size() + plant_records.size() +
+           announces.size() + starts.size() + stops.size() + reports.size();
   }
   void take_from(Bus& bus) {
     for (Topic t : topics) {
@@ -387,6 +428,9 @@ struct Received {
           break;
         case Topic::kFarmStatus:
           bus.take_into(farm_statuses);
+          break;
+        case Topic::kPlantRecord:
+          bus.take_into(plant_records);
           break;
         case Topic::kAnnounce:
           bus.take_into(announces);

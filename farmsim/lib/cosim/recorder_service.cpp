@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "farmsim/lib/cosim/plant_records.h"
 #include "farmsim/lib/cosim/real_time_clock.h"
 #include "farmsim/lib/cosim/services.h"
 #include "farmsim/lib/nodes/farm_controller_node.h"
@@ -92,14 +93,21 @@ RecordedRun run_recorder_service(Participant& p, const FarmScenario& s, const Se
 
   bus.subscribe(Topic::kAnnounce);
   bus.subscribe(Topic::kParticipantReport);
-  bus.subscribe(Topic::kTurbineMeasurement);
-  bus.subscribe(Topic::kPlantTruth);
-  bus.subscribe(Topic::kTurbineCommand);
   bus.subscribe(Topic::kTurbineStatus);
-  std::vector<MatchNeed> needs = {{Topic::kTurbineMeasurement, true, 1},
-                                  {Topic::kPlantTruth, true, 1},
-                                  {Topic::kTurbineCommand, true, n},
-                                  {Topic::kTurbineStatus, true, n}};
+  std::vector<MatchNeed> needs = {{Topic::kTurbineStatus, true, n}};
+  if (st.real_time) {
+    // Real time: every sender's own samples, to see whose were late or missing.
+    bus.subscribe(Topic::kTurbineMeasurement);
+    bus.subscribe(Topic::kPlantTruth);
+    bus.subscribe(Topic::kTurbineCommand);
+    needs.push_back({Topic::kTurbineMeasurement, true, 1});
+    needs.push_back({Topic::kPlantTruth, true, 1});
+    needs.push_back({Topic::kTurbineCommand, true, n});
+  } else {
+    // Lock-step: the plant's records (measurements, truths, the commands it applied).
+    bus.subscribe(Topic::kPlantRecord);
+    needs.push_back({Topic::kPlantRecord, true, 1});
+  }
   if (schedule.dispatches()) {
     bus.subscribe(Topic::kFarmStatus);
     needs.push_back({Topic::kFarmStatus, true, 1});
@@ -181,22 +189,49 @@ RecordedRun run_recorder_service(Participant& p, const FarmScenario& s, const Se
   std::vector<transport::TurbineCommand> cmd_scratch;
   std::vector<transport::TurbineStatus> st_scratch;
   std::vector<transport::FarmStatus> fs_scratch;
+  std::vector<transport::PlantRecord> rec_scratch;
   if (st.real_time) {
     cmd_in.count_past_as_late(&late);
     st_in.count_past_as_late(&late);
   }
   long k = 0;
+  // A PlantRecord is filed whole or rejected whole, once (not once per entry).
+  auto file_record = [&](const transport::PlantRecord& r) {
+    auto bad = check_plant_record(r, ids);
+    if (!bad && r.step < m_in.next_step())
+      bad = std::pair<Rejection, std::string>{Rejection::kPastStep, "step already completed"};
+    if (!bad && m_in.has(r.step, r.measurements[0].turbine_id))
+      bad = std::pair<Rejection, std::string>{Rejection::kDuplicate,
+                                              "a second record of this block and step"};
+    if (bad) {
+      counts.count(bad->first);
+      spdlog::warn("recorder: rejected {} block {} at step {}: {}", topic_name(Topic::kPlantRecord),
+                   r.block, r.step, bad->second);
+      return;
+    }
+    for (std::size_t j = 0; j < r.count; ++j) {
+      m_in.offer(r.measurements[j]);
+      truth_in.offer(r.truths[j]);
+      cmd_in.offer(r.commands[j]);
+    }
+  };
   auto drain_data = [&] {
     drain_control();
-    m_scratch.clear();
-    bus.take_into(m_scratch);
-    m_in.offer_all(m_scratch);
-    truth_scratch.clear();
-    bus.take_into(truth_scratch);
-    truth_in.offer_all(truth_scratch);
-    cmd_scratch.clear();
-    bus.take_into(cmd_scratch);
-    cmd_in.offer_all(cmd_scratch);
+    if (st.real_time) {
+      m_scratch.clear();
+      bus.take_into(m_scratch);
+      m_in.offer_all(m_scratch);
+      truth_scratch.clear();
+      bus.take_into(truth_scratch);
+      truth_in.offer_all(truth_scratch);
+      cmd_scratch.clear();
+      bus.take_into(cmd_scratch);
+      cmd_in.offer_all(cmd_scratch);
+    } else {
+      rec_scratch.clear();
+      bus.take_into(rec_scratch);
+      for (const auto& r : rec_scratch) file_record(r);
+    }
     st_scratch.clear();
     bus.take_into(st_scratch);
     st_in.offer_all(st_scratch);
@@ -336,16 +371,23 @@ RecordedRun run_recorder_service(Participant& p, const FarmScenario& s, const Se
           },
           st.step_timeout, k,
           [&] {
-            if (!m_in.complete(k) || !truth_in.complete(k))
-              return "plant silent at step " + std::to_string(k);
-            const auto missing = !st_in.complete(k) ? st_in.missing(k) : cmd_in.missing(k);
-            if (!missing.empty()) {
+            // A silent agent also holds back the plant's record (the plant waits for its
+            // command): name the agents whose statuses are missing, unless all are (then the
+            // plant stopped measuring; with one turbine, either could be).
+            const auto missing = st_in.missing(k);
+            const bool plant_done = m_in.complete(k);
+            if (!missing.empty() && (plant_done || missing.size() < n)) {
               std::string who;
               for (std::size_t i = 0; i < missing.size() && i < 8; ++i)
                 who += (i ? ", " : "") + std::to_string(missing[i]);
+              if (missing.size() > 8) who += " and " + std::to_string(missing.size() - 8) + " more";
               return std::string(missing.size() == 1 ? "turbine " : "turbines ") + who +
                      " silent at step " + std::to_string(k);
             }
+            if (!plant_done)
+              return std::string(n == 1 && !missing.empty() ? "plant or turbine silent"
+                                                            : "plant silent") +
+                     " at step " + std::to_string(k);
             return "farm controller silent at step " + std::to_string(k);
           });
       const auto fs = farm_status.find(k);

@@ -20,8 +20,9 @@ const char* description(Role role) {
   switch (role) {
     case Role::kPlant:
       return "farm_plant: the plant of a lock-step farm co-simulation over DDS (wind, wakes, every "
-             "turbine's dynamics). Publishes TurbineMeasurement, PlantTruth and TurbineTrim; "
-             "integrates each step once every turbine's TurbineCommand is in.";
+             "turbine's dynamics). Publishes TurbineMeasurement, TurbineTrim, and PlantRecord "
+             "(lock-step) or PlantTruth (real time); integrates each step once every turbine's "
+             "TurbineCommand is in.";
     case Role::kAgent:
       return "turbine_agent: one turbine's controller in a lock-step farm co-simulation over DDS "
              "(switching thrust tracking + APC-pitch down-regulation, I&I wind estimator). "

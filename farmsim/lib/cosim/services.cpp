@@ -1,5 +1,6 @@
 #include "farmsim/lib/cosim/services.h"
 
+#include "farmsim/lib/cosim/plant_records.h"
 #include "farmsim/lib/cosim/service_checks.h"
 
 #include <signal.h>
@@ -71,7 +72,8 @@ transport::Start join_agent(Participant& p, const FarmScenario& s, const Service
   p.join({{Topic::kTurbineMeasurement, true, 1},
           {Topic::kTurbineTrim, true, 1},
           {Topic::kFarmReference, true, 1},
-          {Topic::kTurbineCommand, false, 2},
+          // the plant; in real time also the recorder (it lists late commands per turbine)
+          {Topic::kTurbineCommand, false, st.real_time ? 2u : 1u},
           {Topic::kTurbineStatus, false, 2 + static_cast<std::size_t>(st.observers)}},
          st.start_timeout);
   const auto start = p.wait_start(st.start_timeout);
@@ -122,14 +124,14 @@ void run_plant_service(Participant& p, const FarmScenario& s, const ServiceSetti
   FarmControllerNode reference_schedule(s);
   bus.subscribe(Topic::kTurbineCommand);
   bus.advertise(Topic::kTurbineMeasurement);
-  bus.advertise(Topic::kPlantTruth);
+  bus.advertise(Topic::kPlantRecord);
   bus.advertise(Topic::kTurbineTrim);
   // With per-turbine routing (BusOptions::turbines) the counts are per turbine's writer: its
-  // agent (and the recorder); otherwise one writer has every agent.
+  // agent; otherwise one writer has every agent. The recorder reads the PlantRecords.
   const bool routed = !bus.options().turbines.empty();
   p.join({{Topic::kTurbineCommand, true, n},
-          {Topic::kTurbineMeasurement, false, routed ? 2 : n + 1},
-          {Topic::kPlantTruth, false, 1},
+          {Topic::kTurbineMeasurement, false, routed ? 1 : n},
+          {Topic::kPlantRecord, false, 1},
           {Topic::kTurbineTrim, false, routed ? 1 : n}},
          st.start_timeout);
   const auto start = p.wait_start(st.start_timeout);
@@ -140,12 +142,10 @@ void run_plant_service(Participant& p, const FarmScenario& s, const ServiceSetti
   std::vector<transport::TurbineCommand> scratch;
   std::vector<transport::TurbineMeasurement> m;
   std::vector<transport::PlantTruth> truth;
+  std::vector<transport::PlantRecord> records;
   for (const auto& trim : plant.trims()) bus.publish(trim);
   plant.outputs(0, m, truth);
-  for (std::size_t i = 0; i < n; ++i) {
-    bus.publish(m[i]);
-    bus.publish(truth[i]);
-  }
+  for (const auto& mi : m) bus.publish(mi);
   for (long k = 0; k <= s.steps; ++k) {
     p.wait_until([&] { drain_into(bus, scratch, commands); }, [&] { return commands.complete(k); },
                  st.step_timeout, k,
@@ -154,13 +154,15 @@ void run_plant_service(Participant& p, const FarmScenario& s, const ServiceSetti
                           " for step " + std::to_string(k);
                  });
     const auto cmd = commands.take(k);
-    if (k == s.steps) break;
-    plant.advance(k, cmd);
-    plant.outputs(k + 1, m, truth);
-    for (std::size_t i = 0; i < n; ++i) {
-      bus.publish(m[i]);
-      bus.publish(truth[i]);
+    pack_plant_records(k, m, cmd, truth, records);
+    // The agents' measurements first: they are the next step's critical path, the records (for
+    // the recorder) are not.
+    if (k < s.steps) {
+      plant.advance(k, cmd);
+      plant.outputs(k + 1, m, truth);
+      for (const auto& mi : m) bus.publish(mi);
     }
+    for (const auto& r : records) bus.publish(r);
   }
   transport::ParticipantReport report;
   plant.fill_report(report);
@@ -242,7 +244,19 @@ void run_farm_controller_service(Participant& p, const FarmScenario& s, const Se
   RejectionCounts counts;
   StepInbox<transport::TurbineStatus> statuses("farm controller", ids, ids, check_status, counts);
   std::vector<transport::TurbineStatus> scratch;
+  // Relaying the scenario's references, the farm controller knows them ahead of time: it sends
+  // them kRelayLeadSteps early, so that no agent waits for them (the round trip agent -> farm
+  // controller -> agent leaves each step's critical path; what the agents compute is the same).
+  // Dispatched references depend on the dispatch step's statuses: they cannot be early.
+  const long lead = fc.dispatches() ? 0 : kRelayLeadSteps;
+  auto publish_relayed = [&](long issued_at, long j) {  // the references effective at j + 1
+    for (auto r : fc.step(j, {}).references) {
+      r.step = issued_at;
+      bus.publish(r);
+    }
+  };
   for (const auto& r : fc.initial_references()) bus.publish(r);
+  for (long j = 0; j < lead && j < s.steps; ++j) publish_relayed(0, j);
   for (long k = 0; k <= s.steps; ++k) {
     if (!fc.steps_at(k)) continue;
     p.wait_until([&] { drain_into(bus, scratch, statuses); }, [&] { return statuses.complete(k); },
@@ -251,6 +265,11 @@ void run_farm_controller_service(Participant& p, const FarmScenario& s, const Se
                    return "farm controller: no TurbineStatus from turbine " +
                           id_list(statuses.missing(k)) + " for step " + std::to_string(k);
                  });
+    if (!fc.dispatches()) {
+      statuses.take(k);
+      if (k + lead < s.steps) publish_relayed(k, k + lead);
+      continue;
+    }
     const auto out = fc.step(k, statuses.take(k));
     if (out.status) bus.publish(*out.status);
     if (k < s.steps)

@@ -6,13 +6,20 @@
 // tests run them in threads over one in-process bus.
 //
 // Data flow of step k (t_k = k dt), every edge a DDS topic stamped with k:
-//   plant   --TurbineMeasurement(k), PlantTruth(k)-->  agents, recorder
-//   agent i --TurbineCommand(k), TurbineStatus(k)-->   plant, farm controller, recorder
-//   farm controller, at k % M == 0 --FarmReference(effective k + 1), FarmStatus(k)--> agents,
-//   recorder plant integrates to k + 1 once it has every command of step k.
+//   plant   --TurbineMeasurement(k)-->                     agent i
+//   agent i --TurbineCommand(k)-->                         plant
+//   agent i --TurbineStatus(k)-->                          farm controller, recorder
+//   plant, once it has every command of step k: integrates to k + 1, publishes the
+//           measurements of k + 1, then --PlantRecord(k)--> recorder (step k's measurements,
+//           truths and applied commands, six turbines a sample)
+//   farm controller, at k % M == 0 --FarmReference(effective k + 1)--> agents,
+//           --FarmStatus(k)--> recorder; relaying the scenario's references (M = 1) it sends
+//           them kRelayLeadSteps early instead (effective k + 1 + kRelayLeadSteps).
 // At the start the plant publishes each turbine's TurbineTrim and the farm controller the
 // references effective at step 0. Each participant waits for its complete input set of a step
-// (StepInbox), so the results do not depend on scheduling, load or vendor.
+// (StepInbox), so the results do not depend on scheduling, load or vendor. Real-time mode
+// (real_time_services.cpp) differs: there the recorder reads each sender's Measurement,
+// PlantTruth and Command itself, to list whose were late.
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -24,6 +31,10 @@
 #include "transport/lockstep/participant.h"
 
 namespace farm::sim {
+
+// How many steps ahead a farm controller that relays the scenario's references sends them (a
+// few: each is one sample per turbine in flight, far below the 256 a writer holds).
+inline constexpr long kRelayLeadSteps = 4;
 
 struct ServiceSettings {
   std::chrono::nanoseconds start_timeout = std::chrono::seconds(120);
