@@ -480,6 +480,23 @@ class Bus {
                                 const std::function<void()>& drain,
                                 const std::function<bool()>& ready) = 0;
 
+  // Like wait_ready(), but the step runs where its inputs complete: once ready() is true, the
+  // receive path calls act() (it takes the inputs, computes, publishes) and then drain() and
+  // ready() again, acting as long as act() returns true (false: the caller's work is done). On a
+  // DDS bus that is the middleware's receive thread: a lock-step process then wakes once per step
+  // (its receive thread) instead of twice (receive thread, then the caller's), and a thread
+  // switch costs more than a step's computation on this kind of VM. Returns kData when act()
+  // returned false, or a sample drain() does not take is queued (a Stop), or, on a bus whose
+  // receive path is the publisher's own thread (in-process: acting there would run every
+  // participant's steps inside one publish), as soon as ready() is true: the caller then acts
+  // itself. kTimeout when `timeout` passed since the call or the last act(); kInterrupted. If
+  // drain(), ready() or act() throws there, act_when_ready() rethrows it in the caller. act() may
+  // publish; it must not wait.
+  virtual WaitResult act_when_ready(std::chrono::nanoseconds timeout,
+                                    const std::function<void()>& drain,
+                                    const std::function<bool()>& ready,
+                                    const std::function<bool()>& act) = 0;
+
   // Diagnostics, from discovery (this bus's own endpoints included): how many readers the
   // writer of `topic` has matched (0 while not advertised), and how many writers its reader has
   // matched (0 while not subscribed). Matching is not readiness: see the header comment.

@@ -425,8 +425,9 @@ using QosPtr = std::unique_ptr<dds_qos_t, QosDeleter>;
 QosPtr endpoint_qos(Topic topic, bool writer, bool real_time) {
   const TopicQos q = topic_qos(topic, real_time);
   QosPtr qos(dds_create_qos());
-  dds_qset_reliability(qos.get(), DDS_RELIABILITY_RELIABLE,
-                       DDS_SECS(static_cast<std::int64_t>(kMaxBlocking.count())));
+  dds_qset_reliability(
+      qos.get(), DDS_RELIABILITY_RELIABLE,
+      std::chrono::duration_cast<std::chrono::nanoseconds>(kWriteBlocking).count());
   dds_qset_durability(qos.get(),
                       q.transient_local ? DDS_DURABILITY_TRANSIENT_LOCAL : DDS_DURABILITY_VOLATILE);
   const bool keep_all = writer ? q.writer_keep_all : q.reader_keep_all;
@@ -545,8 +546,11 @@ class CycloneBus final : public QueuedBus {
       e.writers.push_back(std::move(w));
     }
   }
-  void write(SampleRef sample, std::size_t slot) override {
-    std::visit([this, slot](const auto* s) { write_one(*s, slot); }, sample);
+  // The data-available listener runs on Cyclone's receive thread.
+  bool receives_on_own_thread() const override { return true; }
+
+  bool write(SampleRef sample, std::size_t slot) override {
+    return std::visit([this, slot](const auto* s) { return write_one(*s, slot); }, sample);
   }
 
  private:
@@ -660,17 +664,21 @@ class CycloneBus final : public QueuedBus {
   }
 
   template <class T>
-  void write_one(const T& sample, std::size_t slot) {
+  bool write_one(const T& sample, std::size_t slot) {
     auto& w = *endpoints_[topic_index(topic_of<T>)].writers[slot];
     typename Wire<T>::Type wire{};
     to_wire(sample, wire);
     std::lock_guard lock(w.mutex);
     const std::int64_t t = monotonic_source_time_ns(w.last_source_time_ns);
     const dds_return_t rc = dds_write_ts(w.writer, &wire, t);
+    // Unacknowledged data above the writer's high-water mark, and the writer never waits
+    // (kWriteBlocking): nothing was sent, QueuedBus retries.
+    if (rc == DDS_RETCODE_TIMEOUT) return false;
     if (rc < 0) {
       throw std::runtime_error("Cyclone DDS: publish on " + std::string(topic_name(topic_of<T>)) +
                                " failed (" + rc_text(rc) + ")");
     }
+    return true;
   }
 
   // Deletes the participant and everything in it (waiting for running listeners) before the

@@ -386,8 +386,7 @@ dds::DataWriterQos writer_qos(Topic topic, bool real_time) {
   const TopicQos q = topic_qos(topic, real_time);
   dds::DataWriterQos w = dds::DATAWRITER_QOS_DEFAULT;
   w.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
-  w.reliability().max_blocking_time =
-      eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(kMaxBlocking.count()), 0);
+  w.reliability().max_blocking_time = duration_of(kWriteBlocking);
   w.durability().kind =
       q.transient_local ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
   w.history().kind = q.writer_keep_all ? dds::KEEP_ALL_HISTORY_QOS : dds::KEEP_LAST_HISTORY_QOS;
@@ -543,8 +542,11 @@ class FastBus final : public QueuedBus {
       e.writers.push_back(std::move(w));
     }
   }
-  void write(SampleRef sample, std::size_t slot) override {
-    std::visit([this, slot](const auto* s) { write_one(*s, slot); }, sample);
+  // The listener runs on Fast DDS's receive threads.
+  bool receives_on_own_thread() const override { return true; }
+
+  bool write(SampleRef sample, std::size_t slot) override {
+    return std::visit([this, slot](const auto* s) { return write_one(*s, slot); }, sample);
   }
 
  private:
@@ -644,7 +646,7 @@ class FastBus final : public QueuedBus {
   }
 
   template <class T>
-  void write_one(const T& sample, std::size_t slot) {
+  bool write_one(const T& sample, std::size_t slot) {
     auto& w = *endpoints_[topic_index(topic_of<T>)].writers[slot];
     typename Wire<T>::Type wire;
     to_wire(sample, wire);
@@ -653,10 +655,14 @@ class FastBus final : public QueuedBus {
     const eprosima::fastrtps::Time_t stamp(static_cast<std::int32_t>(t / 1000000000),
                                            static_cast<std::uint32_t>(t % 1000000000));
     const auto rc = w.writer->write_w_timestamp(&wire, dds::HANDLE_NIL, stamp);
+    // The keep-all history is full and the writer never waits (kWriteBlocking): nothing was
+    // sent, QueuedBus retries.
+    if (rc == ReturnCode_t::RETCODE_TIMEOUT) return false;
     if (rc != ReturnCode_t::RETCODE_OK) {
       throw std::runtime_error("Fast DDS: publish on " + std::string(topic_name(topic_of<T>)) +
                                " failed (" + rc_text(rc) + ")");
     }
+    return true;
   }
 
   // Deletes every entity (waiting for running listeners) before the queues go away.

@@ -118,13 +118,17 @@ class InProcessBus final : public QueuedBus {
  protected:
   void create_reader(Topic topic) override { broker_->add_reader(topic, this); }
   void create_writer(Topic topic) override { broker_->add_writer(topic, this); }
-  void write(SampleRef sample, std::size_t /*slot*/) override {
+  // The publisher's thread delivers.
+  bool receives_on_own_thread() const override { return false; }
+
+  bool write(SampleRef sample, std::size_t /*slot*/) override {
     std::visit(
         [this](const auto* s) {
           using T = std::remove_cvref_t<decltype(*s)>;
           broker_->publish(topic_of<T>, this, AnySample{*s});
         },
         sample);
+    return true;  // the queues are unbounded: never full
   }
 
  private:

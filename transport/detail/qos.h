@@ -9,10 +9,11 @@
 //    TurbineTrim, FarmStatus, PlantRecord) VOLATILE + KEEP_ALL. Lock-step bounds how far a producer
 //    runs ahead of its consumers (about one step), and the adapters drain their readers as samples
 //    arrive, so a writer holds only the few samples per instance not yet acknowledged. KEEP_ALL
-//    makes the rare overflow block the writer (back-pressure, at most kMaxBlocking, then publish
-//    throws) instead of silently overwriting a sample a reader has not got, which would break the
-//    bit-identical results. 256 per instance is far above what lock-step needs and bounds the
-//    memory a writer can hold for a dead reader until its lease expires.
+//    makes the rare overflow block the publisher (back-pressure, at most kMaxBlocking, then
+//    publish throws; see kWriteBlocking) instead of silently overwriting a sample a reader has
+//    not got, which would break the bit-identical results. 256 per instance is far above what
+//    lock-step needs and bounds the memory a writer can hold for a dead reader until its lease
+//    expires.
 //  * Run control (Announce, Start, Stop, ParticipantReport) TRANSIENT_LOCAL so a participant that
 //    joins late still gets the roster, the start, the stop and the reports; writers KEEP_LAST 1:
 //    the latest per instance is what a late joiner needs. Readers are KEEP_ALL so two samples
@@ -61,6 +62,13 @@ inline constexpr std::int32_t kMaxInstances = 65536;
 inline constexpr std::int32_t kMaxSamplesPerInstance = 256;
 inline constexpr std::int32_t kMaxSamples = kMaxInstances * kMaxSamplesPerInstance;
 inline constexpr std::chrono::seconds kMaxBlocking{10};
+// The middleware writers' max_blocking_time: they never wait. A full history makes the write
+// report it at once, and QueuedBus waits instead (kMaxBlocking, retrying every
+// kWriteRetryPeriod) on the publisher's thread, or, on a receive thread acting a step
+// (Bus::act_when_ready), hands the sample to the caller's thread: a receive thread that waited
+// for acknowledgments would wait for itself, since it is the thread that reads them.
+inline constexpr std::chrono::milliseconds kWriteBlocking{0};
+inline constexpr std::chrono::milliseconds kWriteRetryPeriod{1};
 
 inline constexpr std::chrono::milliseconds kHeartbeatPeriod{50};
 inline constexpr std::chrono::milliseconds kFastNackSuppression{10};

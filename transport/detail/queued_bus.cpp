@@ -1,8 +1,11 @@
 #include "transport/detail/queued_bus.h"
 
+#include "transport/detail/qos.h"
+
 #include <exception>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <utility>
 
 namespace farm::transport::detail {
@@ -24,6 +27,48 @@ void validate_string(const std::string& value, const char* field) {
   }
   if (value.find('\0') != std::string::npos) {
     throw std::invalid_argument(std::string(field) + ": contains a NUL byte");
+  }
+}
+
+namespace {
+// The bus whose act() this thread is running, if any. A delivery made from there (the act's own
+// publish reaching a reader in this process: its own bus, or another bus whose middleware
+// delivers locally on the writer's thread) must not run a waiter: it would run one step inside
+// another, or wait for the waiter mutex this thread holds. It wakes that bus's caller instead,
+// which then drains and acts on its own thread.
+thread_local const QueuedBus* acting_bus = nullptr;
+}  // namespace
+
+bool QueuedBus::defers_on_this_thread() const {
+  return acting_bus == this;
+}
+
+void QueuedBus::write_waiting(SampleRef sample, std::size_t slot, Topic topic) {
+  if (write(sample, slot)) return;
+  const auto deadline = std::chrono::steady_clock::now() + kMaxBlocking;
+  while (!write(sample, slot)) {
+    if (std::chrono::steady_clock::now() >= deadline) {
+      throw std::runtime_error("publish on " + std::string(topic_name(topic)) + ": the writer's " +
+                               "history stayed full for " + std::to_string(kMaxBlocking.count()) +
+                               " s (a reader stopped acknowledging)");
+    }
+    std::this_thread::sleep_for(kWriteRetryPeriod);
+  }
+}
+
+void QueuedBus::flush_deferred() {
+  std::vector<std::pair<OwnedSample, std::size_t>> todo;
+  {
+    std::lock_guard waiter_lock(waiter_mutex_);
+    todo.swap(deferred_);
+  }
+  for (const auto& [sample, slot] : todo) {
+    std::visit(
+        [&, slot = slot](const auto& s) {
+          using T = std::remove_cvref_t<decltype(s)>;
+          write_waiting(SampleRef{&s}, slot, topic_of<T>);
+        },
+        sample);
   }
 }
 
@@ -103,25 +148,43 @@ WaitResult QueuedBus::wait_result(bool woke) {
 WaitResult QueuedBus::wait_ready(std::chrono::nanoseconds timeout,
                                  const std::function<void()>& drain,
                                  const std::function<bool()>& ready) {
+  return wait_for_waiter(timeout, {&drain, &ready, nullptr});
+}
+
+WaitResult QueuedBus::act_when_ready(std::chrono::nanoseconds timeout,
+                                     const std::function<void()>& drain,
+                                     const std::function<bool()>& ready,
+                                     const std::function<bool()>& act) {
+  return wait_for_waiter(timeout, {&drain, &ready, receives_on_own_thread() ? &act : nullptr});
+}
+
+WaitResult QueuedBus::wait_for_waiter(std::chrono::nanoseconds timeout, Waiter waiter) {
   using Clock = std::chrono::steady_clock;
   constexpr std::chrono::nanoseconds kForever = std::chrono::hours(24 * 365);
   const auto bounded = std::clamp(timeout, std::chrono::nanoseconds::zero(), kForever);
-  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(bounded);
+  const auto span = std::chrono::duration_cast<Clock::duration>(bounded);
+  auto deadline = Clock::now() + span;
   {
     std::lock_guard waiter_lock(waiter_mutex_);
     std::lock_guard lock(mutex_);
     // Arrived since the caller drained: it drains them itself.
     if (interrupted_ || pending_ > 0) return wait_result(true);
-    waiter_ = {&drain, &ready};
+    waiter_ = waiter;
     waiter_woken_ = false;
+    last_act_ = {};
   }
   bool woke = false;
   {
     std::unique_lock lock(mutex_);
-    woke = cv_.wait_until(lock, deadline, [this] { return interrupted_ || waiter_woken_; });
+    for (;;) {
+      woke = cv_.wait_until(lock, deadline, [this] { return interrupted_ || waiter_woken_; });
+      // The timeout counts from the last act() on the receive path.
+      if (woke || last_act_ + span <= deadline) break;
+      deadline = last_act_ + span;
+    }
   }
-  // Waits for a drain() in progress on the receive path to end: from here on only the caller
-  // runs its functions.
+  // Waits for a drain() or act() in progress on the receive path to end: from here on only the
+  // caller runs its functions.
   std::exception_ptr error;
   WaitResult result = WaitResult::kTimeout;
   {
@@ -132,10 +195,19 @@ WaitResult QueuedBus::wait_ready(std::chrono::nanoseconds timeout,
     result = wait_result(woke || waiter_woken_);
   }
   if (error) std::rethrow_exception(error);
+  flush_deferred();
   return result;
 }
 
 void QueuedBus::wake_waiter() {
+  if (acting_bus != nullptr) {
+    {
+      std::lock_guard lock(mutex_);
+      waiter_woken_ = true;
+    }
+    cv_.notify_all();
+    return;
+  }
   std::unique_lock waiter_lock(waiter_mutex_);
   if (waiter_.drain == nullptr) {
     waiter_lock.unlock();
@@ -146,8 +218,26 @@ void QueuedBus::wake_waiter() {
   try {
     (*waiter_.drain)();
     wake = (*waiter_.ready)();
+    if (wake && waiter_.act) {
+      acting_bus = this;
+      struct Reset {
+        ~Reset() { acting_bus = nullptr; }
+      } reset;
+      bool more = true;
+      do {
+        more = (*waiter_.act)();
+        {
+          std::lock_guard lock(mutex_);
+          last_act_ = std::chrono::steady_clock::now();
+        }
+        // A sample it could not write: the caller publishes it (waiting) before the next step.
+        if (!deferred_.empty()) break;
+        if (more) (*waiter_.drain)();
+      } while (more && (*waiter_.ready)());
+      wake = !more || !deferred_.empty();
+    }
   } catch (...) {
-    // The caller gets it from wait_ready(): what drain() took before it threw is not taken again.
+    // The caller gets it from the wait: what drain() took before it threw is not taken again.
     waiter_error_ = std::current_exception();
     waiter_ = {};  // not run again for this wait
     wake = true;

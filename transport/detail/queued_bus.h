@@ -102,6 +102,9 @@ class QueuedBus : public Bus {
   WaitResult wait(std::chrono::nanoseconds timeout) final;
   WaitResult wait_ready(std::chrono::nanoseconds timeout, const std::function<void()>& drain,
                         const std::function<bool()>& ready) final;
+  WaitResult act_when_ready(std::chrono::nanoseconds timeout, const std::function<void()>& drain,
+                            const std::function<bool()>& ready,
+                            const std::function<bool()>& act) final;
   void interrupt() final;
 
  protected:
@@ -112,7 +115,12 @@ class QueuedBus : public Bus {
   // Called after create_writer(topic) for the sample's topic, with a validated sample. `slot`:
   // for a per_turbine() topic, the index of the sample's turbine in options().turbines (its
   // writer); 0 otherwise.
-  virtual void write(SampleRef sample, std::size_t slot) = 0;
+  // Returns false, having sent nothing, when the writer's history is full (it never waits:
+  // kWriteBlocking); throws std::runtime_error for any other failure.
+  virtual bool write(SampleRef sample, std::size_t slot) = 0;
+  // Whether deliver_batch()/deliver_one() are called on a thread of the middleware's own (the DDS
+  // adapters), where act_when_ready() can act, or on the publisher's thread (in-process).
+  virtual bool receives_on_own_thread() const = 0;
 
   // Whether `topic` is routed per turbine on this bus: a per-turbine topic (is_per_turbine) and
   // BusOptions::turbines set.
@@ -154,8 +162,21 @@ class QueuedBus : public Bus {
       if (per_turbine(topic_of<T>)) slot = turbine_slot(topic_of<T>, sample.turbine_id);
     }
     ensure_writer(topic_of<T>);
-    write(SampleRef{&sample}, slot);
+    if (defers_on_this_thread()) {
+      // A receive thread acting a step: it must not wait (see kWriteBlocking). Once one sample
+      // is handed to the caller, the rest of the act follows it, in order.
+      if (deferred_.empty() && write(SampleRef{&sample}, slot)) return;
+      deferred_.emplace_back(OwnedSample{sample}, slot);
+      return;
+    }
+    write_waiting(SampleRef{&sample}, slot, topic_of<T>);
   }
+  // Writes, retrying while the writer's history is full, up to kMaxBlocking.
+  void write_waiting(SampleRef sample, std::size_t slot, Topic topic);
+  // True on the thread that runs this bus's act() (Bus::act_when_ready).
+  bool defers_on_this_thread() const;
+  // Publishes, on the caller's thread, what an act() could not (deferred_).
+  void flush_deferred();
   void ensure_writer(Topic topic);
   // The index of `turbine_id` in options().turbines; throws std::invalid_argument if absent.
   std::size_t turbine_slot(Topic topic, std::uint16_t turbine_id) const;
@@ -191,11 +212,20 @@ class QueuedBus : public Bus {
   struct Waiter {
     const std::function<void()>* drain = nullptr;
     const std::function<bool()>* ready = nullptr;
+    const std::function<bool()>* act = nullptr;  // act_when_ready()
   };
+  WaitResult wait_for_waiter(std::chrono::nanoseconds timeout, Waiter waiter);
   std::mutex waiter_mutex_;
   Waiter waiter_;                    // guarded by waiter_mutex_
   std::exception_ptr waiter_error_;  // what its drain() or ready() threw; guarded by waiter_mutex_
   bool waiter_woken_ = false;        // guarded by mutex_
+  std::chrono::steady_clock::time_point last_act_{};  // guarded by mutex_
+  // What an act() on the receive path could not write (its writer's history was full), for the
+  // caller to publish before it goes on; guarded by waiter_mutex_ (the act holds it).
+  using OwnedSample =
+      std::variant<TurbineMeasurement, TurbineCommand, TurbineStatus, FarmReference, PlantTruth,
+                   TurbineTrim, FarmStatus, PlantRecord, Announce, Start, Stop, ParticipantReport>;
+  std::vector<std::pair<OwnedSample, std::size_t>> deferred_;
 
   std::mutex mutex_;  // guards the queues, pending_, interrupted_, waiter_woken_
   std::condition_variable cv_;

@@ -237,6 +237,70 @@ void Participant::wait_impl(const std::function<void()>& drain, const std::funct
   }
 }
 
+void Participant::run_steps(const std::function<void()>& drain, const std::function<bool()>& ready,
+                            const std::function<bool()>& act, std::chrono::nanoseconds timeout,
+                            const std::function<std::int64_t()>& step,
+                            const std::function<std::string()>& describe_missing) {
+  // Written by timed_act, on the receive path while this thread blocks in act_when_ready (whose
+  // waiter mutex orders it before this thread reads them) or on this thread.
+  bool done = false;
+  auto last_step_end = Clock::now();
+  const std::function<bool()> timed_act = [&] {
+    if (record_times_) {
+      const auto now = Clock::now();
+      times_.push_back({step(), steady_ns(now), steady_ns(now) - steady_ns(last_step_end)});
+    }
+    done = !act();
+    last_step_end = Clock::now();
+    return !done;
+  };
+  const bool on_receive_path = !watchdog_ && min_drain_interval_ == std::chrono::nanoseconds(0);
+  for (;;) {
+    try {
+      drain();
+      while (!done && ready()) {
+        timed_act();
+        if (!done) drain();
+      }
+    } catch (const RunAborted&) {  // as in wait_impl: the failing participant's Stop says why
+      check_stop_and_interrupt(step());
+      throw;
+    }
+    if (done) return;
+    check_stop_and_interrupt(step());
+    run_watchdog();
+    const auto now = Clock::now();
+    if (now >= last_step_end + timeout) {
+      const std::string why =
+          describe_missing() + " within " +
+          std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(timeout).count() /
+                         1000.0) +
+          " s";
+      fail(StopReason::kTimeout, why, step());
+      throw RunAborted(StopReason::kTimeout, why, step());
+    }
+    // Acting on the receive path, the wait ends exactly a timeout after the last step (the bus
+    // restarts it at every act), so that of two participants the one whose input stopped first
+    // times out first and is the one that names the culprit; a Stop or a signal ends it sooner.
+    const auto wait_for =
+        std::min<std::chrono::nanoseconds>(last_step_end + timeout - now, kWatchdogPeriod);
+    try {
+      if (on_receive_path) {
+        bus_.act_when_ready(last_step_end + timeout - now, drain, ready, timed_act);
+      } else if (min_drain_interval_ > std::chrono::nanoseconds(0)) {
+        std::this_thread::sleep_for(
+            std::min<std::chrono::nanoseconds>(wait_for, min_drain_interval_));
+      } else {
+        bus_.wait_ready(wait_for, drain, ready);
+      }
+    } catch (const RunAborted&) {
+      check_stop_and_interrupt(step());
+      throw;
+    }
+    if (done) return;
+  }
+}
+
 bool Participant::wait_until_deadline(const std::function<void()>& drain,
                                       const std::function<bool()>& ready,
                                       std::chrono::steady_clock::time_point deadline,

@@ -94,6 +94,18 @@ class Participant {
                   std::chrono::nanoseconds timeout, std::int64_t step,
                   const std::function<std::string()>& describe_missing);
 
+  // The steps of a lock-step loop: whenever ready() is true, act() runs one step (takes its
+  // inputs, computes, publishes) and returns whether another follows. Where the bus allows
+  // (Bus::act_when_ready: over DDS, when no watchdog is set and the minimum drain interval is 0)
+  // act() runs on the bus's receive thread, the moment the inputs are complete; else on this
+  // thread, as wait_until() would. drain() runs after every delivery or wake-up. Throws as
+  // wait_until() does, when `timeout` passes without a step (the message is describe_missing()
+  // for step(), the step being waited for), and rethrows what drain(), ready() or act() throws.
+  void run_steps(const std::function<void()>& drain, const std::function<bool()>& ready,
+                 const std::function<bool()>& act, std::chrono::nanoseconds timeout,
+                 const std::function<std::int64_t()>& step,
+                 const std::function<std::string()>& describe_missing);
+
   // Real time: waits until ready() or until `deadline`, whichever first (true: ready), calling
   // drain() as wait_until does. Throws RunAborted on a Stop of this run or on interrupt; a
   // deadline is not a failure here (the caller holds the last inputs and counts them late).

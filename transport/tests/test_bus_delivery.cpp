@@ -359,6 +359,107 @@ TEST_P(TransportDelivery, WaitReadyWakesOnceTheInputSetIsComplete) {
   EXPECT_TRUE(threw.load());
 }
 
+// Bus::act_when_ready: a lock-step ping-pong in which every step of the subscriber (take the
+// command of step k, answer with its status) runs where the command arrives: on a DDS bus the
+// receive thread, which may publish from there; in-process the caller itself. What an act
+// throws reaches the caller; without inputs the call times out.
+TEST_P(TransportDelivery, ActWhenReadyRunsEachStepWhereItsInputsArrive) {
+  auto pub = make(GetParam().publisher, "pub");
+  auto sub = make(GetParam().subscriber, "sub");
+  sub->subscribe(Topic::kTurbineCommand);
+  sub->advertise(Topic::kTurbineStatus);
+  Received r = subscribe(*pub, {Topic::kTurbineStatus});
+  pub->advertise(Topic::kTurbineCommand);
+  ASSERT_TRUE(eventually([&] {
+    return connected(*pub, *sub, {Topic::kTurbineCommand}) &&
+           connected(*sub, *pub, {Topic::kTurbineStatus});
+  }));
+  constexpr long kSteps = 6;
+  long k = 0;
+  std::vector<TurbineCommand> got;
+  std::vector<std::thread::id> act_threads;
+  const std::function<void()> drain = [&] { sub->take_into(got); };
+  const std::function<bool()> ready = [&] { return static_cast<long>(got.size()) > k; };
+  const std::function<bool()> act = [&] {
+    act_threads.push_back(std::this_thread::get_id());
+    TurbineStatus answer = status(static_cast<int>(k));
+    answer.step = got[static_cast<std::size_t>(k)].step;
+    sub->publish(answer);
+    return ++k < kSteps;
+  };
+  std::thread::id caller;
+  std::thread stepper([&] {
+    caller = std::this_thread::get_id();
+    for (int waits = 0; k < kSteps && waits < 100; ++waits) {
+      drain();
+      while (k < kSteps && ready())
+        if (!act()) break;
+      if (k >= kSteps) break;
+      ASSERT_NE(sub->act_when_ready(10s, drain, ready, act), WaitResult::kTimeout);
+    }
+  });
+  const auto& answers = r.statuses;
+  for (long j = 0; j < kSteps; ++j) {
+    TurbineCommand c = command(static_cast<int>(j));
+    c.step = 100 + j;
+    pub->publish(c);
+    const bool answered =
+        receive_until(*pub, r, [&] { return answers.size() > static_cast<std::size_t>(j); });
+    EXPECT_TRUE(answered) << "no answer to step " << j;
+    if (!answered) break;
+  }
+  stepper.join();
+  ASSERT_EQ(k, kSteps);
+  ASSERT_EQ(answers.size(), static_cast<std::size_t>(kSteps));
+  for (long j = 0; j < kSteps; ++j) EXPECT_EQ(answers[static_cast<std::size_t>(j)].step, 100 + j);
+  const auto on_caller = std::count(act_threads.begin(), act_threads.end(), caller);
+  if (GetParam().subscriber == Vendor::kInProcess) {
+    EXPECT_EQ(on_caller, kSteps) << "in-process, the caller acts";
+  } else {
+    // Each command is sent once the previous answer is back, while the caller waits: only the
+    // first can have arrived before it did.
+    EXPECT_LE(on_caller, 1) << "over DDS, the receive thread acts";
+  }
+
+  // What an act throws on the receive path is rethrown in the caller (in-process the caller acts
+  // itself: nothing to carry over).
+  if (GetParam().subscriber != Vendor::kInProcess) {
+    std::thread::id failed_on;
+    const std::function<bool()> failing = [&]() -> bool {
+      failed_on = std::this_thread::get_id();
+      throw std::runtime_error("act failed");
+    };
+    const std::function<bool()> always = [] { return true; };
+    std::atomic<bool> rethrown{false};
+    std::thread thrower([&] {
+      for (int i = 0; i < 200 && !rethrown; ++i) {
+        sub->take<TurbineCommand>();
+        try {
+          sub->act_when_ready(
+              1s, [] {}, always, failing);
+        } catch (const std::runtime_error&) {
+          rethrown = failed_on != std::this_thread::get_id();
+        }
+      }
+    });
+    for (int i = 0; i < 200 && !rethrown; ++i) {
+      pub->publish(command(7));
+      std::this_thread::sleep_for(20ms);
+    }
+    thrower.join();
+    EXPECT_TRUE(rethrown.load());
+  }
+  // Without inputs it times out (a command still in flight from above returns it at once, once).
+  const std::function<void()> discard = [&] { sub->take<TurbineCommand>(); };
+  const std::function<bool()> never = [] { return false; };
+  WaitResult quiet = WaitResult::kData;
+  for (int i = 0; i < 5 && quiet != WaitResult::kTimeout; ++i) {
+    discard();
+    quiet = sub->act_when_ready(50ms, discard, never, act);
+  }
+  EXPECT_EQ(quiet, WaitResult::kTimeout);
+}
+
 INSTANTIATE_TEST_SUITE_P(Pairs, TransportDelivery,
                          ::testing::Values(Pair{Vendor::kInProcess, Vendor::kInProcess},
                                            Pair{Vendor::kFast, Vendor::kFast},

@@ -146,24 +146,26 @@ void run_plant_service(Participant& p, const FarmScenario& s, const ServiceSetti
   for (const auto& trim : plant.trims()) bus.publish(trim);
   plant.outputs(0, m, truth);
   for (const auto& mi : m) bus.publish(mi);
-  for (long k = 0; k <= s.steps; ++k) {
-    p.wait_until([&] { drain_into(bus, scratch, commands); }, [&] { return commands.complete(k); },
-                 st.step_timeout, k,
-                 [&] {
-                   return "plant: no TurbineCommand from turbine " + id_list(commands.missing(k)) +
-                          " for step " + std::to_string(k);
-                 });
-    const auto cmd = commands.take(k);
-    pack_plant_records(k, m, cmd, truth, records);
-    // The agents' measurements first: they are the next step's critical path, the records (for
-    // the recorder) are not.
-    if (k < s.steps) {
-      plant.advance(k, cmd);
-      plant.outputs(k + 1, m, truth);
-      for (const auto& mi : m) bus.publish(mi);
-    }
-    for (const auto& r : records) bus.publish(r);
-  }
+  long k = 0;
+  p.run_steps([&] { drain_into(bus, scratch, commands); }, [&] { return commands.complete(k); },
+              [&] {
+                const auto cmd = commands.take(k);
+                pack_plant_records(k, m, cmd, truth, records);
+                // The agents' measurements first: they are the next step's critical path, the
+                // records (for the recorder) are not.
+                if (k < s.steps) {
+                  plant.advance(k, cmd);
+                  plant.outputs(k + 1, m, truth);
+                  for (const auto& mi : m) bus.publish(mi);
+                }
+                for (const auto& r : records) bus.publish(r);
+                return ++k <= s.steps;
+              },
+              st.step_timeout, [&] { return k; },
+              [&] {
+                return "plant: no TurbineCommand from turbine " + id_list(commands.missing(k)) +
+                       " for step " + std::to_string(k);
+              });
   transport::ParticipantReport report;
   plant.fill_report(report);
   counts.add_to(report);
@@ -196,36 +198,37 @@ void run_agent_service(Participant& p, const FarmScenario& s, const ServiceSetti
     drain_into(bus, r_scratch, references);
   };
   transport::FarmReference reference;
-  for (long k = 0; k <= s.steps; ++k) {
-    if (k == st.crash_at_step) {
-      spdlog::warn("{}: fault injection: killing myself (SIGKILL) at step {}", owner, k);
-      ::raise(SIGKILL);
-    }
-    const bool reference_due_now = reference_due(k, period_steps);
-    p.wait_until(
-        drain,
-        [&] {
-          return measurements.complete(k) && (!reference_due_now || references.complete(k)) &&
-                 (k > 0 || trims.complete(0));
-        },
-        st.step_timeout, k,
-        [&] {
-          std::string what;
-          if (!measurements.complete(k)) what = "TurbineMeasurement from the plant";
-          if (k == 0 && !trims.complete(0))
-            what += std::string(what.empty() ? "" : ", ") + "TurbineTrim from the plant";
-          if (reference_due_now && !references.complete(k))
-            what +=
-                std::string(what.empty() ? "" : ", ") + "FarmReference from the farm controller";
-          return owner + ": no " + what + " for step " + std::to_string(k);
-        });
-    const auto mk = measurements.take(k).front();
-    if (k == 0) agent.initialise(trims.take(0).front(), mk);
-    if (reference_due_now) reference = references.take(k).front();
-    const auto [command, status] = agent.step(k, mk, reference);
-    bus.publish(command);
-    bus.publish(status);
-  }
+  long k = 0;
+  auto reference_due_now = [&] { return reference_due(k, period_steps); };
+  p.run_steps(
+      drain,
+      [&] {
+        return measurements.complete(k) && (!reference_due_now() || references.complete(k)) &&
+               (k > 0 || trims.complete(0));
+      },
+      [&] {
+        if (k == st.crash_at_step) {
+          spdlog::warn("{}: fault injection: killing myself (SIGKILL) at step {}", owner, k);
+          ::raise(SIGKILL);
+        }
+        const auto mk = measurements.take(k).front();
+        if (k == 0) agent.initialise(trims.take(0).front(), mk);
+        if (reference_due_now()) reference = references.take(k).front();
+        const auto [command, status] = agent.step(k, mk, reference);
+        bus.publish(command);
+        bus.publish(status);
+        return ++k <= s.steps;
+      },
+      st.step_timeout, [&] { return k; },
+      [&] {
+        std::string what;
+        if (!measurements.complete(k)) what = "TurbineMeasurement from the plant";
+        if (k == 0 && !trims.complete(0))
+          what += std::string(what.empty() ? "" : ", ") + "TurbineTrim from the plant";
+        if (reference_due_now() && !references.complete(k))
+          what += std::string(what.empty() ? "" : ", ") + "FarmReference from the farm controller";
+        return owner + ": no " + what + " for step " + std::to_string(k);
+      });
   transport::ParticipantReport report;
   agent.fill_report(report);
   counts.add_to(report);
@@ -257,24 +260,26 @@ void run_farm_controller_service(Participant& p, const FarmScenario& s, const Se
   };
   for (const auto& r : fc.initial_references()) bus.publish(r);
   for (long j = 0; j < lead && j < s.steps; ++j) publish_relayed(0, j);
-  for (long k = 0; k <= s.steps; ++k) {
-    if (!fc.steps_at(k)) continue;
-    p.wait_until([&] { drain_into(bus, scratch, statuses); }, [&] { return statuses.complete(k); },
-                 st.step_timeout, k,
-                 [&] {
-                   return "farm controller: no TurbineStatus from turbine " +
-                          id_list(statuses.missing(k)) + " for step " + std::to_string(k);
-                 });
-    if (!fc.dispatches()) {
-      statuses.take(k);
-      if (k + lead < s.steps) publish_relayed(k, k + lead);
-      continue;
-    }
-    const auto out = fc.step(k, statuses.take(k));
-    if (out.status) bus.publish(*out.status);
-    if (k < s.steps)
-      for (const auto& r : out.references) bus.publish(r);
-  }
+  long k = 0;  // the next step the farm controller runs at (fc.steps_at)
+  p.run_steps([&] { drain_into(bus, scratch, statuses); }, [&] { return statuses.complete(k); },
+              [&] {
+                if (!fc.dispatches()) {
+                  statuses.take(k);
+                  if (k + lead < s.steps) publish_relayed(k, k + lead);
+                } else {
+                  const auto out = fc.step(k, statuses.take(k));
+                  if (out.status) bus.publish(*out.status);
+                  if (k < s.steps)
+                    for (const auto& r : out.references) bus.publish(r);
+                }
+                for (++k; k <= s.steps && !fc.steps_at(k);) ++k;
+                return k <= s.steps;
+              },
+              st.step_timeout, [&] { return k; },
+              [&] {
+                return "farm controller: no TurbineStatus from turbine " +
+                       id_list(statuses.missing(k)) + " for step " + std::to_string(k);
+              });
   transport::ParticipantReport report;
   counts.add_to(report);
   p.finish(report, s.steps, st.step_timeout);

@@ -17,7 +17,8 @@
 //           them kRelayLeadSteps early instead (effective k + 1 + kRelayLeadSteps).
 // At the start the plant publishes each turbine's TurbineTrim and the farm controller the
 // references effective at step 0. Each participant waits for its complete input set of a step
-// (StepInbox), so the results do not depend on scheduling, load or vendor. Real-time mode
+// (StepInbox), so the results do not depend on scheduling, load or vendor; over DDS the step runs
+// on the receive thread where its last input arrives (Participant::run_steps). Real-time mode
 // (real_time_services.cpp) differs: there the recorder reads each sender's Measurement,
 // PlantTruth and Command itself, to list whose were late.
 #include <chrono>

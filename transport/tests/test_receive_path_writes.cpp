@@ -1,0 +1,131 @@
+// A step acted on the receive path (Bus::act_when_ready) never waits for a full writer: the
+// receive thread is the one that reads the acknowledgments that would free it. What it cannot
+// write is published by the caller's thread, in publish order, before the caller goes on; the
+// caller's own publishes wait and retry. Checked on a QueuedBus whose "middleware" is this
+// test: a writer that reports a full history on demand, and a receive thread of the test's.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "transport/detail/queued_bus.h"
+
+namespace farm::transport {
+namespace {
+
+using namespace std::chrono_literals;
+
+class FullOnDemandBus final : public detail::QueuedBus {
+ public:
+  FullOnDemandBus() : QueuedBus(BusOptions{}) {}
+  std::size_t matched_readers(Topic) const override { return 1; }
+  std::size_t matched_writers(Topic) const override { return 1; }
+
+  // The next `n` writes find the history full.
+  void fill(int n) { full_writes_ = n; }
+  struct Written {
+    std::int64_t step;
+    std::thread::id thread;
+  };
+  std::vector<Written> written() {
+    std::lock_guard lock(mutex_);
+    return written_;
+  }
+  // What the middleware's receive thread does with an arriving sample (here: the caller's).
+  void arrive(const TurbineMeasurement& m) { deliver_one(m); }
+
+ protected:
+  void create_reader(Topic) override {}
+  void create_writer(Topic) override {}
+  bool receives_on_own_thread() const override { return true; }
+  bool write(detail::SampleRef sample, std::size_t) override {
+    if (full_writes_.fetch_sub(1) > 0) return false;
+    const auto* c = std::get_if<const TurbineCommand*>(&sample);
+    if (c) {
+      std::lock_guard lock(mutex_);
+      written_.push_back({(*c)->step, std::this_thread::get_id()});
+    }
+    return true;
+  }
+
+ private:
+  std::atomic<int> full_writes_{0};
+  std::mutex mutex_;
+  std::vector<Written> written_;
+};
+
+// One run of three steps; step 1's first write finds the history full. Returns whether step 1
+// was acted on the receive thread (it may be acted by the caller instead, if its input arrived
+// before the caller was waiting).
+bool three_steps_with_a_full_history() {
+  FullOnDemandBus bus;
+  bus.subscribe(Topic::kTurbineMeasurement);
+  bus.advertise(Topic::kTurbineCommand);
+  long k = 0;
+  std::vector<TurbineMeasurement> got;
+  std::vector<std::thread::id> acted_on;
+  const std::function<void()> drain = [&] { bus.take_into(got); };
+  const std::function<bool()> ready = [&] { return static_cast<long>(got.size()) > k; };
+  // Each step publishes three commands (steps 10 k, 10 k + 1, 10 k + 2).
+  const std::function<bool()> act = [&] {
+    acted_on.push_back(std::this_thread::get_id());
+    for (int j = 0; j < 3; ++j) bus.publish(TurbineCommand{1, 10 * k + j, 0.0, 0.0});
+    return ++k < 3;
+  };
+  std::thread::id caller;
+  std::thread stepper([&] {
+    caller = std::this_thread::get_id();
+    for (int waits = 0; k < 3 && waits < 50; ++waits) {
+      drain();
+      while (k < 3 && ready())
+        if (!act()) break;
+      if (k >= 3) break;
+      bus.act_when_ready(10s, drain, ready, act);
+    }
+  });
+  std::thread::id receive_thread = std::this_thread::get_id();
+  for (long step = 0; step < 3; ++step) {
+    std::this_thread::sleep_for(20ms);  // lets the caller wait (else it acts itself: see above)
+    if (step == 1) bus.fill(1);
+    bus.arrive(TurbineMeasurement{1, step});
+  }
+  stepper.join();
+  EXPECT_EQ(k, 3);
+  const auto w = bus.written();
+  EXPECT_EQ(w.size(), 9u);
+  if (w.size() != 9u || acted_on.size() != 3u) return false;
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    const auto step = i / 3;
+    EXPECT_EQ(w[i].step, 10 * static_cast<std::int64_t>(step) + static_cast<std::int64_t>(i % 3))
+        << "publish order kept, entry " << i;
+    // Written where acted, except step 1 acted on the receive thread: its first write found
+    // the history full, so it and the two after it were handed to the caller.
+    const bool deferred = step == 1 && acted_on[1] == receive_thread;
+    EXPECT_EQ(w[i].thread, deferred ? caller : acted_on[step]) << "entry " << i;
+  }
+  return acted_on[1] == receive_thread;
+}
+
+TEST(ReceivePathWrites, WhatAnActCannotWriteTheCallerPublishesInOrder) {
+  bool deferred_once = false;
+  for (int attempt = 0; attempt < 20 && !deferred_once && !HasFailure(); ++attempt)
+    deferred_once = three_steps_with_a_full_history();
+  EXPECT_TRUE(deferred_once) << "step 1 was never acted on the receive thread";
+}
+
+TEST(ReceivePathWrites, ThePublishersOwnWriteRetriesUntilTheHistoryHasRoom) {
+  FullOnDemandBus bus;
+  bus.advertise(Topic::kTurbineCommand);
+  bus.fill(5);  // five attempts find it full, the sixth goes through
+  bus.publish(TurbineCommand{1, 42, 0.0, 0.0});
+  const auto w = bus.written();
+  ASSERT_EQ(w.size(), 1u);
+  EXPECT_EQ(w[0].step, 42);
+  EXPECT_EQ(w[0].thread, std::this_thread::get_id());
+}
+
+}  // namespace
+}  // namespace farm::transport
