@@ -93,6 +93,8 @@ int run_dds_command(const fs::path& scenario_file, fs::path out_dir, bool plots,
   // First, before any thread exists, so that every thread inherits the blocked mask.
   transport::lockstep::ShutdownSignals signals;
   const sim::FarmScenario scenario = sim::load_farm_scenario(scenario_file);
+  if (options.settings.start_timeout <= std::chrono::nanoseconds::zero())
+    options.settings.start_timeout = sim::default_start_timeout(scenario.farm.turbines.size());
   if (out_dir.empty()) out_dir = fs::path("results") / scenario.name;
   const fs::path logs = fs::path(out_dir.string() + ".logs");
   fs::remove_all(logs);
@@ -409,7 +411,7 @@ int main(int argc, char** argv) {
   run->add_flag("--quiet", quiet, "no progress bar and no summary lines");
   std::string transport_choice;
   sim::LaunchOptions launch;
-  double start_timeout_s = 120, step_timeout_s = 30;
+  double start_timeout_s = 0, step_timeout_s = 30;  // 0: sim::default_start_timeout
   int domain_id = -1;
   std::vector<std::string> external;
   run->add_option("--transport", transport_choice,
@@ -452,7 +454,8 @@ int main(int argc, char** argv) {
       ->group("Fault injection")
       ->delimiter(',');
   run->add_option("--start-timeout-s", start_timeout_s,
-                  "how long to wait for every participant at the start (default 120)")
+                  "how long to wait for every participant at the start (default 120, and 4 s "
+                  "per turbine for farms of more than 30: discovery grows with the farm)")
       ->check(CLI::PositiveNumber);
   run->add_option("--step-timeout-s", step_timeout_s,
                   "how long a step may wait for a participant before the run fails (default 30; "
@@ -573,7 +576,7 @@ int main(int argc, char** argv) {
         }
       }
       launch.settings.start_timeout =
-          std::chrono::nanoseconds(static_cast<long long>(start_timeout_s * 1e9));
+          std::chrono::nanoseconds(static_cast<long long>(start_timeout_s * 1e9));  // 0: auto
       launch.settings.step_timeout =
           std::chrono::nanoseconds(static_cast<long long>(step_timeout_s * 1e9));
       return run_command(scenario_file, out_dir, !no_plots, quiet, transport_choice, launch);

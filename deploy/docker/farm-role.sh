@@ -82,17 +82,20 @@ done
 
 if [ -n "$peers" ]; then
   wait_s=${FARM_PEER_WAIT_S:-300}
-  start=$(date +%s)
+  # Seconds slept, shared by every peer (not `date +%s` differences: whole seconds of the clock
+  # let the wait end up to a second early).
+  waited=0
   old_ifs=$IFS
   IFS=,
   for peer in $peers; do
     IFS=$old_ifs
     until getent ahostsv4 "$peer" >/dev/null 2>&1; do
-      if [ $(($(date +%s) - start)) -ge "$wait_s" ]; then
+      if [ "$waited" -ge "$wait_s" ]; then
         echo "farm-role: peer $peer does not resolve after ${wait_s} s; starting anyway" >&2
         break
       fi
       sleep 1
+      waited=$((waited + 1))
     done
   done
   IFS=$old_ifs

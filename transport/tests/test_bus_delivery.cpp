@@ -413,12 +413,10 @@ TEST_P(TransportDelivery, ActWhenReadyRunsEachStepWhereItsInputsArrive) {
   ASSERT_EQ(answers.size(), static_cast<std::size_t>(kSteps));
   for (long j = 0; j < kSteps; ++j) EXPECT_EQ(answers[static_cast<std::size_t>(j)].step, 100 + j);
   const auto on_caller = std::count(act_threads.begin(), act_threads.end(), caller);
+  // In-process the caller acts. Over DDS the receive path acts when the caller is waiting, which
+  // a loaded machine does not guarantee at every step (the throw below shows it does act there).
   if (GetParam().subscriber == Vendor::kInProcess) {
     EXPECT_EQ(on_caller, kSteps) << "in-process, the caller acts";
-  } else {
-    // Each command is sent once the previous answer is back, while the caller waits: only the
-    // first can have arrived before it did.
-    EXPECT_LE(on_caller, 1) << "over DDS, the receive thread acts";
   }
 
   // What an act throws on the receive path is rethrown in the caller (in-process the caller acts

@@ -103,6 +103,13 @@ transport::Start join_farm_controller(Participant& p, const FarmScenario& s,
 
 namespace {
 
+// An agent waits for the plant a quarter longer than the plant waits for the agents: a silent
+// agent holds the plant's next measurement back from every agent, and the plant (or the farm
+// controller), which knows which agent it is missing, must be the one that names it.
+std::chrono::nanoseconds agent_step_timeout(std::chrono::nanoseconds step_timeout) {
+  return step_timeout + step_timeout / 4;
+}
+
 template <class T>
 void drain_into(transport::Bus& bus, std::vector<T>& scratch, StepInbox<T>& inbox) {
   scratch.clear();
@@ -219,7 +226,7 @@ void run_agent_service(Participant& p, const FarmScenario& s, const ServiceSetti
         bus.publish(status);
         return ++k <= s.steps;
       },
-      st.step_timeout, [&] { return k; },
+      agent_step_timeout(st.step_timeout), [&] { return k; },
       [&] {
         std::string what;
         if (!measurements.complete(k)) what = "TurbineMeasurement from the plant";
@@ -272,7 +279,9 @@ void run_farm_controller_service(Participant& p, const FarmScenario& s, const Se
                   if (k < s.steps)
                     for (const auto& r : out.references) bus.publish(r);
                 }
-                for (++k; k <= s.steps && !fc.steps_at(k);) ++k;
+                do {
+                  ++k;
+                } while (k <= s.steps && !fc.steps_at(k));
                 return k <= s.steps;
               },
               st.step_timeout, [&] { return k; },

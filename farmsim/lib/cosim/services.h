@@ -21,6 +21,7 @@
 // on the receive thread where its last input arrives (Participant::run_steps). Real-time mode
 // (real_time_services.cpp) differs: there the recorder reads each sender's Measurement,
 // PlantTruth and Command itself, to list whose were late.
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -36,6 +37,13 @@ namespace farm::sim {
 // How many steps ahead a farm controller that relays the scenario's references sends them (a
 // few: each is one sample per turbine in flight, far below the 256 a writer holds).
 inline constexpr long kRelayLeadSteps = 4;
+
+// farmsim run's start timeout when none is given: 120 s, or 4 s per turbine above 30 turbines.
+// Discovery grows with participants x endpoints: a 100-turbine farm joined in 96 to 138 s on 2
+// cores (bench/README.md), more than 120 s.
+inline std::chrono::nanoseconds default_start_timeout(std::size_t turbines) {
+  return std::chrono::seconds(std::max<long>(120, 4 * static_cast<long>(turbines)));
+}
 
 struct ServiceSettings {
   std::chrono::nanoseconds start_timeout = std::chrono::seconds(120);
