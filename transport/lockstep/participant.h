@@ -125,12 +125,12 @@ class Participant {
   // reaps children or reads /proc would cost more than the step.
   void set_watchdog(std::function<void()> watchdog) { watchdog_ = std::move(watchdog); }
 
-  // The shortest time between two drains of wait_until (0: wait with Bus::wait_ready, which
-  // wakes the thread once its input set is complete). Nobody waits for the recorder and the
-  // observers (they only record), so theirs is 1 ms: they take what gathered, and leave the CPU
-  // to the participants on the lock-step's critical path (2 cores, N + 3 processes). Cheaper for
-  // them than wait_ready, which would check their whole step (4 samples per turbine) after each
-  // of its 4 N deliveries. Others: 0.
+  // The shortest time between two drains of wait_until and run_steps (0: wait with
+  // Bus::wait_ready, which wakes the thread once its input set is complete, or in run_steps act
+  // on the receive path). Nobody waits for the recorder and the observers (they only record), so
+  // theirs is 1 ms: they take what gathered, and leave the CPU to the participants on the
+  // lock-step's critical path (2 cores, N + 3 processes). Cheaper for them than wait_ready, which
+  // would check their whole step after each of its deliveries. Others: 0.
   void set_min_drain_interval(std::chrono::nanoseconds interval) { min_drain_interval_ = interval; }
 
   // Optional per-step timing (diagnostics, bench/cosim): while on, every wait_until (not
