@@ -21,20 +21,6 @@ namespace {
 
 using namespace std::chrono_literals;
 
-struct Pair {
-  Vendor publisher;
-  Vendor subscriber;
-};
-
-std::string pair_name(const Pair& p) {
-  auto cap = [](std::string_view v) {
-    std::string s(v);
-    s[0] = static_cast<char>(s[0] - 'a' + 'A');
-    return s;
-  };
-  return cap(to_string(p.publisher)) + "To" + cap(to_string(p.subscriber));
-}
-
 // Both endpoints of every topic matched, in both directions of discovery: the writer knows the
 // reader and the reader knows the writer. (A test-only readiness check: the services use the
 // Announce handshake.)
@@ -458,12 +444,7 @@ TEST_P(TransportDelivery, ActWhenReadyRunsEachStepWhereItsInputsArrive) {
   EXPECT_EQ(quiet, WaitResult::kTimeout);
 }
 
-INSTANTIATE_TEST_SUITE_P(Pairs, TransportDelivery,
-                         ::testing::Values(Pair{Vendor::kInProcess, Vendor::kInProcess},
-                                           Pair{Vendor::kFast, Vendor::kFast},
-                                           Pair{Vendor::kCyclone, Vendor::kCyclone},
-                                           Pair{Vendor::kFast, Vendor::kCyclone},
-                                           Pair{Vendor::kCyclone, Vendor::kFast}),
+INSTANTIATE_TEST_SUITE_P(Pairs, TransportDelivery, ::testing::ValuesIn(kVendorPairs),
                          [](const auto& info) { return pair_name(info.param); });
 
 }  // namespace

@@ -18,20 +18,6 @@ namespace {
 
 using namespace std::chrono_literals;
 
-struct Pair {
-  Vendor publisher;
-  Vendor subscriber;
-};
-
-std::string pair_name(const Pair& p) {
-  auto cap = [](std::string_view v) {
-    std::string s(v);
-    s[0] = static_cast<char>(s[0] - 'a' + 'A');
-    return s;
-  };
-  return cap(to_string(p.publisher)) + "To" + cap(to_string(p.subscriber));
-}
-
 const std::vector<std::uint16_t> kFarm = {1, 2, 3};
 const std::vector<Topic> kPerTurbine = {Topic::kTurbineMeasurement, Topic::kTurbineTrim,
                                         Topic::kFarmReference};
@@ -236,12 +222,7 @@ TEST_P(TransportPartitions, ASampleOfATurbineNotListedIsRefused) {
   EXPECT_TRUE(d.references.empty());
 }
 
-INSTANTIATE_TEST_SUITE_P(Pairs, TransportPartitions,
-                         ::testing::Values(Pair{Vendor::kInProcess, Vendor::kInProcess},
-                                           Pair{Vendor::kFast, Vendor::kFast},
-                                           Pair{Vendor::kCyclone, Vendor::kCyclone},
-                                           Pair{Vendor::kFast, Vendor::kCyclone},
-                                           Pair{Vendor::kCyclone, Vendor::kFast}),
+INSTANTIATE_TEST_SUITE_P(Pairs, TransportPartitions, ::testing::ValuesIn(kVendorPairs),
                          [](const auto& info) { return pair_name(info.param); });
 
 TEST(TransportPartitionOptions, PerTurbineTopicsAndPartitionNames) {

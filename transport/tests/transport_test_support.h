@@ -12,6 +12,7 @@
 #include <functional>
 #include <limits>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
@@ -21,6 +22,29 @@
 namespace farm::transport::testing {
 
 inline constexpr std::chrono::seconds kGenerous{30};
+
+// A publishing and a subscribing bus's vendors: the parameter of the vendor-pair suites.
+struct Pair {
+  Vendor publisher;
+  Vendor subscriber;
+};
+
+// Every pair the suites run: each vendor alone, and both directions across vendors.
+inline const std::vector<Pair> kVendorPairs = {{Vendor::kInProcess, Vendor::kInProcess},
+                                               {Vendor::kFast, Vendor::kFast},
+                                               {Vendor::kCyclone, Vendor::kCyclone},
+                                               {Vendor::kFast, Vendor::kCyclone},
+                                               {Vendor::kCyclone, Vendor::kFast}};
+
+// "FastToCyclone": the test-name suffix of a pair.
+inline std::string pair_name(const Pair& p) {
+  auto cap = [](std::string_view v) {
+    std::string s(v);
+    s[0] = static_cast<char>(s[0] - 'a' + 'A');
+    return s;
+  };
+  return cap(to_string(p.publisher)) + "To" + cap(to_string(p.subscriber));
+}
 
 inline DomainLease lease_domain() {
   return DomainLease::acquire(kTestDomainFirst, kTestDomainLast, ::getpid());
