@@ -113,13 +113,19 @@ int run_dds_command(const fs::path& scenario_file, fs::path out_dir, bool plots,
                        {"vendor", r.recorder_vendor},
                        {"pid", ::getpid()},
                        {"exit", nullptr}});
+  // The DDS participant index (its UDP ports), when farmsim run fixed it; null: automatic.
+  auto participant_index = [](int i) {
+    return i == transport::kAutoParticipantIndex ? nlohmann::json(nullptr) : nlohmann::json(i);
+  };
+  processes.back()["participant_index"] = participant_index(r.recorder_participant_index);
   for (const auto& c : r.children) {
     nlohmann::json p = {{"role", std::string(transport::lockstep::role_name(c.role))},
                         {"transport", "dds"},
                         {"vendor", c.vendor},
                         {"pid", c.pid},
                         {"exit", c.exit},
-                        {"peak_rss_kib", c.peak_rss_kib}};
+                        {"peak_rss_kib", c.peak_rss_kib},
+                        {"participant_index", participant_index(c.participant_index)}};
     if (c.role == transport::Role::kAgent) p["turbine"] = c.turbine_id;
     processes.push_back(p);
   }

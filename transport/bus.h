@@ -359,10 +359,13 @@ Network parse_network(std::string_view text);
 // below 65536 for every participant index i in use.
 inline constexpr int kMaxDomainId = 232;
 // Participant indices probed by unicast discovery (kLoopback, kPeers) per host and domain:
-// Fast DDS maxInitialPeersRange, Cyclone MaxAutoParticipantIndex + 1. Covers every process of
-// both vendors in one domain on one host; 120 is the most the domain's port block holds.
+// Fast DDS maxInitialPeersRange, Cyclone MaxAutoParticipantIndex (0.10 probes 0..max-1; see
+// network.cpp). Covers every process of both vendors in one domain on one host; 120 is the most
+// the domain's port block holds.
 inline constexpr int kDefaultParticipantsPerHost = 32;
 inline constexpr int kMaxParticipantsPerHost = 120;
+// BusOptions::participant_index: the lowest index whose ports are free when the bus is made.
+inline constexpr int kAutoParticipantIndex = -1;
 
 struct BusOptions {
   Vendor vendor = Vendor::kInProcess;
@@ -373,6 +376,20 @@ struct BusOptions {
   std::vector<std::string> peers;
   std::string participant_name = "farm";  // shown by DDS tools; <= kMaxStringBytes
   int participants_per_host = kDefaultParticipantsPerHost;
+  // The participant index (its RTPS ports: 7400 + 250 d + 10 + 2 i and + 11), 0..
+  // participants_per_host-1, or kAutoParticipantIndex. A fixed index whose ports are taken makes
+  // make_bus throw std::runtime_error.
+  int participant_index = kAutoParticipantIndex;
+  // Unicast discovery (kLoopback, kPeers): the participant indices this bus announces itself to
+  // on every peer host. Empty (the default): every index 0..participants_per_host-1. A bus
+  // still answers any participant that announces itself to it (both vendors reply to a new
+  // participant at once), so the two sides discover each other when either one probes the
+  // other. farmsim run gives the plant, the farm controller and the recorder fixed indices and
+  // has each agent announce itself to those three only: agents never talk to each other, and
+  // announcing every agent to every agent makes discovery N x N (every agent learns every other
+  // agent's endpoints: at 100 turbines, minutes of discovery traffic on 2 cores and 10 MiB more
+  // per agent; bench/README.md, issue 5).
+  std::vector<int> announce_to;
   // Per-turbine routing of the per-turbine topics (is_per_turbine; see the header comment): the
   // turbines this bus publishes or reads them for. The plant and the farm controller list every
   // turbine of the run, an agent its own, the recorder every turbine (or none). Empty (the

@@ -427,12 +427,20 @@ dds::DomainParticipantQos participant_qos(const BusOptions& o) {
   pq.transport().use_builtin_transports = false;  // no shared memory: UDPv4 only
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
   if (o.network == Network::kLoopback) udp->interfaceWhiteList.emplace_back("127.0.0.1");
+  if (o.participant_index != kAutoParticipantIndex)
+    pq.wire_protocol().participant_id = o.participant_index;
   if (o.network != Network::kMulticast) {
+    // A peer locator without a port is probed on maxInitialPeersRange indices; with one, on
+    // that port only (BusOptions::announce_to).
     udp->maxInitialPeersRange = static_cast<std::uint32_t>(o.participants_per_host);
     for (const auto& peer : resolved_peers(o)) {
       Locator_t locator;
       IPLocator::setIPv4(locator, peer);
-      pq.wire_protocol().builtin.initialPeersList.push_back(locator);
+      if (o.announce_to.empty()) pq.wire_protocol().builtin.initialPeersList.push_back(locator);
+      for (int i : o.announce_to) {
+        locator.port = static_cast<std::uint32_t>(discovery_port(o.domain_id, i));
+        pq.wire_protocol().builtin.initialPeersList.push_back(locator);
+      }
     }
   }
   // The heartbeat piggybacked on the data every kFastHeartbeatBytes (qos.h): Fast DDS counts

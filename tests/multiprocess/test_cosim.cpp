@@ -97,11 +97,14 @@ TEST_F(Cosim, ThrustLimitedRowIsBitIdenticalInProcessAndOverEveryVendorMix) {
     EXPECT_EQ(hash_of(dds), hash_of(inproc)) << vendor;
     EXPECT_EQ(dds.manifest["transport"], "dds");
     EXPECT_TRUE(dds.manifest["complete"].get<bool>());
-    // Every process is in the manifest with its vendor; mixed really mixes.
+    // Every process is in the manifest with its vendor and its own fixed DDS participant index
+    // (launcher.h, ParticipantSlots); mixed really mixes.
     std::set<std::string> vendors;
+    std::set<int> indices;
     std::size_t agents = 0;
     for (const auto& p : dds.manifest["processes"]) {
       vendors.insert(p["vendor"].get<std::string>());
+      if (p["participant_index"].is_number()) indices.insert(p["participant_index"].get<int>());
       agents += p["role"] == "agent";
       if (p["role"] != "recorder") {
         EXPECT_EQ(p["exit"], "exit 0") << p.dump();
@@ -109,6 +112,7 @@ TEST_F(Cosim, ThrustLimitedRowIsBitIdenticalInProcessAndOverEveryVendorMix) {
     }
     EXPECT_EQ(agents, 5u);
     EXPECT_EQ(dds.manifest["processes"].size(), 8u);  // recorder, plant, 5 agents, farm controller
+    EXPECT_EQ(indices.size(), 8u) << "participant indices missing or shared";
     if (vendor == "mixed") {
       EXPECT_EQ(vendors, (std::set<std::string>{"cyclone", "fast"}));
     } else {

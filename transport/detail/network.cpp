@@ -15,6 +15,7 @@ namespace {
 // PG 2; user unicast (d3 = 11) is the highest a participant binds.
 constexpr long kPortBase = 7400;
 constexpr long kDomainGain = 250;
+constexpr long kDiscoveryUnicastOffset = 10;
 constexpr long kUserUnicastOffset = 11;
 constexpr long kParticipantGain = 2;
 
@@ -38,6 +39,11 @@ std::string resolve_ipv4(const std::string& host) {
 
 }  // namespace
 
+int discovery_port(int domain_id, int participant_index) {
+  return static_cast<int>(kPortBase + kDomainGain * domain_id + kDiscoveryUnicastOffset +
+                          kParticipantGain * participant_index);
+}
+
 void validate_options(const BusOptions& o) {
   if (o.domain_id < 0 || o.domain_id > kMaxDomainId) {
     throw std::invalid_argument("DDS domain id " + std::to_string(o.domain_id) + " is outside 0.." +
@@ -54,6 +60,21 @@ void validate_options(const BusOptions& o) {
         "DDS domain " + std::to_string(o.domain_id) + " with " +
         std::to_string(o.participants_per_host) + " participants per host needs UDP port " +
         std::to_string(highest_port) + " (> 65535): use a lower domain id or fewer participants");
+  }
+  const auto check_index = [&](int i, const char* what) {
+    if (i < 0 || i >= o.participants_per_host) {
+      throw std::invalid_argument(std::string(what) + " " + std::to_string(i) + " is outside 0.." +
+                                  std::to_string(o.participants_per_host - 1) +
+                                  " (participants_per_host " +
+                                  std::to_string(o.participants_per_host) + ")");
+    }
+  };
+  if (o.participant_index != kAutoParticipantIndex)
+    check_index(o.participant_index, "participant index");
+  for (int i : o.announce_to) check_index(i, "announce_to participant index");
+  if (!o.announce_to.empty() && o.network == Network::kMulticast) {
+    throw std::invalid_argument(
+        "announce_to needs unicast discovery (network loopback or peers), not multicast");
   }
   if (o.participant_name.size() > kMaxStringBytes ||
       o.participant_name.find('\0') != std::string::npos) {
@@ -90,10 +111,24 @@ std::vector<std::string> resolved_peers(const BusOptions& o) {
 std::string cyclone_config_xml(const BusOptions& o) {
   std::string general;
   std::string discovery;
-  const std::string max_index = std::to_string(o.participants_per_host - 1);
+  // Cyclone 0.10 probes a port-less peer on indices 0..MaxAutoParticipantIndex-1 (its
+  // add_peer_addresses loop stops short of the maximum: the configuration trace lists the ports),
+  // so the maximum is participants_per_host to probe 0..participants_per_host-1, as Fast DDS's
+  // maxInitialPeersRange does. (A participant with a fixed index at the top of the range, as
+  // farmsim run's recorder, was otherwise found only by its own periodic announcement.)
+  const std::string max_index = std::to_string(o.participants_per_host);
+  const std::string index = o.participant_index == kAutoParticipantIndex
+                                ? std::string("auto")
+                                : std::to_string(o.participant_index);
+  // A peer without a port is probed on every index up to MaxAutoParticipantIndex; with one,
+  // on that port only.
   auto peers_xml = [&] {
     std::string s = "<Peers>";
-    for (const auto& p : resolved_peers(o)) s += "<Peer address=\"" + p + "\"/>";
+    for (const auto& p : resolved_peers(o)) {
+      if (o.announce_to.empty()) s += "<Peer address=\"" + p + "\"/>";
+      for (int i : o.announce_to)
+        s += "<Peer address=\"" + p + ":" + std::to_string(discovery_port(o.domain_id, i)) + "\"/>";
+    }
     return s + "</Peers>";
   };
   switch (o.network) {
@@ -101,16 +136,18 @@ std::string cyclone_config_xml(const BusOptions& o) {
       general =
           "<Interfaces><NetworkInterface address=\"127.0.0.1\"/></Interfaces>"
           "<AllowMulticast>false</AllowMulticast>";
-      discovery = "<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>" + max_index +
-                  "</MaxAutoParticipantIndex>" + peers_xml();
+      discovery = "<ParticipantIndex>" + index + "</ParticipantIndex><MaxAutoParticipantIndex>" +
+                  max_index + "</MaxAutoParticipantIndex>" + peers_xml();
       break;
     case Network::kPeers:
       general = "<AllowMulticast>false</AllowMulticast>";
-      discovery = "<ParticipantIndex>auto</ParticipantIndex><MaxAutoParticipantIndex>" + max_index +
-                  "</MaxAutoParticipantIndex>" + peers_xml();
+      discovery = "<ParticipantIndex>" + index + "</ParticipantIndex><MaxAutoParticipantIndex>" +
+                  max_index + "</MaxAutoParticipantIndex>" + peers_xml();
       break;
     case Network::kMulticast:
       general = "<AllowMulticast>true</AllowMulticast>";
+      if (o.participant_index != kAutoParticipantIndex)
+        discovery = "<ParticipantIndex>" + index + "</ParticipantIndex>";
       break;
   }
   // ManySocketsMode none: no extra unicast socket on a kernel-chosen port per participant. Such a

@@ -27,6 +27,9 @@ void validate_options(const BusOptions& options);
 // none for kMulticast.
 std::vector<std::string> resolved_peers(const BusOptions& options);
 
+// A participant's unicast discovery (metatraffic) port, DDSI-RTPS 9.6.1.1: 7400 + 250 d + 10 + 2 i.
+int discovery_port(int domain_id, int participant_index);
+
 // The Cyclone DDS configuration (XML) for these options, for dds_create_domain().
 std::string cyclone_config_xml(const BusOptions& options);
 

@@ -9,6 +9,7 @@ include(GoogleTest)
 add_executable(transport_tests
   test_bus_basics.cpp
   test_bus_delivery.cpp
+  test_bus_discovery.cpp
   test_bus_partitions.cpp
   test_receive_path_writes.cpp)
 target_link_libraries(transport_tests PRIVATE farm_transport GTest::gtest GTest::gtest_main)

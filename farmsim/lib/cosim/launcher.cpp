@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cstring>
 #include <fstream>
@@ -97,6 +98,21 @@ void check_vendor(const std::string& v, const char* what) {
 
 }  // namespace
 
+ParticipantSlots participant_slots(std::size_t turbines, int observers) {
+  const std::size_t processes = turbines + 3 + static_cast<std::size_t>(std::max(observers, 0));
+  if (processes > static_cast<std::size_t>(transport::kMaxParticipantsPerHost)) {
+    throw std::invalid_argument(
+        "a run over DDS on one host has at most " +
+        std::to_string(transport::kMaxParticipantsPerHost - 3) + " turbines (this farm has " +
+        std::to_string(turbines) + "): the loopback discovery probes " +
+        std::to_string(transport::kMaxParticipantsPerHost) + " participants per host");
+  }
+  const int wanted = static_cast<int>(processes) + 2;
+  return ParticipantSlots{std::clamp(wanted, transport::kDefaultParticipantsPerHost,
+                                     transport::kMaxParticipantsPerHost),
+                          turbines};
+}
+
 LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, const LaunchOptions& o,
                                const std::function<void(long, long)>& progress,
                                transport::lockstep::ShutdownSignals* signals) {
@@ -108,19 +124,8 @@ LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, cons
     else if (*v)
       check_vendor(**v, "per-role vendor");
   const auto ids = turbine_ids(s);
-  const std::size_t processes = ids.size() + 3 + static_cast<std::size_t>(o.settings.observers);
-  if (processes > static_cast<std::size_t>(transport::kMaxParticipantsPerHost)) {
-    throw std::invalid_argument(
-        "a run over DDS on one host has at most " +
-        std::to_string(transport::kMaxParticipantsPerHost - 3) + " turbines (this farm has " +
-        std::to_string(ids.size()) + "): the loopback discovery probes " +
-        std::to_string(transport::kMaxParticipantsPerHost) + " participants per host");
-  }
-  const int per_host =
-      std::max<int>(transport::kDefaultParticipantsPerHost,
-                    static_cast<int>(processes) + 2 > transport::kMaxParticipantsPerHost
-                        ? transport::kMaxParticipantsPerHost
-                        : static_cast<int>(processes) + 2);
+  const ParticipantSlots slots = participant_slots(ids.size(), o.settings.observers);
+  const int per_host = slots.participants_per_host;
 
   LaunchResult out;
   std::optional<transport::DomainLease> lease;
@@ -177,6 +182,18 @@ LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, cons
   for (std::size_t i = 0; i < ids.size(); ++i)
     child(Role::kAgent, ids[i], "agent_" + std::to_string(ids[i]), 2 + i);
   child(Role::kFarmController, 0, "farm_controller", 2 + ids.size());
+  // Fixed participant indices and hub-only announcements (ParticipantSlots) when this launcher
+  // starts every process of the run: a process started elsewhere takes the lowest free index,
+  // and with several of them that could be one of the slots before its child binds it.
+  const bool fixed_slots = o.external.empty() && o.network != transport::Network::kMulticast;
+  if (fixed_slots) {
+    std::size_t agents = 0;
+    for (auto& c : wanted) {
+      c.participant_index = c.role == Role::kPlant            ? slots.plant()
+                            : c.role == Role::kFarmController ? slots.farm_controller()
+                                                              : slots.agent(agents++);
+    }
+  }
   auto is_external = [&](const ChildProcess& c) {
     if (c.role == Role::kPlant) return o.external.count("plant") > 0;
     if (c.role == Role::kFarmController) return o.external.count("farm_controller") > 0;
@@ -190,6 +207,7 @@ LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, cons
   bo.domain_id = out.domain_id;
   bo.participants_per_host = per_host;
   bo.participant_name = "recorder";
+  if (fixed_slots) bo.participant_index = out.recorder_participant_index = slots.recorder();
   bo.turbines = ids;  // per-turbine routing: a reader per turbine (transport/bus.h)
   bo.network = o.network;
   bo.peers = o.peers;
@@ -227,6 +245,17 @@ LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, cons
       std::string exe = c.role == Role::kPlant            ? "farm_plant"
                         : c.role == Role::kFarmController ? "farm_controller"
                                                           : "turbine_agent";
+      if (c.participant_index != transport::kAutoParticipantIndex) {
+        args.push_back("--participant-index");
+        args.push_back(std::to_string(c.participant_index));
+        if (c.role == Role::kAgent) {
+          std::string hubs;
+          for (int i : slots.agent_announce_to())
+            hubs += (hubs.empty() ? "" : ",") + std::to_string(i);
+          args.push_back("--announce-to");
+          args.push_back(hubs);
+        }
+      }
       if (c.role == Role::kAgent) {
         args.push_back("--turbine-id");
         args.push_back(std::to_string(c.turbine_id));

@@ -48,6 +48,7 @@ struct ChildProcess {
   std::uint16_t turbine_id = 0;
   std::string name;
   std::string vendor;
+  int participant_index = transport::kAutoParticipantIndex;
   int pid = 0;
   std::string exit;       // "exit 0", "signal 9 (Killed)", ...
   long peak_rss_kib = 0;  // VmHWM, sampled while it runs
@@ -59,8 +60,39 @@ struct LaunchResult {
   std::string run_id;
   int domain_id = 0;
   std::string recorder_vendor;
+  int recorder_participant_index = transport::kAutoParticipantIndex;
   std::vector<ChildProcess> children;
 };
+
+// The DDS participant indices (ports) of the processes farmsim run starts on this host, taken
+// from the top of the probed range down: recorder participants_per_host - 1, plant - 2, farm
+// controller - 3, the agent of the k-th turbine (farm order, from 0) - 4 - k. Below them are the
+// indices of participants started elsewhere (observers, the interop client, a monitor: with an
+// automatic index they take the lowest free one). An agent announces itself to the three hubs
+// and to those indices, never to another agent's (BusOptions::announce_to); the hubs announce
+// themselves to every index.
+struct ParticipantSlots {
+  int participants_per_host = 0;
+  std::size_t turbines = 0;
+  int recorder() const { return participants_per_host - 1; }
+  int plant() const { return participants_per_host - 2; }
+  int farm_controller() const { return participants_per_host - 3; }
+  int agent(std::size_t k) const { return participants_per_host - 4 - static_cast<int>(k); }
+  // Indices 0..outside()-1, below the last agent's, are left to participants started elsewhere.
+  int outside() const { return participants_per_host - 3 - static_cast<int>(turbines); }
+  std::vector<int> agent_announce_to() const {
+    std::vector<int> to = {recorder(), plant(), farm_controller()};
+    for (int i = 0; i < outside(); ++i) to.push_back(i);
+    return to;
+  }
+};
+
+// The slots of a run of `turbines` agents and `observers` observers on one host: the probed
+// range (participants_per_host) is at least transport::kDefaultParticipantsPerHost and holds
+// every process with two indices to spare (up to transport::kMaxParticipantsPerHost: 115
+// turbines without observers). Throws std::invalid_argument for a farm too large for one
+// host's port block (more than 117 turbines).
+ParticipantSlots participant_slots(std::size_t turbines, int observers);
 
 // The directory of the running executable (where the services are installed beside farmsim);
 // FARM_SERVICE_DIR overrides it.

@@ -54,6 +54,8 @@ int service_main(int argc, char** argv, Role role) {
   std::string network = "loopback";
   std::vector<std::string> peers;
   int participants_per_host = transport::kDefaultParticipantsPerHost;
+  int participant_index = transport::kAutoParticipantIndex;
+  std::vector<int> announce_to;
   std::string run_id = env_or("FARM_RUN_ID", "farm");
   double start_timeout_s = 120, step_timeout_s = 30;
   ServiceSettings settings;
@@ -80,6 +82,16 @@ int service_main(int argc, char** argv, Role role) {
                  "participant indices probed per host (every process of the run on one host)")
       ->check(CLI::Range(1, transport::kMaxParticipantsPerHost))
       ->capture_default_str();
+  app.add_option("--participant-index", participant_index,
+                 "this process's DDS participant index (its ports); -1: the lowest free")
+      ->check(CLI::Range(transport::kAutoParticipantIndex, transport::kMaxParticipantsPerHost - 1))
+      ->capture_default_str();
+  app.add_option("--announce-to", announce_to,
+                 "participant indices to announce this process to, comma separated (default: "
+                 "every index up to --participants-per-host; farmsim run gives an agent the "
+                 "plant's, the farm controller's and the recorder's)")
+      ->delimiter(',')
+      ->check(CLI::Range(0, transport::kMaxParticipantsPerHost - 1));
   app.add_option("--run-id", run_id, "the run this process belongs to (env FARM_RUN_ID)")
       ->capture_default_str();
   app.add_option("--observers", settings.observers,
@@ -138,6 +150,8 @@ int service_main(int argc, char** argv, Role role) {
     options.network = transport::parse_network(network);
     options.peers = peers;
     options.participants_per_host = participants_per_host;
+    options.participant_index = participant_index;
+    options.announce_to = announce_to;
     options.participant_name = identity.name;
     // Per-turbine routing (transport/bus.h): an agent reads its own turbine's measurements,
     // trims and references only; the plant and the farm controller write every turbine's.

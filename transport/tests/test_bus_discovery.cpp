@@ -1,0 +1,218 @@
+// Hub-only discovery (BusOptions::participant_index, announce_to) for every vendor pair: an
+// "agent" that announces itself to one fixed index only (its "hub") is discovered by the hub
+// that owns the index, whichever of the two starts first, and by a bystander that probes every
+// index and that the agent never announced itself to (the agent answers whoever announces
+// itself to it); two agents that announce themselves only to the hub never match each other,
+// which is what keeps a farm's discovery linear in its turbines.
+//
+// Each agent is a child process, as in a farm (and Cyclone DDS has one configuration per domain
+// and process, so an agent and a hub of Cyclone cannot share one). Every child is forked before
+// this process creates any DDS entity (a child would inherit the middleware's state without its
+// threads); it waits `start_delay`, makes its bus, publishes a numbered TurbineStatus every
+// 20 ms for its lifetime, then writes its matched counts to a pipe and exits.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <string>
+#include <thread>
+
+#include "transport/bus.h"
+#include "transport_test_support.h"
+
+namespace farm::transport::testing {
+namespace {
+
+using namespace std::chrono_literals;
+
+constexpr int kHubIndex = 5;
+
+struct AgentCounts {
+  std::uint32_t matched_readers = 0;  // of its TurbineStatus writer
+  std::uint32_t matched_writers = 0;  // of its TurbineStatus reader
+};
+
+class AgentProcess {
+ public:
+  AgentProcess(Vendor vendor, int domain, int seed, std::chrono::milliseconds start_delay,
+               std::chrono::milliseconds lifetime) {
+    int fds[2];
+    if (::pipe(fds) != 0) throw std::runtime_error("pipe failed");
+    pid_ = ::fork();
+    if (pid_ < 0) throw std::runtime_error("fork failed");
+    if (pid_ == 0) {
+      ::close(fds[0]);
+      AgentCounts counts;
+      int rc = 0;
+      try {
+        std::this_thread::sleep_for(start_delay);
+        BusOptions o = options(vendor, domain, "agent-" + std::to_string(seed));
+        o.announce_to = {kHubIndex};
+        auto bus = make_bus(o);
+        bus->advertise(Topic::kTurbineStatus);
+        bus->subscribe(Topic::kTurbineStatus);
+        const auto end = std::chrono::steady_clock::now() + lifetime;
+        while (std::chrono::steady_clock::now() < end) {
+          bus->publish(status(seed));
+          std::this_thread::sleep_for(20ms);
+        }
+        counts.matched_readers =
+            static_cast<std::uint32_t>(bus->matched_readers(Topic::kTurbineStatus));
+        counts.matched_writers =
+            static_cast<std::uint32_t>(bus->matched_writers(Topic::kTurbineStatus));
+      } catch (...) {
+        rc = 2;
+      }
+      if (::write(fds[1], &counts, sizeof counts) != sizeof counts) rc = 3;
+      ::_exit(rc);  // no gtest or static teardown in the child
+    }
+    ::close(fds[1]);
+    fd_ = fds[0];
+  }
+  ~AgentProcess() {
+    if (pid_ > 0) {
+      ::kill(pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+    if (fd_ >= 0) ::close(fd_);
+  }
+  // Waits for the child's end; its counts, or nothing if it failed.
+  std::optional<AgentCounts> finish() {
+    AgentCounts counts;
+    const bool read_all = ::read(fd_, &counts, sizeof counts) == sizeof counts;
+    int status = 0;
+    ::waitpid(pid_, &status, 0);
+    pid_ = -1;
+    if (!read_all || !WIFEXITED(status) || WEXITSTATUS(status) != 0) return std::nullopt;
+    return counts;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  int fd_ = -1;
+};
+
+class TransportDiscovery : public ::testing::TestWithParam<Pair> {
+ protected:
+  Vendor hub_vendor() const { return GetParam().subscriber; }
+  Vendor agent_vendor() const { return GetParam().publisher; }
+  std::unique_ptr<Bus> hub() {
+    BusOptions o = options(hub_vendor(), lease_.id(), "hub");
+    o.participant_index = kHubIndex;
+    auto bus = make_bus(o);
+    bus->subscribe(Topic::kTurbineStatus);
+    return bus;
+  }
+  // A bus with the default discovery: it announces itself to every index.
+  std::unique_ptr<Bus> bystander() {
+    auto bus = make_bus(options(hub_vendor(), lease_.id(), "bystander"));
+    bus->subscribe(Topic::kTurbineStatus);
+    return bus;
+  }
+  // Waits until `reader` has the agent's status of `seed`, unchanged.
+  static void expect_status_of(Bus& reader, int seed) {
+    std::vector<TurbineStatus> got;
+    ASSERT_TRUE(eventually([&] {
+      reader.take_into(got);
+      return !got.empty();
+    })) << "nothing arrived from the agent";
+    expect_same(got.front(), status(seed));
+  }
+  DomainLease lease_ = lease_domain();
+};
+
+TEST_P(TransportDiscovery, TheHubFindsAnAgentThatStartedBeforeIt) {
+  AgentProcess agent(agent_vendor(), lease_.id(), 11, 0s, 6s);
+  // The agent's announcements to the hub's index go nowhere until the hub exists.
+  std::this_thread::sleep_for(1s);
+  auto h = hub();
+  expect_status_of(*h, 11);
+  const auto counts = agent.finish();
+  ASSERT_TRUE(counts) << "the agent process failed";
+  EXPECT_EQ(counts->matched_readers, 2u) << "its own reader and the hub's";
+}
+
+TEST_P(TransportDiscovery, AnAgentFindsTheHubThatStartedBeforeIt) {
+  AgentProcess agent(agent_vendor(), lease_.id(), 12, 1s, 4s);
+  auto h = hub();
+  expect_status_of(*h, 12);
+  const auto counts = agent.finish();
+  ASSERT_TRUE(counts) << "the agent process failed";
+  EXPECT_EQ(counts->matched_readers, 2u) << "its own reader and the hub's";
+}
+
+TEST_P(TransportDiscovery, AParticipantThatProbesEveryIndexFindsAnAgent) {
+  // The agent announces itself to the hub's index only, where nobody is: the bystander finds it
+  // because it announces itself to the agent's index and the agent answers.
+  AgentProcess agent(agent_vendor(), lease_.id(), 13, 0s, 4s);
+  auto b = bystander();
+  expect_status_of(*b, 13);
+  const auto counts = agent.finish();
+  ASSERT_TRUE(counts) << "the agent process failed";
+  EXPECT_EQ(counts->matched_readers, 2u) << "its own reader and the bystander's";
+}
+
+TEST_P(TransportDiscovery, TwoAgentsOfOneHubNeverMatch) {
+  // Each agent lives 4 s: both vendors repeat their first announcements within that time, and
+  // neither agent ever announces itself to the other. Each agent's writer has its own reader
+  // and the hub's; its reader has its own writer only.
+  AgentProcess a(agent_vendor(), lease_.id(), 14, 0s, 4s);
+  AgentProcess b(agent_vendor(), lease_.id(), 15, 0s, 4s);
+  auto h = hub();
+  std::vector<TurbineStatus> got;
+  ASSERT_TRUE(eventually([&] {
+    h->take_into(got);
+    bool from_a = false, from_b = false;
+    for (const auto& s : got) {
+      from_a = from_a || s.turbine_id == status(14).turbine_id;
+      from_b = from_b || s.turbine_id == status(15).turbine_id;
+    }
+    return from_a && from_b;
+  })) << "the hub did not hear from both agents";
+  const auto ca = a.finish();
+  const auto cb = b.finish();
+  ASSERT_TRUE(ca && cb) << "an agent process failed";
+  EXPECT_EQ(ca->matched_readers, 2u) << "agent a's status: its own reader and the hub's";
+  EXPECT_EQ(cb->matched_readers, 2u) << "agent b's status: its own reader and the hub's";
+  EXPECT_EQ(ca->matched_writers, 1u) << "agent a's reader: its own writer only";
+  EXPECT_EQ(cb->matched_writers, 1u) << "agent b's reader: its own writer only";
+}
+
+TEST(TransportDiscoveryOptions, IndicesOutsideTheProbedRangeAreRefused) {
+  BusOptions o = options(Vendor::kCyclone, 1, "x");
+  o.participants_per_host = 8;
+  o.participant_index = 8;
+  try {
+    (void)make_bus(o);
+    FAIL() << "participant index 8 of 8 was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(), "participant index 8 is outside 0..7 (participants_per_host 8)");
+  }
+  o.participant_index = kAutoParticipantIndex;
+  o.announce_to = {3, -2};
+  try {
+    (void)make_bus(o);
+    FAIL() << "announce_to -2 was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_STREQ(e.what(),
+                 "announce_to participant index -2 is outside 0..7 (participants_per_host 8)");
+  }
+  o.announce_to = {3};
+  o.network = Network::kMulticast;
+  EXPECT_THROW((void)make_bus(o), std::invalid_argument) << "announce_to with multicast";
+}
+
+// The DDS pairs only: in-process has no discovery, and no bus across processes.
+std::vector<Pair> dds_pairs() {
+  std::vector<Pair> out;
+  for (const auto& p : kVendorPairs)
+    if (p.publisher != Vendor::kInProcess) out.push_back(p);
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(VendorPairs, TransportDiscovery, ::testing::ValuesIn(dds_pairs()),
+                         [](const auto& info) { return pair_name(info.param); });
+
+}  // namespace
+}  // namespace farm::transport::testing
