@@ -20,3 +20,11 @@ add_dependencies(cosim_scaling farm_plant_service turbine_agent_service farm_con
 if(TARGET farm_bench)
   add_dependencies(farm_bench cosim_scaling)
 endif()
+
+# udp_star: the floor of a lock-step step with one process per turbine, without DDS (one UDP
+# datagram to each of N processes and one back per round; bench/README.md).
+add_executable(udp_star cosim/udp_star.cpp)
+target_link_libraries(udp_star PRIVATE CLI11::CLI11)
+if(TARGET farm_bench)
+  add_dependencies(farm_bench udp_star)
+endif()
