@@ -377,8 +377,9 @@ struct BusOptions {
   std::string participant_name = "farm";  // shown by DDS tools; <= kMaxStringBytes
   int participants_per_host = kDefaultParticipantsPerHost;
   // The participant index (its RTPS ports: 7400 + 250 d + 10 + 2 i and + 11), 0..
-  // participants_per_host-1, or kAutoParticipantIndex. A fixed index whose ports are taken makes
-  // make_bus throw std::runtime_error.
+  // participants_per_host-1, or kAutoParticipantIndex. A fixed index whose ports are taken:
+  // Cyclone DDS fails (make_bus throws std::runtime_error naming the index and its ports); Fast
+  // DDS opens other ports and starts, reachable then only by those it announces itself to.
   int participant_index = kAutoParticipantIndex;
   // Unicast discovery (kLoopback, kPeers): the participant indices this bus announces itself to
   // on every peer host. Empty (the default): every index 0..participants_per_host-1. A bus

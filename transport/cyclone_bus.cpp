@@ -35,7 +35,8 @@ std::string rc_text(dds_return_t rc) {
 
 class Domains {
  public:
-  static void acquire(int id, const std::string& config) {
+  // `hint` ends the message if the domain cannot be created (what the configuration needs).
+  static void acquire(int id, const std::string& config, const std::string& hint) {
     std::lock_guard lock(mutex());
     auto& domains = registry();
     if (auto it = domains.find(id); it != domains.end()) {
@@ -50,7 +51,7 @@ class Domains {
     const dds_entity_t domain = dds_create_domain(static_cast<dds_domainid_t>(id), config.c_str());
     if (domain < 0) {
       throw std::runtime_error("Cyclone DDS: cannot create domain " + std::to_string(id) + " (" +
-                               rc_text(domain) + ")");
+                               rc_text(domain) + ")" + hint);
     }
     domains.emplace(id, Entry{domain, 1, config});
   }
@@ -454,7 +455,14 @@ QosPtr endpoint_qos(Topic topic, bool writer, bool real_time) {
 class CycloneBus final : public QueuedBus {
  public:
   explicit CycloneBus(const BusOptions& options) : QueuedBus(options) {
-    Domains::acquire(options.domain_id, cyclone_config_xml(options));
+    std::string hint;
+    if (options.participant_index != kAutoParticipantIndex) {
+      const int port = discovery_port(options.domain_id, options.participant_index);
+      hint = ": participant index " + std::to_string(options.participant_index) +
+             " needs UDP ports " + std::to_string(port) + " and " + std::to_string(port + 1) +
+             ", which another process may hold";
+    }
+    Domains::acquire(options.domain_id, cyclone_config_xml(options), hint);
     QosPtr pq(dds_create_qos());
     dds_qset_entity_name(pq.get(), options.participant_name.c_str());
     participant_ =

@@ -3,7 +3,8 @@
 // that owns the index, whichever of the two starts first, and by a bystander that probes every
 // index and that the agent never announced itself to (the agent answers whoever announces
 // itself to it); two agents that announce themselves only to the hub never match each other,
-// which is what keeps a farm's discovery linear in its turbines.
+// which is what keeps a farm's discovery linear in its turbines. A fixed index whose port is
+// taken fails with a message naming the index and the ports (Cyclone DDS; Fast DDS moves).
 //
 // Each agent is a child process, as in a farm (and Cyclone DDS has one configuration per domain
 // and process, so an agent and a hub of Cyclone cannot share one). Every child is forked before
@@ -11,6 +12,8 @@
 // threads); it waits `start_delay`, makes its bus, publishes a numbered TurbineStatus every
 // 20 ms for its lifetime, then writes its matched counts to a pipe and exits.
 #include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -177,6 +180,30 @@ TEST_P(TransportDiscovery, TwoAgentsOfOneHubNeverMatch) {
   EXPECT_EQ(cb->matched_readers, 2u) << "agent b's status: its own reader and the hub's";
   EXPECT_EQ(ca->matched_writers, 1u) << "agent a's reader: its own writer only";
   EXPECT_EQ(cb->matched_writers, 1u) << "agent b's reader: its own writer only";
+}
+
+TEST(TransportDiscoveryOptions, AFixedIndexWhosePortIsTakenNamesTheIndexAndThePorts) {
+  const DomainLease lease = lease_domain();
+  // Another process's socket on the discovery port of index 3 (a plain one: no DDS needed).
+  const int port = 7400 + 250 * lease.id() + 10 + 2 * 3;
+  const int holder = ::socket(AF_INET, SOCK_DGRAM, 0);
+  ASSERT_GE(holder, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_ANY);
+  a.sin_port = htons(static_cast<std::uint16_t>(port));
+  ASSERT_EQ(::bind(holder, reinterpret_cast<sockaddr*>(&a), sizeof a), 0) << "port " << port;
+  BusOptions o = options(Vendor::kCyclone, lease.id(), "late");
+  o.participant_index = 3;
+  try {
+    (void)make_bus(o);
+    ADD_FAILURE() << "a bus was made on a taken port";
+  } catch (const std::runtime_error& e) {
+    const std::string expected = "participant index 3 needs UDP ports " + std::to_string(port) +
+                                 " and " + std::to_string(port + 1);
+    EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+  }
+  ::close(holder);
 }
 
 TEST(TransportDiscoveryOptions, IndicesOutsideTheProbedRangeAreRefused) {
