@@ -13,6 +13,7 @@
 // 20 ms for its lifetime, then writes its matched counts to a pipe and exits.
 #include <gtest/gtest.h>
 #include <netinet/in.h>
+#include <poll.h>
 #include <sys/socket.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -38,14 +39,14 @@ struct AgentCounts {
 
 class AgentProcess {
  public:
-  AgentProcess(Vendor vendor, int domain, int seed, std::chrono::milliseconds start_delay,
-               std::chrono::milliseconds lifetime) {
-    int fds[2];
-    if (::pipe(fds) != 0) throw std::runtime_error("pipe failed");
+  AgentProcess(Vendor vendor, int domain, int seed, std::chrono::milliseconds start_delay) {
+    int counts_pipe[2], stop_pipe[2];
+    if (::pipe(counts_pipe) != 0 || ::pipe(stop_pipe) != 0) throw std::runtime_error("pipe");
     pid_ = ::fork();
     if (pid_ < 0) throw std::runtime_error("fork failed");
     if (pid_ == 0) {
-      ::close(fds[0]);
+      ::close(counts_pipe[0]);
+      ::close(stop_pipe[1]);
       AgentCounts counts;
       int rc = 0;
       try {
@@ -55,11 +56,12 @@ class AgentProcess {
         auto bus = make_bus(o);
         bus->advertise(Topic::kTurbineStatus);
         bus->subscribe(Topic::kTurbineStatus);
-        const auto end = std::chrono::steady_clock::now() + lifetime;
-        while (std::chrono::steady_clock::now() < end) {
+        // Until the test says stop (or its parent is long gone): no deadline of its own, so a
+        // slow discovery under load is waited for, not failed.
+        const auto end = std::chrono::steady_clock::now() + 4 * kGenerous;
+        pollfd stop{stop_pipe[0], POLLIN, 0};
+        while (::poll(&stop, 1, 20) == 0 && std::chrono::steady_clock::now() < end)
           bus->publish(status(seed));
-          std::this_thread::sleep_for(20ms);
-        }
         counts.matched_readers =
             static_cast<std::uint32_t>(bus->matched_readers(Topic::kTurbineStatus));
         counts.matched_writers =
@@ -67,23 +69,32 @@ class AgentProcess {
       } catch (...) {
         rc = 2;
       }
-      if (::write(fds[1], &counts, sizeof counts) != sizeof counts) rc = 3;
+      if (::write(counts_pipe[1], &counts, sizeof counts) != sizeof counts) rc = 3;
       ::_exit(rc);  // no gtest or static teardown in the child
     }
-    ::close(fds[1]);
-    fd_ = fds[0];
+    ::close(counts_pipe[1]);
+    ::close(stop_pipe[0]);
+    counts_fd_ = counts_pipe[0];
+    stop_fd_ = stop_pipe[1];
   }
   ~AgentProcess() {
     if (pid_ > 0) {
       ::kill(pid_, SIGKILL);
       ::waitpid(pid_, nullptr, 0);
     }
-    if (fd_ >= 0) ::close(fd_);
+    for (int fd : {counts_fd_, stop_fd_})
+      if (fd >= 0) ::close(fd);
   }
-  // Waits for the child's end; its counts, or nothing if it failed.
+  // Stops the child and waits for its end: its counts, or nothing if it failed.
   std::optional<AgentCounts> finish() {
+    // A byte, not the end of the pipe: a sibling forked later holds a copy of this end.
+    const char stop = 1;
+    const bool sent = ::write(stop_fd_, &stop, 1) == 1;
+    ::close(stop_fd_);
+    stop_fd_ = -1;
+    if (!sent) return std::nullopt;
     AgentCounts counts;
-    const bool read_all = ::read(fd_, &counts, sizeof counts) == sizeof counts;
+    const bool read_all = ::read(counts_fd_, &counts, sizeof counts) == sizeof counts;
     int status = 0;
     ::waitpid(pid_, &status, 0);
     pid_ = -1;
@@ -93,8 +104,16 @@ class AgentProcess {
 
  private:
   pid_t pid_ = -1;
-  int fd_ = -1;
+  int counts_fd_ = -1;
+  int stop_fd_ = -1;
 };
+
+// The agent's status writer had its own reader and one other (`who`) when it was stopped.
+void expect_read_by_one_other(AgentProcess& agent, const std::string& who) {
+  const auto counts = agent.finish();
+  ASSERT_TRUE(counts) << "the agent process failed";
+  EXPECT_EQ(counts->matched_readers, 2u) << "its own reader and the " << who << "'s";
+}
 
 class TransportDiscovery : public ::testing::TestWithParam<Pair> {
  protected:
@@ -126,42 +145,35 @@ class TransportDiscovery : public ::testing::TestWithParam<Pair> {
 };
 
 TEST_P(TransportDiscovery, TheHubFindsAnAgentThatStartedBeforeIt) {
-  AgentProcess agent(agent_vendor(), lease_.id(), 11, 0s, 6s);
+  AgentProcess agent(agent_vendor(), lease_.id(), 11, 0s);
   // The agent's announcements to the hub's index go nowhere until the hub exists.
   std::this_thread::sleep_for(1s);
   auto h = hub();
   expect_status_of(*h, 11);
-  const auto counts = agent.finish();
-  ASSERT_TRUE(counts) << "the agent process failed";
-  EXPECT_EQ(counts->matched_readers, 2u) << "its own reader and the hub's";
+  expect_read_by_one_other(agent, "hub");
 }
 
 TEST_P(TransportDiscovery, AnAgentFindsTheHubThatStartedBeforeIt) {
-  AgentProcess agent(agent_vendor(), lease_.id(), 12, 1s, 4s);
+  AgentProcess agent(agent_vendor(), lease_.id(), 12, 1s);
   auto h = hub();
   expect_status_of(*h, 12);
-  const auto counts = agent.finish();
-  ASSERT_TRUE(counts) << "the agent process failed";
-  EXPECT_EQ(counts->matched_readers, 2u) << "its own reader and the hub's";
+  expect_read_by_one_other(agent, "hub");
 }
 
 TEST_P(TransportDiscovery, AParticipantThatProbesEveryIndexFindsAnAgent) {
   // The agent announces itself to the hub's index only, where nobody is: the bystander finds it
   // because it announces itself to the agent's index and the agent answers.
-  AgentProcess agent(agent_vendor(), lease_.id(), 13, 0s, 4s);
+  AgentProcess agent(agent_vendor(), lease_.id(), 13, 0s);
   auto b = bystander();
   expect_status_of(*b, 13);
-  const auto counts = agent.finish();
-  ASSERT_TRUE(counts) << "the agent process failed";
-  EXPECT_EQ(counts->matched_readers, 2u) << "its own reader and the bystander's";
+  expect_read_by_one_other(agent, "bystander");
 }
 
 TEST_P(TransportDiscovery, TwoAgentsOfOneHubNeverMatch) {
-  // Each agent lives 4 s: both vendors repeat their first announcements within that time, and
-  // neither agent ever announces itself to the other. Each agent's writer has its own reader
+  // Neither agent ever announces itself to the other. Each agent's writer has its own reader
   // and the hub's; its reader has its own writer only.
-  AgentProcess a(agent_vendor(), lease_.id(), 14, 0s, 4s);
-  AgentProcess b(agent_vendor(), lease_.id(), 15, 0s, 4s);
+  AgentProcess a(agent_vendor(), lease_.id(), 14, 0s);
+  AgentProcess b(agent_vendor(), lease_.id(), 15, 0s);
   auto h = hub();
   std::vector<TurbineStatus> got;
   ASSERT_TRUE(eventually([&] {
@@ -173,6 +185,10 @@ TEST_P(TransportDiscovery, TwoAgentsOfOneHubNeverMatch) {
     }
     return from_a && from_b;
   })) << "the hub did not hear from both agents";
+  // Time for a mistaken match to show: both vendors repeat their first announcements within
+  // 2 s (Fast DDS five times 100 ms apart; Cyclone DDS answers at once). It can only hide a
+  // failure under load, never make one.
+  std::this_thread::sleep_for(2s);
   const auto ca = a.finish();
   const auto cb = b.finish();
   ASSERT_TRUE(ca && cb) << "an agent process failed";
