@@ -120,8 +120,9 @@ std::string cyclone_config_xml(const BusOptions& o) {
   const std::string index = o.participant_index == kAutoParticipantIndex
                                 ? std::string("auto")
                                 : std::to_string(o.participant_index);
-  // A peer without a port is probed on every index up to MaxAutoParticipantIndex; with one,
-  // on that port only.
+  // A peer without a port is probed on every index below MaxAutoParticipantIndex; with one, on
+  // that port only. (An automatic index could now be participants_per_host itself, outside the
+  // range, but only if every index below it were taken.)
   auto peers_xml = [&] {
     std::string s = "<Peers>";
     for (const auto& p : resolved_peers(o)) {

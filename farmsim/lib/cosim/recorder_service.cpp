@@ -289,10 +289,13 @@ RecordedRun run_recorder_service(Participant& p, const FarmScenario& s, const Se
     // the run failed on its timeout). Every READY process has matched all it needs; one
     // heartbeat period of each vendor (50 ms Fast, 100 ms Cyclone) several times over lets those
     // heartbeats land before the first data. A stalled machine can still lose the race: then the
-    // run fails loudly on its step timeout, it never computes from a missing sample.
+    // run fails loudly on its step timeout, it never computes from a missing sample. 2 s, not the
+    // 0.5 s it was: since discovery is linear in the farm (launcher.h, ParticipantSlots) the
+    // processes are READY within a fraction of a second of their first match, and a CI run under
+    // load lost a Fast plant's step-0 sample to a Cyclone agent once with 0.5 s.
     p.wait_until_deadline(
         drain_control, [] { return false; },
-        std::chrono::steady_clock::now() + std::chrono::milliseconds(500), 0);
+        std::chrono::steady_clock::now() + std::chrono::milliseconds(2000), 0);
     record_processes();
     transport::Start start;
     start.run_id = p.identity().run_id;
