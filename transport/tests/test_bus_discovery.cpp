@@ -23,6 +23,7 @@
 #include <thread>
 
 #include "transport/bus.h"
+#include "transport/detail/network.h"
 #include "transport_test_support.h"
 
 namespace farm::transport::testing {
@@ -201,7 +202,7 @@ TEST_P(TransportDiscovery, TwoAgentsOfOneHubNeverMatch) {
 TEST(TransportDiscoveryOptions, AFixedIndexWhosePortIsTakenNamesTheIndexAndThePorts) {
   const DomainLease lease = lease_domain();
   // Another process's socket on the discovery port of index 3 (a plain one: no DDS needed).
-  const int port = 7400 + 250 * lease.id() + 10 + 2 * 3;
+  const int port = detail::discovery_port(lease.id(), 3);
   const int holder = ::socket(AF_INET, SOCK_DGRAM, 0);
   ASSERT_GE(holder, 0);
   sockaddr_in a{};

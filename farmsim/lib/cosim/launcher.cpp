@@ -237,6 +237,9 @@ LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, cons
       if (c.pid > 0 && c.exit.empty()) ::kill(c.pid, sig);
   };
 
+  std::string agent_announce_to;  // the same list for every agent
+  for (int i : slots.agent_announce_to())
+    agent_announce_to += (agent_announce_to.empty() ? "" : ",") + std::to_string(i);
   long current_step = 0;
   try {
     for (auto& c : wanted) {
@@ -249,11 +252,8 @@ LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, cons
         args.push_back("--participant-index");
         args.push_back(std::to_string(c.participant_index));
         if (c.role == Role::kAgent) {
-          std::string hubs;
-          for (int i : slots.agent_announce_to())
-            hubs += (hubs.empty() ? "" : ",") + std::to_string(i);
           args.push_back("--announce-to");
-          args.push_back(hubs);
+          args.push_back(agent_announce_to);
         }
       }
       if (c.role == Role::kAgent) {
