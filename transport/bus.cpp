@@ -26,6 +26,8 @@ std::string_view topic_name(Topic topic) {
       return "farm/FarmStatus";
     case Topic::kPlantRecord:
       return "farm/PlantRecord";
+    case Topic::kStatusRecord:
+      return "farm/StatusRecord";
     case Topic::kAnnounce:
       return "farm/Announce";
     case Topic::kStart:

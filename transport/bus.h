@@ -13,7 +13,8 @@
 // Every adapter behaves the same: a bus receives its own samples on topics it subscribed to (as
 // DDS does); run control (Announce, Start, Stop, ParticipantReport) is kept for late subscribers
 // (transient-local, the latest per instance and writer); per-step data (TurbineMeasurement,
-// TurbineCommand, TurbineStatus, FarmReference, PlantTruth, TurbineTrim, FarmStatus, PlantRecord)
+// TurbineCommand, TurbineStatus, FarmReference, PlantTruth, TurbineTrim, FarmStatus, PlantRecord,
+// StatusRecord)
 // is not (volatile); a reader that has matched a writer gets every sample the writer publishes
 // from then on (reliable, keep-all: nothing is overwritten).
 // Per publisher, samples are taken in publish order, across instances; between publishers, in
@@ -158,6 +159,22 @@ struct PlantRecord {
   bool operator==(const PlantRecord&) const = default;
 };
 
+// The farm controller's record of one step's statuses for up to kStatusRecordTurbines turbines,
+// for the recorder (lock-step mode), in farm order. The recorder otherwise reads every agent's
+// TurbineStatus itself, so each agent sends its status twice a step (to the farm controller and
+// to the recorder); forwarded in blocks by the farm controller, which reads them anyway, that is
+// one datagram per kStatusRecordTurbines turbines instead of one per turbine. A block stays under
+// Cyclone's 1344-byte fragment size. Keyed by block: block b holds the farm-order turbines
+// 12 b .. 12 b + count - 1; entries from `count` on are zero.
+inline constexpr std::size_t kStatusRecordTurbines = 12;
+struct StatusRecord {
+  std::uint16_t block = 0;  // key
+  std::int64_t step = 0;
+  std::uint8_t count = 0;  // 1..kStatusRecordTurbines
+  std::array<TurbineStatus, kStatusRecordTurbines> statuses{};
+  bool operator==(const StatusRecord&) const = default;
+};
+
 // The farm controller's farm-level view at a dispatch step (keyless).
 struct FarmStatus {
   std::int64_t step = 0;
@@ -251,24 +268,19 @@ enum class Topic : std::uint8_t {
   kTurbineTrim,
   kFarmStatus,
   kPlantRecord,
+  kStatusRecord,
   kAnnounce,
   kStart,
   kStop,
   kParticipantReport,
 };
-inline constexpr std::size_t kTopicCount = 12;
-inline constexpr std::array<Topic, kTopicCount> kAllTopics = {Topic::kTurbineMeasurement,
-                                                              Topic::kTurbineCommand,
-                                                              Topic::kTurbineStatus,
-                                                              Topic::kFarmReference,
-                                                              Topic::kPlantTruth,
-                                                              Topic::kTurbineTrim,
-                                                              Topic::kFarmStatus,
-                                                              Topic::kPlantRecord,
-                                                              Topic::kAnnounce,
-                                                              Topic::kStart,
-                                                              Topic::kStop,
-                                                              Topic::kParticipantReport};
+inline constexpr std::size_t kTopicCount = 13;
+inline constexpr std::array<Topic, kTopicCount> kAllTopics = {
+    Topic::kTurbineMeasurement, Topic::kTurbineCommand, Topic::kTurbineStatus,
+    Topic::kFarmReference,      Topic::kPlantTruth,     Topic::kTurbineTrim,
+    Topic::kFarmStatus,         Topic::kPlantRecord,    Topic::kStatusRecord,
+    Topic::kAnnounce,           Topic::kStart,          Topic::kStop,
+    Topic::kParticipantReport};
 // kAllTopics lists every enumerator once, in order (topic_index() relies on it).
 static_assert([] {
   for (std::size_t i = 0; i < kTopicCount; ++i) {
@@ -323,6 +335,10 @@ struct TopicOf<FarmStatus> {
 template <>
 struct TopicOf<PlantRecord> {
   static constexpr Topic value = Topic::kPlantRecord;
+};
+template <>
+struct TopicOf<StatusRecord> {
+  static constexpr Topic value = Topic::kStatusRecord;
 };
 template <>
 struct TopicOf<Announce> {
@@ -450,6 +466,7 @@ class Bus {
   virtual void publish(const TurbineTrim& sample) = 0;
   virtual void publish(const FarmStatus& sample) = 0;
   virtual void publish(const PlantRecord& sample) = 0;
+  virtual void publish(const StatusRecord& sample) = 0;
   virtual void publish(const Announce& sample) = 0;
   virtual void publish(const Start& sample) = 0;
   virtual void publish(const Stop& sample) = 0;
@@ -465,6 +482,7 @@ class Bus {
   virtual std::size_t take_into(std::vector<TurbineTrim>& out) = 0;
   virtual std::size_t take_into(std::vector<FarmStatus>& out) = 0;
   virtual std::size_t take_into(std::vector<PlantRecord>& out) = 0;
+  virtual std::size_t take_into(std::vector<StatusRecord>& out) = 0;
   virtual std::size_t take_into(std::vector<Announce>& out) = 0;
   virtual std::size_t take_into(std::vector<Start>& out) = 0;
   virtual std::size_t take_into(std::vector<Stop>& out) = 0;

@@ -127,6 +127,11 @@ struct Wire<PlantRecord> {
   static const dds_topic_descriptor_t* desc() { return &farm_PlantRecord_desc; }
 };
 template <>
+struct Wire<StatusRecord> {
+  using Type = farm_StatusRecord;
+  static const dds_topic_descriptor_t* desc() { return &farm_StatusRecord_desc; }
+};
+template <>
 struct Wire<Announce> {
   using Type = farm_Announce;
   static const dds_topic_descriptor_t* desc() { return &farm_Announce_desc; }
@@ -322,6 +327,21 @@ void from_wire(const farm_PlantRecord& w, PlantRecord& s) {
   }
 }
 
+static_assert(std::extent_v<decltype(farm_StatusRecord::statuses)> == kStatusRecordTurbines);
+
+void to_wire(const StatusRecord& s, farm_StatusRecord& w) {
+  w.block = s.block;
+  w.step = s.step;
+  w.count = s.count;
+  for (std::size_t j = 0; j < kStatusRecordTurbines; ++j) to_wire(s.statuses[j], w.statuses[j]);
+}
+void from_wire(const farm_StatusRecord& w, StatusRecord& s) {
+  s.block = w.block;
+  s.step = w.step;
+  s.count = w.count;
+  for (std::size_t j = 0; j < kStatusRecordTurbines; ++j) from_wire(w.statuses[j], s.statuses[j]);
+}
+
 void to_wire(const Announce& s, farm_Announce& w) {
   w.role = static_cast<std::uint8_t>(s.role);
   w.turbine_id = s.turbine_id;
@@ -482,6 +502,7 @@ class CycloneBus final : public QueuedBus {
       make_topic<TurbineTrim>();
       make_topic<FarmStatus>();
       make_topic<PlantRecord>();
+      make_topic<StatusRecord>();
       make_topic<Announce>();
       make_topic<Start>();
       make_topic<Stop>();

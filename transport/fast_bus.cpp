@@ -88,6 +88,11 @@ struct Wire<PlantRecord> {
   using Support = ::farm::PlantRecordPubSubType;
 };
 template <>
+struct Wire<StatusRecord> {
+  using Type = ::farm::StatusRecord;
+  using Support = ::farm::StatusRecordPubSubType;
+};
+template <>
 struct Wire<Announce> {
   using Type = ::farm::Announce;
   using Support = ::farm::AnnouncePubSubType;
@@ -272,6 +277,21 @@ void from_wire(const ::farm::PlantRecord& w, PlantRecord& s) {
     from_wire(w.commands()[j], s.commands[j]);
     from_wire(w.truths()[j], s.truths[j]);
   }
+}
+
+static_assert(kLength<decltype(::farm::StatusRecord{}.statuses())> == kStatusRecordTurbines);
+
+void to_wire(const StatusRecord& s, ::farm::StatusRecord& w) {
+  w.block(s.block);
+  w.step(s.step);
+  w.count(s.count);
+  for (std::size_t j = 0; j < kStatusRecordTurbines; ++j) to_wire(s.statuses[j], w.statuses()[j]);
+}
+void from_wire(const ::farm::StatusRecord& w, StatusRecord& s) {
+  s.block = w.block();
+  s.step = w.step();
+  s.count = w.count();
+  for (std::size_t j = 0; j < kStatusRecordTurbines; ++j) from_wire(w.statuses()[j], s.statuses[j]);
 }
 
 void to_wire(const Announce& s, ::farm::Announce& w) {
@@ -482,6 +502,7 @@ class FastBus final : public QueuedBus {
       make_topic<TurbineTrim>();
       make_topic<FarmStatus>();
       make_topic<PlantRecord>();
+      make_topic<StatusRecord>();
       make_topic<Announce>();
       make_topic<Start>();
       make_topic<Stop>();

@@ -19,9 +19,9 @@
 namespace farm::transport::detail {
 namespace {
 
-using AnySample =
-    std::variant<TurbineMeasurement, TurbineCommand, TurbineStatus, FarmReference, PlantTruth,
-                 TurbineTrim, FarmStatus, PlantRecord, Announce, Start, Stop, ParticipantReport>;
+using AnySample = std::variant<TurbineMeasurement, TurbineCommand, TurbineStatus, FarmReference,
+                               PlantTruth, TurbineTrim, FarmStatus, PlantRecord, StatusRecord,
+                               Announce, Start, Stop, ParticipantReport>;
 
 // The DDS instance a sample belongs to (its key fields), for keep-last-1 of run control.
 long instance_key(const AnySample& s) {

@@ -71,6 +71,15 @@ class ChildRun {
     }
     return code_;
   }
+  // Non-blocking: false once the child has exited (its code is then what wait() returns).
+  bool running() {
+    if (done_) return false;
+    int st = 0;
+    if (::waitpid(pid_, &st, WNOHANG) != pid_) return true;
+    done_ = true;
+    code_ = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+    return false;
+  }
   void signal(int sig) { ::kill(pid_, sig); }
   std::string output() const { return read_file(output_); }
 

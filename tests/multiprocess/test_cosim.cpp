@@ -293,20 +293,24 @@ TEST_F(Cosim, BadSamplesAreRejectedCountedAndChangeNothing) {
   bus->advertise(farm::transport::Topic::kTurbineCommand);
   bus->advertise(farm::transport::Topic::kFarmReference);
   bus->advertise(farm::transport::Topic::kPlantRecord);
+  bus->advertise(farm::transport::Topic::kStatusRecord);
   long seen = -1;
+  // Generous, for a loaded machine; a run that ends (fails) before step 100 ends the wait.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(600);
-  while (seen < 100 && std::chrono::steady_clock::now() < deadline) {
+  while (seen < 100 && run.running() && std::chrono::steady_clock::now() < deadline) {
     bus->wait(std::chrono::milliseconds(200));
     for (const auto& s : bus->take<farm::transport::TurbineStatus>())
       seen = std::max<long>(seen, s.step);
   }
-  ASSERT_GE(seen, 100);
+  ASSERT_GE(seen, 100) << run.output();
   // Wait until every reader of the run has matched the intruder's writers (the plant reads
-  // commands, the five agents references, the recorder the plant's records).
+  // commands, the five agents references, the recorder the plant's and the farm controller's
+  // records).
   while ((bus->matched_readers(farm::transport::Topic::kTurbineCommand) < 1 ||
           bus->matched_readers(farm::transport::Topic::kFarmReference) < 5 ||
-          bus->matched_readers(farm::transport::Topic::kPlantRecord) < 1) &&
-         std::chrono::steady_clock::now() < deadline)
+          bus->matched_readers(farm::transport::Topic::kPlantRecord) < 1 ||
+          bus->matched_readers(farm::transport::Topic::kStatusRecord) < 1) &&
+         run.running() && std::chrono::steady_clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
@@ -339,6 +343,24 @@ TEST_F(Cosim, BadSamplesAreRejectedCountedAndChangeNothing) {
   bus->publish(nan_record);         // non-finite
   bus->publish(record(7, future));  // unknown block (turbines the farm does not have)
   bus->publish(record(0, 1));       // past step
+  // Status records likewise (the farm controller's, for the recorder).
+  auto status_record = [inf](std::uint16_t block, std::int64_t step) {
+    farm::transport::StatusRecord rec;
+    rec.block = block;
+    rec.step = step;
+    rec.count = 5;
+    for (std::uint16_t j = 0; j < 5; ++j) {
+      rec.statuses[j].turbine_id = static_cast<std::uint16_t>(j + 1);
+      rec.statuses[j].step = step;
+      rec.statuses[j].thrust_limit_n = inf;
+    }
+    return rec;
+  };
+  auto nan_status = status_record(0, future);
+  nan_status.statuses[4].power_w = nan;
+  bus->publish(nan_status);                // non-finite
+  bus->publish(status_record(1, future));  // unknown block
+  bus->publish(status_record(0, 2));       // past step
   const int code = run.wait();
   ASSERT_EQ(code, 0) << run.output();
   const auto manifest = farm::test::read_json(dir_ / "dirty" / "manifest.json");
@@ -347,13 +369,13 @@ TEST_F(Cosim, BadSamplesAreRejectedCountedAndChangeNothing) {
   EXPECT_EQ(manifest["output_hash"], clean.manifest["output_hash"]);
   const auto& r = summary["rejected_samples"];
   // plant: 2 non-finite, 1 unknown, 1 past; agent 3: 2 non-finite, 1 out of range, 1 unknown,
-  // 1 past; agents 1, 2, 4, 5: 1 unknown each; recorder (reads the records, each rejected
-  // whole, once): 1 non-finite, 1 unknown, 1 past.
-  EXPECT_EQ(r["non_finite"], 5) << r.dump(1);
+  // 1 past; agents 1, 2, 4, 5: 1 unknown each; recorder (reads the plant's and the farm
+  // controller's records, each rejected whole, once): 2 non-finite, 2 unknown, 2 past.
+  EXPECT_EQ(r["non_finite"], 6) << r.dump(1);
   EXPECT_EQ(r["out_of_range"], 1) << r.dump(1);
-  EXPECT_EQ(r["unknown_turbine"], 7) << r.dump(1);
-  EXPECT_EQ(r["past_step"].get<int>() + r["duplicate"].get<int>(), 3) << r.dump(1);
-  EXPECT_EQ(r["total"], 16) << r.dump(1);
+  EXPECT_EQ(r["unknown_turbine"], 8) << r.dump(1);
+  EXPECT_EQ(r["past_step"].get<int>() + r["duplicate"].get<int>(), 4) << r.dump(1);
+  EXPECT_EQ(r["total"], 19) << r.dump(1);
   bool recorder_counted = false;
   for (const auto& p : r["by_participant"]) {
     if (p["role"] == "plant") {
@@ -361,7 +383,7 @@ TEST_F(Cosim, BadSamplesAreRejectedCountedAndChangeNothing) {
     } else if (p["role"] == "agent") {
       EXPECT_EQ(p["total"], p["turbine"] == 3 ? 5 : 1) << p.dump();
     } else if (p["role"] == "recorder") {
-      EXPECT_EQ(p["total"], 3) << p.dump();
+      EXPECT_EQ(p["total"], 6) << p.dump();
       recorder_counted = true;
     }
   }

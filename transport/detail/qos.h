@@ -6,14 +6,14 @@
 //
 //  * RELIABLE everywhere: every input of a computation must arrive.
 //  * Per-step data (TurbineMeasurement, TurbineCommand, TurbineStatus, FarmReference, PlantTruth,
-//    TurbineTrim, FarmStatus, PlantRecord) VOLATILE + KEEP_ALL. Lock-step bounds how far a producer
-//    runs ahead of its consumers (about one step), and the adapters drain their readers as samples
-//    arrive, so a writer holds only the few samples per instance not yet acknowledged. KEEP_ALL
-//    makes the rare overflow block the publisher (back-pressure, at most kMaxBlocking, then
-//    publish throws; see kWriteBlocking) instead of silently overwriting a sample a reader has
-//    not got, which would break the bit-identical results. 256 per instance is far above what
-//    lock-step needs and bounds the memory a writer can hold for a dead reader until its lease
-//    expires.
+//    TurbineTrim, FarmStatus, PlantRecord, StatusRecord) VOLATILE + KEEP_ALL. Lock-step bounds how
+//    far a producer runs ahead of its consumers (about one step), and the adapters drain their
+//    readers as samples arrive, so a writer holds only the few samples per instance not yet
+//    acknowledged. KEEP_ALL makes the rare overflow block the publisher (back-pressure, at most
+//    kMaxBlocking, then publish throws; see kWriteBlocking) instead of silently overwriting a
+//    sample a reader has not got, which would break the bit-identical results. 256 per instance
+//    is far above what lock-step needs and bounds the memory a writer can hold for a dead reader
+//    until its lease expires.
 //  * Run control (Announce, Start, Stop, ParticipantReport) TRANSIENT_LOCAL so a participant that
 //    joins late still gets the roster, the start, the stop and the reports; writers KEEP_LAST 1:
 //    the latest per instance is what a late joiner needs. Readers are KEEP_ALL so two samples

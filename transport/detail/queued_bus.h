@@ -28,8 +28,8 @@ namespace farm::transport::detail {
 using SampleRef =
     std::variant<const TurbineMeasurement*, const TurbineCommand*, const TurbineStatus*,
                  const FarmReference*, const PlantTruth*, const TurbineTrim*, const FarmStatus*,
-                 const PlantRecord*, const Announce*, const Start*, const Stop*,
-                 const ParticipantReport*>;
+                 const PlantRecord*, const StatusRecord*, const Announce*, const Start*,
+                 const Stop*, const ParticipantReport*>;
 
 // A received sample with its writer's source timestamp (ns since the epoch).
 template <class T>
@@ -81,6 +81,7 @@ class QueuedBus : public Bus {
   void publish(const TurbineTrim& sample) final { publish_ref(sample); }
   void publish(const FarmStatus& sample) final { publish_ref(sample); }
   void publish(const PlantRecord& sample) final { publish_ref(sample); }
+  void publish(const StatusRecord& sample) final { publish_ref(sample); }
   void publish(const Announce& sample) final;
   void publish(const Start& sample) final;
   void publish(const Stop& sample) final;
@@ -94,6 +95,7 @@ class QueuedBus : public Bus {
   std::size_t take_into(std::vector<TurbineTrim>& out) final { return take_queue(out); }
   std::size_t take_into(std::vector<FarmStatus>& out) final { return take_queue(out); }
   std::size_t take_into(std::vector<PlantRecord>& out) final { return take_queue(out); }
+  std::size_t take_into(std::vector<StatusRecord>& out) final { return take_queue(out); }
   std::size_t take_into(std::vector<Announce>& out) final { return take_queue(out); }
   std::size_t take_into(std::vector<Start>& out) final { return take_queue(out); }
   std::size_t take_into(std::vector<Stop>& out) final { return take_queue(out); }
@@ -222,17 +224,18 @@ class QueuedBus : public Bus {
   std::chrono::steady_clock::time_point last_act_{};  // guarded by mutex_
   // What an act() on the receive path could not write (its writer's history was full), for the
   // caller to publish before it goes on; guarded by waiter_mutex_ (the act holds it).
-  using OwnedSample =
-      std::variant<TurbineMeasurement, TurbineCommand, TurbineStatus, FarmReference, PlantTruth,
-                   TurbineTrim, FarmStatus, PlantRecord, Announce, Start, Stop, ParticipantReport>;
+  using OwnedSample = std::variant<TurbineMeasurement, TurbineCommand, TurbineStatus, FarmReference,
+                                   PlantTruth, TurbineTrim, FarmStatus, PlantRecord, StatusRecord,
+                                   Announce, Start, Stop, ParticipantReport>;
   std::vector<std::pair<OwnedSample, std::size_t>> deferred_;
 
   std::mutex mutex_;  // guards the queues, pending_, interrupted_, waiter_woken_
   std::condition_variable cv_;
   std::tuple<std::deque<TurbineMeasurement>, std::deque<TurbineCommand>, std::deque<TurbineStatus>,
              std::deque<FarmReference>, std::deque<PlantTruth>, std::deque<TurbineTrim>,
-             std::deque<FarmStatus>, std::deque<PlantRecord>, std::deque<Announce>,
-             std::deque<Start>, std::deque<Stop>, std::deque<ParticipantReport>>
+             std::deque<FarmStatus>, std::deque<PlantRecord>, std::deque<StatusRecord>,
+             std::deque<Announce>, std::deque<Start>, std::deque<Stop>,
+             std::deque<ParticipantReport>>
       queues_;
   std::size_t pending_ = 0;
   bool interrupted_ = false;

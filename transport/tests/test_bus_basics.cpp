@@ -7,6 +7,7 @@
 #include <string>
 #include <string_view>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "transport/bus.h"
@@ -125,6 +126,7 @@ TEST_P(TransportBasics, TakeFromATopicNotSubscribedThrows) {
   EXPECT_THROW(bus->take<TurbineTrim>(), std::logic_error);
   EXPECT_THROW(bus->take<FarmStatus>(), std::logic_error);
   EXPECT_THROW(bus->take<PlantRecord>(), std::logic_error);
+  EXPECT_THROW(bus->take<StatusRecord>(), std::logic_error);
   EXPECT_THROW(bus->take<ParticipantReport>(), std::logic_error);
 }
 
@@ -201,6 +203,7 @@ TEST(TransportOptions, EveryTopicHasItsWireNameAndQosClass) {
       {Topic::kTurbineTrim, "farm/TurbineTrim", false},
       {Topic::kFarmStatus, "farm/FarmStatus", false},
       {Topic::kPlantRecord, "farm/PlantRecord", false},
+      {Topic::kStatusRecord, "farm/StatusRecord", false},
       {Topic::kAnnounce, "farm/Announce", true},
       {Topic::kStart, "farm/Start", true},
       {Topic::kStop, "farm/Stop", true},
@@ -216,16 +219,19 @@ TEST(TransportOptions, EveryTopicHasItsWireNameAndQosClass) {
   EXPECT_EQ(topic_of<TurbineTrim>, Topic::kTurbineTrim);
   EXPECT_EQ(topic_of<FarmStatus>, Topic::kFarmStatus);
   EXPECT_EQ(topic_of<PlantRecord>, Topic::kPlantRecord);
+  EXPECT_EQ(topic_of<StatusRecord>, Topic::kStatusRecord);
   EXPECT_EQ(topic_of<ParticipantReport>, Topic::kParticipantReport);
 }
 
-TEST(TransportOptions, PlantRecordHasThePerStepQosInBothModes) {
-  // farm.idl's table: PlantRecord is per-step data like PlantTruth, FarmStatus and
-  // TurbineCommand (every vendor's endpoints are made from detail::topic_qos), in lock-step
+TEST(TransportOptions, PlantAndStatusRecordsHaveThePerStepQosInBothModes) {
+  // farm.idl's table: PlantRecord and StatusRecord are per-step data like PlantTruth, FarmStatus
+  // and TurbineCommand (every vendor's endpoints are made from detail::topic_qos), in lock-step
   // mode (VOLATILE, KEEP_ALL) and in real-time mode (VOLATILE, writers KEEP_LAST).
-  for (bool real_time : {false, true}) {
-    SCOPED_TRACE(real_time ? "real time" : "lock-step");
-    const detail::TopicQos q = detail::topic_qos(Topic::kPlantRecord, real_time);
+  for (const auto& [real_time, record] :
+       {std::pair{false, Topic::kPlantRecord}, std::pair{true, Topic::kPlantRecord},
+        std::pair{false, Topic::kStatusRecord}, std::pair{true, Topic::kStatusRecord}}) {
+    SCOPED_TRACE(std::string(topic_name(record)) + (real_time ? ", real time" : ", lock-step"));
+    const detail::TopicQos q = detail::topic_qos(record, real_time);
     EXPECT_FALSE(q.transient_local);
     EXPECT_EQ(q.writer_keep_all, !real_time);
     if (real_time) {

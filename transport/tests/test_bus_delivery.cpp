@@ -56,7 +56,8 @@ TEST_P(TransportDelivery, EveryTypeWithEveryFieldArrivesBitIdentical) {
   // carry every awkward value in every field position; ParticipantReport has three instances,
   // one with a role this program does not know. PlantRecord: a full block of ordinary values,
   // two of awkward ones (between them every awkward value in every field of every entry type),
-  // and two short blocks (a farm's last) whose unused entries must arrive as zeros.
+  // and two short blocks (a farm's last) whose unused entries must arrive as zeros. StatusRecord
+  // likewise: a full block, one of awkward values, and two short ones.
   const std::vector<TurbineMeasurement> measurements = {measurement(1), measurement(2, true)};
   const std::vector<TurbineCommand> commands = {command(3), command(4, true)};
   const std::vector<TurbineStatus> statuses = {status(5), status(6, true)};
@@ -73,6 +74,9 @@ TEST_P(TransportDelivery, EveryTypeWithEveryFieldArrivesBitIdentical) {
   const std::vector<PlantRecord> plant_records = {
       plant_record(51), plant_record(52, true), plant_record(53, true), plant_record(54, false, 1),
       plant_record(55, true, 5)};
+  const std::vector<StatusRecord> status_records = {status_record(61), status_record(62, true),
+                                                    status_record(63, false, 1),
+                                                    status_record(64, true, 4)};
   for (std::size_t i = 0; i < 2; ++i) {
     pub->publish(measurements[i]);
     pub->publish(commands[i]);
@@ -85,13 +89,14 @@ TEST_P(TransportDelivery, EveryTypeWithEveryFieldArrivesBitIdentical) {
   for (const auto& s : farm_statuses) pub->publish(s);
   for (const auto& s : reports) pub->publish(s);
   for (const auto& s : plant_records) pub->publish(s);
+  for (const auto& s : status_records) pub->publish(s);
   pub->publish(starts[0]);
   pub->publish(stops[0]);
 
   const std::size_t expected = measurements.size() + commands.size() + statuses.size() +
                                references.size() + truths.size() + announces.size() +
                                starts.size() + stops.size() + trims.size() + farm_statuses.size() +
-                               reports.size() + plant_records.size();
+                               reports.size() + plant_records.size() + status_records.size();
   ASSERT_TRUE(receive_until(*sub, r, [&] { return r.total() >= expected; }))
       << "received " << r.total() << " of " << expected;
   expect_same_sequence(r.measurements, measurements);
@@ -110,6 +115,11 @@ TEST_P(TransportDelivery, EveryTypeWithEveryFieldArrivesBitIdentical) {
   EXPECT_EQ(r.plant_records[3].count, 1);
   EXPECT_EQ(r.plant_records[4].count, 5);
   for (const auto& p : r.plant_records) expect_unused_entries_zero(p);
+  expect_same_sequence(r.status_records, status_records);
+  ASSERT_EQ(r.status_records.size(), 4u);
+  EXPECT_EQ(r.status_records[2].count, 1);
+  EXPECT_EQ(r.status_records[3].count, 4);
+  for (const auto& p : r.status_records) expect_unused_entries_zero(p);
 }
 
 TEST_P(TransportDelivery, SamplesArriveInPublishOrderAcrossInstances) {
@@ -117,11 +127,12 @@ TEST_P(TransportDelivery, SamplesArriveInPublishOrderAcrossInstances) {
   // over five topics: take() must give each topic's samples in publish order, although both
   // middlewares hand samples out grouped by instance. FarmStatus is keyless (one instance):
   // its samples, several per step, arrive in publish order too. PlantRecord's 4 blocks (its
-  // instances) go out in another order every step.
+  // instances) and StatusRecord's 3 go out in another order every step.
   auto pub = make(GetParam().publisher, "pub");
   auto sub = make(GetParam().subscriber, "sub");
   const std::vector<Topic> topics = {Topic::kTurbineStatus, Topic::kTurbineMeasurement,
-                                     Topic::kTurbineTrim, Topic::kFarmStatus, Topic::kPlantRecord};
+                                     Topic::kTurbineTrim,   Topic::kFarmStatus,
+                                     Topic::kPlantRecord,   Topic::kStatusRecord};
   Received r = subscribe(*sub, topics);
   for (Topic t : topics) pub->advertise(t);
   ASSERT_TRUE(eventually([&] { return connected(*pub, *sub, topics); }));
@@ -131,6 +142,7 @@ TEST_P(TransportDelivery, SamplesArriveInPublishOrderAcrossInstances) {
   std::vector<TurbineTrim> trims;
   std::vector<FarmStatus> farm_statuses;
   std::vector<PlantRecord> plant_records;
+  std::vector<StatusRecord> status_records;
   for (int step = 1; step <= 12; ++step) {
     for (int k = 0; k < 24; ++k) {
       const std::uint16_t id = static_cast<std::uint16_t>(k % 2 == 0 ? 24 - k : k);  // not sorted
@@ -166,6 +178,13 @@ TEST_P(TransportDelivery, SamplesArriveInPublishOrderAcrossInstances) {
         plant_records.push_back(p);
         pub->publish(p);
       }
+      if (k % 8 == 3) {
+        StatusRecord b = status_record(step * 100 + k);
+        b.block = static_cast<std::uint16_t>((k / 8 + step) % 3);
+        b.step = step;
+        status_records.push_back(b);
+        pub->publish(b);
+      }
     }
   }
   ASSERT_TRUE(receive_until(*sub, r,
@@ -174,16 +193,19 @@ TEST_P(TransportDelivery, SamplesArriveInPublishOrderAcrossInstances) {
                                      r.measurements.size() >= measurements.size() &&
                                      r.trims.size() >= trims.size() &&
                                      r.farm_statuses.size() >= farm_statuses.size() &&
-                                     r.plant_records.size() >= plant_records.size();
+                                     r.plant_records.size() >= plant_records.size() &&
+                                     r.status_records.size() >= status_records.size();
                             }))
       << "received " << r.statuses.size() << " statuses, " << r.measurements.size()
       << " measurements, " << r.trims.size() << " trims, " << r.farm_statuses.size()
-      << " farm statuses, " << r.plant_records.size() << " plant records";
+      << " farm statuses, " << r.plant_records.size() << " plant records, "
+      << r.status_records.size() << " status records";
   expect_same_sequence(r.statuses, statuses);
   expect_same_sequence(r.measurements, measurements);
   expect_same_sequence(r.trims, trims);
   expect_same_sequence(r.farm_statuses, farm_statuses);
   expect_same_sequence(r.plant_records, plant_records);
+  expect_same_sequence(r.status_records, status_records);
 }
 
 TEST_P(TransportDelivery, RunControlReachesALateSubscriberAndPerStepDataDoesNot) {
@@ -230,6 +252,7 @@ TEST_P(TransportDelivery, RunControlReachesALateSubscriberAndPerStepDataDoesNot)
   pub->publish(trim(33));
   pub->publish(farm_status(34));
   pub->publish(plant_record(35));
+  pub->publish(status_record(36));
 
   auto sub = make(GetParam().subscriber, "late");
   Received r = subscribe(*sub, kEveryTopic);
@@ -251,6 +274,7 @@ TEST_P(TransportDelivery, RunControlReachesALateSubscriberAndPerStepDataDoesNot)
   EXPECT_TRUE(r.trims.empty());
   EXPECT_TRUE(r.farm_statuses.empty());
   EXPECT_TRUE(r.plant_records.empty());
+  EXPECT_TRUE(r.status_records.empty());
   // In the writer's publish order of the samples kept: agent1, agent2, then plant's update.
   expect_same_sequence(r.announces, {agent1, agent2, plant});
   expect_same_sequence(r.starts, {start(23)});
@@ -276,10 +300,11 @@ TEST_P(TransportDelivery, ABusOnAnotherDomainReceivesNothing) {
     pub->publish(farm_status(i));
     pub->publish(report(i));
     pub->publish(plant_record(i));
+    pub->publish(status_record(i));
   }
   pub->publish(start(9));
   pub->publish(stop(9));
-  ASSERT_TRUE(receive_until(*sub, r, [&] { return r.total() >= 32; }));
+  ASSERT_TRUE(receive_until(*sub, r, [&] { return r.total() >= 37; }));
 
   // The stranger's domain has no writer at all; by now the data has reached the same-domain
   // subscriber, so anything leaking across domains would have had its chance.

@@ -134,15 +134,16 @@ TEST_P(TransportPartitions, OnlyPerTurbineTopicsArePartitioned) {
   expect_same_sequence(p.statuses, s);
 }
 
-TEST_P(TransportPartitions, PlantRecordsHaveOneWriterAndOneReaderInTheDefaultPartition) {
+TEST_P(TransportPartitions, RecordsHaveOneWriterAndOneReaderInTheDefaultPartition) {
   // Like PlantTruth: not per-turbine, so a bus with turbines has one writer and one reader of it
   // in the default partition. The recorder (every turbine listed) and an agent's bus that
   // subscribed both get every block, whatever turbines its entries hold (none of them the
-  // plant's here: a record is never refused for its entries' turbines).
+  // plant's here: a record is never refused for its entries' turbines). The plant's bus stands
+  // for the farm controller's too (StatusRecord): both list every turbine.
   auto plant = make(GetParam().publisher, "plant", kFarm);
   auto recorder = make(GetParam().subscriber, "recorder", kFarm);
   auto agent = make(GetParam().subscriber, "agent-2", {2});
-  const std::vector<Topic> topics = {Topic::kPlantRecord, Topic::kPlantTruth};
+  const std::vector<Topic> topics = {Topic::kPlantRecord, Topic::kPlantTruth, Topic::kStatusRecord};
   Received r = subscribe(*recorder, topics);
   Received a = subscribe(*agent, topics);
   for (Topic t : topics) plant->advertise(t);
@@ -162,13 +163,16 @@ TEST_P(TransportPartitions, PlantRecordsHaveOneWriterAndOneReaderInTheDefaultPar
   const std::vector<PlantRecord> records = {plant_record(1), plant_record(2, true),
                                             plant_record(3, false, 2)};
   const std::vector<PlantTruth> truths = {for_turbine(truth(4), 2), for_turbine(truth(5), 77)};
+  const std::vector<StatusRecord> status_records = {status_record(6), status_record(7, false, 3)};
   for (const auto& x : records) plant->publish(x);
   for (const auto& x : truths) plant->publish(x);
-  ASSERT_TRUE(receive_until(*recorder, r, [&] { return r.total() >= 5; }));
-  ASSERT_TRUE(receive_until(*agent, a, [&] { return a.total() >= 5; }));
+  for (const auto& x : status_records) plant->publish(x);
+  ASSERT_TRUE(receive_until(*recorder, r, [&] { return r.total() >= 7; }));
+  ASSERT_TRUE(receive_until(*agent, a, [&] { return a.total() >= 7; }));
   for (const Received* x : {&r, &a}) {
     expect_same_sequence(x->plant_records, records);
     expect_same_sequence(x->truths, truths);
+    expect_same_sequence(x->status_records, status_records);
   }
 }
 

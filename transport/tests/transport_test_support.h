@@ -177,6 +177,18 @@ inline PlantRecord plant_record(int seed, bool special_values = false,
   }
   return r;
 }
+// Entries 0..count-1 are status(12 seed + entry) (distinct across records); the entries from
+// `count` on are zero. With special_values, every awkward double is in every field of a record.
+inline StatusRecord status_record(int seed, bool special_values = false,
+                                  std::size_t count = kStatusRecordTurbines) {
+  StatusRecord r;
+  r.block = static_cast<std::uint16_t>(65535 - seed % 65535);
+  r.step = std::numeric_limits<std::int64_t>::max() / 5 - 29LL * seed;
+  r.count = static_cast<std::uint8_t>(count);
+  for (std::size_t j = 0; j < count; ++j)
+    r.statuses[j] = status(12 * seed + static_cast<int>(j), special_values);
+  return r;
+}
 inline Announce announce(int seed) {
   Announce a;
   a.role = seed % 3 == 0 ? Role::kRecorder : seed % 3 == 1 ? Role::kAgent : Role::kObserver;
@@ -331,6 +343,21 @@ inline void expect_unused_entries_zero(const PlantRecord& r) {
     expect_same(r.truths[j], PlantTruth{});
   }
 }
+inline void expect_same(const StatusRecord& a, const StatusRecord& b) {
+  FARM_EXPECT_SAME(a, b, block)
+  FARM_EXPECT_SAME(a, b, step)
+  FARM_EXPECT_SAME(a, b, count)
+  for (std::size_t j = 0; j < kStatusRecordTurbines; ++j) {
+    SCOPED_TRACE("entry " + std::to_string(j));
+    expect_same(a.statuses[j], b.statuses[j]);
+  }
+}
+inline void expect_unused_entries_zero(const StatusRecord& r) {
+  for (std::size_t j = r.count; j < kStatusRecordTurbines; ++j) {
+    SCOPED_TRACE("unused entry " + std::to_string(j) + " of block " + std::to_string(r.block));
+    expect_same(r.statuses[j], TurbineStatus{});
+  }
+}
 inline void expect_same(const Announce& a, const Announce& b) {
   FARM_EXPECT_SAME(a, b, role)
   FARM_EXPECT_SAME(a, b, turbine_id)
@@ -419,6 +446,7 @@ struct Received {
   std::vector<TurbineTrim> trims;
   std::vector<FarmStatus> farm_statuses;
   std::vector<PlantRecord> plant_records;
+  std::vector<StatusRecord> status_records;
   std::vector<Announce> announces;
   std::vector<Start> starts;
   std::vector<Stop> stops;
@@ -427,7 +455,7 @@ struct Received {
   std::size_t total() const {
     return measurements.size() + commands.size() + statuses.size() + references.size() +
            truths.size() + trims.size() + farm_statuses.size() + plant_records.size() +
-           announces.size() + starts.size() + stops.size() + reports.size();
+           status_records.size() + announces.size() + starts.size() + stops.size() + reports.size();
   }
   void take_from(Bus& bus) {
     for (Topic t : topics) {
@@ -455,6 +483,9 @@ struct Received {
           break;
         case Topic::kPlantRecord:
           bus.take_into(plant_records);
+          break;
+        case Topic::kStatusRecord:
+          bus.take_into(status_records);
           break;
         case Topic::kAnnounce:
           bus.take_into(announces);

@@ -11,6 +11,7 @@
 #include "farmsim/lib/cosim/plant_records.h"
 #include "farmsim/lib/cosim/real_time_clock.h"
 #include "farmsim/lib/cosim/services.h"
+#include "farmsim/lib/cosim/status_records.h"
 #include "farmsim/lib/nodes/farm_controller_node.h"
 #include "farmsim/lib/nodes/recorder.h"
 #include "transport/lockstep/step_inbox.h"
@@ -93,10 +94,11 @@ RecordedRun run_recorder_service(Participant& p, const FarmScenario& s, const Se
 
   bus.subscribe(Topic::kAnnounce);
   bus.subscribe(Topic::kParticipantReport);
-  bus.subscribe(Topic::kTurbineStatus);
-  std::vector<MatchNeed> needs = {{Topic::kTurbineStatus, true, n}};
+  std::vector<MatchNeed> needs;
   if (st.real_time) {
     // Real time: every sender's own samples, to see whose were late or missing.
+    bus.subscribe(Topic::kTurbineStatus);
+    needs.push_back({Topic::kTurbineStatus, true, n});
     bus.subscribe(Topic::kTurbineMeasurement);
     bus.subscribe(Topic::kPlantTruth);
     bus.subscribe(Topic::kTurbineCommand);
@@ -104,9 +106,12 @@ RecordedRun run_recorder_service(Participant& p, const FarmScenario& s, const Se
     needs.push_back({Topic::kPlantTruth, true, 1});
     needs.push_back({Topic::kTurbineCommand, true, n});
   } else {
-    // Lock-step: the plant's records (measurements, truths, the commands it applied).
+    // Lock-step: the plant's records (measurements, truths, the commands it applied) and the
+    // farm controller's (the agents' statuses).
     bus.subscribe(Topic::kPlantRecord);
     needs.push_back({Topic::kPlantRecord, true, 1});
+    bus.subscribe(Topic::kStatusRecord);
+    needs.push_back({Topic::kStatusRecord, true, 1});
   }
   if (schedule.dispatches()) {
     bus.subscribe(Topic::kFarmStatus);
@@ -190,6 +195,7 @@ RecordedRun run_recorder_service(Participant& p, const FarmScenario& s, const Se
   std::vector<transport::TurbineStatus> st_scratch;
   std::vector<transport::FarmStatus> fs_scratch;
   std::vector<transport::PlantRecord> rec_scratch;
+  std::vector<transport::StatusRecord> st_rec_scratch;
   if (st.real_time) {
     cmd_in.count_past_as_late(&late);
     st_in.count_past_as_late(&late);
@@ -215,6 +221,22 @@ RecordedRun run_recorder_service(Participant& p, const FarmScenario& s, const Se
       cmd_in.offer(r.commands[j]);
     }
   };
+  // A StatusRecord likewise.
+  auto file_status_record = [&](const transport::StatusRecord& r) {
+    auto bad = check_status_record(r, ids);
+    if (!bad && r.step < st_in.next_step())
+      bad = std::pair<Rejection, std::string>{Rejection::kPastStep, "step already completed"};
+    if (!bad && st_in.has(r.step, r.statuses[0].turbine_id))
+      bad = std::pair<Rejection, std::string>{Rejection::kDuplicate,
+                                              "a second record of this block and step"};
+    if (bad) {
+      counts.count(bad->first);
+      spdlog::warn("recorder: rejected {} block {} at step {}: {}",
+                   topic_name(Topic::kStatusRecord), r.block, r.step, bad->second);
+      return;
+    }
+    for (std::size_t j = 0; j < r.count; ++j) st_in.offer(r.statuses[j]);
+  };
   auto drain_data = [&] {
     drain_control();
     if (st.real_time) {
@@ -227,14 +249,17 @@ RecordedRun run_recorder_service(Participant& p, const FarmScenario& s, const Se
       cmd_scratch.clear();
       bus.take_into(cmd_scratch);
       cmd_in.offer_all(cmd_scratch);
+      st_scratch.clear();
+      bus.take_into(st_scratch);
+      st_in.offer_all(st_scratch);
     } else {
       rec_scratch.clear();
       bus.take_into(rec_scratch);
       for (const auto& r : rec_scratch) file_record(r);
+      st_rec_scratch.clear();
+      bus.take_into(st_rec_scratch);
+      for (const auto& r : st_rec_scratch) file_status_record(r);
     }
-    st_scratch.clear();
-    bus.take_into(st_scratch);
-    st_in.offer_all(st_scratch);
     if (schedule.dispatches()) {
       fs_scratch.clear();
       bus.take_into(fs_scratch);
@@ -372,25 +397,18 @@ RecordedRun run_recorder_service(Participant& p, const FarmScenario& s, const Se
             return m_in.complete(k) && truth_in.complete(k) && cmd_in.complete(k) &&
                    st_in.complete(k) && (!wants_fs || farm_status.count(k));
           },
-          st.step_timeout, k,
+          bystander_step_timeout(st.step_timeout), k,
           [&] {
-            // A silent agent also holds back the plant's record (the plant waits for its
-            // command): name the agents whose statuses are missing, unless all are (then the
-            // plant stopped measuring; with one turbine, either could be).
-            const auto missing = st_in.missing(k);
+            // The statuses come from the farm controller, a whole step at a time, and the
+            // measurements from the plant, which waits for every agent's command: a silent agent
+            // holds back both, and the plant and the farm controller, which wait for it, name it.
+            // The recorder sees only who of those two is behind.
             const bool plant_done = m_in.complete(k);
-            if (!missing.empty() && (plant_done || missing.size() < n)) {
-              std::string who;
-              for (std::size_t i = 0; i < missing.size() && i < 8; ++i)
-                who += (i ? ", " : "") + std::to_string(missing[i]);
-              if (missing.size() > 8) who += " and " + std::to_string(missing.size() - 8) + " more";
-              return std::string(missing.size() == 1 ? "turbine " : "turbines ") + who +
-                     " silent at step " + std::to_string(k);
-            }
-            if (!plant_done)
-              return std::string(n == 1 && !missing.empty() ? "plant or turbine silent"
-                                                            : "plant silent") +
-                     " at step " + std::to_string(k);
+            const bool statuses_done = st_in.complete(k);
+            if (!plant_done && !statuses_done)
+              return "plant and farm controller silent at step " + std::to_string(k) +
+                     " (an agent they wait for, or both)";
+            if (!plant_done) return "plant silent at step " + std::to_string(k);
             return "farm controller silent at step " + std::to_string(k);
           });
       const auto fs = farm_status.find(k);

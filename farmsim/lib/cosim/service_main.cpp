@@ -31,7 +31,8 @@ const char* description(Role role) {
     case Role::kFarmController:
       return "farm_controller: the farm controller of a lock-step co-simulation over DDS. Reads "
              "every TurbineStatus, publishes each turbine's FarmReference (power reference and "
-             "thrust limit) every M steps and the FarmStatus.";
+             "thrust limit) every M steps and the FarmStatus, and (lock-step) every step's "
+             "statuses to the recorder in StatusRecord blocks.";
     default:
       return "farm co-simulation service";
   }

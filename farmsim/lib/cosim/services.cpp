@@ -2,6 +2,7 @@
 
 #include "farmsim/lib/cosim/plant_records.h"
 #include "farmsim/lib/cosim/service_checks.h"
+#include "farmsim/lib/cosim/status_records.h"
 
 #include <signal.h>
 #include <spdlog/spdlog.h>
@@ -74,7 +75,10 @@ transport::Start join_agent(Participant& p, const FarmScenario& s, const Service
           {Topic::kFarmReference, true, 1},
           // the plant; in real time also the recorder (it lists late commands per turbine)
           {Topic::kTurbineCommand, false, st.real_time ? 2u : 1u},
-          {Topic::kTurbineStatus, false, 2 + static_cast<std::size_t>(st.observers)}},
+          // the farm controller and the observers; in real time also the recorder (lock-step's
+          // gets the statuses from the farm controller, in StatusRecords)
+          {Topic::kTurbineStatus, false,
+           (st.real_time ? 2u : 1u) + static_cast<std::size_t>(st.observers)}},
          st.start_timeout);
   const auto start = p.wait_start(st.start_timeout);
   check_start(p, start, s, period_steps, st.real_time);
@@ -91,6 +95,10 @@ transport::Start join_farm_controller(Participant& p, const FarmScenario& s,
   const bool routed = !bus.options().turbines.empty();
   std::vector<MatchNeed> needs = {{Topic::kTurbineStatus, true, n},
                                   {Topic::kFarmReference, false, routed ? 1 : n}};
+  if (!st.real_time) {  // the recorder's statuses (real time: it reads them itself)
+    bus.advertise(Topic::kStatusRecord);
+    needs.push_back({Topic::kStatusRecord, false, 1});
+  }
   if (fc.dispatches()) {
     bus.advertise(Topic::kFarmStatus);
     needs.push_back({Topic::kFarmStatus, false, 1});
@@ -102,13 +110,6 @@ transport::Start join_farm_controller(Participant& p, const FarmScenario& s,
 }
 
 namespace {
-
-// An agent waits for the plant a quarter longer than the plant waits for the agents: a silent
-// agent holds the plant's next measurement back from every agent, and the plant (or the farm
-// controller), which knows which agent it is missing, must be the one that names it.
-std::chrono::nanoseconds agent_step_timeout(std::chrono::nanoseconds step_timeout) {
-  return step_timeout + step_timeout / 4;
-}
 
 template <class T>
 void drain_into(transport::Bus& bus, std::vector<T>& scratch, StepInbox<T>& inbox) {
@@ -226,7 +227,7 @@ void run_agent_service(Participant& p, const FarmScenario& s, const ServiceSetti
         bus.publish(status);
         return ++k <= s.steps;
       },
-      agent_step_timeout(st.step_timeout), [&] { return k; },
+      bystander_step_timeout(st.step_timeout), [&] { return k; },
       [&] {
         std::string what;
         if (!measurements.complete(k)) what = "TurbineMeasurement from the plant";
@@ -254,6 +255,7 @@ void run_farm_controller_service(Participant& p, const FarmScenario& s, const Se
   RejectionCounts counts;
   StepInbox<transport::TurbineStatus> statuses("farm controller", ids, ids, check_status, counts);
   std::vector<transport::TurbineStatus> scratch;
+  std::vector<transport::StatusRecord> records;
   // Relaying the scenario's references, the farm controller knows them ahead of time: it sends
   // them kRelayLeadSteps early, so that no agent waits for them (the round trip agent -> farm
   // controller -> agent leaves each step's critical path; what the agents compute is the same).
@@ -267,22 +269,26 @@ void run_farm_controller_service(Participant& p, const FarmScenario& s, const Se
   };
   for (const auto& r : fc.initial_references()) bus.publish(r);
   for (long j = 0; j < lead && j < s.steps; ++j) publish_relayed(0, j);
-  long k = 0;  // the next step the farm controller runs at (fc.steps_at)
+  // Every step: the farm controller forwards the step's statuses to the recorder (StatusRecord),
+  // and at its own steps (fc.steps_at) it relays or dispatches first.
+  long k = 0;
   p.run_steps([&] { drain_into(bus, scratch, statuses); }, [&] { return statuses.complete(k); },
               [&] {
-                if (!fc.dispatches()) {
-                  statuses.take(k);
-                  if (k + lead < s.steps) publish_relayed(k, k + lead);
-                } else {
-                  const auto out = fc.step(k, statuses.take(k));
-                  if (out.status) bus.publish(*out.status);
-                  if (k < s.steps)
-                    for (const auto& r : out.references) bus.publish(r);
+                const auto taken = statuses.take(k);
+                if (fc.steps_at(k)) {
+                  if (!fc.dispatches()) {
+                    if (k + lead < s.steps) publish_relayed(k, k + lead);
+                  } else {
+                    const auto out = fc.step(k, taken);
+                    if (out.status) bus.publish(*out.status);
+                    if (k < s.steps)
+                      for (const auto& r : out.references) bus.publish(r);
+                  }
                 }
-                do {
-                  ++k;
-                } while (k <= s.steps && !fc.steps_at(k));
-                return k <= s.steps;
+                // After the references: they are the agents' critical path, the records are not.
+                pack_status_records(k, taken, records);
+                for (const auto& r : records) bus.publish(r);
+                return ++k <= s.steps;
               },
               st.step_timeout, [&] { return k; },
               [&] {

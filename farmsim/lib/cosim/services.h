@@ -45,6 +45,15 @@ inline std::chrono::nanoseconds default_start_timeout(std::size_t turbines) {
   return std::chrono::seconds(std::max<long>(120, 4 * static_cast<long>(turbines)));
 }
 
+// How long a bystander of a silent agent waits: a quarter longer than the plant and the farm
+// controller wait for the agents. A silent agent holds back the plant's next measurement from
+// every agent, and the plant's and the farm controller's records from the recorder; the plant and
+// the farm controller know which agent they are missing, so they must be the ones that name it
+// (their Stop then ends the bystanders' waits with that name).
+inline std::chrono::nanoseconds bystander_step_timeout(std::chrono::nanoseconds step_timeout) {
+  return step_timeout + step_timeout / 4;
+}
+
 struct ServiceSettings {
   std::chrono::nanoseconds start_timeout = std::chrono::seconds(120);
   std::chrono::nanoseconds step_timeout = std::chrono::seconds(30);
