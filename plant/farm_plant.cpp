@@ -8,8 +8,9 @@ IntegratorOptions FarmPlant::options_for(const std::vector<TurbineDynamics>& tur
                                          double rtol) {
   IntegratorOptions o;
   o.relative_tolerance = rtol;
-  // Turbines are uncoupled within a step (the wind is an input): block-diagonal Jacobian.
-  o.band_half_width = TurbineState::kSize - 1;
+  // Turbines are uncoupled within a step (the wind is an input): the Jacobian is exactly
+  // block-diagonal, one block per turbine.
+  o.block_size = TurbineState::kSize;
   for (const auto& t : turbines) {
     const auto& c = t.config();
     const double tau_rated = c.generator.rated_power_w / c.generator.rated_generator_speed_rad_s;
@@ -28,13 +29,17 @@ IntegratorOptions FarmPlant::options_for(const std::vector<TurbineDynamics>& tur
 
 FarmPlant::FarmPlant(std::vector<TurbineDynamics> turbines, std::vector<core::SignalPtr> winds,
                      double relative_tolerance)
+    : FarmPlant(turbines, std::move(winds), options_for(turbines, relative_tolerance)) {}
+
+FarmPlant::FarmPlant(std::vector<TurbineDynamics> turbines, std::vector<core::SignalPtr> winds,
+                     IntegratorOptions options)
     : turbines_(std::move(turbines)),
       winds_(std::move(winds)),
       inputs_(turbines_.size()),
       integrator_(
           static_cast<int>(turbines_.size()) * TurbineState::kSize,
           [this](double t, const double* x, double* xdot) { rhs(t, x, xdot); },
-          options_for(turbines_, relative_tolerance)) {
+          std::move(options)) {
   if (winds_.size() != turbines_.size()) {
     throw std::invalid_argument("FarmPlant: one wind signal per turbine expected");
   }

@@ -18,6 +18,14 @@ class FarmPlant {
  public:
   FarmPlant(std::vector<TurbineDynamics> turbines, std::vector<core::SignalPtr> winds,
             double relative_tolerance = 1e-7);
+  // With the integrator options given instead of options_for(turbines, relative_tolerance),
+  // e.g. with another linear solver to compare against.
+  FarmPlant(std::vector<TurbineDynamics> turbines, std::vector<core::SignalPtr> winds,
+            IntegratorOptions options);
+
+  // The options the first constructor integrates with: a block-diagonal Jacobian with one
+  // TurbineState::kSize block per turbine, and per-state absolute tolerances.
+  static IntegratorOptions options_for(const std::vector<TurbineDynamics>& turbines, double rtol);
 
   int turbine_count() const { return static_cast<int>(turbines_.size()); }
   const TurbineDynamics& turbine(int i) const { return turbines_.at(i); }
@@ -36,7 +44,6 @@ class FarmPlant {
 
  private:
   void rhs(double t, const double* x, double* xdot) const;
-  static IntegratorOptions options_for(const std::vector<TurbineDynamics>& turbines, double rtol);
 
   std::vector<TurbineDynamics> turbines_;
   std::vector<core::SignalPtr> winds_;

@@ -10,6 +10,10 @@
 
 #include <stdexcept>
 
+#include "plant/integrator/block_diagonal_jacobian.h"
+#include "plant/integrator/block_diagonal_matrix.h"
+#include "plant/integrator/block_diagonal_solver.h"
+
 namespace farm::plant {
 
 struct CvodeIntegrator::Impl {
@@ -19,6 +23,7 @@ struct CvodeIntegrator::Impl {
   SUNContext ctx = nullptr;
   N_Vector y = nullptr;
   N_Vector abstol = nullptr;
+  N_Vector ewt = nullptr;  // block-diagonal only: CVODE's error weights, for the Jacobian
   SUNMatrix jac = nullptr;
   SUNLinearSolver ls = nullptr;
   void* cvode = nullptr;
@@ -26,11 +31,38 @@ struct CvodeIntegrator::Impl {
   long rhs_count = 0;
   long step_count = 0;
 
+  Impl() = default;
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
+  // Here rather than in ~CvodeIntegrator, so that a constructor that throws frees what it made.
+  ~Impl() {
+    if (cvode) CVodeFree(&cvode);
+    if (ls) SUNLinSolFree(ls);
+    if (jac) SUNMatDestroy(jac);
+    if (y) N_VDestroy(y);
+    if (abstol) N_VDestroy(abstol);
+    if (ewt) N_VDestroy(ewt);
+    if (ctx) SUNContext_Free(&ctx);
+  }
+
   static int f(realtype t, N_Vector y, N_Vector ydot, void* user) {
     auto* self = static_cast<Impl*>(user);
     ++self->rhs_count;
     self->rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(ydot));
     return 0;
+  }
+
+  // Block-diagonal only: CVODE's difference-quotient rule, one column of every block per call.
+  static int dq_jacobian(realtype t, N_Vector y, N_Vector fy, SUNMatrix J, void* user,
+                         N_Vector tmp1, N_Vector tmp2, N_Vector /*tmp3*/) {
+    auto* self = static_cast<Impl*>(user);
+    realtype h = 0.0;
+    // The step CVODE is attempting: it updates this with every change of h (cvRescale), and
+    // the farm's trajectories equal the band solver's (whose DQ Jacobian reads h inside CVODE)
+    // bit for bit (tests/unit/test_cvode_integrator.cpp records it).
+    if (CVodeGetCurrentStep(self->cvode, &h) < 0) return -1;
+    if (CVodeGetErrWeights(self->cvode, self->ewt) < 0) return -1;
+    return block_diagonal_dq_jacobian(&Impl::f, self, t, y, fy, self->ewt, h, J, {tmp2, tmp1});
   }
 
   void check(int flag, const char* what) const {
@@ -49,13 +81,31 @@ CvodeIntegrator::CvodeIntegrator(int size, Rhs rhs, IntegratorOptions options)
   if (static_cast<int>(m.options.absolute_tolerances.size()) != size) {
     throw std::invalid_argument("CvodeIntegrator: one absolute tolerance per state expected");
   }
+  if (m.options.block_size < 0) {
+    throw std::invalid_argument(
+        "CvodeIntegrator: block_size must be >= 0 (0 = not block-diagonal)");
+  }
+  if (m.options.block_size > 0 && m.options.band_half_width >= 0) {
+    throw std::invalid_argument(
+        "CvodeIntegrator: block_size and band_half_width both set; choose one Jacobian structure");
+  }
+  if (m.options.block_size > 0 && (size < 1 || size % m.options.block_size != 0)) {
+    throw std::invalid_argument("CvodeIntegrator: block_size " +
+                                std::to_string(m.options.block_size) +
+                                " does not divide the state size " + std::to_string(size));
+  }
   m.check(SUNContext_Create(nullptr, &m.ctx), "SUNContext_Create");
   m.y = N_VNew_Serial(size, m.ctx);
   m.abstol = N_VNew_Serial(size, m.ctx);
   for (int i = 0; i < size; ++i) NV_Ith_S(m.abstol, i) = m.options.absolute_tolerances[i];
   m.cvode = CVodeCreate(CV_BDF, m.ctx);
   if (!m.cvode) throw std::runtime_error("CVodeCreate failed");
-  if (m.options.band_half_width >= 0 && m.options.band_half_width < size - 1) {
+  if (m.options.block_size > 0) {
+    m.ewt = N_VNew_Serial(size, m.ctx);
+    N_VConst(0.0, m.ewt);
+    m.jac = make_block_diagonal_matrix(size, m.options.block_size, m.ctx);
+    m.ls = make_block_diagonal_solver(m.y, m.jac, m.ctx);
+  } else if (m.options.band_half_width >= 0 && m.options.band_half_width < size - 1) {
     const int w = m.options.band_half_width;
     m.jac = SUNBandMatrix(size, w, w, m.ctx);
     m.ls = SUNLinSol_Band(m.y, m.jac, m.ctx);
@@ -65,15 +115,7 @@ CvodeIntegrator::CvodeIntegrator(int size, Rhs rhs, IntegratorOptions options)
   }
 }
 
-CvodeIntegrator::~CvodeIntegrator() {
-  Impl& m = *impl_;
-  if (m.cvode) CVodeFree(&m.cvode);
-  if (m.ls) SUNLinSolFree(m.ls);
-  if (m.jac) SUNMatDestroy(m.jac);
-  if (m.y) N_VDestroy(m.y);
-  if (m.abstol) N_VDestroy(m.abstol);
-  if (m.ctx) SUNContext_Free(&m.ctx);
-}
+CvodeIntegrator::~CvodeIntegrator() = default;
 
 void CvodeIntegrator::reset(double t_s, const std::vector<double>& x) {
   if (static_cast<int>(x.size()) != impl_->size) {
@@ -92,6 +134,8 @@ void CvodeIntegrator::advance_to(double t_next_s) {
     m.check(CVodeSetUserData(m.cvode, &m), "CVodeSetUserData");
     m.check(CVodeSVtolerances(m.cvode, m.options.relative_tolerance, m.abstol), "tolerances");
     m.check(CVodeSetLinearSolver(m.cvode, m.ls, m.jac), "CVodeSetLinearSolver");
+    if (m.options.block_size > 0)
+      m.check(CVodeSetJacFn(m.cvode, &Impl::dq_jacobian), "CVodeSetJacFn");
     m.check(CVodeSetMaxNumSteps(m.cvode, m.options.max_steps_per_advance), "CVodeSetMaxNumSteps");
     if (m.options.max_step_s > 0)
       m.check(CVodeSetMaxStep(m.cvode, m.options.max_step_s), "max step");

@@ -1,6 +1,6 @@
 #pragma once
-// CvodeIntegrator: integrates dx/dt = f(t, x) with SUNDIALS CVODE (BDF, direct dense or band
-// linear solver).
+// CvodeIntegrator: integrates dx/dt = f(t, x) with SUNDIALS CVODE (BDF, direct dense, band or
+// block-diagonal linear solver).
 //
 // Used between control steps: the caller holds its inputs constant (zero-order hold), calls
 // `advance_to(t_next)`, then changes inputs. Inputs jump at every control step, so each advance
@@ -19,8 +19,14 @@ struct IntegratorOptions {
   std::vector<double> absolute_tolerances;  // one per state
   double max_step_s = 0.0;                  // 0 = no limit
   long max_steps_per_advance = 20000;
-  // >= 0: the Jacobian is banded with this half-bandwidth (block-diagonal systems such as a farm
-  // of uncoupled turbines), so its cost grows linearly with the size; < 0: dense.
+  // The structure of the Jacobian df/dx, which picks CVODE's matrix and linear solver:
+  // block_size > 0: exactly block-diagonal with block_size x block_size blocks (a farm of
+  //   turbines uncoupled within a step); size must be a multiple of it. Our own matrix, LU
+  //   solver and difference-quotient Jacobian (block_diagonal_*.h), O(size) work per step.
+  // else band_half_width >= 0: banded with this half-bandwidth (SUNDIALS band), O(size) work.
+  // else: dense (SUNDIALS dense), O(size^3) per factorisation.
+  // Setting both block_size and band_half_width is an error (std::invalid_argument).
+  int block_size = 0;
   int band_half_width = -1;
 };
 
@@ -28,6 +34,7 @@ class CvodeIntegrator {
  public:
   using Rhs = std::function<void(double t_s, const double* x, double* xdot)>;
 
+  // Throws std::invalid_argument on options that do not fit the size.
   CvodeIntegrator(int size, Rhs rhs, IntegratorOptions options);
   ~CvodeIntegrator();
   CvodeIntegrator(const CvodeIntegrator&) = delete;
