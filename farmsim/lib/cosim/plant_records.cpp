@@ -2,12 +2,14 @@
 
 #include <algorithm>
 
+#include "farmsim/lib/cosim/record_blocks.h"
+
 namespace farm::sim {
 
 using transport::kPlantRecordTurbines;
 
 std::size_t plant_record_blocks(std::size_t n) {
-  return (n + kPlantRecordTurbines - 1) / kPlantRecordTurbines;
+  return record_blocks(n, kPlantRecordTurbines);
 }
 
 void pack_plant_records(std::int64_t k, const std::vector<transport::TurbineMeasurement>& m,
@@ -33,17 +35,9 @@ void pack_plant_records(std::int64_t k, const std::vector<transport::TurbineMeas
 std::optional<std::pair<transport::lockstep::Rejection, std::string>> check_plant_record(
     const transport::PlantRecord& r, const std::vector<std::uint16_t>& ids) {
   using transport::lockstep::Rejection;
-  const std::size_t n = ids.size();
-  const std::size_t blocks = plant_record_blocks(n);
-  if (r.block >= blocks)
-    return std::pair{Rejection::kUnknownTurbine, "block " + std::to_string(r.block) +
-                                                     ", the farm has " + std::to_string(blocks)};
+  if (auto bad = check_record_block(r.block, r.count, ids.size(), kPlantRecordTurbines)) return bad;
   const std::size_t first = static_cast<std::size_t>(r.block) * kPlantRecordTurbines;
-  const std::size_t size = std::min(kPlantRecordTurbines, n - first);
-  if (r.count != size)
-    return std::pair{Rejection::kOutOfRange, "holds " + std::to_string(r.count) +
-                                                 " turbines, its block " + std::to_string(size)};
-  for (std::size_t j = 0; j < size; ++j) {
+  for (std::size_t j = 0; j < r.count; ++j) {
     const auto id = ids[first + j];
     if (r.measurements[j].turbine_id != id || r.commands[j].turbine_id != id ||
         r.truths[j].turbine_id != id)

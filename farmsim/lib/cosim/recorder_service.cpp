@@ -5,6 +5,7 @@
 #include <map>
 #include <optional>
 #include <set>
+#include <type_traits>
 
 #include <nlohmann/json.hpp>
 
@@ -201,41 +202,38 @@ RecordedRun run_recorder_service(Participant& p, const FarmScenario& s, const Se
     st_in.count_past_as_late(&late);
   }
   long k = 0;
-  // A PlantRecord is filed whole or rejected whole, once (not once per entry).
-  auto file_record = [&](const transport::PlantRecord& r) {
-    auto bad = check_plant_record(r, ids);
-    if (!bad && r.step < m_in.next_step())
+  // A record (PlantRecord, StatusRecord) is filed whole or rejected whole, once (not once per
+  // entry): `bad` is its own check; its step and duplicates are judged by `inbox`, an inbox its
+  // first entry goes to; `file` offers its entries.
+  auto file_whole = [&](const auto& r, auto bad, const auto& inbox, std::uint16_t first_id,
+                        auto&& file) {
+    using R = std::remove_cvref_t<decltype(r)>;
+    if (!bad && r.step < inbox.next_step())
       bad = std::pair<Rejection, std::string>{Rejection::kPastStep, "step already completed"};
-    if (!bad && m_in.has(r.step, r.measurements[0].turbine_id))
-      bad = std::pair<Rejection, std::string>{Rejection::kDuplicate,
-                                              "a second record of this block and step"};
-    if (bad) {
-      counts.count(bad->first);
-      spdlog::warn("recorder: rejected {} block {} at step {}: {}", topic_name(Topic::kPlantRecord),
-                   r.block, r.step, bad->second);
-      return;
-    }
-    for (std::size_t j = 0; j < r.count; ++j) {
-      m_in.offer(r.measurements[j]);
-      truth_in.offer(r.truths[j]);
-      cmd_in.offer(r.commands[j]);
-    }
-  };
-  // A StatusRecord likewise.
-  auto file_status_record = [&](const transport::StatusRecord& r) {
-    auto bad = check_status_record(r, ids);
-    if (!bad && r.step < st_in.next_step())
-      bad = std::pair<Rejection, std::string>{Rejection::kPastStep, "step already completed"};
-    if (!bad && st_in.has(r.step, r.statuses[0].turbine_id))
+    if (!bad && inbox.has(r.step, first_id))
       bad = std::pair<Rejection, std::string>{Rejection::kDuplicate,
                                               "a second record of this block and step"};
     if (bad) {
       counts.count(bad->first);
       spdlog::warn("recorder: rejected {} block {} at step {}: {}",
-                   topic_name(Topic::kStatusRecord), r.block, r.step, bad->second);
+                   topic_name(transport::topic_of<R>), r.block, r.step, bad->second);
       return;
     }
-    for (std::size_t j = 0; j < r.count; ++j) st_in.offer(r.statuses[j]);
+    file();
+  };
+  auto file_record = [&](const transport::PlantRecord& r) {
+    file_whole(r, check_plant_record(r, ids), m_in, r.measurements[0].turbine_id, [&] {
+      for (std::size_t j = 0; j < r.count; ++j) {
+        m_in.offer(r.measurements[j]);
+        truth_in.offer(r.truths[j]);
+        cmd_in.offer(r.commands[j]);
+      }
+    });
+  };
+  auto file_status_record = [&](const transport::StatusRecord& r) {
+    file_whole(r, check_status_record(r, ids), st_in, r.statuses[0].turbine_id, [&] {
+      for (std::size_t j = 0; j < r.count; ++j) st_in.offer(r.statuses[j]);
+    });
   };
   auto drain_data = [&] {
     drain_control();

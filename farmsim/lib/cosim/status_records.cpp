@@ -2,12 +2,14 @@
 
 #include <algorithm>
 
+#include "farmsim/lib/cosim/record_blocks.h"
+
 namespace farm::sim {
 
 using transport::kStatusRecordTurbines;
 
 std::size_t status_record_blocks(std::size_t n) {
-  return (n + kStatusRecordTurbines - 1) / kStatusRecordTurbines;
+  return record_blocks(n, kStatusRecordTurbines);
 }
 
 void pack_status_records(std::int64_t k, const std::vector<transport::TurbineStatus>& statuses,
@@ -27,17 +29,10 @@ void pack_status_records(std::int64_t k, const std::vector<transport::TurbineSta
 std::optional<std::pair<transport::lockstep::Rejection, std::string>> check_status_record(
     const transport::StatusRecord& r, const std::vector<std::uint16_t>& ids) {
   using transport::lockstep::Rejection;
-  const std::size_t n = ids.size();
-  const std::size_t blocks = status_record_blocks(n);
-  if (r.block >= blocks)
-    return std::pair{Rejection::kUnknownTurbine, "block " + std::to_string(r.block) +
-                                                     ", the farm has " + std::to_string(blocks)};
+  if (auto bad = check_record_block(r.block, r.count, ids.size(), kStatusRecordTurbines))
+    return bad;
   const std::size_t first = static_cast<std::size_t>(r.block) * kStatusRecordTurbines;
-  const std::size_t size = std::min(kStatusRecordTurbines, n - first);
-  if (r.count != size)
-    return std::pair{Rejection::kOutOfRange, "holds " + std::to_string(r.count) +
-                                                 " turbines, its block " + std::to_string(size)};
-  for (std::size_t j = 0; j < size; ++j) {
+  for (std::size_t j = 0; j < r.count; ++j) {
     const auto& s = r.statuses[j];
     if (s.turbine_id != ids[first + j])
       return std::pair{Rejection::kOutOfRange, "entry " + std::to_string(j) + " is not turbine " +
