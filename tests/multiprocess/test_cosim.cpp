@@ -108,6 +108,9 @@ TEST_F(Cosim, ThrustLimitedRowIsBitIdenticalInProcessAndOverEveryVendorMix) {
       agents += p["role"] == "agent";
       if (p["role"] != "recorder") {
         EXPECT_EQ(p["exit"], "exit 0") << p.dump();
+        // From the child's exit (wait4's ru_maxrss): a DDS service holds some 20 MiB.
+        EXPECT_GT(p["peak_rss_kib"].get<long>(), 4096) << p.dump();
+        EXPECT_LT(p["peak_rss_kib"].get<long>(), 1024 * 1024) << p.dump();
       }
     }
     EXPECT_EQ(agents, 5u);

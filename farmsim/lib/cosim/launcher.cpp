@@ -4,13 +4,13 @@
 #include <signal.h>
 #include <spdlog/spdlog.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cstring>
-#include <fstream>
 #include <stdexcept>
 #include <thread>
 
@@ -68,15 +68,6 @@ int spawn(const fs::path& exe, const std::vector<std::string>& args, const fs::p
     ::_exit(127);
   }
   return pid;
-}
-
-// VmHWM of a running process, KiB (0 if it is gone).
-long peak_rss_kib(int pid) {
-  std::ifstream status("/proc/" + std::to_string(pid) + "/status");
-  std::string line;
-  while (std::getline(status, line))
-    if (line.rfind("VmHWM:", 0) == 0) return std::atol(line.c_str() + 6);
-  return 0;
 }
 
 std::string vendor_for(const LaunchOptions& o, Role role, std::size_t process_index) {
@@ -221,9 +212,14 @@ LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, cons
       for (auto& c : out.children) {
         if (c.pid <= 0 || !c.exit.empty()) continue;
         int status = 0;
-        const pid_t r = ::waitpid(c.pid, &status, WNOHANG);
+        // The child's peak resident set comes with its exit status (ru_maxrss, KiB: its VmHWM),
+        // so the watchdog never reads /proc: a hundred children's status files every 50 ms
+        // cost the recorder about 1 ms of CPU per 100-turbine step (bench/README.md).
+        struct rusage usage {};
+        const pid_t r = ::wait4(c.pid, &status, WNOHANG, &usage);
         if (r == c.pid) {
           c.exit = describe_status(status);
+          c.peak_rss_kib = usage.ru_maxrss;
         } else {
           running = true;
         }
@@ -285,8 +281,6 @@ LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, cons
   std::set<int> tolerated;  // real time: agents and the farm controller may be lost
   participant.set_watchdog([&] {
     reap(false, Clock::now());
-    for (auto& c : out.children)
-      if (c.exit.empty()) c.peak_rss_kib = std::max(c.peak_rss_kib, peak_rss_kib(c.pid));
     for (const auto& c : out.children) {
       if (c.exit.empty() || tolerated.count(c.pid)) continue;
       if (o.settings.real_time && c.role != Role::kPlant) {

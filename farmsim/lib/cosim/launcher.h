@@ -51,7 +51,7 @@ struct ChildProcess {
   int participant_index = transport::kAutoParticipantIndex;
   int pid = 0;
   std::string exit;       // "exit 0", "signal 9 (Killed)", ...
-  long peak_rss_kib = 0;  // VmHWM, sampled while it runs
+  long peak_rss_kib = 0;  // its peak resident set (VmHWM), from its exit (0: not reaped)
   std::filesystem::path log;
 };
 
