@@ -192,7 +192,6 @@ void Participant::wait_impl(const std::function<void()>& drain, const std::funct
   const auto begin = Clock::now();
   const auto deadline = begin + timeout;
   for (;;) {
-    const auto drained_at = Clock::now();
     try {
       drain();
       if (ready()) {
@@ -220,9 +219,10 @@ void Participant::wait_impl(const std::function<void()>& drain, const std::funct
       fail(StopReason::kTimeout, why, step);
       throw RunAborted(StopReason::kTimeout, why, step);
     }
-    if (now < drained_at + min_drain_interval_) {
-      // Off the critical path: let samples gather instead of waking for each one.
-      std::this_thread::sleep_until(std::min(drained_at + min_drain_interval_, deadline));
+    if (now < last_wake_ + min_drain_interval_) {
+      // Off the critical path, woken less than an interval ago: let samples gather, then (not
+      // ready yet) wait for the step.
+      std::this_thread::sleep_until(std::min(last_wake_ + min_drain_interval_, deadline));
       continue;
     }
     // The receive path checks ready() as samples arrive and wakes this thread once
@@ -234,6 +234,7 @@ void Participant::wait_impl(const std::function<void()>& drain, const std::funct
       check_stop_and_interrupt(step);
       throw;
     }
+    last_wake_ = Clock::now();
   }
 }
 
@@ -287,11 +288,11 @@ void Participant::run_steps(const std::function<void()>& drain, const std::funct
     try {
       if (on_receive_path) {
         bus_.act_when_ready(last_step_end + timeout - now, drain, ready, timed_act);
-      } else if (min_drain_interval_ > std::chrono::nanoseconds(0)) {
-        std::this_thread::sleep_for(
-            std::min<std::chrono::nanoseconds>(wait_for, min_drain_interval_));
+      } else if (now < last_wake_ + min_drain_interval_) {  // as in wait_impl
+        std::this_thread::sleep_until(std::min(last_wake_ + min_drain_interval_, now + wait_for));
       } else {
         bus_.wait_ready(wait_for, drain, ready);
+        last_wake_ = Clock::now();
       }
     } catch (const RunAborted&) {
       check_stop_and_interrupt(step());

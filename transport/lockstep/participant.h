@@ -125,12 +125,14 @@ class Participant {
   // reaps children or reads /proc would cost more than the step.
   void set_watchdog(std::function<void()> watchdog) { watchdog_ = std::move(watchdog); }
 
-  // The shortest time between two drains of wait_until and run_steps (0: wait with
-  // Bus::wait_ready, which wakes the thread once its input set is complete, or in run_steps act
-  // on the receive path). Nobody waits for the recorder and the observers (they only record), so
-  // theirs is 1 ms: they take what gathered, and leave the CPU to the participants on the
-  // lock-step's critical path (2 cores, N + 3 processes). Cheaper for them than wait_ready, which
-  // would check their whole step after each of its deliveries. Others: 0.
+  // How long wait_until and run_steps let samples gather after a wake-up (0: they wait with
+  // Bus::wait_ready at once, which wakes the thread once its input set is complete, or in
+  // run_steps act on the receive path). Nobody waits for the recorder and the observers (they
+  // only record), so theirs is 1 ms, to leave the CPU to the participants on the lock-step's
+  // critical path (2 cores, N + 3 processes): woken less than an interval ago and not ready, they
+  // sleep out the interval, then wait for their step with wait_ready. Steps shorter than the
+  // interval: several steps per wake-up; longer ones: two wake-ups a step, not one per interval.
+  // Others: 0.
   void set_min_drain_interval(std::chrono::nanoseconds interval) { min_drain_interval_ = interval; }
 
   // Optional per-step timing (diagnostics, bench/cosim): while on, every wait_until (not
@@ -157,6 +159,7 @@ class Participant {
   std::vector<Stop> stops_;
   std::vector<Start> starts_;  // drained while waiting (the latest kept) until wait_start
   std::chrono::nanoseconds min_drain_interval_;
+  std::chrono::steady_clock::time_point last_wake_{};  // the last return from Bus::wait_ready
   std::chrono::steady_clock::time_point last_watchdog_{};
   bool record_times_ = false;
   std::string times_dir_;  // FARM_LOCKSTEP_TIMES
