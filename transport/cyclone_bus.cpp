@@ -578,8 +578,9 @@ class CycloneBus final : public QueuedBus {
   // The data-available listener runs on Cyclone's receive thread.
   bool receives_on_own_thread() const override { return true; }
 
-  bool write(SampleRef sample, std::size_t slot) override {
-    return std::visit([this, slot](const auto* s) { return write_one(*s, slot); }, sample);
+  bool write(SampleRef sample, std::size_t slot, bool send_now) override {
+    return std::visit(
+        [this, slot, send_now](const auto* s) { return write_one(*s, slot, send_now); }, sample);
   }
 
  private:
@@ -692,14 +693,19 @@ class CycloneBus final : public QueuedBus {
     e.on_data_available = &CycloneBus::on_data_available<T>;
   }
 
+  // Every writer batches (Internal/WriteBatch, network.cpp): a write packs its sample into the
+  // writer's pending RTPS message, and dds_write_flush sends that message. So a sample is sent at
+  // the first write with `send_now`, or by a write that fails, which must not leave earlier
+  // samples behind while the caller retries.
   template <class T>
-  bool write_one(const T& sample, std::size_t slot) {
+  bool write_one(const T& sample, std::size_t slot, bool send_now) {
     auto& w = *endpoints_[topic_index(topic_of<T>)].writers[slot];
     typename Wire<T>::Type wire{};
     to_wire(sample, wire);
     std::lock_guard lock(w.mutex);
     const std::int64_t t = monotonic_source_time_ns(w.last_source_time_ns);
     const dds_return_t rc = dds_write_ts(w.writer, &wire, t);
+    if (send_now || rc < 0) dds_write_flush(w.writer);
     // Unacknowledged data above the writer's high-water mark, and the writer never waits
     // (kWriteBlocking): nothing was sent, QueuedBus retries.
     if (rc == DDS_RETCODE_TIMEOUT) return false;

@@ -574,7 +574,8 @@ class FastBus final : public QueuedBus {
   // The listener runs on Fast DDS's receive threads.
   bool receives_on_own_thread() const override { return true; }
 
-  bool write(SampleRef sample, std::size_t slot) override {
+  // Fast DDS sends each sample as it is written: nothing to keep packed.
+  bool write(SampleRef sample, std::size_t slot, bool /*send_now*/) override {
     return std::visit([this, slot](const auto* s) { return write_one(*s, slot); }, sample);
   }
 

@@ -121,7 +121,7 @@ class InProcessBus final : public QueuedBus {
   // The publisher's thread delivers.
   bool receives_on_own_thread() const override { return false; }
 
-  bool write(SampleRef sample, std::size_t /*slot*/) override {
+  bool write(SampleRef sample, std::size_t /*slot*/, bool /*send_now*/) override {
     std::visit(
         [this](const auto* s) {
           using T = std::remove_cvref_t<decltype(*s)>;

@@ -154,10 +154,12 @@ std::string cyclone_config_xml(const BusOptions& o) {
   // ManySocketsMode none: no extra unicast socket on a kernel-chosen port per participant. Such a
   // port can be another domain's well-known discovery port (domains 102..213 have theirs in the
   // ephemeral range), and then two runs on one host found each other across domains.
+  // WriteBatch: a write is sent when the adapter flushes its writer (cyclone_bus.cpp: at once,
+  // except within Bus::publish_all), so a batch of one writer's samples shares datagrams.
   return "<CycloneDDS><Domain Id=\"any\"><General>" + general + "</General><Discovery>" +
          discovery +
          "</Discovery><Compatibility><ManySocketsMode>none</ManySocketsMode></Compatibility>"
-         "</Domain></CycloneDDS>";
+         "<Internal><WriteBatch>true</WriteBatch></Internal></Domain></CycloneDDS>";
 }
 
 }  // namespace farm::transport::detail

@@ -43,10 +43,10 @@ bool QueuedBus::defers_on_this_thread() const {
   return acting_bus == this;
 }
 
-void QueuedBus::write_waiting(SampleRef sample, std::size_t slot, Topic topic) {
-  if (write(sample, slot)) return;
+void QueuedBus::write_waiting(SampleRef sample, std::size_t slot, Topic topic, bool send_now) {
+  if (write(sample, slot, send_now)) return;
   const auto deadline = std::chrono::steady_clock::now() + kMaxBlocking;
-  while (!write(sample, slot)) {
+  while (!write(sample, slot, send_now)) {
     if (std::chrono::steady_clock::now() >= deadline) {
       throw std::runtime_error("publish on " + std::string(topic_name(topic)) + ": the writer's " +
                                "history stayed full for " + std::to_string(kMaxBlocking.count()) +
@@ -57,18 +57,18 @@ void QueuedBus::write_waiting(SampleRef sample, std::size_t slot, Topic topic) {
 }
 
 void QueuedBus::flush_deferred() {
-  std::vector<std::pair<OwnedSample, std::size_t>> todo;
+  std::vector<Deferred> todo;
   {
     std::lock_guard waiter_lock(waiter_mutex_);
     todo.swap(deferred_);
   }
-  for (const auto& [sample, slot] : todo) {
+  for (const auto& d : todo) {
     std::visit(
-        [&, slot = slot](const auto& s) {
+        [&](const auto& s) {
           using T = std::remove_cvref_t<decltype(s)>;
-          write_waiting(SampleRef{&s}, slot, topic_of<T>);
+          write_waiting(SampleRef{&s}, d.slot, topic_of<T>, d.send_now);
         },
-        sample);
+        d.sample);
   }
 }
 

@@ -86,6 +86,8 @@ class QueuedBus : public Bus {
   void publish(const Start& sample) final;
   void publish(const Stop& sample) final;
   void publish(const ParticipantReport& sample) final;
+  void publish_all(const std::vector<PlantRecord>& samples) final { publish_refs(samples); }
+  void publish_all(const std::vector<StatusRecord>& samples) final { publish_refs(samples); }
 
   std::size_t take_into(std::vector<TurbineMeasurement>& out) final { return take_queue(out); }
   std::size_t take_into(std::vector<TurbineCommand>& out) final { return take_queue(out); }
@@ -119,7 +121,10 @@ class QueuedBus : public Bus {
   // writer); 0 otherwise.
   // Returns false, having sent nothing, when the writer's history is full (it never waits:
   // kWriteBlocking); throws std::runtime_error for any other failure.
-  virtual bool write(SampleRef sample, std::size_t slot) = 0;
+  // `send_now` false: more samples of this writer follow at once (Bus::publish_all), and the
+  // adapter may keep this one packed until a write with `send_now` true. A write that returns
+  // false first sends what it kept packed, so that nothing waits behind a full history.
+  virtual bool write(SampleRef sample, std::size_t slot, bool send_now) = 0;
   // Whether deliver_batch()/deliver_one() are called on a thread of the middleware's own (the DDS
   // adapters), where act_when_ready() can act, or on the publisher's thread (in-process).
   virtual bool receives_on_own_thread() const = 0;
@@ -157,7 +162,7 @@ class QueuedBus : public Bus {
 
  private:
   template <class T>
-  void publish_ref(const T& sample) {
+  void publish_ref(const T& sample, bool send_now = true) {
     std::size_t slot = 0;
     if constexpr (std::is_same_v<T, TurbineMeasurement> || std::is_same_v<T, TurbineTrim> ||
                   std::is_same_v<T, FarmReference>) {
@@ -167,14 +172,19 @@ class QueuedBus : public Bus {
     if (defers_on_this_thread()) {
       // A receive thread acting a step: it must not wait (see kWriteBlocking). Once one sample
       // is handed to the caller, the rest of the act follows it, in order.
-      if (deferred_.empty() && write(SampleRef{&sample}, slot)) return;
-      deferred_.emplace_back(OwnedSample{sample}, slot);
+      if (deferred_.empty() && write(SampleRef{&sample}, slot, send_now)) return;
+      deferred_.push_back({OwnedSample{sample}, slot, send_now});
       return;
     }
-    write_waiting(SampleRef{&sample}, slot, topic_of<T>);
+    write_waiting(SampleRef{&sample}, slot, topic_of<T>, send_now);
+  }
+  template <class T>
+  void publish_refs(const std::vector<T>& samples) {
+    for (std::size_t i = 0; i < samples.size(); ++i)
+      publish_ref(samples[i], i + 1 == samples.size());
   }
   // Writes, retrying while the writer's history is full, up to kMaxBlocking.
-  void write_waiting(SampleRef sample, std::size_t slot, Topic topic);
+  void write_waiting(SampleRef sample, std::size_t slot, Topic topic, bool send_now);
   // True on the thread that runs this bus's act() (Bus::act_when_ready).
   bool defers_on_this_thread() const;
   // Publishes, on the caller's thread, what an act() could not (deferred_).
@@ -227,7 +237,12 @@ class QueuedBus : public Bus {
   using OwnedSample = std::variant<TurbineMeasurement, TurbineCommand, TurbineStatus, FarmReference,
                                    PlantTruth, TurbineTrim, FarmStatus, PlantRecord, StatusRecord,
                                    Announce, Start, Stop, ParticipantReport>;
-  std::vector<std::pair<OwnedSample, std::size_t>> deferred_;
+  struct Deferred {
+    OwnedSample sample;
+    std::size_t slot = 0;
+    bool send_now = true;
+  };
+  std::vector<Deferred> deferred_;
 
   std::mutex mutex_;  // guards the queues, pending_, interrupted_, waiter_woken_
   std::condition_variable cv_;

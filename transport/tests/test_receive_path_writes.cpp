@@ -29,6 +29,7 @@ class FullOnDemandBus final : public detail::QueuedBus {
   struct Written {
     std::int64_t step;
     std::thread::id thread;
+    bool send_now = true;
   };
   std::vector<Written> written() {
     std::lock_guard lock(mutex_);
@@ -41,13 +42,13 @@ class FullOnDemandBus final : public detail::QueuedBus {
   void create_reader(Topic) override {}
   void create_writer(Topic) override {}
   bool receives_on_own_thread() const override { return true; }
-  bool write(detail::SampleRef sample, std::size_t) override {
+  bool write(detail::SampleRef sample, std::size_t, bool send_now) override {
     if (full_writes_.fetch_sub(1) > 0) return false;
-    const auto* c = std::get_if<const TurbineCommand*>(&sample);
-    if (c) {
-      std::lock_guard lock(mutex_);
-      written_.push_back({(*c)->step, std::this_thread::get_id()});
-    }
+    std::lock_guard lock(mutex_);
+    if (const auto* c = std::get_if<const TurbineCommand*>(&sample))
+      written_.push_back({(*c)->step, std::this_thread::get_id(), send_now});
+    if (const auto* r = std::get_if<const PlantRecord*>(&sample))
+      written_.push_back({(*r)->block, std::this_thread::get_id(), send_now});
     return true;
   }
 
@@ -125,6 +126,25 @@ TEST(ReceivePathWrites, ThePublishersOwnWriteRetriesUntilTheHistoryHasRoom) {
   ASSERT_EQ(w.size(), 1u);
   EXPECT_EQ(w[0].step, 42);
   EXPECT_EQ(w[0].thread, std::this_thread::get_id());
+}
+
+// Bus::publish_all lets the adapter pack a batch: every sample but the last is written with
+// send_now false, also when a write finds the history full and is retried.
+TEST(ReceivePathWrites, PublishAllSendsAtItsLastSample) {
+  FullOnDemandBus bus;
+  bus.advertise(Topic::kPlantRecord);
+  bus.fill(2);
+  std::vector<PlantRecord> records(3);
+  for (std::uint16_t b = 0; b < 3; ++b) records[b].block = b;
+  bus.publish_all(records);
+  bus.publish(PlantRecord{});
+  const auto w = bus.written();
+  ASSERT_EQ(w.size(), 4u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(w[i].step, static_cast<std::int64_t>(i)) << "publish order kept";
+    EXPECT_EQ(w[i].send_now, i == 2) << "entry " << i;
+  }
+  EXPECT_TRUE(w[3].send_now) << "a single publish is sent at once";
 }
 
 }  // namespace

@@ -166,7 +166,7 @@ void run_plant_service(Participant& p, const FarmScenario& s, const ServiceSetti
                   plant.outputs(k + 1, m, truth);
                   for (const auto& mi : m) bus.publish(mi);
                 }
-                for (const auto& r : records) bus.publish(r);
+                bus.publish_all(records);
                 return ++k <= s.steps;
               },
               st.step_timeout, [&] { return k; },
@@ -287,7 +287,7 @@ void run_farm_controller_service(Participant& p, const FarmScenario& s, const Se
                 }
                 // After the references: they are the agents' critical path, the records are not.
                 pack_status_records(k, taken, records);
-                for (const auto& r : records) bus.publish(r);
+                bus.publish_all(records);
                 return ++k <= s.steps;
               },
               st.step_timeout, [&] { return k; },
