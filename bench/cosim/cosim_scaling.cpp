@@ -174,6 +174,27 @@ long context_switches(const fs::path& proc_dir) {
   return sum;
 }
 
+// UDP datagrams sent in this network namespace so far (/proc/net/snmp, Udp: OutDatagrams):
+// every process of a run on loopback; -1 if unreadable.
+long udp_datagrams_sent() {
+  std::ifstream in("/proc/net/snmp");
+  std::string names, values, line;
+  while (std::getline(in, line)) {
+    if (line.rfind("Udp: ", 0) != 0) continue;
+    if (names.empty()) {
+      names = line;
+    } else {
+      values = line;
+      break;
+    }
+  }
+  std::istringstream n(names), v(values);
+  std::string name, value;
+  while (n >> name && v >> value)
+    if (name == "OutDatagrams") return std::atol(value.c_str());
+  return -1;
+}
+
 // VmHWM of every live child of this process (the services, while they wait for the Stop).
 std::vector<ChildMemory> children_memory() {
   std::vector<ChildMemory> out;
@@ -266,6 +287,7 @@ struct RunRecord {
   // every process: what a step costs the 2 cores besides its latency.
   double plant_cpu_ms = 0, agents_cpu_ms = 0, controller_cpu_ms = 0, recorder_cpu_ms = 0;
   double switches_per_step = 0;
+  double datagrams_per_step = 0;  // UDP, every process of the host's namespace
 };
 
 void fill_timing(RunRecord& r, const StepClock& clock) {
@@ -363,17 +385,23 @@ RunRecord run_dds(const sim::FarmScenario& s, const fs::path& file, const std::s
   std::vector<ChildMemory> memory, first;
   long first_k = -1, last_k = -1;
   double self_first = 0, self_last = 0;
+  long self_switches_first = 0, self_switches_last = 0;  // the recorder's (this process)
+  long datagrams_first = -1, datagrams_last = -1;
   const auto launched = sim::launch_and_record(
       s, file, o,
       [&](long k, long n) {
         if (first_k < 0) {
           first = children_memory();
           self_first = self_cpu_seconds();
+          self_switches_first = context_switches("/proc/self");
+          datagrams_first = udp_datagrams_sent();
           first_k = k;
         }
         if (k == n) {  // they wait for the Stop: still there
           memory = children_memory();
           self_last = self_cpu_seconds();
+          self_switches_last = context_switches("/proc/self");
+          datagrams_last = udp_datagrams_sent();
           last_k = k;
         }
       },
@@ -396,7 +424,10 @@ RunRecord run_dds(const sim::FarmScenario& s, const fs::path& file, const std::s
       if (memory[i].name == "farm_controller") r.controller_cpu_ms = ms;
     }
     r.recorder_cpu_ms = 1e3 * (self_last - self_first) / steps;
+    switches += static_cast<double>(self_switches_last - self_switches_first);
     r.switches_per_step = switches / steps;
+    if (datagrams_first >= 0 && datagrams_last >= datagrams_first)
+      r.datagrams_per_step = static_cast<double>(datagrams_last - datagrams_first) / steps;
   }
   std::vector<long> agents;
   for (const auto& m : memory) {
@@ -681,11 +712,11 @@ int main(int argc, char** argv) {
       "| turbines | references | mode | real-time factor | RTF to the recorder | step mean ms |"
       " step p50 ms | step p99 ms | step max ms | join s | agent VmHWM MiB | plant VmHWM MiB | "
       "same hash |"
-      " CPU ms/step plant, agents, ctrl, recorder | ctx sw/step |\n");
-  std::printf("|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|---:|\n");
+      " CPU ms/step plant, agents, ctrl, recorder | ctx sw/step | UDP datagrams/step |\n");
+  std::printf("|---:|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|---|---:|---:|\n");
   for (const auto& r : runs) {
     if (!r.ok) {
-      std::printf("| %d | %s | %s | failed: %s |||||||||||\n", r.turbines, r.references.c_str(),
+      std::printf("| %d | %s | %s | failed: %s ||||||||||||\n", r.turbines, r.references.c_str(),
                   r.mode.c_str(), r.failure.c_str());
       continue;
     }
@@ -698,15 +729,17 @@ int main(int argc, char** argv) {
             ? num("%.2f", r.plant_cpu_ms) + ", " + num("%.2f", r.agents_cpu_ms) + ", " +
                   num("%.2f", r.controller_cpu_ms) + ", " + num("%.2f", r.recorder_cpu_ms)
             : std::string("-");
-    std::printf("| %d | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n",
-                r.turbines, r.references.c_str(), r.mode.c_str(), rtf.c_str(), rtf_recorder.c_str(),
-                num("%.3f", r.step.mean_ms).c_str(), num("%.3f", r.step.median_ms).c_str(),
-                num("%.3f", r.step.p99_ms).c_str(), num("%.2f", r.step.max_ms).c_str(),
-                r.mode == "inproc" ? "-" : num("%.2f", r.join_s).c_str(),
-                r.agent_hwm_kib_max ? num("%.1f", r.agent_hwm_kib_max / 1024.0).c_str() : "-",
-                r.plant_hwm_kib ? num("%.1f", r.plant_hwm_kib / 1024.0).c_str() : "-",
-                r.same_hash ? (*r.same_hash ? "yes" : "NO") : "-", cpu.c_str(),
-                r.switches_per_step > 0 ? num("%.0f", r.switches_per_step).c_str() : "-");
+    std::printf(
+        "| %d | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n",
+        r.turbines, r.references.c_str(), r.mode.c_str(), rtf.c_str(), rtf_recorder.c_str(),
+        num("%.3f", r.step.mean_ms).c_str(), num("%.3f", r.step.median_ms).c_str(),
+        num("%.3f", r.step.p99_ms).c_str(), num("%.2f", r.step.max_ms).c_str(),
+        r.mode == "inproc" ? "-" : num("%.2f", r.join_s).c_str(),
+        r.agent_hwm_kib_max ? num("%.1f", r.agent_hwm_kib_max / 1024.0).c_str() : "-",
+        r.plant_hwm_kib ? num("%.1f", r.plant_hwm_kib / 1024.0).c_str() : "-",
+        r.same_hash ? (*r.same_hash ? "yes" : "NO") : "-", cpu.c_str(),
+        r.switches_per_step > 0 ? num("%.0f", r.switches_per_step).c_str() : "-",
+        r.datagrams_per_step > 0 ? num("%.0f", r.datagrams_per_step).c_str() : "-");
   }
   if (!pings.empty()) {
     std::printf("\nBare ping-pong over the Bus (two processes, one topic, the project's QoS)\n");
@@ -759,7 +792,8 @@ int main(int argc, char** argv) {
                           {"agents_cpu_ms_per_step", r.agents_cpu_ms},
                           {"farm_controller_cpu_ms_per_step", r.controller_cpu_ms},
                           {"recorder_cpu_ms_per_step", r.recorder_cpu_ms},
-                          {"context_switches_per_step", r.switches_per_step}};
+                          {"context_switches_per_step", r.switches_per_step},
+                          {"udp_datagrams_per_step", r.datagrams_per_step}};
       if (r.same_hash) x["same_hash_as_inproc"] = *r.same_hash;
       j["runs"].push_back(x);
     }
