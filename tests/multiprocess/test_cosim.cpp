@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <limits>
+#include <sstream>
 #include <thread>
 
 #include "process_harness.h"
@@ -213,6 +214,41 @@ TEST_F(Cosim, AnAgentThatNeverStartsFailsTheRunNamingIt) {
       EXPECT_FALSE(p["exit"].get<std::string>().empty()) << p.dump();
     }
   }
+}
+
+// The services start with their standard streams only: none inherits the launcher's DDS
+// sockets (the recorder's bus exists before the children start). Stand-in services list their
+// open descriptors and exit, which fails the run at once.
+TEST_F(Cosim, ServicesInheritNoSocketOfTheLauncher) {
+  const fs::path services = dir_ / "services";
+  fs::create_directories(services);
+  for (const char* name : {"farm_plant", "turbine_agent", "farm_controller"}) {
+    farm::test::write_file(services / name, "#!/bin/sh\nls -l /proc/$$/fd\nexit 3\n");
+    fs::permissions(services / name, fs::perms::owner_all, fs::perm_options::add);
+  }
+  ::setenv("FARM_SERVICE_DIR", services.c_str(), 1);
+  const RunOutcome r = run_farmsim(short_row(dir_, 60, 30), dir_ / "out", {}, run_id_);
+  ::unsetenv("FARM_SERVICE_DIR");
+  EXPECT_EQ(r.exit_code, 1) << r.output;
+  std::size_t logs = 0;
+  for (const auto& e : fs::directory_iterator(dir_ / "out" / "logs")) {
+    std::istringstream listing(farm::test::read_file(e.path()));
+    std::string line;
+    std::size_t descriptors = 0;
+    while (std::getline(listing, line)) {
+      const auto arrow = line.find(" -> ");
+      if (arrow == std::string::npos) continue;
+      ++descriptors;
+      const auto name_at = line.rfind(' ', arrow - 1) + 1;
+      const int fd = std::atoi(line.c_str() + name_at);
+      if (fd >= 3) {
+        EXPECT_EQ(line.find("socket:"), std::string::npos) << e.path() << ": " << line;
+      }
+    }
+    EXPECT_GE(descriptors, 3u) << e.path() << " lists no descriptors";
+    ++logs;
+  }
+  EXPECT_EQ(logs, 7u) << "plant, 5 agents, farm controller";
 }
 
 TEST_F(Cosim, AnAgentKilledMidRunFailsTheRunNamingTurbineAndStep) {

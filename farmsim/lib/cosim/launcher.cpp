@@ -63,6 +63,10 @@ int spawn(const fs::path& exe, const std::vector<std::string>& args, const fs::p
       ::dup2(fd, STDOUT_FILENO);
       ::dup2(fd, STDERR_FILENO);
     }
+    // Nothing else of the launcher's reaches the service: the recorder's DDS sockets exist
+    // before the children start, and a hundred services holding them open would keep its ports
+    // bound after it is gone. (Best effort: a kernel older than 5.11 refuses the flag.)
+    ::close_range(3, ~0U, CLOSE_RANGE_CLOEXEC);
     ::execv(exe_s.c_str(), argv.data());
     std::fprintf(stderr, "cannot start %s: %s\n", exe_s.c_str(), std::strerror(errno));
     ::_exit(127);
