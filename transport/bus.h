@@ -471,12 +471,12 @@ class Bus {
   virtual void publish(const Start& sample) = 0;
   virtual void publish(const Stop& sample) = 0;
   virtual void publish(const ParticipantReport& sample) = 0;
-  // Publishes the samples in order, as publish() one by one would (same delivery, same errors,
-  // nothing sent after a sample that fails validation). An adapter may pack them into fewer
-  // datagrams: Cyclone DDS sends what one writer wrote for one set of readers as one RTPS
-  // message, up to its maximum message size (General/MaxMessageSize, 14720 bytes), so the 17
-  // PlantRecords of a 100-turbine step leave the plant as 2 datagrams instead of 17 and wake the
-  // recorder twice, not 17 times. Fast DDS and in-process send them one by one.
+  // Publishes the samples in order, as publish() one by one would (same delivery, same errors).
+  // An adapter may pack them into fewer datagrams: Cyclone DDS sends what one writer wrote for
+  // one set of readers as one RTPS message, up to its maximum message size
+  // (General/MaxMessageSize, 14720 bytes), so the 17 PlantRecords of a 100-turbine step leave the
+  // plant as 2 datagrams instead of 17 and wake the recorder twice, not 17 times. Fast DDS and
+  // in-process send them one by one.
   virtual void publish_all(const std::vector<PlantRecord>& samples) = 0;
   virtual void publish_all(const std::vector<StatusRecord>& samples) = 0;
 
