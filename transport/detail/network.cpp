@@ -156,10 +156,18 @@ std::string cyclone_config_xml(const BusOptions& o) {
   // ephemeral range), and then two runs on one host found each other across domains.
   // WriteBatch: a write is sent when the adapter flushes its writer (cyclone_bus.cpp: at once,
   // except within Bus::publish_all), so a batch of one writer's samples shares datagrams.
+  // AckDelay 0: a reader answers a heartbeat that asks for an acknowledgement at once. With the
+  // 10 ms default it stays silent if it has received nothing new since an acknowledgement less
+  // than 10 ms old (its rule for a pure acknowledgement), and a lock-step step is shorter than
+  // that, so a writer learnt later that its samples had arrived. The datagrams per step stay as
+  // they were; NACKs (repairs) keep their own NackDelay. Measured with the same binaries,
+  // alternately (bench/README.md, session 8): 100 turbines 0.75-0.99 of the step time, every
+  // process using less CPU; 1 and 10 turbines faster in most runs.
   return "<CycloneDDS><Domain Id=\"any\"><General>" + general + "</General><Discovery>" +
          discovery +
          "</Discovery><Compatibility><ManySocketsMode>none</ManySocketsMode></Compatibility>"
-         "<Internal><WriteBatch>true</WriteBatch></Internal></Domain></CycloneDDS>";
+         "<Internal><WriteBatch>true</WriteBatch><AckDelay>0ms</AckDelay></Internal></Domain>"
+         "</CycloneDDS>";
 }
 
 }  // namespace farm::transport::detail
