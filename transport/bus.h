@@ -476,9 +476,11 @@ class Bus {
   // one set of readers as one RTPS message, up to its maximum message size
   // (General/MaxMessageSize, 14720 bytes), so the 17 PlantRecords of a 100-turbine step leave the
   // plant as 2 datagrams instead of 17 and wake the recorder twice, not 17 times. Fast DDS and
-  // in-process send them one by one.
+  // in-process send them one by one. With per-turbine routing (BusOptions::turbines) each
+  // turbine has its own writer: a turbine's samples share datagrams when they are contiguous.
   virtual void publish_all(const std::vector<PlantRecord>& samples) = 0;
   virtual void publish_all(const std::vector<StatusRecord>& samples) = 0;
+  virtual void publish_all(const std::vector<FarmReference>& samples) = 0;
 
   // Non-blocking: moves every sample received so far on the topic to the end of `out`, oldest
   // first, and returns how many. Throws std::logic_error if the topic was not subscribed.

@@ -88,6 +88,7 @@ class QueuedBus : public Bus {
   void publish(const ParticipantReport& sample) final;
   void publish_all(const std::vector<PlantRecord>& samples) final { publish_refs(samples); }
   void publish_all(const std::vector<StatusRecord>& samples) final { publish_refs(samples); }
+  void publish_all(const std::vector<FarmReference>& samples) final { publish_refs(samples); }
 
   std::size_t take_into(std::vector<TurbineMeasurement>& out) final { return take_queue(out); }
   std::size_t take_into(std::vector<TurbineCommand>& out) final { return take_queue(out); }
@@ -180,8 +181,15 @@ class QueuedBus : public Bus {
   }
   template <class T>
   void publish_refs(const std::vector<T>& samples) {
-    for (std::size_t i = 0; i < samples.size(); ++i)
-      publish_ref(samples[i], i + 1 == samples.size());
+    // A writer's samples are sent at its last one before another writer's (or the end).
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      bool last_of_writer = i + 1 == samples.size();
+      if constexpr (std::is_same_v<T, FarmReference>) {
+        last_of_writer = last_of_writer || (per_turbine(topic_of<T>) &&
+                                            samples[i + 1].turbine_id != samples[i].turbine_id);
+      }
+      publish_ref(samples[i], last_of_writer);
+    }
   }
   // Writes, retrying while the writer's history is full, up to kMaxBlocking.
   void write_waiting(SampleRef sample, std::size_t slot, Topic topic, bool send_now);

@@ -20,7 +20,7 @@ using namespace std::chrono_literals;
 
 class FullOnDemandBus final : public detail::QueuedBus {
  public:
-  FullOnDemandBus() : QueuedBus(BusOptions{}) {}
+  explicit FullOnDemandBus(BusOptions options = {}) : QueuedBus(std::move(options)) {}
   std::size_t matched_readers(Topic) const override { return 1; }
   std::size_t matched_writers(Topic) const override { return 1; }
 
@@ -30,6 +30,7 @@ class FullOnDemandBus final : public detail::QueuedBus {
     std::int64_t step;
     std::thread::id thread;
     bool send_now = true;
+    std::size_t slot = 0;
   };
   std::vector<Written> written() {
     std::lock_guard lock(mutex_);
@@ -42,13 +43,15 @@ class FullOnDemandBus final : public detail::QueuedBus {
   void create_reader(Topic) override {}
   void create_writer(Topic) override {}
   bool receives_on_own_thread() const override { return true; }
-  bool write(detail::SampleRef sample, std::size_t, bool send_now) override {
+  bool write(detail::SampleRef sample, std::size_t slot, bool send_now) override {
     if (full_writes_.fetch_sub(1) > 0) return false;
     std::lock_guard lock(mutex_);
     if (const auto* c = std::get_if<const TurbineCommand*>(&sample))
       written_.push_back({(*c)->step, std::this_thread::get_id(), send_now});
     if (const auto* r = std::get_if<const PlantRecord*>(&sample))
       written_.push_back({(*r)->block, std::this_thread::get_id(), send_now});
+    if (const auto* f = std::get_if<const FarmReference*>(&sample))
+      written_.push_back({(*f)->effective_step, std::this_thread::get_id(), send_now, slot});
     return true;
   }
 
@@ -145,6 +148,39 @@ TEST(ReceivePathWrites, PublishAllSendsAtItsLastSample) {
     EXPECT_EQ(w[i].send_now, i == 2) << "entry " << i;
   }
   EXPECT_TRUE(w[3].send_now) << "a single publish is sent at once";
+}
+
+// With per-turbine routing every turbine has a writer of its own: a batch is sent at the last
+// sample of each turbine's run of samples (the farm controller's relayed references), and
+// without routing, one writer has them all.
+TEST(ReceivePathWrites, PublishAllSendsEachTurbinesWriterAtItsLastSample) {
+  const std::vector<std::uint16_t> turbines = {1, 1, 2, 2, 2, 3};
+  std::vector<FarmReference> refs;
+  for (std::size_t i = 0; i < turbines.size(); ++i)
+    refs.push_back({turbines[i], 0, static_cast<std::int64_t>(i + 1), 5e6, 1e6});
+  BusOptions routed;
+  routed.turbines = {1, 2, 3};
+  FullOnDemandBus per_turbine(routed);
+  per_turbine.advertise(Topic::kFarmReference);
+  per_turbine.fill(1);  // the first write finds the history full and is retried
+  per_turbine.publish_all(refs);
+  const auto w = per_turbine.written();
+  ASSERT_EQ(w.size(), refs.size());
+  const std::vector<bool> sent = {false, true, false, false, true, true};
+  const std::vector<std::size_t> slots = {0, 0, 1, 1, 1, 2};
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    EXPECT_EQ(w[i].step, static_cast<std::int64_t>(i + 1)) << "publish order kept";
+    EXPECT_EQ(w[i].send_now, sent[i]) << "entry " << i;
+    EXPECT_EQ(w[i].slot, slots[i]) << "entry " << i;
+  }
+
+  FullOnDemandBus one_writer;
+  one_writer.advertise(Topic::kFarmReference);
+  one_writer.publish_all(refs);
+  const auto w1 = one_writer.written();
+  ASSERT_EQ(w1.size(), refs.size());
+  for (std::size_t i = 0; i < w1.size(); ++i)
+    EXPECT_EQ(w1[i].send_now, i + 1 == w1.size()) << "entry " << i;
 }
 
 }  // namespace

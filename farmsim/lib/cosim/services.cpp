@@ -257,18 +257,33 @@ void run_farm_controller_service(Participant& p, const FarmScenario& s, const Se
   std::vector<transport::TurbineStatus> scratch;
   std::vector<transport::StatusRecord> records;
   // Relaying the scenario's references, the farm controller knows them ahead of time: it sends
-  // them kRelayLeadSteps early, so that no agent waits for them (the round trip agent -> farm
-  // controller -> agent leaves each step's critical path; what the agents compute is the same).
+  // them at least kRelayLeadSteps early, so that no agent waits for them (the round trip agent
+  // -> farm controller -> agent leaves each step's critical path; what the agents compute is the
+  // same), kRelayBatchSteps steps at a time, turbine by turbine: over Cyclone a turbine's batch
+  // is one datagram (Bus::publish_all), so an agent receives one every kRelayBatchSteps steps.
   // Dispatched references depend on the dispatch step's statuses: they cannot be early.
-  const long lead = fc.dispatches() ? 0 : kRelayLeadSteps;
-  auto publish_relayed = [&](long issued_at, long j) {  // the references effective at j + 1
-    for (auto r : fc.step(j, {}).references) {
-      r.step = issued_at;
-      bus.publish(r);
+  const long lead = kRelayLeadSteps;
+  long relayed_to = 0;  // the references effective at j + 1 are sent for every j < relayed_to
+  std::vector<std::vector<transport::FarmReference>> per_turbine(ids.size());
+  std::vector<transport::FarmReference> relay_batch;
+  auto relay_ahead = [&](long k) {  // at step k
+    if (relayed_to > k + lead || relayed_to >= s.steps) return;
+    const long end = std::min(relayed_to + kRelayBatchSteps, s.steps);
+    for (auto& v : per_turbine) v.clear();
+    for (long j = relayed_to; j < end; ++j) {
+      const auto refs = fc.step(j, {}).references;  // one per turbine, farm order
+      for (std::size_t i = 0; i < refs.size(); ++i) {
+        per_turbine[i].push_back(refs[i]);
+        per_turbine[i].back().step = k;  // issued now
+      }
     }
+    relay_batch.clear();
+    for (const auto& v : per_turbine) relay_batch.insert(relay_batch.end(), v.begin(), v.end());
+    bus.publish_all(relay_batch);
+    relayed_to = end;
   };
   for (const auto& r : fc.initial_references()) bus.publish(r);
-  for (long j = 0; j < lead && j < s.steps; ++j) publish_relayed(0, j);
+  if (!fc.dispatches()) relay_ahead(0);
   // Every step: the farm controller forwards the step's statuses to the recorder (StatusRecord),
   // and at its own steps (fc.steps_at) it relays or dispatches first.
   long k = 0;
@@ -277,7 +292,7 @@ void run_farm_controller_service(Participant& p, const FarmScenario& s, const Se
                 const auto taken = statuses.take(k);
                 if (fc.steps_at(k)) {
                   if (!fc.dispatches()) {
-                    if (k + lead < s.steps) publish_relayed(k, k + lead);
+                    relay_ahead(k);
                   } else {
                     const auto out = fc.step(k, taken);
                     if (out.status) bus.publish(*out.status);
