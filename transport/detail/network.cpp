@@ -158,7 +158,8 @@ std::string cyclone_config_xml(const BusOptions& o) {
   // except within Bus::publish_all), so a batch of one writer's samples shares datagrams.
   // AckDelay 0: a reader answers a heartbeat that asks for an acknowledgement at once. With the
   // 10 ms default it stays silent if it has received nothing new since an acknowledgement less
-  // than 10 ms old (its rule for a pure acknowledgement), and a lock-step step is shorter than
+  // than 10 ms old (the rule for a pure acknowledgement in upstream Cyclone's ddsi_acknack.c; the
+  // Debian 0.10 build's source was not at hand), and a lock-step step is shorter than
   // that, so a writer learnt later that its samples had arrived. The datagrams per step stay as
   // they were; NACKs (repairs) keep their own NackDelay. Measured with the same binaries,
   // alternately (bench/README.md, session 8): 100 turbines 0.75-0.99 of the step time, every
