@@ -162,11 +162,15 @@ class QueuedBus : public Bus {
   }
 
  private:
+  // The sample types whose topic can be routed per turbine (is_per_turbine).
+  template <class T>
+  static constexpr bool kRoutable =
+      std::is_same_v<T, TurbineMeasurement> || std::is_same_v<T, TurbineTrim> ||
+      std::is_same_v<T, FarmReference>;
   template <class T>
   void publish_ref(const T& sample, bool send_now = true) {
     std::size_t slot = 0;
-    if constexpr (std::is_same_v<T, TurbineMeasurement> || std::is_same_v<T, TurbineTrim> ||
-                  std::is_same_v<T, FarmReference>) {
+    if constexpr (kRoutable<T>) {
       if (per_turbine(topic_of<T>)) slot = turbine_slot(topic_of<T>, sample.turbine_id);
     }
     ensure_writer(topic_of<T>);
@@ -184,7 +188,7 @@ class QueuedBus : public Bus {
     // A writer's samples are sent at its last one before another writer's (or the end).
     for (std::size_t i = 0; i < samples.size(); ++i) {
       bool last_of_writer = i + 1 == samples.size();
-      if constexpr (std::is_same_v<T, FarmReference>) {
+      if constexpr (kRoutable<T>) {
         last_of_writer = last_of_writer || (per_turbine(topic_of<T>) &&
                                             samples[i + 1].turbine_id != samples[i].turbine_id);
       }

@@ -262,24 +262,22 @@ void run_farm_controller_service(Participant& p, const FarmScenario& s, const Se
   // same), kRelayBatchSteps steps at a time, turbine by turbine: over Cyclone a turbine's batch
   // is one datagram (Bus::publish_all), so an agent receives one every kRelayBatchSteps steps.
   // Dispatched references depend on the dispatch step's statuses: they cannot be early.
-  const long lead = kRelayLeadSteps;
   long relayed_to = 0;  // the references effective at j + 1 are sent for every j < relayed_to
-  std::vector<std::vector<transport::FarmReference>> per_turbine(ids.size());
   std::vector<transport::FarmReference> relay_batch;
   auto relay_ahead = [&](long k) {  // at step k
-    if (relayed_to > k + lead || relayed_to >= s.steps) return;
+    if (relayed_to > k + kRelayLeadSteps || relayed_to >= s.steps) return;
     const long end = std::min(relayed_to + kRelayBatchSteps, s.steps);
-    for (auto& v : per_turbine) v.clear();
+    const auto batch_steps = static_cast<std::size_t>(end - relayed_to);
+    relay_batch.resize(ids.size() * batch_steps);
     for (long j = relayed_to; j < end; ++j) {
       const auto refs = fc.step(j, {}).references;  // one per turbine, farm order
       for (std::size_t i = 0; i < refs.size(); ++i) {
-        per_turbine[i].push_back(refs[i]);
-        per_turbine[i].back().step = k;  // issued now
+        auto& r = relay_batch[i * batch_steps + static_cast<std::size_t>(j - relayed_to)];
+        r = refs[i];
+        r.step = k;  // issued now
       }
     }
-    relay_batch.clear();
-    for (const auto& v : per_turbine) relay_batch.insert(relay_batch.end(), v.begin(), v.end());
-    bus.publish_all(relay_batch);
+    bus.publish_all(relay_batch);  // turbine by turbine
     relayed_to = end;
   };
   for (const auto& r : fc.initial_references()) bus.publish(r);
