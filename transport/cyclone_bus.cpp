@@ -658,24 +658,32 @@ class CycloneBus final : public QueuedBus {
     static_cast<CycloneBus*>(arg)->take_all<T>(reader);
   }
 
+  // Takes into buffers of this thread's own, not into a loan. Cyclone 0.10 zeroes a returned
+  // loan whole (dds_return_loan: every sample the loan can hold, 64 here), so each listener call
+  // cleared 64 samples to take one or two: 72 KiB for a PlantRecord. Every wire type is plain
+  // data (bounded strings are inline arrays: nothing to free), so a buffer is reused as it is.
   template <class T>
   void take_all(dds_entity_t reader) {
-    constexpr int kChunk = 64;
-    std::array<void*, kChunk> ptrs{};
-    std::array<dds_sample_info_t, kChunk> infos{};
+    using W = typename Wire<T>::Type;
+    static_assert(std::is_trivially_copyable_v<W>, "a wire type with pointers needs a loan");
+    constexpr int kChunk = 16;
+    thread_local std::array<W, kChunk> samples;
+    thread_local std::array<dds_sample_info_t, kChunk> infos;
+    std::array<void*, kChunk> ptrs;
+    for (int i = 0; i < kChunk; ++i)
+      ptrs[static_cast<std::size_t>(i)] = &samples[static_cast<std::size_t>(i)];
     std::vector<Stamped<T>> batch;
     for (;;) {
-      ptrs.fill(nullptr);  // null pointers: Cyclone lends its buffers
       const dds_return_t n = dds_take(reader, ptrs.data(), infos.data(), kChunk, kChunk);
       if (n <= 0) break;
       for (dds_return_t i = 0; i < n; ++i) {
-        if (!infos[i].valid_data) continue;  // instance-state changes are never a signal
+        const auto u = static_cast<std::size_t>(i);
+        if (!infos[u].valid_data) continue;  // instance-state changes are never a signal
         Stamped<T> s;
-        s.source_time_ns = infos[i].source_timestamp;
-        from_wire(*static_cast<const typename Wire<T>::Type*>(ptrs[i]), s.sample);
+        s.source_time_ns = infos[u].source_timestamp;
+        from_wire(samples[u], s.sample);
         batch.push_back(std::move(s));
       }
-      dds_return_loan(reader, ptrs.data(), n);
       if (n < kChunk) break;
     }
     deliver_batch(in_source_order(batch));

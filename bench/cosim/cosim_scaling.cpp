@@ -10,7 +10,8 @@
 // step period, from its FARM_LOCKSTEP_TIMES record), resident memory of the service processes
 // (VmHWM), CPU per step of each role and context switches per step (/proc, while stepping),
 // and whether the run gave the in-process output hash. Per vendor, a bare ping-pong round trip over
-// the Bus (two processes, one topic, the project's QoS) gives the 1-turbine ratio step / RTT.
+// the Bus (two processes, the project's QoS, echoed where a step runs: the receive thread) gives
+// the 1-turbine ratio step / RTT; the same with each side on its own thread is shown beside it.
 //
 // The farms are near-square grids of DTU 10 MW at 5 D (generated in a temporary folder), 9 m/s
 // from the west. Two kinds of farm control (--references):
@@ -445,47 +446,109 @@ RunRecord run_dds(const sim::FarmScenario& s, const fs::path& file, const std::s
 
 // ---- ping-pong over the Bus
 // ----------------------------------------------------------------------
+// Two ways to echo, both over the Bus with the project's QoS, in two processes:
+//   receive  the floor of one exchange, as a lock-step step makes it: the ping publishes a
+//            TurbineMeasurement, the pong answers with a TurbineCommand from its receive thread
+//            (Bus::act_when_ready, as the agent does), and the ping sends the next one from its
+//            own receive thread. Nobody reads its own samples.
+//   app      one topic (TurbineCommand) both ways, each side waiting on its own thread
+//            (Bus::wait): two thread switches more per round trip, and each side also gets its
+//            own samples. The floor that sessions 3 to 8 reported.
 
-// The echo side (a child process): every TurbineCommand from turbine 1 goes back as turbine 2.
-// A negative step ends it; so do 60 s of silence and the parent's death.
-int pong_main(const std::string& vendor, int domain) {
+enum class Echo { kReceiveThread, kAppThread };
+
+const char* echo_name(Echo e) {
+  return e == Echo::kReceiveThread ? "receive" : "app";
+}
+
+// The echo side (a child process). A negative step ends it; so do 60 s of silence and the
+// parent's death.
+int pong_app_thread(transport::Bus& bus) {
+  bus.subscribe(transport::Topic::kTurbineCommand);
+  bus.advertise(transport::Topic::kTurbineCommand);
+  std::vector<transport::TurbineCommand> in;
+  auto last = Clock::now();
+  for (;;) {
+    if (bus.wait(std::chrono::milliseconds(200)) != transport::WaitResult::kData) {
+      if (Clock::now() - last > std::chrono::seconds(60)) return 1;
+      continue;
+    }
+    in.clear();
+    bus.take_into(in);
+    for (auto c : in) {  // every TurbineCommand from turbine 1 goes back as turbine 2
+      if (c.turbine_id != 1) continue;
+      if (c.step < 0) return 0;
+      last = Clock::now();
+      c.turbine_id = 2;
+      bus.publish(c);
+    }
+  }
+}
+
+int pong_receive_thread(transport::Bus& bus) {
+  bus.subscribe(transport::Topic::kTurbineMeasurement);
+  bus.advertise(transport::Topic::kTurbineCommand);
+  std::vector<transport::TurbineMeasurement> in;
+  bool stop = false;
+  auto last = Clock::now();
+  const std::function<void()> drain = [&] { bus.take_into(in); };
+  const std::function<bool()> ready = [&] { return !in.empty(); };
+  const std::function<bool()> act = [&] {  // every measurement goes back as a command
+    for (const auto& m : in) {
+      if (m.step < 0) stop = true;
+      if (stop) break;
+      transport::TurbineCommand c;
+      c.turbine_id = m.turbine_id;
+      c.step = m.step;
+      bus.publish(c);
+    }
+    in.clear();
+    last = Clock::now();
+    return !stop;
+  };
+  for (;;) {
+    const auto r = bus.act_when_ready(std::chrono::milliseconds(200), drain, ready, act);
+    if (stop) return 0;
+    if (r == transport::WaitResult::kData && ready() && !act()) return 0;
+    if (r == transport::WaitResult::kTimeout && Clock::now() - last > std::chrono::seconds(60))
+      return 1;
+  }
+}
+
+int pong_main(const std::string& vendor, int domain, const std::string& echo) {
   ::prctl(PR_SET_PDEATHSIG, SIGTERM);
   transport::BusOptions bo;
   bo.vendor = transport::parse_vendor(vendor);
   bo.domain_id = domain;
   bo.participant_name = "pong";
   auto bus = transport::make_bus(bo);
-  bus->subscribe(transport::Topic::kTurbineCommand);
-  bus->advertise(transport::Topic::kTurbineCommand);
-  std::vector<transport::TurbineCommand> in;
-  auto last = Clock::now();
-  for (;;) {
-    if (bus->wait(std::chrono::milliseconds(200)) != transport::WaitResult::kData) {
-      if (Clock::now() - last > std::chrono::seconds(60)) return 1;
-      continue;
-    }
-    in.clear();
-    bus->take_into(in);
-    for (auto c : in) {
-      if (c.turbine_id != 1) continue;
-      if (c.step < 0) return 0;
-      last = Clock::now();
-      c.turbine_id = 2;
-      bus->publish(c);
-    }
-  }
+  return echo == "receive" ? pong_receive_thread(*bus) : pong_app_thread(*bus);
 }
 
 struct PingResult {
   std::string vendor;
+  Echo echo = Echo::kReceiveThread;
   bool ok = false;
   Stats rtt;
   long round_trips = 0;
 };
 
-PingResult ping(const std::string& vendor, long round_trips, const std::string& self_exe) {
+// The pinging side's two topics: what it sends and what comes back.
+struct PingTopics {
+  transport::Topic out, back;
+};
+
+PingTopics ping_topics(Echo echo) {
+  if (echo == Echo::kReceiveThread)
+    return {transport::Topic::kTurbineMeasurement, transport::Topic::kTurbineCommand};
+  return {transport::Topic::kTurbineCommand, transport::Topic::kTurbineCommand};
+}
+
+PingResult ping(const std::string& vendor, Echo echo, long round_trips,
+                const std::string& self_exe) {
   PingResult out;
   out.vendor = vendor;
+  out.echo = echo;
   auto lease = transport::DomainLease::acquire(transport::kRunDomainFirst,
                                                transport::kRunDomainLast, ::getpid() + 17);
   transport::BusOptions bo;
@@ -493,65 +556,110 @@ PingResult ping(const std::string& vendor, long round_trips, const std::string& 
   bo.domain_id = lease.id();
   bo.participant_name = "ping";
   auto bus = transport::make_bus(bo);
-  bus->subscribe(transport::Topic::kTurbineCommand);
-  bus->advertise(transport::Topic::kTurbineCommand);
+  const auto topics = ping_topics(echo);
+  bus->subscribe(topics.back);
+  bus->advertise(topics.out);
   const std::string domain_s = std::to_string(lease.id());
   const pid_t child = ::fork();
   if (child == 0) {
     ::execl(self_exe.c_str(), self_exe.c_str(), "--pong", vendor.c_str(), "--domain",
-            domain_s.c_str(), static_cast<char*>(nullptr));
+            domain_s.c_str(), "--echo", echo_name(echo), static_cast<char*>(nullptr));
     ::_exit(127);
   }
+  // The app-thread echo answers as turbine 2 on the same topic; the receive-thread one answers
+  // on the other topic with the same turbine.
+  const std::uint16_t back_id = echo == Echo::kAppThread ? 2 : 1;
+  std::int64_t step = 1;
+  auto send = [&] {
+    if (echo == Echo::kAppThread) {
+      transport::TurbineCommand c;
+      c.turbine_id = 1;
+      c.step = step;
+      bus->publish(c);
+    } else {
+      transport::TurbineMeasurement m;
+      m.turbine_id = 1;
+      m.step = step;
+      bus->publish(m);
+    }
+  };
   std::vector<transport::TurbineCommand> in;
-  auto echoed = [&](std::int64_t step) {
-    in.clear();
-    bus->take_into(in);
+  auto echoed = [&] {
     for (const auto& c : in)
-      if (c.turbine_id == 2 && c.step == step) return true;
+      if (c.turbine_id == back_id && c.step == step) return true;
     return false;
   };
-  // Matching (own endpoints included), then probes until one comes back: a volatile sample sent
-  // before the other side matched is not delivered.
+  // Matching (the app-thread echo's own endpoints included), then probes until one comes back:
+  // a volatile sample sent before the other side matched is not delivered.
+  const std::size_t own = echo == Echo::kAppThread ? 1 : 0;
   const auto deadline = Clock::now() + std::chrono::seconds(30);
-  while ((bus->matched_readers(transport::Topic::kTurbineCommand) < 2 ||
-          bus->matched_writers(transport::Topic::kTurbineCommand) < 2) &&
-         Clock::now() < deadline)
+  while (
+      (bus->matched_readers(topics.out) < 1 + own || bus->matched_writers(topics.back) < 1 + own) &&
+      Clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  std::int64_t step = 1;
-  transport::TurbineCommand c;
-  c.turbine_id = 1;
   bool alive = false;
   while (!alive && Clock::now() < deadline) {
-    c.step = ++step;
-    bus->publish(c);
+    ++step;
+    send();
     const auto until = Clock::now() + std::chrono::milliseconds(50);
     while (!alive && Clock::now() < until) {
       bus->wait(std::chrono::milliseconds(10));
-      alive = echoed(step);
+      in.clear();
+      bus->take_into(in);
+      alive = echoed();
     }
   }
+  const long warmup = std::max<long>(200, round_trips / 10);
+  const long total = warmup + round_trips;
   std::vector<double> rtt;
-  if (alive) {
-    const long warmup = std::max<long>(200, round_trips / 10);
-    rtt.reserve(static_cast<std::size_t>(round_trips));
-    for (long i = 0; i < warmup + round_trips; ++i) {
-      c.step = ++step;
-      const auto t0 = Clock::now();
-      bus->publish(c);
+  rtt.reserve(static_cast<std::size_t>(round_trips));
+  long done = 0;
+  Clock::time_point t0;
+  auto record = [&] {
+    if (done >= warmup) rtt.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+    ++done;
+  };
+  if (alive && echo == Echo::kAppThread) {
+    while (done < total) {
+      ++step;
+      t0 = Clock::now();
+      send();
       bool back = false;
       while (!back) {
         if (bus->wait(std::chrono::seconds(5)) != transport::WaitResult::kData) break;
-        back = echoed(step);
+        in.clear();
+        bus->take_into(in);
+        back = echoed();
       }
-      if (!back) {
-        alive = false;
-        break;
-      }
-      if (i >= warmup) rtt.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
+      if (!back) break;
+      record();
+    }
+  } else if (alive) {
+    // Each echo is timed and the next ping sent where the echo arrives: the receive thread.
+    in.clear();
+    const std::function<void()> drain = [&] { bus->take_into(in); };
+    const std::function<bool()> ready = echoed;
+    const std::function<bool()> act = [&] {
+      record();
+      in.clear();
+      if (done >= total) return false;
+      ++step;
+      t0 = Clock::now();
+      send();
+      return true;
+    };
+    ++step;
+    t0 = Clock::now();
+    send();
+    while (done < total) {
+      const auto r = bus->act_when_ready(std::chrono::seconds(5), drain, ready, act);
+      if (r != transport::WaitResult::kData) break;
+      if (done < total && ready()) act();
     }
   }
-  c.step = -1;
-  bus->publish(c);
+  alive = alive && done >= total;
+  step = -1;
+  send();
   int status = 0;
   for (int i = 0; i < 200 && ::waitpid(child, &status, WNOHANG) == 0; ++i)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
@@ -587,7 +695,8 @@ std::vector<std::string> split(const std::string& s) {
 
 int main(int argc, char** argv) {
   // Pong mode first: a child of the ping, nothing else in it.
-  if (argc == 5 && std::string(argv[1]) == "--pong") return pong_main(argv[2], std::atoi(argv[4]));
+  if (argc == 7 && std::string(argv[1]) == "--pong")
+    return pong_main(argv[2], std::atoi(argv[4]), argv[6]);
   transport::lockstep::ShutdownSignals signals;  // before any thread (launcher.h)
 
   CLI::App app{
@@ -656,8 +765,10 @@ int main(int argc, char** argv) {
       bool used = false;
       for (const auto& m : modes) used = used || m.substr(0, m.find('+')) == v || m == "mixed";
       if (!used) continue;
-      std::fprintf(stderr, "ping-pong over %s ...\n", v);
-      pings.push_back(ping(v, round_trips, self_exe));
+      for (const Echo e : {Echo::kReceiveThread, Echo::kAppThread}) {
+        std::fprintf(stderr, "ping-pong over %s, echo on the %s thread ...\n", v, echo_name(e));
+        pings.push_back(ping(v, e, round_trips, self_exe));
+      }
     }
   }
 
@@ -742,14 +853,17 @@ int main(int argc, char** argv) {
         r.datagrams_per_step > 0 ? num("%.0f", r.datagrams_per_step).c_str() : "-");
   }
   if (!pings.empty()) {
-    std::printf("\nBare ping-pong over the Bus (two processes, one topic, the project's QoS)\n");
     std::printf(
-        "| vendor | RTT p50 ms | RTT p99 ms | RTT mean ms | RTT max ms |"
+        "\nBare ping-pong over the Bus (two processes, the project's QoS; echo on the receive "
+        "thread: the floor of one exchange, as a step makes it; on the app thread: as sessions 3 "
+        "to 8 measured it)\n");
+    std::printf(
+        "| vendor | echo | RTT p50 ms | RTT p99 ms | RTT mean ms | RTT max ms |"
         " 1-turbine step p50 / RTT p50 | step mean / RTT mean |\n"
-        "|---|---:|---:|---:|---:|---:|---:|\n");
+        "|---|---|---:|---:|---:|---:|---:|---:|\n");
     for (const auto& p : pings) {
       if (!p.ok) {
-        std::printf("| %s | failed ||||||\n", p.vendor.c_str());
+        std::printf("| %s | %s | failed ||||||\n", p.vendor.c_str(), echo_name(p.echo));
         continue;
       }
       std::string ratio_p50 = "-", ratio_mean = "-";
@@ -760,10 +874,10 @@ int main(int argc, char** argv) {
         ratio_p50 = num("%.2f", r.step.median_ms / p.rtt.median_ms);
         ratio_mean = num("%.2f", r.step.mean_ms / p.rtt.mean_ms);
       }
-      std::printf("| %s | %s | %s | %s | %s | %s | %s |\n", p.vendor.c_str(),
-                  num("%.3f", p.rtt.median_ms).c_str(), num("%.3f", p.rtt.p99_ms).c_str(),
-                  num("%.3f", p.rtt.mean_ms).c_str(), num("%.2f", p.rtt.max_ms).c_str(),
-                  ratio_p50.c_str(), ratio_mean.c_str());
+      std::printf("| %s | %s | %s | %s | %s | %s | %s | %s |\n", p.vendor.c_str(),
+                  echo_name(p.echo), num("%.3f", p.rtt.median_ms).c_str(),
+                  num("%.3f", p.rtt.p99_ms).c_str(), num("%.3f", p.rtt.mean_ms).c_str(),
+                  num("%.2f", p.rtt.max_ms).c_str(), ratio_p50.c_str(), ratio_mean.c_str());
     }
   }
 
@@ -799,6 +913,7 @@ int main(int argc, char** argv) {
     }
     for (const auto& p : pings)
       j["ping_pong"].push_back({{"vendor", p.vendor},
+                                {"echo", echo_name(p.echo)},
                                 {"ok", p.ok},
                                 {"round_trips", p.round_trips},
                                 {"rtt_p50_ms", p.rtt.median_ms},

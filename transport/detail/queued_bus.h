@@ -43,9 +43,12 @@ struct Stamped {
 // every write with a strictly increasing time per writer (monotonic_source_time_ns).
 template <class T>
 std::vector<T> in_source_order(std::vector<Stamped<T>>& batch) {
-  std::stable_sort(batch.begin(), batch.end(), [](const Stamped<T>& a, const Stamped<T>& b) {
-    return a.source_time_ns < b.source_time_ns;
-  });
+  // Most batches are one sample (a listener call per arrival); stable_sort would still allocate.
+  if (batch.size() > 1) {
+    std::stable_sort(batch.begin(), batch.end(), [](const Stamped<T>& a, const Stamped<T>& b) {
+      return a.source_time_ns < b.source_time_ns;
+    });
+  }
   std::vector<T> out;
   out.reserve(batch.size());
   for (auto& s : batch) out.push_back(std::move(s.sample));
