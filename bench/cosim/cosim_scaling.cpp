@@ -506,10 +506,14 @@ int pong_receive_thread(transport::Bus& bus) {
     last = Clock::now();
     return !stop;
   };
+  // As Participant::run_steps: the caller drains first (act_when_ready returns at once while a
+  // sample is queued) and acts on what is there; the receive path acts while it waits.
   for (;;) {
+    drain();
+    if (ready() && !act()) return 0;
     const auto r = bus.act_when_ready(std::chrono::milliseconds(200), drain, ready, act);
     if (stop) return 0;
-    if (r == transport::WaitResult::kData && ready() && !act()) return 0;
+    if (r == transport::WaitResult::kInterrupted) return 1;
     if (r == transport::WaitResult::kTimeout && Clock::now() - last > std::chrono::seconds(60))
       return 1;
   }
@@ -651,10 +655,18 @@ PingResult ping(const std::string& vendor, Echo echo, long round_trips,
     ++step;
     t0 = Clock::now();
     send();
+    // The caller drains first (act_when_ready returns at once while a sample is queued: an
+    // echo that came back before it was called) and acts on what is there.
     while (done < total) {
-      const auto r = bus->act_when_ready(std::chrono::seconds(5), drain, ready, act);
-      if (r != transport::WaitResult::kData) break;
-      if (done < total && ready()) act();
+      drain();
+      while (done < total && ready()) {
+        act();
+        drain();
+      }
+      if (done >= total) break;
+      if (bus->act_when_ready(std::chrono::seconds(5), drain, ready, act) !=
+          transport::WaitResult::kData)
+        break;
     }
   }
   alive = alive && done >= total;
