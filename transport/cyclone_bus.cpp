@@ -658,10 +658,12 @@ class CycloneBus final : public QueuedBus {
     static_cast<CycloneBus*>(arg)->take_all<T>(reader);
   }
 
-  // Takes into buffers of this thread's own, not into a loan. Cyclone 0.10 zeroes a returned
-  // loan whole (dds_return_loan: every sample the loan can hold, 64 here), so each listener call
-  // cleared 64 samples to take one or two: 72 KiB for a PlantRecord. Every wire type is plain
-  // data (bounded strings are inline arrays: nothing to free), so a buffer is reused as it is.
+  // Takes into buffers of this thread's own, not into a loan: dds_return_loan zeroes a loan whole,
+  // every sample it can hold (ddsi_sertype_zero_samples over m_loan_size, upstream's dds_read.c),
+  // so with a 64-sample loan each listener call swept 72 KiB to take one or two PlantRecords
+  // (memset was 6 % of the recorder's receive thread, 0.1 % now). Every wire type is plain data
+  // (bounded strings are inline arrays: nothing to free), so a buffer is reused as it is. A
+  // listener nested in this thread's publish (local delivery) runs after the copy out.
   template <class T>
   void take_all(dds_entity_t reader) {
     using W = typename Wire<T>::Type;
