@@ -495,8 +495,10 @@ int pong_receive_thread(transport::Bus& bus) {
   const std::function<bool()> ready = [&] { return !in.empty(); };
   const std::function<bool()> act = [&] {  // every measurement goes back as a command
     for (const auto& m : in) {
-      if (m.step < 0) stop = true;
-      if (stop) break;
+      if (m.step < 0) {
+        stop = true;
+        break;
+      }
       transport::TurbineCommand c;
       c.turbine_id = m.turbine_id;
       c.step = m.step;
@@ -537,15 +539,18 @@ struct PingResult {
   long round_trips = 0;
 };
 
-// The pinging side's two topics: what it sends and what comes back.
-struct PingTopics {
-  transport::Topic out, back;
+// How each echo is wired, seen from the ping.
+struct PingWiring {
+  transport::Topic out, back;  // what the ping sends, what comes back
+  std::uint16_t back_id;       // the turbine of an echo
+  std::size_t own;             // the ping's own endpoints among those it matches
 };
 
-PingTopics ping_topics(Echo echo) {
+PingWiring ping_wiring(Echo echo) {
   if (echo == Echo::kReceiveThread)
-    return {transport::Topic::kTurbineMeasurement, transport::Topic::kTurbineCommand};
-  return {transport::Topic::kTurbineCommand, transport::Topic::kTurbineCommand};
+    return {transport::Topic::kTurbineMeasurement, transport::Topic::kTurbineCommand, 1, 0};
+  // One topic both ways: the echo comes back as turbine 2, and each side reads its own samples.
+  return {transport::Topic::kTurbineCommand, transport::Topic::kTurbineCommand, 2, 1};
 }
 
 PingResult ping(const std::string& vendor, Echo echo, long round_trips,
@@ -560,9 +565,9 @@ PingResult ping(const std::string& vendor, Echo echo, long round_trips,
   bo.domain_id = lease.id();
   bo.participant_name = "ping";
   auto bus = transport::make_bus(bo);
-  const auto topics = ping_topics(echo);
-  bus->subscribe(topics.back);
-  bus->advertise(topics.out);
+  const auto wiring = ping_wiring(echo);
+  bus->subscribe(wiring.back);
+  bus->advertise(wiring.out);
   const std::string domain_s = std::to_string(lease.id());
   const pid_t child = ::fork();
   if (child == 0) {
@@ -570,12 +575,9 @@ PingResult ping(const std::string& vendor, Echo echo, long round_trips,
             domain_s.c_str(), "--echo", echo_name(echo), static_cast<char*>(nullptr));
     ::_exit(127);
   }
-  // The app-thread echo answers as turbine 2 on the same topic; the receive-thread one answers
-  // on the other topic with the same turbine.
-  const std::uint16_t back_id = echo == Echo::kAppThread ? 2 : 1;
   std::int64_t step = 1;
   auto send = [&] {
-    if (echo == Echo::kAppThread) {
+    if (wiring.out == transport::Topic::kTurbineCommand) {
       transport::TurbineCommand c;
       c.turbine_id = 1;
       c.step = step;
@@ -590,16 +592,15 @@ PingResult ping(const std::string& vendor, Echo echo, long round_trips,
   std::vector<transport::TurbineCommand> in;
   auto echoed = [&] {
     for (const auto& c : in)
-      if (c.turbine_id == back_id && c.step == step) return true;
+      if (c.turbine_id == wiring.back_id && c.step == step) return true;
     return false;
   };
-  // Matching (the app-thread echo's own endpoints included), then probes until one comes back:
-  // a volatile sample sent before the other side matched is not delivered.
-  const std::size_t own = echo == Echo::kAppThread ? 1 : 0;
+  // Matching, then probes until one comes back: a volatile sample sent before the other side
+  // matched is not delivered.
   const auto deadline = Clock::now() + std::chrono::seconds(30);
-  while (
-      (bus->matched_readers(topics.out) < 1 + own || bus->matched_writers(topics.back) < 1 + own) &&
-      Clock::now() < deadline)
+  while ((bus->matched_readers(wiring.out) < 1 + wiring.own ||
+          bus->matched_writers(wiring.back) < 1 + wiring.own) &&
+         Clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   bool alive = false;
   while (!alive && Clock::now() < deadline) {
