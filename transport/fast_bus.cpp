@@ -419,7 +419,10 @@ dds::DataWriterQos writer_qos(Topic topic, bool real_time) {
   // acknowledge on a heartbeat: with the 3 s default a writer of 100+ samples a second filled its
   // 256-sample history and blocked until the next one (11 ms per lock-step step). qos.h has the
   // measured values of both timings.
-  w.reliable_writer_qos().times.heartbeatPeriod = duration_of(kHeartbeatPeriod);
+  // Per-step data of a lock-step run needs them less often (kFastStepHeartbeatPeriod).
+  const bool lock_step_data = !is_run_control(topic) && !real_time;
+  w.reliable_writer_qos().times.heartbeatPeriod =
+      duration_of(lock_step_data ? kFastStepHeartbeatPeriod : kHeartbeatPeriod);
   // One event-thread wake-up per 10 ms and reader instead of one per sample sent (qos.h).
   w.reliable_writer_qos().times.nackSupressionDuration = duration_of(kFastNackSuppression);
   return w;

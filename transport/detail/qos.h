@@ -36,6 +36,20 @@
 //    (bench/README.md, issue 5): 20 ms gains nothing, 200 ms makes the join 3 to 5 times slower
 //    (run control's late-joiner repairs wait for it). Cyclone uses its own 100 ms default and
 //    adapts it to the unacknowledged data.
+//  * kFastStepHeartbeatPeriod: the same, for per-step data in lock-step (not real-time) runs. A
+//    periodic heartbeat costs a datagram and two wake-ups each way (the writer's event thread,
+//    the reader's receive thread, the reader's acknowledgment from its event thread, the writer's
+//    receive thread), and every writer with data in flight sends one per period: at 100 turbines
+//    (about 500 such writers, 15-20 ms steps) they were a third of the datagrams and of the
+//    context switches. Lock-step does not need them to free a history: the piggybacked heartbeat
+//    below comes at the latest every ~160 samples of a writer (a datagram is over 100 bytes),
+//    before its 256 per instance fill, at any step rate. What the period bounds is the repair of
+//    a lost datagram: a loss would stall a lock-step run for up to 1 s and never change its
+//    results (on loopback with 4 MiB buffers no step of the measured runs took over 0.1 s).
+//    Real-time runs keep kHeartbeatPeriod: there a repair must land within a step. Measured
+//    (bench/README.md, session 10): 100 turbines over Fast DDS 18.0-21.8 -> 12.7-14.6 ms a step,
+//    650-680 -> 432-441 datagrams and 1035-1070 -> 674-708 context switches a step; 200 ms and
+//    500 ms gain less; 1 and 10 turbines unchanged.
 //  * Fast DDS also piggybacks a heartbeat on the data once a writer has sent
 //    kFastHeartbeatBytes since the last one (its send-buffer size; the default, the socket's,
 //    is about 2000 samples, more than the history holds), so acknowledgments keep up with any
@@ -45,7 +59,7 @@
 //    back to "unacknowledged" at once: a wake-up of the participant's event thread (a context
 //    switch) for every sample sent to every reader, about 4 per agent and step. With 10 ms the
 //    timer is armed at most once per 10 ms per reader; the only effect on the protocol is that a
-//    NACK for a sample sent in the last 10 ms is answered by the next heartbeat (50 ms) instead of
+//    NACK for a sample sent in the last 10 ms is answered after the next heartbeat instead of
 //    at once, which on loopback (no loss) never happens. Measured: 19 -> 9 context switches per
 //    step at 1 turbine, 91 -> 64 at 10; 1 turbine 145x -> 195..216x real time (bench/README.md).
 //    5 ms and below keep most of the wake-ups; 50 ms is no faster than 10.
@@ -71,6 +85,7 @@ inline constexpr std::chrono::milliseconds kWriteBlocking{0};
 inline constexpr std::chrono::milliseconds kWriteRetryPeriod{1};
 
 inline constexpr std::chrono::milliseconds kHeartbeatPeriod{50};
+inline constexpr std::chrono::milliseconds kFastStepHeartbeatPeriod{1000};
 inline constexpr std::chrono::milliseconds kFastNackSuppression{10};
 inline constexpr std::uint32_t kFastHeartbeatBytes = 16384;
 inline constexpr std::uint32_t kSocketReceiveBufferBytes = 4 * 1024 * 1024;
