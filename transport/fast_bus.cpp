@@ -402,7 +402,8 @@ eprosima::fastrtps::Duration_t duration_of(std::chrono::milliseconds d) {
                                         static_cast<std::uint32_t>(ns % 1000000000));
 }
 
-dds::DataWriterQos writer_qos(Topic topic, bool real_time) {
+// large_receive_buffers: the kernel grants kSocketReceiveBufferBytes (receive_buffer_granted).
+dds::DataWriterQos writer_qos(Topic topic, bool real_time, bool large_receive_buffers) {
   const TopicQos q = topic_qos(topic, real_time);
   dds::DataWriterQos w = dds::DATAWRITER_QOS_DEFAULT;
   w.reliability().kind = dds::RELIABLE_RELIABILITY_QOS;
@@ -419,12 +420,15 @@ dds::DataWriterQos writer_qos(Topic topic, bool real_time) {
   // acknowledge on a heartbeat: with the 3 s default a writer of 100+ samples a second filled its
   // 256-sample history and blocked until the next one (11 ms per lock-step step). qos.h has the
   // measured values of both timings.
-  // Per-step data of a lock-step run needs them less often (kFastStepHeartbeatPeriod).
-  const bool lock_step_data = !is_run_control(topic) && !real_time;
+  // Per-step data of a lock-step run needs them less often, where the socket buffers are large
+  // enough for a datagram to be lost only rarely (kFastStepHeartbeatPeriod).
+  const bool slow_repairs = !is_run_control(topic) && !real_time && large_receive_buffers;
   w.reliable_writer_qos().times.heartbeatPeriod =
-      duration_of(lock_step_data ? kFastStepHeartbeatPeriod : kHeartbeatPeriod);
-  // One event-thread wake-up per 10 ms and reader instead of one per sample sent (qos.h).
-  w.reliable_writer_qos().times.nackSupressionDuration = duration_of(kFastNackSuppression);
+      duration_of(slow_repairs ? kFastStepHeartbeatPeriod : kHeartbeatPeriod);
+  // At most one event-thread wake-up per suppression period and reader instead of one per
+  // sample sent (qos.h).
+  w.reliable_writer_qos().times.nackSupressionDuration =
+      duration_of(slow_repairs ? kFastStepNackSuppression : kFastNackSuppression);
   return w;
 }
 
@@ -566,7 +570,8 @@ class FastBus final : public QueuedBus {
                             : is_per_turbine(topic) ? every_turbine_publisher()
                                                     : publisher_;
       auto w = std::make_unique<Writer>();
-      w->writer = pub->create_datawriter(e.topic, writer_qos(topic, options().real_time));
+      w->writer = pub->create_datawriter(
+          e.topic, writer_qos(topic, options().real_time, large_receive_buffers_));
       if (w->writer == nullptr) {
         throw std::runtime_error("Fast DDS: cannot create the writer of " +
                                  std::string(topic_name(topic)));
@@ -706,6 +711,7 @@ class FastBus final : public QueuedBus {
     participant_ = nullptr;
   }
 
+  const bool large_receive_buffers_ = receive_buffer_granted(kSocketReceiveBufferBytes);
   dds::DomainParticipant* participant_ = nullptr;
   dds::Publisher* publisher_ = nullptr;
   dds::Subscriber* subscriber_ = nullptr;

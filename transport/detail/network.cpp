@@ -4,6 +4,7 @@
 #include <netdb.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <stdexcept>
@@ -152,7 +153,7 @@ std::string cyclone_config_xml(const BusOptions& o) {
       break;
   }
   // ManySocketsMode none: no extra unicast socket on a kernel-chosen port per participant. Such a
-  // port can be another domain's well-known discovery port (domains 102..213 have theirs in the
+  // port can be another domain's well-known discovery port (domains above 100 have theirs in the
   // ephemeral range), and then two runs on one host found each other across domains.
   // WriteBatch: a write is sent when the adapter flushes its writer (cyclone_bus.cpp: at once,
   // except within Bus::publish_all), so a batch of one writer's samples shares datagrams.
@@ -169,6 +170,19 @@ std::string cyclone_config_xml(const BusOptions& o) {
          "</Discovery><Compatibility><ManySocketsMode>none</ManySocketsMode></Compatibility>"
          "<Internal><WriteBatch>true</WriteBatch><AckDelay>0ms</AckDelay></Internal></Domain>"
          "</CycloneDDS>";
+}
+
+bool receive_buffer_granted(std::uint32_t bytes) {
+  const int fd = ::socket(AF_INET, SOCK_DGRAM, 0);
+  if (fd < 0) return false;
+  const int wanted = static_cast<int>(bytes);
+  int granted = 0;
+  socklen_t length = sizeof granted;
+  const bool ok = ::setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &wanted, sizeof wanted) == 0 &&
+                  ::getsockopt(fd, SOL_SOCKET, SO_RCVBUF, &granted, &length) == 0;
+  ::close(fd);
+  // Linux reports twice what it granted (the doubled value includes its bookkeeping).
+  return ok && granted / 2 >= wanted;
 }
 
 }  // namespace farm::transport::detail

@@ -12,6 +12,7 @@
 // kMulticast: the vendors' defaults (default interface, SPDP multicast), UDP only.
 // Fast DDS never uses its shared-memory transport: it works only Fast<->Fast and leaves
 // segments behind when a process is killed.
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -32,5 +33,10 @@ int discovery_port(int domain_id, int participant_index);
 
 // The Cyclone DDS configuration (XML) for these options, for dds_create_domain().
 std::string cyclone_config_xml(const BusOptions& options);
+
+// Whether the kernel gives a UDP socket the receive buffer of `bytes` that the adapters ask for
+// (Linux caps SO_RCVBUF at net.core.rmem_max; Debian's default is 208 KiB). Asks on a socket of
+// its own.
+bool receive_buffer_granted(std::uint32_t bytes);
 
 }  // namespace farm::transport::detail

@@ -44,10 +44,14 @@
 //    context switches. Lock-step does not need them to free a history: the piggybacked heartbeat
 //    below comes at the latest every ~160 samples of a writer (a datagram is over 100 bytes),
 //    before its 256 per instance fill, at any step rate. What the period bounds is the repair of
-//    a lost datagram: a loss would stall a lock-step run for up to 1 s and never change its
-//    results (on loopback with 4 MiB buffers no step of the measured runs took over 0.1 s).
-//    Real-time runs keep kHeartbeatPeriod: there a repair must land within a step. Measured
-//    (bench/README.md, session 10): 100 turbines over Fast DDS 18.0-21.8 -> 12.7-14.6 ms a step,
+//    a lost datagram: a loss stalls a lock-step run for a second or two (see
+//    kFastStepNackSuppression), never changing its results. So the long period is used only
+//    where the kernel grants kSocketReceiveBufferBytes (net.core.rmem_max >= 4 MiB): there no
+//    step of the measured runs took over 0.1 s. With Debian's default rmem_max (208 KiB) the
+//    farm controller's socket overflows at 100 turbines (it falls behind the relayed steps):
+//    51 ms a step with the long timings (p99 1.9 s), 23 ms with the short. Real-time runs keep
+//    kHeartbeatPeriod: there a repair must land within a step. Measured (bench/README.md,
+//    session 10), 4 MiB buffers: 100 turbines over Fast DDS 18.0-21.8 -> 12.7-14.6 ms a step,
 //    650-680 -> 432-441 datagrams and 1035-1070 -> 674-708 context switches a step; 200 ms and
 //    500 ms gain less; 1 and 10 turbines unchanged.
 //  * Fast DDS also piggybacks a heartbeat on the data once a writer has sent
@@ -63,6 +67,14 @@
 //    at once, which on loopback (no loss) never happens. Measured: 19 -> 9 context switches per
 //    step at 1 turbine, 91 -> 64 at 10; 1 turbine 145x -> 195..216x real time (bench/README.md).
 //    5 ms and below keep most of the wake-ups; 50 ms is no faster than 10.
+//  * kFastStepNackSuppression: the same, for the same per-step data (large buffers only). 10 ms
+//    is less than a step from 10 turbines up, so the timer was still armed for nearly every
+//    sample; with the heartbeat period (1 s) it is armed once a second. A lost datagram's NACK
+//    that comes within 1 s of the send is ignored and repeated after the next heartbeat, so a
+//    loss stalls a lock-step run for up to 2 s (results unchanged). Measured (bench/README.md,
+//    session 10): 100 turbines over Fast DDS 12.8-17.0 -> 10.4-13.2 ms a step and 637-705 ->
+//    202-212 context switches a step; 10 turbines 0.89-0.91 -> 0.79-0.84 ms (relay); 1 turbine
+//    unchanged.
 //  * kSocketReceiveBufferBytes: a step's samples arrive in bursts (the recorder gets 4 per
 //    turbine at once); a datagram that overflows the socket buffer is lost and costs a repair.
 #include <chrono>
@@ -87,6 +99,7 @@ inline constexpr std::chrono::milliseconds kWriteRetryPeriod{1};
 inline constexpr std::chrono::milliseconds kHeartbeatPeriod{50};
 inline constexpr std::chrono::milliseconds kFastStepHeartbeatPeriod{1000};
 inline constexpr std::chrono::milliseconds kFastNackSuppression{10};
+inline constexpr std::chrono::milliseconds kFastStepNackSuppression = kFastStepHeartbeatPeriod;
 inline constexpr std::uint32_t kFastHeartbeatBytes = 16384;
 inline constexpr std::uint32_t kSocketReceiveBufferBytes = 4 * 1024 * 1024;
 

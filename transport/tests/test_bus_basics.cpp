@@ -3,6 +3,8 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cstdint>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -11,6 +13,7 @@
 #include <vector>
 
 #include "transport/bus.h"
+#include "transport/detail/network.h"
 #include "transport/detail/qos.h"
 #include "transport_test_support.h"
 
@@ -298,6 +301,21 @@ TEST(TransportOptions, TwoCycloneBusesInOneProcessShareTheDomainOnlyWithTheSameN
   b.reset();
   // Every bus of the domain is gone, so the domain can be made again with another network.
   EXPECT_NO_THROW(make_bus(other));
+}
+
+// The Fast DDS adapter picks its lock-step repair timings from this (qos.h): it must say
+// exactly whether the kernel's cap, net.core.rmem_max, lets a socket have the buffer asked for.
+TEST(TransportOptions, ReceiveBufferGrantedFollowsTheKernelCap) {
+  std::ifstream in("/proc/sys/net/core/rmem_max");
+  long cap = 0;
+  ASSERT_TRUE(in >> cap) << "cannot read /proc/sys/net/core/rmem_max";
+  if (cap >= (1L << 30)) GTEST_SKIP() << "rmem_max " << cap << " is beyond what SO_RCVBUF takes";
+  const auto cap_bytes = static_cast<std::uint32_t>(cap);
+  EXPECT_TRUE(detail::receive_buffer_granted(cap_bytes));
+  EXPECT_FALSE(detail::receive_buffer_granted(cap_bytes + 1));
+  EXPECT_TRUE(detail::receive_buffer_granted(4096));
+  EXPECT_EQ(detail::receive_buffer_granted(detail::kSocketReceiveBufferBytes),
+            static_cast<std::uint32_t>(cap) >= detail::kSocketReceiveBufferBytes);
 }
 
 // ---- domain leases ----------------------------------------------------------------------------
