@@ -87,6 +87,12 @@ int run_farm_command(const fs::path& scenario_file, fs::path out_dir, bool plots
   return 0;
 }
 
+std::string replace_all(std::string text, const std::string& from, const std::string& to) {
+  for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
+    text.replace(at, from.size(), to);
+  return text;
+}
+
 // The multi-process run over DDS (launcher.h): services as child processes, recorder here.
 int run_dds_command(const fs::path& scenario_file, fs::path out_dir, bool plots, bool quiet,
                     sim::LaunchOptions options) {
@@ -156,14 +162,17 @@ int run_dds_command(const fs::path& scenario_file, fs::path out_dir, bool plots,
            {"real_time_factor",
             r.run.stepping_wall_s > 0 ? scenario.duration_s / r.run.stepping_wall_s : 0.0}};
   w.complete = r.run.complete;
-  w.failure = r.run.failure;
+  // The children's logs move into the results folder below: a failure that names a log names
+  // it where it will be.
+  w.failure = replace_all(r.run.failure, (logs / "").string(),
+                          (sim::results_folder_path(out_dir) / "logs" / "").string());
   const fs::path folder = sim::write_farm_results(out_dir, scenario, r.run.result, w);
   std::error_code ec;
   fs::remove_all(folder / "logs", ec);
   fs::rename(logs, folder / "logs", ec);
   if (!r.run.complete) {
-    std::fprintf(stderr, "error: the run failed: %s\nincomplete results: %s\n",
-                 r.run.failure.c_str(), fs::absolute(folder).string().c_str());
+    std::fprintf(stderr, "error: the run failed: %s\nincomplete results: %s\n", w.failure.c_str(),
+                 fs::absolute(folder).string().c_str());
     return r.run.reason == transport::StopReason::kInterrupted ? 130 : 1;
   }
   if (!quiet) {

@@ -31,6 +31,12 @@ fs::path data_path(const std::string& relative) {
 #endif
 }
 
+fs::path results_folder_path(const fs::path& out_dir) {
+  fs::path p = fs::absolute(out_dir).lexically_normal();
+  if (!p.has_filename()) p = p.parent_path();  // a trailing slash
+  return p;
+}
+
 namespace {
 void write_json(const fs::path& file, const nlohmann::json& j) {
   std::ofstream out(file);
@@ -56,8 +62,7 @@ bool make_plots(const fs::path& dir, const fs::path& script = plot_script_path()
 class ResultsFolder {
  public:
   explicit ResultsFolder(const fs::path& out_dir) {
-    fs::path p = fs::absolute(out_dir).lexically_normal();
-    if (!p.has_filename()) p = p.parent_path();  // a trailing slash
+    const fs::path p = results_folder_path(out_dir);
     final_ = p;
     partial_ = p.parent_path() / (p.filename().string() + ".partial");
     if (fs::exists(final_) && !(fs::is_directory(final_) && fs::exists(final_ / "manifest.json"))) {

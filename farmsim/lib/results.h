@@ -33,6 +33,9 @@ struct WriteOptions {
   std::string failure;
 };
 
+// The folder write_results and write_farm_results make for out_dir (absolute, normalised).
+std::filesystem::path results_folder_path(const std::filesystem::path& out_dir);
+
 // Returns the final folder.
 std::filesystem::path write_results(const std::filesystem::path& out_dir, const Scenario& scenario,
                                     const RunResult& result, const WriteOptions& options);

@@ -19,10 +19,10 @@ publisher) in a DDS domain of its own and checks their exit status and messages:
                    `farmsim run SCENARIO --domain D --observers 1 --dds VENDOR` with the client
                    observing; both must pass and compare_status.py must find the client's CSV
                    equal to the run's results folder.
-The domain is leased from 170..232 (the project's test range) with an exclusive flock on
+The domain is leased from 70..100 (the project's test range) with an exclusive flock on
 $TMPDIR/farm-dds-domain-<id>.lock, the protocol of transport/domain_lease.h, so concurrent tests
-never share a domain; only domains whose ports lie above the ephemeral port range (215..232 with
-Linux's default 32768..60999) are used, see isolated_domains(). Every child is killed if the driver exits or dies (PR_SET_PDEATHSIG and a
+never share a domain; only domains whose ports lie outside the ephemeral port range (all of
+70..100 with Linux's default 32768..60999) are used, see isolated_domains(). Every child is killed if the driver exits or dies (PR_SET_PDEATHSIG and a
 finally clause). Exit status 0: the case passed. Standard library only.
 """
 
@@ -36,7 +36,7 @@ import subprocess
 import sys
 import time
 
-TEST_DOMAIN_FIRST, TEST_DOMAIN_LAST = 170, 232
+TEST_DOMAIN_FIRST, TEST_DOMAIN_LAST = 70, 100  # transport/domain_lease.h
 CHILD_TIMEOUT_S = 90
 
 _children = []

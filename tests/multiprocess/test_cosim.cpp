@@ -263,6 +263,12 @@ TEST_F(Cosim, AnAgentKilledMidRunFailsTheRunNamingTurbineAndStep) {
   EXPECT_FALSE(r.manifest["complete"].get<bool>());
   // What was recorded before the failure is kept: steps 0..299.
   EXPECT_EQ(r.summary["steps_recorded"], 300);
+  // The failure names the agent's log where it ends up, in the results folder.
+  const auto failure = r.manifest["failure"].get<std::string>();
+  const fs::path log = fs::absolute(dir_ / "out" / "logs" / "agent_2.log").lexically_normal();
+  EXPECT_NE(failure.find("its log: " + log.string()), std::string::npos) << failure;
+  EXPECT_NE(r.output.find("its log: " + log.string()), std::string::npos) << r.output;
+  EXPECT_TRUE(fs::exists(log)) << log;
 }
 
 TEST_F(Cosim, AnAgentSilentMidRunTimesOutNamingTurbineAndStep) {

@@ -342,5 +342,19 @@ TEST(TransportDomainLease, RangesAreChecked) {
   EXPECT_LE(kRunDomainLast, kTestDomainFirst - 1);
 }
 
+// Every port a leased domain can use (its RTPS block, up to the last participant index) lies
+// below Linux's ephemeral ports, so that no socket bound to port 0 can hold one (domain_lease.h).
+TEST(TransportDomainLease, LeasedDomainsKeepTheirPortsBelowTheEphemeralRange) {
+  constexpr int kFirstEphemeralPort = 32768;
+  EXPECT_GT(kRunDomainFirst, 0);  // 0 is everyone's default
+  EXPECT_LE(kRunDomainFirst, kRunDomainLast);
+  EXPECT_LE(kTestDomainFirst, kTestDomainLast);
+  for (int last : {kRunDomainLast, kTestDomainLast}) {
+    EXPECT_LT(detail::discovery_port(last, kMaxParticipantsPerHost - 1) + 1, kFirstEphemeralPort);
+  }
+  EXPECT_GE(detail::discovery_port(kLastDomainBelowEphemeralPorts + 1, kMaxParticipantsPerHost - 1),
+            kFirstEphemeralPort);
+}
+
 }  // namespace
 }  // namespace farm::transport::testing
