@@ -62,9 +62,8 @@ bool make_plots(const fs::path& dir, const fs::path& script = plot_script_path()
 class ResultsFolder {
  public:
   explicit ResultsFolder(const fs::path& out_dir) {
-    const fs::path p = results_folder_path(out_dir);
-    final_ = p;
-    partial_ = p.parent_path() / (p.filename().string() + ".partial");
+    final_ = results_folder_path(out_dir);
+    partial_ = final_.parent_path() / (final_.filename().string() + ".partial");
     if (fs::exists(final_) && !(fs::is_directory(final_) && fs::exists(final_ / "manifest.json"))) {
       throw std::runtime_error("refusing to replace " + final_.string() +
                                ": it exists and is not a results folder (no manifest.json)");
