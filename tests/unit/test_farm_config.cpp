@@ -11,10 +11,9 @@
 #include <string>
 #include <vector>
 
-#include <unistd.h>
-
 #include "core/config/config_error.h"
 #include "core/farm/farm_config.h"
+#include "scratch_dir.h"
 
 namespace farm::core {
 namespace {
@@ -34,17 +33,6 @@ fs::path our_turbines() {
 }
 fs::path floris_turbines() {
   return configs() / "farms" / "floris_turbines";
-}
-
-// A fresh folder per test, so tests can run in parallel (ctest -j) without sharing files.
-fs::path scratch_dir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir =
-      fs::temp_directory_path() / ("farm_farmcfg_" + std::string(info->test_suite_name()) + "_" +
-                                   info->name() + "_" + std::to_string(::getpid()));
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
 }
 
 fs::path write(const fs::path& file, const std::string& text) {
@@ -275,7 +263,8 @@ TEST(FarmConfigShipped, FlorisDtu10mwTableIsThePyWakeElectricalCurve) {
 // Grid generator and types
 
 TEST(FarmConfigGrid, IdsAreRowMajorWithRowsStackedAlongY) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("farmcfg");
+  const fs::path& dir = scratch.path();
   const fs::path f =
       write(dir / "grid.yaml", project_grid("{type: nrel5mw, rows: 2, columns: 3, spacing_x_d: 7, "
                                             "spacing_y_d: 4, origin_x_m: 100, origin_y_m: -50}"));
@@ -301,7 +290,8 @@ TEST(FarmConfigGrid, IdsAreRowMajorWithRowsStackedAlongY) {
 }
 
 TEST(FarmConfigGrid, OriginDefaultsToZero) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("farmcfg");
+  const fs::path& dir = scratch.path();
   const fs::path f = write(dir / "grid.yaml", project_grid("{type: dtu10mw, rows: 1, columns: 2, "
                                                            "spacing_x_d: 5, spacing_y_d: 5}"));
   const FarmConfig c = load_farm_config(f);
@@ -312,7 +302,8 @@ TEST(FarmConfigGrid, OriginDefaultsToZero) {
 }
 
 TEST(FarmConfigTypes, EachTypeFileIsLoadedOnceAndShared) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("farmcfg");
+  const fs::path& dir = scratch.path();
   // The same file by name and by absolute path; a second type in between.
   const std::string text =
       edit(edit(project_farm(), "{type: dtu10mw, x_m: 1248.8", "{type: nrel5mw, x_m: 1248.8"),
@@ -330,7 +321,8 @@ TEST(FarmConfigTypes, EachTypeFileIsLoadedOnceAndShared) {
 }
 
 TEST(FarmConfigTypes, ProjectFarmTypeMayBeAFlorisTurbineYaml) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("farmcfg");
+  const fs::path& dir = scratch.path();
   write(dir / "turbines" / "small.yaml", floris_turbine("small_3MW", 100.0, 80.0));
   // A relative path resolves against the farm file.
   const std::string text =
@@ -357,7 +349,8 @@ TEST(FarmConfigTypes, ProjectFarmTypeMayBeAFlorisTurbineYaml) {
 }
 
 TEST(FarmConfigTypes, ProjectWakeConstantsAndAmbientDefaults) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("farmcfg");
+  const fs::path& dir = scratch.path();
   const std::string text = edit(project_farm(), "wake: {velocity_model: gauss}",
                                 "wake: {velocity_model: gauss, gauss_alpha: 0.6, gauss_beta: 0.08,"
                                 " gauss_ka: 0.3, gauss_kb: 0.005, ch_initial: 0.0325,"
@@ -381,7 +374,8 @@ TEST(FarmConfigTypes, ProjectWakeConstantsAndAmbientDefaults) {
 // FLORIS input files
 
 TEST(FarmConfigFloris, NamesResolveInFlorisTurbinesThenOurTurbines) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("farmcfg");
+  const fs::path& dir = scratch.path();
   write(dir / "farms" / "floris_turbines" / "mine.yaml", floris_turbine("mine", 100.0, 80.0));
   // ../turbines next to the farm folder is our turbine library.
   fs::create_directory_symlink(our_turbines(), dir / "turbines");
@@ -401,7 +395,8 @@ TEST(FarmConfigFloris, NamesResolveInFlorisTurbinesThenOurTurbines) {
 }
 
 TEST(FarmConfigFloris, TurbineLibraryPathComesFirst) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("farmcfg");
+  const fs::path& dir = scratch.path();
   // dtu10mw exists in both; the given library wins over ../turbines.
   write(dir / "lib" / "dtu10mw.yaml", floris_turbine("my_dtu", 178.4, 119.0));
   fs::create_directory_symlink(our_turbines(), dir / "turbines");
@@ -414,7 +409,8 @@ TEST(FarmConfigFloris, TurbineLibraryPathComesFirst) {
 }
 
 TEST(FarmConfigFloris, InlineTurbineDefinition) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("farmcfg");
+  const fs::path& dir = scratch.path();
   std::string inline_turbine =
       "\n    - turbine_type: inline_5MW\n"
       "      rotor_diameter: 126.0\n"
@@ -435,7 +431,8 @@ TEST(FarmConfigFloris, InlineTurbineDefinition) {
 // What FLORIS's own gch.yaml carries: GCH flags on, parameter blocks for inactive models,
 // deflection parameters, multidim conditions, logging. All accepted; the active constants read.
 TEST(FarmConfigFloris, AcceptsGchFlagsAndInactiveBlocks) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("farmcfg");
+  const fs::path& dir = scratch.path();
   std::string text = edit(floris_farm(), "name: test_floris\n",
                           "name: gch_like\ndescription: x\nfloris_version: v4.0.0\n"
                           "logging: {console: {enable: true, level: WARNING}}\n");
@@ -473,7 +470,8 @@ TEST(FarmConfigFloris, AcceptsGchFlagsAndInactiveBlocks) {
 }
 
 TEST(FarmConfigFloris, JensenAndDefaultName) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("farmcfg");
+  const fs::path& dir = scratch.path();
   std::string text = edit(floris_farm(), "name: test_floris\n", "");
   text = edit(text, "velocity_model: gauss", "velocity_model: jensen");
   text = edit(text, "deflection_model: gauss", "deflection_model: jimenez");
@@ -486,7 +484,8 @@ TEST(FarmConfigFloris, JensenAndDefaultName) {
 // Errors
 
 TEST(FarmConfigErrors, OverlappingTurbinesNameBothIndices) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("farmcfg");
+  const fs::path& dir = scratch.path();
   const fs::path f = write(dir / "overlap.yaml",
                            edit(project_farm(), "x_m: 2497.6, y_m: 0.0", "x_m: 100.0, y_m: 50.0"));
   expect_config_error(f, {"turbines[2]", "turbines[0]", "at least one rotor diameter"});
@@ -497,7 +496,8 @@ TEST(FarmConfigErrors, OverlappingTurbinesNameBothIndices) {
 }
 
 TEST(FarmConfigErrors, OverlapUsesTheMeanDiameterOfMixedTypes) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("farmcfg");
+  const fs::path& dir = scratch.path();
   // (178.4 + 126) / 2 = 152.2 m; the reference height is explicit as the hub heights differ.
   const std::string base =
       edit(edit(project_farm(), "{type: dtu10mw, x_m: 1248.8, y_m: 0.0}",
@@ -509,14 +509,16 @@ TEST(FarmConfigErrors, OverlapUsesTheMeanDiameterOfMixedTypes) {
 }
 
 TEST(FarmConfigErrors, FlorisOverlapNamesLayoutIndices) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("farmcfg");
+  const fs::path& dir = scratch.path();
   const fs::path f =
       write(dir / "f.yaml", edit(floris_farm(), "[0.0, 1248.8, 2497.6]", "[0.0, 1248.8, 1300.0]"));
   expect_config_error(f, {"farm.layout_x[2]", "farm.layout_x[1]", "turbine 3", "turbine 2"});
 }
 
 TEST(FarmConfigErrors, UnknownTurbineTypeNamesTypeAndWhereLooked) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("farmcfg");
+  const fs::path& dir = scratch.path();
   const fs::path f = write(dir / "t.yaml", edit(project_farm(), "{type: dtu10mw, x_m: 1248.8",
                                                 "{type: dtu11mw, x_m: 1248.8"));
   expect_config_error(f, {"turbines[1].type", "unknown turbine type 'dtu11mw'", "dtu11mw.yaml",
@@ -531,7 +533,8 @@ TEST(FarmConfigErrors, UnknownTurbineTypeNamesTypeAndWhereLooked) {
 }
 
 TEST(FarmConfigErrors, UnknownFlorisTurbineListsBothFolders) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("farmcfg");
+  const fs::path& dir = scratch.path();
   std::string text = edit(floris_farm(), "turbine_type: [dtu10mw]", "turbine_type: [iea_22MW]");
   text = edit(text, "  turbine_library_path: " + floris_turbines().string() + "\n", "");
   const fs::path f = write(dir / "farms" / "f.yaml", text);
@@ -541,7 +544,8 @@ TEST(FarmConfigErrors, UnknownFlorisTurbineListsBothFolders) {
 }
 
 TEST(FarmConfigErrors, TypeFileOfNeitherFormat) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("farmcfg");
+  const fs::path& dir = scratch.path();
   write(dir / "odd.yaml", "name: not a turbine\n");
   const fs::path f =
       write(dir / "f.yaml", edit(project_farm(), "{type: dtu10mw, x_m: 0.0",
@@ -550,7 +554,8 @@ TEST(FarmConfigErrors, TypeFileOfNeitherFormat) {
 }
 
 TEST(FarmConfigErrors, DirectionOutside0To360) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("farmcfg");
+  const fs::path& dir = scratch.path();
   for (const char* bad : {"360.0", "-5.0", "400"}) {
     const fs::path f = write(dir / "d.yaml", edit(project_farm(), "direction_deg: 270.0",
                                                   std::string("direction_deg: ") + bad));
@@ -565,7 +570,8 @@ TEST(FarmConfigErrors, DirectionOutside0To360) {
 }
 
 TEST(FarmConfigErrors, TurbulenceIntensityOutside0To0p5) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("farmcfg");
+  const fs::path& dir = scratch.path();
   for (const char* bad : {"0.51", "-0.01"}) {
     const fs::path f = write(dir / "ti.yaml", edit(project_farm(), "turbulence_intensity: 0.06",
                                                    std::string("turbulence_intensity: ") + bad));
@@ -577,7 +583,8 @@ TEST(FarmConfigErrors, TurbulenceIntensityOutside0To0p5) {
 }
 
 TEST(FarmConfigErrors, EmptyLayout) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("farmcfg");
+  const fs::path& dir = scratch.path();
   const fs::path f =
       write(dir / "e.yaml", "name: empty\nturbine_library: " + our_turbines().string() +
                                 "\nturbines: []\n"
@@ -590,7 +597,8 @@ TEST(FarmConfigErrors, EmptyLayout) {
 }
 
 TEST(FarmConfigErrors, LayoutLengthMismatch) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("farmcfg");
+  const fs::path& dir = scratch.path();
   const fs::path f = write(dir / "m.yaml", edit(floris_farm(), "[0.0, 0.0, 0.0]", "[0.0, 0.0]"));
   expect_config_error(f, {"farm.layout_y", "as many positions as farm.layout_x (3), got 2"});
   const fs::path g = write(dir / "tt.yaml", edit(floris_farm(), "[dtu10mw]", "[dtu10mw, dtu10mw]"));
@@ -598,7 +606,8 @@ TEST(FarmConfigErrors, LayoutLengthMismatch) {
 }
 
 TEST(FarmConfigErrors, BothOrNeitherOfTurbinesAndGrid) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("farmcfg");
+  const fs::path& dir = scratch.path();
   const fs::path both = write(dir / "both.yaml", project_farm() +
                                                      "grid: {type: dtu10mw, rows: 1, columns: 1, "
                                                      "spacing_x_d: 5, spacing_y_d: 5}\n");
@@ -611,7 +620,8 @@ TEST(FarmConfigErrors, BothOrNeitherOfTurbinesAndGrid) {
 }
 
 TEST(FarmConfigErrors, GridRowsOrColumnsBelowOne) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("farmcfg");
+  const fs::path& dir = scratch.path();
   const fs::path r = write(dir / "r.yaml", project_grid("{type: dtu10mw, rows: 0, columns: 3, "
                                                         "spacing_x_d: 5, spacing_y_d: 5}"));
   expect_config_error(r, {"grid.rows", "expected an integer in [1, "});
@@ -624,7 +634,8 @@ TEST(FarmConfigErrors, GridRowsOrColumnsBelowOne) {
 }
 
 TEST(FarmConfigErrors, FlorisMoreThanOneConditionPointsToSweeps) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("farmcfg");
+  const fs::path& dir = scratch.path();
   const fs::path f =
       write(dir / "ws.yaml", edit(floris_farm(), "wind_speeds: [9.0]", "wind_speeds: [8.0, 9.0]"));
   expect_config_error(f, {"flow_field.wind_speeds", "exactly one value, got 2",
@@ -635,7 +646,8 @@ TEST(FarmConfigErrors, FlorisMoreThanOneConditionPointsToSweeps) {
 }
 
 TEST(FarmConfigErrors, FlorisUnsupportedModelsNameKeyAndWhatIsSupported) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("farmcfg");
+  const fs::path& dir = scratch.path();
   for (const char* model : {"cc", "turbopark", "empirical_gauss"}) {
     const fs::path f = write(dir / "v.yaml", edit(floris_farm(), "velocity_model: gauss",
                                                   std::string("velocity_model: ") + model));
@@ -664,7 +676,8 @@ TEST(FarmConfigErrors, FlorisUnsupportedModelsNameKeyAndWhatIsSupported) {
 }
 
 TEST(FarmConfigErrors, FlorisTurbineFileRejectsWhatIsNotModelled) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("farmcfg");
+  const fs::path& dir = scratch.path();
   const std::string farm =
       edit(floris_farm(), "turbine_library_path: " + floris_turbines().string(),
            "turbine_library_path: " + (dir / "lib").string());
@@ -702,7 +715,8 @@ TEST(FarmConfigErrors, FlorisTurbineFileRejectsWhatIsNotModelled) {
 }
 
 TEST(FarmConfigErrors, AirDensityMustMatchTheTablesReference) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("farmcfg");
+  const fs::path& dir = scratch.path();
   const fs::path f =
       write(dir / "rho.yaml", edit(floris_farm(), "air_density: 1.225", "air_density: 1.1"));
   expect_config_error(f, {"flow_field.air_density", "expected 1.225 kg/m^3", "'dtu10mw'",
@@ -715,7 +729,8 @@ TEST(FarmConfigErrors, AirDensityMustMatchTheTablesReference) {
 }
 
 TEST(FarmConfigErrors, ReferenceHeightMinusOneNeedsOneHubHeight) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("farmcfg");
+  const fs::path& dir = scratch.path();
   const std::string mixed =
       edit(project_farm(), "{type: dtu10mw, x_m: 1248.8", "{type: nrel5mw, x_m: 1248.8");
   expect_config_error(write(dir / "m.yaml", mixed),
@@ -730,7 +745,8 @@ TEST(FarmConfigErrors, ReferenceHeightMinusOneNeedsOneHubHeight) {
 }
 
 TEST(FarmConfigErrors, UnknownKeysAndHalfFlorisFiles) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("farmcfg");
+  const fs::path& dir = scratch.path();
   expect_config_error(write(dir / "typo.yaml", edit(project_farm(), "{velocity_model: gauss}",
                                                     "{velocity_model: gauss, gauss_alpah: 0.6}")),
                       {"wake.gauss_alpah", "unknown key"});

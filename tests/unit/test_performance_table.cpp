@@ -16,6 +16,7 @@
 
 #include "core/config/config_error.h"
 #include "core/performance/performance_table.h"
+#include "scratch_dir.h"
 
 namespace farm::core {
 namespace {
@@ -25,16 +26,6 @@ namespace fs = std::filesystem;
 
 fs::path rosco_file(const std::string& turbine) {
   return fs::path(FARM_SOURCE_DIR) / "tests" / "data" / "rosco" / ("Cp_Ct_Cq." + turbine + ".txt");
-}
-
-// A fresh folder per test, so tests can run in parallel (ctest -j) without sharing files.
-fs::path scratch_dir() {
-  const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const fs::path dir = fs::temp_directory_path() /
-                       ("farm_perf_" + std::string(info->test_suite_name()) + "_" + info->name());
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir;
 }
 
 std::vector<std::string> read_lines(const fs::path& file) {
@@ -209,7 +200,8 @@ TEST(PerformanceTableRosco, TorqueCoefficientIsPowerCoefficientOverTsr) {
 }
 
 TEST(PerformanceTableRosco, FindsSectionsByHeaderTextNotLineNumbers) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   std::vector<std::string> lines = read_lines(rosco_file("DTU10MW"));
   // Extra notes and blank lines shift every section; headers in other spacing and case.
   lines.insert(lines.begin() + 2, {"# a note from the user", "", "#"});
@@ -229,7 +221,8 @@ TEST(PerformanceTableRosco, FindsSectionsByHeaderTextNotLineNumbers) {
 // ---- project CSV ------------------------------------------------------------------------------
 
 TEST(PerformanceTableCsv, RoscoToCsvRoundTripIsBitExact) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   for (const char* turbine : {"DTU10MW", "NREL5MW", "IEA15MW"}) {
     SCOPED_TRACE(turbine);
     const fs::path csv = dir / (std::string(turbine) + "_performance.csv");
@@ -246,7 +239,8 @@ TEST(PerformanceTableCsv, RoscoToCsvRoundTripIsBitExact) {
 // The ROSCO values have 6 decimals, which any 15-digit format would keep; full-precision doubles
 // need all 17 digits.
 TEST(PerformanceTableCsv, FullPrecisionValuesRoundTripBitExact) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   std::mt19937_64 rng(5);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   PerformanceTable t;
@@ -264,7 +258,8 @@ TEST(PerformanceTableCsv, FullPrecisionValuesRoundTripBitExact) {
 }
 
 TEST(PerformanceTableCsv, WriteReadWriteGivesTheSameBytes) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   const fs::path first = dir / "first.csv";
   const fs::path second = dir / "second.csv";
   import_rosco_performance(rosco_file("DTU10MW"), first, "");
@@ -273,7 +268,8 @@ TEST(PerformanceTableCsv, WriteReadWriteGivesTheSameBytes) {
 }
 
 TEST(PerformanceTableCsv, HeaderAndRowLayout) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   const fs::path csv = dir / "dtu.csv";
   import_rosco_performance(rosco_file("DTU10MW"), csv, "NREL/ROSCO Tune_Cases\nDTU10MW");
   const std::vector<std::string> lines = read_lines(csv);
@@ -315,21 +311,24 @@ TEST(PerformanceTableCsv, PitchDegreesToRadiansRoundTripsExactly) {
 // ---- malformed ROSCO files: one ConfigError each, naming file, line and expectation -----------
 
 TEST(PerformanceTableRoscoErrors, MissingFile) {
-  const fs::path missing = scratch_dir() / "Cp_Ct_Cq.nothere.txt";
+  const test::ScratchDir scratch("perf");
+  const fs::path missing = scratch.path() / "Cp_Ct_Cq.nothere.txt";
   const ConfigError e = rosco_error(missing);
   EXPECT_EQ(e.where(), "file");
   EXPECT_THAT(e.what(), HasSubstr("does not exist"));
 }
 
 TEST(PerformanceTableRoscoErrors, DirectoryInsteadOfFile) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   const ConfigError e = rosco_error(dir);
   EXPECT_EQ(e.where(), "file");
   EXPECT_THAT(e.what(), HasSubstr("is a directory"));
 }
 
 TEST(PerformanceTableRoscoErrors, MissingThrustBlockIsNamed) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   std::vector<std::string> lines = read_lines(rosco_file("DTU10MW"));
   ASSERT_EQ(lines[62], "#  Thrust coefficient");
   ASSERT_EQ(lines[114], "# Torque coefficient");
@@ -343,7 +342,8 @@ TEST(PerformanceTableRoscoErrors, MissingThrustBlockIsNamed) {
 }
 
 TEST(PerformanceTableRoscoErrors, MissingThrustHeaderOnlyIsNamed) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   std::vector<std::string> lines = read_lines(rosco_file("DTU10MW"));
   lines.erase(lines.begin() + 62);  // its rows now run on from the power block
   const fs::path file = dir / "no_thrust_header.txt";
@@ -352,7 +352,8 @@ TEST(PerformanceTableRoscoErrors, MissingThrustHeaderOnlyIsNamed) {
 }
 
 TEST(PerformanceTableRoscoErrors, MissingRowInThrustBlock) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   std::vector<std::string> lines = read_lines(rosco_file("DTU10MW"));
   lines.erase(lines.begin() + 69);  // line 70, TSR row 6 of the thrust block
   const fs::path file = dir / "short_block.txt";
@@ -364,7 +365,8 @@ TEST(PerformanceTableRoscoErrors, MissingRowInThrustBlock) {
 }
 
 TEST(PerformanceTableRoscoErrors, ExtraRowInPowerBlock) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   std::vector<std::string> lines = read_lines(rosco_file("DTU10MW"));
   lines.insert(lines.begin() + 20, lines[20]);
   const fs::path file = dir / "long_block.txt";
@@ -376,7 +378,8 @@ TEST(PerformanceTableRoscoErrors, ExtraRowInPowerBlock) {
 }
 
 TEST(PerformanceTableRoscoErrors, MissingValueInOneRow) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   const fs::path file = mutated_dtu(dir, 14, [](auto& t) { t.erase(t.begin() + 50); });
   const ConfigError e = rosco_error(file);
   EXPECT_EQ(e.where(), "line 14");
@@ -385,7 +388,8 @@ TEST(PerformanceTableRoscoErrors, MissingValueInOneRow) {
 }
 
 TEST(PerformanceTableRoscoErrors, NonNumericCellIsQuoted) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   const fs::path file = mutated_dtu(dir, 90, [](auto& t) { t[17] = "abc"; });
   const ConfigError e = rosco_error(file);
   EXPECT_EQ(e.where(), "line 90");
@@ -393,7 +397,8 @@ TEST(PerformanceTableRoscoErrors, NonNumericCellIsQuoted) {
 }
 
 TEST(PerformanceTableRoscoErrors, NumberWithTrailingGarbageIsQuoted) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   const fs::path file = mutated_dtu(dir, 120, [](auto& t) { t[3] = "0.25x"; });
   const ConfigError e = rosco_error(file);
   EXPECT_EQ(e.where(), "line 120");
@@ -401,7 +406,8 @@ TEST(PerformanceTableRoscoErrors, NumberWithTrailingGarbageIsQuoted) {
 }
 
 TEST(PerformanceTableRoscoErrors, NanCell) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   const fs::path file = mutated_dtu(dir, 130, [](auto& t) { t[40] = "nan"; });
   const ConfigError e = rosco_error(file);
   EXPECT_EQ(e.where(), "line 130");
@@ -409,7 +415,8 @@ TEST(PerformanceTableRoscoErrors, NanCell) {
 }
 
 TEST(PerformanceTableRoscoErrors, InfiniteWindSpeed) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   const fs::path file = mutated_dtu(dir, 9, [](auto& t) { t[0] = "inf"; });
   const ConfigError e = rosco_error(file);
   EXPECT_EQ(e.where(), "line 9");
@@ -417,7 +424,8 @@ TEST(PerformanceTableRoscoErrors, InfiniteWindSpeed) {
 }
 
 TEST(PerformanceTableRoscoErrors, NegativeTsr) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   const fs::path file = mutated_dtu(dir, 7, [](auto& t) { t[0] = "-3.0"; });
   const ConfigError e = rosco_error(file);
   EXPECT_EQ(e.where(), "line 7");
@@ -425,7 +433,8 @@ TEST(PerformanceTableRoscoErrors, NegativeTsr) {
 }
 
 TEST(PerformanceTableRoscoErrors, ZeroTsr) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   const fs::path file = mutated_dtu(dir, 7, [](auto& t) { t[0] = "0"; });
   const ConfigError e = rosco_error(file);
   EXPECT_EQ(e.where(), "line 7");
@@ -433,7 +442,8 @@ TEST(PerformanceTableRoscoErrors, ZeroTsr) {
 }
 
 TEST(PerformanceTableRoscoErrors, NonAscendingPitch) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   const fs::path file = mutated_dtu(dir, 5, [](auto& t) { std::swap(t[10], t[11]); });
   const ConfigError e = rosco_error(file);
   EXPECT_EQ(e.where(), "line 5");
@@ -442,7 +452,8 @@ TEST(PerformanceTableRoscoErrors, NonAscendingPitch) {
 }
 
 TEST(PerformanceTableRoscoErrors, NonAscendingTsr) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   const fs::path file = mutated_dtu(dir, 7, [](auto& t) { t[5] = t[4]; });
   const ConfigError e = rosco_error(file);
   EXPECT_EQ(e.where(), "line 7");
@@ -450,7 +461,8 @@ TEST(PerformanceTableRoscoErrors, NonAscendingTsr) {
 }
 
 TEST(PerformanceTableRoscoErrors, DuplicateBlock) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   std::vector<std::string> lines = read_lines(rosco_file("DTU10MW"));
   lines[114] = "# Power coefficient";
   const fs::path file = dir / "two_power_blocks.txt";
@@ -461,7 +473,8 @@ TEST(PerformanceTableRoscoErrors, DuplicateBlock) {
 }
 
 TEST(PerformanceTableRoscoErrors, DataBeforeAnySection) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   std::vector<std::string> lines = read_lines(rosco_file("DTU10MW"));
   lines.insert(lines.begin() + 1, "1.0 2.0");
   const fs::path file = dir / "stray_data.txt";
@@ -487,14 +500,16 @@ fs::path write_csv(const fs::path& dir, const std::vector<std::string>& lines) {
 }
 
 TEST(PerformanceTableCsvErrors, MissingFile) {
-  const fs::path missing = scratch_dir() / "nothere_performance.csv";
+  const test::ScratchDir scratch("perf");
+  const fs::path missing = scratch.path() / "nothere_performance.csv";
   const ConfigError e = csv_error(missing);
   EXPECT_EQ(e.where(), "file");
   EXPECT_THAT(e.what(), HasSubstr("does not exist"));
 }
 
 TEST(PerformanceTableCsvErrors, WrongFirstLine) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   std::vector<std::string> lines = dtu_csv_lines(dir);
   lines[0] = "# farm-cosim rotor performance table v2";
   const ConfigError e = csv_error(write_csv(dir, lines));
@@ -504,7 +519,8 @@ TEST(PerformanceTableCsvErrors, WrongFirstLine) {
 }
 
 TEST(PerformanceTableCsvErrors, MissingSourceLine) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   std::vector<std::string> lines = dtu_csv_lines(dir);
   lines.erase(lines.begin() + 1);
   const ConfigError e = csv_error(write_csv(dir, lines));
@@ -513,7 +529,8 @@ TEST(PerformanceTableCsvErrors, MissingSourceLine) {
 }
 
 TEST(PerformanceTableCsvErrors, MissingRow) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   std::vector<std::string> lines = dtu_csv_lines(dir);
   lines.erase(lines.begin() + 1000);
   const ConfigError e = csv_error(write_csv(dir, lines));
@@ -523,7 +540,8 @@ TEST(PerformanceTableCsvErrors, MissingRow) {
 }
 
 TEST(PerformanceTableCsvErrors, TruncatedFile) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   std::vector<std::string> lines = dtu_csv_lines(dir);
   lines.pop_back();
   const ConfigError e = csv_error(write_csv(dir, lines));
@@ -532,7 +550,8 @@ TEST(PerformanceTableCsvErrors, TruncatedFile) {
 }
 
 TEST(PerformanceTableCsvErrors, DuplicateNode) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   std::vector<std::string> lines = dtu_csv_lines(dir);
   lines[6 + 300] = lines[5 + 300];  // node 301 given twice, node 302 missing
   const ConfigError e = csv_error(write_csv(dir, lines));
@@ -541,7 +560,8 @@ TEST(PerformanceTableCsvErrors, DuplicateNode) {
 }
 
 TEST(PerformanceTableCsvErrors, TsrChangesInsideAGroup) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   std::vector<std::string> lines = dtu_csv_lines(dir);
   lines[5 + 104 + 3] = "-0.25,3.3,0.1,0.1,0.1";  // TSR group 2 is 3.25
   const ConfigError e = csv_error(write_csv(dir, lines));
@@ -551,7 +571,8 @@ TEST(PerformanceTableCsvErrors, TsrChangesInsideAGroup) {
 }
 
 TEST(PerformanceTableCsvErrors, NonNumericCell) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   std::vector<std::string> lines = dtu_csv_lines(dir);
   lines[5 + 10] = "1.5,3,abc,0.2,0.03";
   const ConfigError e = csv_error(write_csv(dir, lines));
@@ -560,7 +581,8 @@ TEST(PerformanceTableCsvErrors, NonNumericCell) {
 }
 
 TEST(PerformanceTableCsvErrors, NanCell) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   std::vector<std::string> lines = dtu_csv_lines(dir);
   lines[5 + 10] = "1.5,3,0.1,nan,0.03";
   const ConfigError e = csv_error(write_csv(dir, lines));
@@ -569,7 +591,8 @@ TEST(PerformanceTableCsvErrors, NanCell) {
 }
 
 TEST(PerformanceTableCsvErrors, WrongFieldCount) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   std::vector<std::string> lines = dtu_csv_lines(dir);
   lines[5 + 10] = "1.5,3,0.1,0.2";
   const ConfigError e = csv_error(write_csv(dir, lines));
@@ -579,7 +602,8 @@ TEST(PerformanceTableCsvErrors, WrongFieldCount) {
 }
 
 TEST(PerformanceTableCsvErrors, NegativeTsr) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   std::vector<std::string> lines = dtu_csv_lines(dir);
   lines[5] = "-1,-3,0.090725,0.19366700000000001,0.030270999999999999";
   const ConfigError e = csv_error(write_csv(dir, lines));
@@ -588,7 +612,8 @@ TEST(PerformanceTableCsvErrors, NegativeTsr) {
 }
 
 TEST(PerformanceTableCsvErrors, NodeCountLargerThanTheFile) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   std::vector<std::string> lines = dtu_csv_lines(dir);
   lines[3] = "# pitch: 104 values, deg; tsr: 999999999 values";
   const ConfigError e = csv_error(write_csv(dir, lines));
@@ -597,7 +622,8 @@ TEST(PerformanceTableCsvErrors, NodeCountLargerThanTheFile) {
 }
 
 TEST(PerformanceTableCsvErrors, WrongColumnHeader) {
-  const fs::path dir = scratch_dir();
+  const test::ScratchDir scratch("perf");
+  const fs::path& dir = scratch.path();
   std::vector<std::string> lines = dtu_csv_lines(dir);
   lines[4] = "pitch_rad,tsr,cp,ct,cq";
   const ConfigError e = csv_error(write_csv(dir, lines));
