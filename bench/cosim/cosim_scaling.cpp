@@ -55,6 +55,18 @@ using Clock = std::chrono::steady_clock;
 
 namespace {
 
+// The first ~0.1 s of a lock-step run step 1.3 to 2 times slower than the rest on this machine,
+// at 1 and 10 turbines and over both vendors (bench/README.md, session 11); a bare UDP ping-pong
+// between two processes shows no such start. A 30 s run of 1 turbine lasts about 80 ms, so it
+// measured mostly that start. The runs are therefore long enough for it to weigh a few per cent:
+// 1200 simulated seconds divided by the farm size, at least 30 (1 turbine: 24 000 steps, 2-5 s
+// of stepping; 100 turbines: 600 steps, 3-10 s). The shipped scenarios simulate 60 to 2400 s.
+double default_duration_s(int turbines) {
+  return std::max(30.0, 1200.0 / turbines);
+}
+// The ping-pong's warm-up lasts at least this long (and max(200, round trips / 10) round trips).
+constexpr auto kWarmUp = std::chrono::milliseconds(250);
+
 // ---- statistics ---------------------------------------------------------------------------------
 
 double quantile(std::vector<double> v, double q) {
@@ -614,18 +626,26 @@ PingResult ping(const std::string& vendor, Echo echo, long round_trips,
       alive = echoed();
     }
   }
+  // Warm-up: at least max(200, round_trips / 10) round trips and kWarmUp, then round_trips
+  // timed ones.
   const long warmup = std::max<long>(200, round_trips / 10);
-  const long total = warmup + round_trips;
+  long warmed = 0;
   std::vector<double> rtt;
   rtt.reserve(static_cast<std::size_t>(round_trips));
-  long done = 0;
   Clock::time_point t0;
+  std::optional<Clock::time_point> first;
   auto record = [&] {
-    if (done >= warmup) rtt.push_back(std::chrono::duration<double>(Clock::now() - t0).count());
-    ++done;
+    const auto now = Clock::now();
+    if (!first) first = t0;
+    if (warmed < warmup || now - *first < kWarmUp) {
+      ++warmed;
+      return;
+    }
+    rtt.push_back(std::chrono::duration<double>(now - t0).count());
   };
+  auto finished = [&] { return static_cast<long>(rtt.size()) >= round_trips; };
   if (alive && echo == Echo::kAppThread) {
-    while (done < total) {
+    while (!finished()) {
       ++step;
       t0 = Clock::now();
       send();
@@ -647,7 +667,7 @@ PingResult ping(const std::string& vendor, Echo echo, long round_trips,
     const std::function<bool()> act = [&] {
       record();
       in.clear();
-      if (done >= total) return false;
+      if (finished()) return false;
       ++step;
       t0 = Clock::now();
       send();
@@ -658,19 +678,19 @@ PingResult ping(const std::string& vendor, Echo echo, long round_trips,
     send();
     // The caller drains first (act_when_ready returns at once while a sample is queued: an
     // echo that came back before it was called) and acts on what is there.
-    while (done < total) {
+    while (!finished()) {
       drain();
-      while (done < total && ready()) {
+      while (!finished() && ready()) {
         act();
         drain();
       }
-      if (done >= total) break;
+      if (finished()) break;
       if (bus->act_when_ready(std::chrono::seconds(5), drain, ready, act) !=
           transport::WaitResult::kData)
         break;
     }
   }
-  alive = alive && done >= total;
+  alive = alive && finished();
   step = -1;
   send();
   int status = 0;
@@ -717,7 +737,7 @@ int main(int argc, char** argv) {
       "DDS vendor, with a bare ping-pong round trip per vendor (bench/README.md)"};
   std::string turbines_s = "1,3,10,30,100";
   std::string modes_s = "inproc,lockstep,cyclone,fast";
-  double duration_s = 30;
+  double duration_s = 0;  // default_duration_s
   long round_trips = 5000;
   double start_timeout_s = 600;
   std::string work_s, json_s;
@@ -732,9 +752,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--modes", modes_s, "inproc, lockstep, cyclone, fast, mixed (comma separated)")
       ->capture_default_str();
-  app.add_option("--duration-s", duration_s, "simulated seconds per run (0.05 s steps)")
-      ->check(CLI::PositiveNumber)
-      ->capture_default_str();
+  app.add_option("--duration-s", duration_s,
+                 "simulated seconds per run (0.05 s steps); default: 1200 / turbines, at least 30 "
+                 "(runs long enough that their slower first ~0.1 s weighs little)")
+      ->check(CLI::PositiveNumber);
   app.add_option("--round-trips", round_trips, "ping-pong round trips per vendor (0: none)")
       ->capture_default_str();
   app.add_option("--start-timeout-s", start_timeout_s,
@@ -795,7 +816,8 @@ int main(int argc, char** argv) {
   for (int n : sizes) {
     if (signals.requested().load()) break;
     for (const auto& ref : references) {
-      const fs::path file = write_scenario(work, n, duration_s, ref == "dispatch");
+      const fs::path file = write_scenario(
+          work, n, duration_s > 0 ? duration_s : default_duration_s(n), ref == "dispatch");
       const sim::FarmScenario s = sim::load_farm_scenario(file);
       std::optional<std::uint64_t> reference_hash;
       for (const auto& m : modes) {
@@ -830,8 +852,14 @@ int main(int argc, char** argv) {
   }
 
   // ---- the table ----
-  std::printf("\nLock-step co-simulation, %.0f s simulated at 0.05 s per step; %s\n", duration_s,
-              "per-step latency: the plant's step period (all commands of step k in)");
+  std::string simulated;
+  for (int n : sizes)
+    simulated += (simulated.empty() ? "" : ", ") + std::to_string(n) + ": " +
+                 num("%.0f", duration_s > 0 ? duration_s : default_duration_s(n));
+  std::printf(
+      "\nLock-step co-simulation at 0.05 s per step, simulated seconds per farm size (%s); "
+      "per-step latency: the plant's step period (all commands of step k in)\n",
+      simulated.c_str());
   std::printf(
       "| turbines | references | mode | real-time factor | RTF to the recorder | step mean ms |"
       " step p50 ms | step p99 ms | step max ms | join s | agent VmHWM MiB | plant VmHWM MiB | "
@@ -896,7 +924,7 @@ int main(int argc, char** argv) {
 
   if (!json_s.empty()) {
     nlohmann::json j;
-    j["duration_s"] = duration_s;
+    if (duration_s > 0) j["duration_s"] = duration_s;
     for (const auto& r : runs) {
       nlohmann::json x = {{"turbines", r.turbines},
                           {"mode", r.mode},
@@ -904,6 +932,7 @@ int main(int argc, char** argv) {
                           {"ok", r.ok},
                           {"failure", r.failure},
                           {"steps", r.steps},
+                          {"simulated_s", r.dt_s * static_cast<double>(r.steps)},
                           {"stepping_s", r.stepping_s},
                           {"recorder_stepping_s", r.recorder_stepping_s},
                           {"join_s", r.join_s},
