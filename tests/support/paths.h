@@ -28,7 +28,8 @@ inline void write_file(const std::filesystem::path& p, const std::string& text) 
   std::ofstream(p) << text;
 }
 
-// A fresh, empty temporary folder for one test.
+// A fresh, empty temporary folder for one test; the test removes it (a ScratchDir, in
+// scratch_dir.h, removes itself).
 inline std::filesystem::path temp_dir(const std::string& name) {
   auto d = std::filesystem::temp_directory_path() /
            ("farm_test_" + name + "_" + std::to_string(::getpid()));
