@@ -56,9 +56,9 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 // The first ~0.1 s of a lock-step run step 1.3 to 2 times slower than the rest on this machine,
-// at 1 and 10 turbines and over both vendors (bench/README.md, session 11); a bare UDP ping-pong
-// between two processes shows no such start. A 30 s run of 1 turbine lasts about 80 ms, so it
-// measured mostly that start. The runs are therefore long enough for it to weigh a few per cent:
+// at 1 and 10 turbines, over both vendors and in process alike (bench/README.md, session 11): the
+// machine settling to the load, not the simulation. A 30 s run of 1 turbine lasts about 80 ms, so
+// it measured mostly that start. The runs are therefore long enough for it to weigh a few per cent:
 // 1200 simulated seconds divided by the farm size, at least 30 (1 turbine: 24 000 steps, 2-5 s
 // of stepping; 100 turbines: 600 steps, 3-10 s). The shipped scenarios simulate 60 to 2400 s.
 double default_duration_s(int turbines) {
