@@ -49,3 +49,10 @@ add_dependencies(fault_tests farmsim farm_plant_service turbine_agent_service
 gtest_discover_tests(fault_tests DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 600 RESOURCE_LOCK farm_cosim_runs LABELS "faults;dds")
 add_subdirectory(multihost)
+
+# The benchmark's plot (scripts/plot_cosim_scaling.py) on a small JSON file, and its errors.
+find_program(BENCH_PLOT_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+add_test(NAME bench.plot_cosim_scaling
+         COMMAND ${BENCH_PLOT_PYTHON} -B ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_plot_cosim_scaling.py
+                 ${CMAKE_SOURCE_DIR}/scripts/plot_cosim_scaling.py)
+set_tests_properties(bench.plot_cosim_scaling PROPERTIES TIMEOUT 300 LABELS "bench")

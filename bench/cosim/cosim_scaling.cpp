@@ -12,6 +12,8 @@
 // and whether the run gave the in-process output hash. Per vendor, a bare ping-pong round trip over
 // the Bus (two processes, the project's QoS, echoed where a step runs: the receive thread) gives
 // the 1-turbine ratio step / RTT; the same with each side on its own thread is shown beside it.
+// --json writes every figure to a file, --plot draws them into a PNG
+// (scripts/plot_cosim_scaling.py).
 //
 // The farms are near-square grids of DTU 10 MW at 5 D (generated in a temporary folder), 9 m/s
 // from the west. Two kinds of farm control (--references):
@@ -32,6 +34,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -740,7 +743,7 @@ int main(int argc, char** argv) {
   double duration_s = 0;  // default_duration_s
   long round_trips = 5000;
   double start_timeout_s = 600;
-  std::string work_s, json_s;
+  std::string work_s, json_s, plot_s;
   std::string service_dir_s = FARM_SERVICE_DIR_DEFAULT;
   if (const char* d = std::getenv("FARM_SERVICE_DIR"); d && *d) service_dir_s = d;
   bool keep = false;
@@ -767,6 +770,9 @@ int main(int argc, char** argv) {
                  "where the farms, scenarios and logs go (default: a new "
                  "folder in $TMPDIR)");
   app.add_option("--json", json_s, "also write every figure to this JSON file");
+  app.add_option("--plot", plot_s,
+                 "also draw the speeds and step times into this PNG "
+                 "(scripts/plot_cosim_scaling.py, Debian's matplotlib)");
   app.add_option("--service-dir", service_dir_s,
                  "where farm_plant, turbine_agent, "
                  "farm_controller are (env FARM_SERVICE_DIR)")
@@ -922,7 +928,9 @@ int main(int argc, char** argv) {
     }
   }
 
-  if (!json_s.empty()) {
+  // The JSON file, also the plot's input (in the work folder when only --plot is given).
+  const fs::path json_file = !json_s.empty() ? fs::path(json_s) : work / "cosim_scaling.json";
+  if (!json_s.empty() || !plot_s.empty()) {
     nlohmann::json j;
     if (duration_s > 0) j["duration_s"] = duration_s;
     for (const auto& r : runs) {
@@ -962,7 +970,18 @@ int main(int argc, char** argv) {
                                 {"rtt_p99_ms", p.rtt.p99_ms},
                                 {"rtt_mean_ms", p.rtt.mean_ms},
                                 {"rtt_max_ms", p.rtt.max_ms}});
-    std::ofstream(json_s) << j.dump(2) << "\n";
+    std::ofstream(json_file) << j.dump(2) << "\n";
+  }
+  bool plotted = true;
+  if (!plot_s.empty()) {
+    const fs::path script = fs::path(FARM_SOURCE_DIR) / "scripts" / "plot_cosim_scaling.py";
+    const std::string cmd =
+        "/usr/bin/python3 '" + script.string() + "' '" + json_file.string() + "' '" + plot_s + "'";
+    plotted = std::system(cmd.c_str()) == 0;
+    if (plotted)
+      std::printf("\nplot: %s\n", plot_s.c_str());
+    else
+      std::fprintf(stderr, "cosim_scaling: the plot failed: %s\n", cmd.c_str());
   }
   if (!keep) {
     std::error_code ec;
@@ -972,5 +991,5 @@ int main(int argc, char** argv) {
   }
   bool all_ok = true;
   for (const auto& r : runs) all_ok = all_ok && r.ok && (!r.same_hash || *r.same_hash);
-  return all_ok ? 0 : 1;
+  return all_ok && plotted ? 0 : 1;
 }
