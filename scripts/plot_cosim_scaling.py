@@ -18,6 +18,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 COLOURS = {"inproc": "tab:gray", "lockstep": "tab:olive", "cyclone": "tab:blue",
            "fast": "tab:red", "mixed": "tab:purple"}
 TARGETS = {1: 300, 10: 50, 100: 5}  # real-time factor, issue 5
+RUN_KEYS = ("turbines", "mode", "references", "step_p50_ms", "step_p99_ms")
 
 
 def main():
@@ -26,9 +27,22 @@ def main():
     try:
         with open(sys.argv[1]) as f:
             run = json.load(f)
-        runs = [r for r in run.get("runs", []) if r["ok"] and r["stepping_s"] > 0]
-    except (OSError, ValueError, KeyError, AttributeError) as e:
+    except OSError as e:
+        sys.exit(f"{sys.argv[1]}: cannot read it ({e.strerror})")
+    except ValueError as e:
         sys.exit(f"{sys.argv[1]}: not a cosim_scaling --json file ({e})")
+    try:
+        runs = [r for r in run.get("runs", []) if r["ok"] and r["stepping_s"] > 0]
+        for r in runs:
+            if "simulated_s" not in r:  # written before each run recorded it: one duration
+                r["simulated_s"] = run["duration_s"]
+            missing = [k for k in RUN_KEYS if k not in r]
+            if missing:
+                raise KeyError(missing[0])
+        pings = [p for p in run.get("ping_pong", [])
+                 if p["ok"] and p["echo"] == "receive" and p["rtt_p50_ms"] > 0]
+    except (KeyError, TypeError, AttributeError) as e:
+        sys.exit(f"{sys.argv[1]}: not a cosim_scaling --json file (no {e} in a run)")
     if not runs:
         sys.exit(f"{sys.argv[1]}: no completed run to plot")
 
@@ -54,21 +68,20 @@ def main():
     if shown:
         rtf_ax.scatter([n for n, _ in shown], [t for _, t in shown], marker="_", s=900,
                        color="black", linewidths=3, zorder=5, label="target (issue 5)")
-    for p in run.get("ping_pong", []):
-        if p["ok"] and p["echo"] == "receive":
-            step_ax.scatter([1], [p["rtt_p50_ms"]], marker="*", s=150, zorder=5,
-                            color=COLOURS.get(p["vendor"], "black"),
-                            label=f"{p['vendor']} ping-pong RTT p50")
+    for p in pings if 1 in sizes else []:  # the floor of a 1-turbine step
+        step_ax.scatter([1], [p["rtt_p50_ms"]], marker="*", s=150, zorder=5,
+                        color=COLOURS.get(p["vendor"], "black"),
+                        label=f"{p['vendor']} ping-pong RTT p50")
 
     for ax in (rtf_ax, step_ax):
         ax.set_xscale("log")
         ax.set_yscale("log")
         ax.set_xticks(sizes)
         ax.set_xticklabels([str(n) for n in sizes])
-        ax.set_xlabel("turbines (one agent process each over DDS)")
+        ax.set_xlabel("turbines")
         ax.grid(True, which="both", alpha=0.3)
     rtf_ax.set_ylabel("real-time factor (simulated s / wall s)")
-    rtf_ax.set_title("Lock-step co-simulation speed, 0.05 s step")
+    rtf_ax.set_title("Lock-step co-simulation speed, 0.05 s step (DDS: a process per agent)")
     rtf_ax.legend(fontsize=7, ncol=2)
     step_ax.set_ylabel("step time, ms")
     step_ax.set_title("Per-step latency over DDS")

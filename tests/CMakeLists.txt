@@ -51,7 +51,11 @@ gtest_discover_tests(fault_tests DISCOVERY_TIMEOUT 60
 add_subdirectory(multihost)
 
 # The benchmark's plot (scripts/plot_cosim_scaling.py) on a small JSON file, and its errors.
-find_program(BENCH_PLOT_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH REQUIRED)
+# Debian's python3 first (it has matplotlib, from scripts/setup), as tests/multihost does.
+find_program(BENCH_PLOT_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT BENCH_PLOT_PYTHON)
+  find_program(BENCH_PLOT_PYTHON python3 REQUIRED)
+endif()
 add_test(NAME bench.plot_cosim_scaling
          COMMAND ${BENCH_PLOT_PYTHON} -B ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_plot_cosim_scaling.py
                  ${CMAKE_SOURCE_DIR}/scripts/plot_cosim_scaling.py)

@@ -23,6 +23,7 @@
 //   dispatch  a farm_controller block: demand 90 % of the available power, dispatched every 20
 //             steps (1 s), as the project's farm scenarios do: the agents wait for the dispatch
 //             step's references.
+#include <pthread.h>
 #include <signal.h>
 #include <spdlog/spdlog.h>
 #include <sys/prctl.h>
@@ -31,6 +32,7 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -718,6 +720,33 @@ std::string num(const char* f, double v) {
   return buf;
 }
 
+// A real-time factor: one decimal below 10, where the 5x target is decided.
+std::string rtf_text(double rtf) {
+  return num(rtf < 10 ? "%.1f" : "%.0f", rtf);
+}
+
+// Runs /usr/bin/python3 with `args` (no shell between: a path is passed as it is) and says
+// whether it exited 0. The child gets the default signal mask (ShutdownSignals blocks them).
+bool run_python(std::vector<std::string> args) {
+  std::string python = "/usr/bin/python3";
+  std::vector<char*> argv = {python.data()};
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t child = ::fork();
+  if (child < 0) return false;
+  if (child == 0) {
+    sigset_t none;
+    ::sigemptyset(&none);
+    ::pthread_sigmask(SIG_SETMASK, &none, nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  while (::waitpid(child, &status, 0) < 0)
+    if (errno != EINTR) return false;
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
 std::vector<std::string> split(const std::string& s) {
   std::vector<std::string> out;
   std::stringstream in(s);
@@ -879,9 +908,9 @@ int main(int argc, char** argv) {
       continue;
     }
     const double sim_s = r.dt_s * static_cast<double>(r.steps);
-    const std::string rtf = r.stepping_s > 0 ? num("%.0f", sim_s / r.stepping_s) : "-";
+    const std::string rtf = r.stepping_s > 0 ? rtf_text(sim_s / r.stepping_s) : "-";
     const std::string rtf_recorder =
-        r.recorder_stepping_s > 0 ? num("%.0f", sim_s / r.recorder_stepping_s) : "-";
+        r.recorder_stepping_s > 0 ? rtf_text(sim_s / r.recorder_stepping_s) : "-";
     const std::string cpu =
         r.plant_cpu_ms > 0
             ? num("%.2f", r.plant_cpu_ms) + ", " + num("%.2f", r.agents_cpu_ms) + ", " +
@@ -930,6 +959,7 @@ int main(int argc, char** argv) {
 
   // The JSON file, also the plot's input (in the work folder when only --plot is given).
   const fs::path json_file = !json_s.empty() ? fs::path(json_s) : work / "cosim_scaling.json";
+  bool written = true;  // the JSON file and the plot asked for
   if (!json_s.empty() || !plot_s.empty()) {
     nlohmann::json j;
     if (duration_s > 0) j["duration_s"] = duration_s;
@@ -970,18 +1000,22 @@ int main(int argc, char** argv) {
                                 {"rtt_p99_ms", p.rtt.p99_ms},
                                 {"rtt_mean_ms", p.rtt.mean_ms},
                                 {"rtt_max_ms", p.rtt.max_ms}});
-    std::ofstream(json_file) << j.dump(2) << "\n";
+    std::ofstream out(json_file);
+    out << j.dump(2) << "\n";
+    out.close();
+    if (!out) {
+      std::fprintf(stderr, "cosim_scaling: cannot write %s\n", json_file.string().c_str());
+      written = false;
+    }
   }
-  bool plotted = true;
-  if (!plot_s.empty()) {
+  if (!plot_s.empty() && written) {
     const fs::path script = fs::path(FARM_SOURCE_DIR) / "scripts" / "plot_cosim_scaling.py";
-    const std::string cmd =
-        "/usr/bin/python3 '" + script.string() + "' '" + json_file.string() + "' '" + plot_s + "'";
-    plotted = std::system(cmd.c_str()) == 0;
-    if (plotted)
+    written = run_python({script.string(), json_file.string(), plot_s});
+    if (written)
       std::printf("\nplot: %s\n", plot_s.c_str());
     else
-      std::fprintf(stderr, "cosim_scaling: the plot failed: %s\n", cmd.c_str());
+      std::fprintf(stderr, "cosim_scaling: %s did not draw %s\n", script.string().c_str(),
+                   plot_s.c_str());
   }
   if (!keep) {
     std::error_code ec;
@@ -991,5 +1025,5 @@ int main(int argc, char** argv) {
   }
   bool all_ok = true;
   for (const auto& r : runs) all_ok = all_ok && r.ok && (!r.same_hash || *r.same_hash);
-  return all_ok && plotted ? 0 : 1;
+  return all_ok && written ? 0 : 1;
 }

@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """scripts/plot_cosim_scaling.py on a small cosim_scaling --json file: it draws a PNG of the
-expected size with something on it, and a file that is not such a JSON, or one without any
+expected size with the Cyclone lines on it (also from a file of the older format, with one
+duration for every run), and a file it cannot read, one that is not such a JSON, one without any
 completed run, or an output it cannot write, ends with an error naming the file (exit 1).
 """
 import json
@@ -13,6 +14,9 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.image as mpimg  # noqa: E402
+import numpy as np  # noqa: E402
+
+CYCLONE_RGB = (0x1F / 255, 0x77 / 255, 0xB4 / 255)  # tab:blue, the script's Cyclone colour
 
 
 def run_record(turbines, mode, references, step_ms, ok=True):
@@ -23,7 +27,7 @@ def run_record(turbines, mode, references, step_ms, ok=True):
 
 
 def plot(script, json_path, png_path):
-    return subprocess.run(["/usr/bin/python3", script, json_path, png_path],
+    return subprocess.run([sys.executable, script, json_path, png_path],
                           stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
                           timeout=120)
 
@@ -40,16 +44,27 @@ def main():
                                 for r in ("relay", "dispatch")],
                        "ping_pong": [{"vendor": "cyclone", "echo": "receive", "ok": True,
                                       "rtt_p50_ms": 0.035}]}, f)
-        png = os.path.join(work, "run.png")
-        r = plot(script, good, png)
-        if r.returncode != 0 or not os.path.exists(png):
-            failures.append(f"a good file gave exit {r.returncode}: {r.stdout}")
-        else:
+        older = os.path.join(work, "older.json")  # no simulated_s per run, one duration_s
+        with open(good) as f:
+            record = json.load(f)
+        for r in record["runs"]:
+            del r["simulated_s"]
+        record["duration_s"] = 30.0
+        with open(older, "w") as f:
+            json.dump(record, f)
+        for source in (good, older):
+            png = source[:-len(".json")] + ".png"
+            r = plot(script, source, png)
+            if r.returncode != 0 or not os.path.exists(png):
+                failures.append(f"{source} gave exit {r.returncode}: {r.stdout}")
+                continue
             image = mpimg.imread(png)
             if image.shape[:2] != (605, 1430):
                 failures.append(f"the PNG is {image.shape[1]}x{image.shape[0]}, not 1430x605")
-            if image.std() < 0.05:
-                failures.append("the PNG is nearly uniform: nothing was drawn")
+            # The Cyclone lines and markers: thousands of pixels of their colour.
+            blue = np.all(np.abs(image[:, :, :3] - CYCLONE_RGB) < 0.03, axis=2).sum()
+            if blue < 2000:
+                failures.append(f"{png}: {blue} pixels of the Cyclone colour, the lines are missing")
 
         not_json = os.path.join(work, "table.md")
         with open(not_json, "w") as f:
@@ -59,7 +74,7 @@ def main():
             json.dump({"runs": [run_record(1, "cyclone", "relay", 0.1, ok=False)]}, f)
         for path, says in ((not_json, "not a cosim_scaling --json file"),
                            (failed, "no completed run to plot"),
-                           (os.path.join(work, "missing.json"), "not a cosim_scaling --json file")):
+                           (os.path.join(work, "missing.json"), "cannot read it")):
             r = plot(script, path, os.path.join(work, "x.png"))
             if r.returncode != 1 or path not in r.stdout or says not in r.stdout:
                 failures.append(f"{path}: exit {r.returncode}, said {r.stdout!r}")
