@@ -23,7 +23,6 @@
 //   dispatch  a farm_controller block: demand 90 % of the available power, dispatched every 20
 //             steps (1 s), as the project's farm scenarios do: the agents wait for the dispatch
 //             step's references.
-#include <pthread.h>
 #include <signal.h>
 #include <spdlog/spdlog.h>
 #include <sys/prctl.h>
@@ -32,7 +31,6 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
-#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -51,6 +49,7 @@
 #include "farmsim/lib/cosim/services.h"
 #include "farmsim/lib/farm_scenario.h"
 #include "farmsim/lib/farm_simulation.h"
+#include "farmsim/lib/results.h"
 #include "transport/bus.h"
 #include "transport/domain_lease.h"
 
@@ -725,28 +724,6 @@ std::string rtf_text(double rtf) {
   return num(rtf < 10 ? "%.1f" : "%.0f", rtf);
 }
 
-// Runs /usr/bin/python3 with `args` (no shell between: a path is passed as it is) and says
-// whether it exited 0. The child gets the default signal mask (ShutdownSignals blocks them).
-bool run_python(std::vector<std::string> args) {
-  std::string python = "/usr/bin/python3";
-  std::vector<char*> argv = {python.data()};
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  const pid_t child = ::fork();
-  if (child < 0) return false;
-  if (child == 0) {
-    sigset_t none;
-    ::sigemptyset(&none);
-    ::pthread_sigmask(SIG_SETMASK, &none, nullptr);
-    ::execv(argv[0], argv.data());
-    ::_exit(127);
-  }
-  int status = 0;
-  while (::waitpid(child, &status, 0) < 0)
-    if (errno != EINTR) return false;
-  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
-}
-
 std::vector<std::string> split(const std::string& s) {
   std::vector<std::string> out;
   std::stringstream in(s);
@@ -824,6 +801,7 @@ int main(int argc, char** argv) {
     fs::create_directories(work);
   }
   const std::string self_exe = fs::read_symlink("/proc/self/exe").string();
+  auto duration_for = [&](int n) { return duration_s > 0 ? duration_s : default_duration_s(n); };
   const auto modes = split(modes_s);
   std::vector<int> sizes;
   for (const auto& t : split(turbines_s)) sizes.push_back(std::stoi(t));
@@ -851,8 +829,7 @@ int main(int argc, char** argv) {
   for (int n : sizes) {
     if (signals.requested().load()) break;
     for (const auto& ref : references) {
-      const fs::path file = write_scenario(
-          work, n, duration_s > 0 ? duration_s : default_duration_s(n), ref == "dispatch");
+      const fs::path file = write_scenario(work, n, duration_for(n), ref == "dispatch");
       const sim::FarmScenario s = sim::load_farm_scenario(file);
       std::optional<std::uint64_t> reference_hash;
       for (const auto& m : modes) {
@@ -889,8 +866,8 @@ int main(int argc, char** argv) {
   // ---- the table ----
   std::string simulated;
   for (int n : sizes)
-    simulated += (simulated.empty() ? "" : ", ") + std::to_string(n) + ": " +
-                 num("%.0f", duration_s > 0 ? duration_s : default_duration_s(n));
+    simulated +=
+        (simulated.empty() ? "" : ", ") + std::to_string(n) + ": " + num("%.0f", duration_for(n));
   std::printf(
       "\nLock-step co-simulation at 0.05 s per step, simulated seconds per farm size (%s); "
       "per-step latency: the plant's step period (all commands of step k in)\n",
@@ -1010,7 +987,7 @@ int main(int argc, char** argv) {
   }
   if (!plot_s.empty() && written) {
     const fs::path script = fs::path(FARM_SOURCE_DIR) / "scripts" / "plot_cosim_scaling.py";
-    written = run_python({script.string(), json_file.string(), plot_s});
+    written = sim::run_python_script(script, {json_file.string(), plot_s});
     if (written)
       std::printf("\nplot: %s\n", plot_s.c_str());
     else

@@ -3,6 +3,11 @@
 #include <spdlog/spdlog.h>
 #include <xxhash.h>
 
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <cstdlib>
 #include <fstream>
 
@@ -21,6 +26,28 @@ fs::path plot_script_path() {
 #else
   return "scripts/plot_results.py";
 #endif
+}
+
+bool run_python_script(const fs::path& script, const std::vector<std::string>& args) {
+  std::string python = "/usr/bin/python3";
+  std::string script_s = script.string();
+  std::vector<std::string> copy = args;
+  std::vector<char*> argv = {python.data(), script_s.data()};
+  for (auto& a : copy) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  const pid_t child = ::fork();
+  if (child < 0) return false;
+  if (child == 0) {
+    sigset_t none;
+    ::sigemptyset(&none);
+    ::sigprocmask(SIG_SETMASK, &none, nullptr);
+    ::execv(argv[0], argv.data());
+    ::_exit(127);
+  }
+  int status = 0;
+  while (::waitpid(child, &status, 0) < 0)
+    if (errno != EINTR) return false;
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
 }
 
 fs::path data_path(const std::string& relative) {
@@ -49,9 +76,8 @@ bool make_plots(const fs::path& dir, const fs::path& script = plot_script_path()
     spdlog::warn("plots skipped: {} not found", script.string());
     return false;
   }
-  const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + dir.string() + "'";
-  if (std::system(cmd.c_str()) != 0) {
-    spdlog::warn("plots failed: {}", cmd);
+  if (!run_python_script(script, {dir.string()})) {
+    spdlog::warn("plots failed: /usr/bin/python3 {} {}", script.string(), dir.string());
     return false;
   }
   return true;

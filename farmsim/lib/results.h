@@ -10,6 +10,7 @@
 // leaves no DIR behind, and one that failed during a multi-process run says so in its manifest.
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "farmsim/lib/farm_scenario.h"
 #include "farmsim/lib/farm_simulation.h"
@@ -48,6 +49,10 @@ std::filesystem::path write_farm_results(const std::filesystem::path& out_dir,
 
 // Path of the plotting script (FARM_PLOT_SCRIPT overrides the one in the source tree).
 std::filesystem::path plot_script_path();
+// Runs Debian's /usr/bin/python3 (it has matplotlib) on `script` with `args`, without a shell
+// (a path passes as it is), the child with no signal blocked (ShutdownSignals blocks them in
+// this process); true if it exited 0.
+bool run_python_script(const std::filesystem::path& script, const std::vector<std::string>& args);
 // A path inside the project's source tree (configs, scripts), for defaults of the tools.
 std::filesystem::path data_path(const std::string& relative);
 

@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <stdexcept>
 
@@ -83,8 +82,9 @@ std::vector<Table2Row> run_table2(const Scenario& base, const std::vector<double
   std::fclose(f);
   if (plots) {
     const fs::path script = plot_script_path().parent_path() / "plot_table2.py";
-    const std::string cmd = "/usr/bin/python3 '" + script.string() + "' '" + out_dir.string() + "'";
-    if (std::system(cmd.c_str()) != 0) std::fprintf(stderr, "warning: %s failed\n", cmd.c_str());
+    if (!run_python_script(script, {out_dir.string()}))
+      std::fprintf(stderr, "warning: /usr/bin/python3 %s %s failed\n", script.c_str(),
+                   out_dir.c_str());
   }
   return rows;
 }
