@@ -416,6 +416,10 @@ dds::DataWriterQos writer_qos(Topic topic, bool real_time, bool large_receive_bu
   w.destination_order().kind = dds::BY_RECEPTION_TIMESTAMP_DESTINATIONORDER_QOS;
   w.writer_data_lifecycle().autodispose_unregistered_instances = false;
   w.representation().m_value = {dds::XCDR_DATA_REPRESENTATION};
+  // Every sample over UDP, as between vendors (network.h): Fast DDS's default (AUTO) would share
+  // the history of an unkeyed topic (Start, Stop, FarmStatus) through a file in /dev/shm, which a
+  // killed process leaves behind.
+  w.data_sharing().off();
   // A reliable writer frees its KEEP_ALL history only when its readers acknowledge, and they
   // acknowledge on a heartbeat: with the 3 s default a writer of 100+ samples a second filled its
   // 256-sample history and blocked until the next one (11 ms per lock-step step). qos.h has the
@@ -443,6 +447,7 @@ dds::DataReaderQos reader_qos(Topic topic, bool real_time) {
   set_limits(r.resource_limits(), q);
   r.destination_order().kind = dds::BY_RECEPTION_TIMESTAMP_DESTINATIONORDER_QOS;
   r.type_consistency().representation.m_value = {dds::XCDR_DATA_REPRESENTATION};
+  r.data_sharing().off();  // see writer_qos
   return r;
 }
 

@@ -10,8 +10,8 @@
 // kPeers: default interfaces, unicast discovery to the listed hosts (same probing range).
 //   Cyclone turns multicast off; Fast DDS keeps its multicast discovery in addition.
 // kMulticast: the vendors' defaults (default interface, SPDP multicast), UDP only.
-// Fast DDS never uses its shared-memory transport: it works only Fast<->Fast and leaves
-// segments behind when a process is killed.
+// Fast DDS never uses shared memory, neither its shared-memory transport nor its data-sharing
+// delivery: they work only Fast<->Fast, and their files in /dev/shm outlive a killed process.
 #include <cstdint>
 #include <string>
 #include <vector>

@@ -169,6 +169,30 @@ TEST_P(TransportBasics, OptionsAreKept) {
   EXPECT_EQ(bus->options().network, Network::kLoopback);
 }
 
+// Every sample goes over UDP (network.h): no adapter maps shared memory. Fast DDS would
+// otherwise use its data-sharing delivery for the unkeyed topics (Start, Stop, FarmStatus) and
+// its shared-memory transport, whose files in /dev/shm outlive a killed process. Each test runs
+// in a process of its own, so this process's mappings are this bus's.
+TEST_P(TransportBasics, NoEndpointMapsSharedMemory) {
+  auto bus = make();
+  Received r = subscribe(*bus, {kAllTopics.begin(), kAllTopics.end()});
+  for (Topic t : kAllTopics) bus->advertise(t);
+  ASSERT_TRUE(eventually([&] { return bus->matched_readers(Topic::kStart) == 1; }));
+  bus->publish(start(3));
+  bus->publish(stop(4));
+  bus->publish(farm_status(5));
+  ASSERT_TRUE(receive_until(*bus, r, [&] {
+    return r.starts.size() == 1 && r.stops.size() == 1 && r.farm_statuses.size() == 1;
+  }));
+  std::ifstream maps("/proc/self/maps");
+  ASSERT_TRUE(maps) << "cannot read /proc/self/maps";
+  std::vector<std::string> shared;
+  for (std::string line; std::getline(maps, line);)
+    if (line.find("/dev/shm/") != std::string::npos) shared.push_back(line);
+  EXPECT_TRUE(shared.empty()) << shared.size() << " mappings of /dev/shm, the first: "
+                              << (shared.empty() ? "" : shared.front());
+}
+
 INSTANTIATE_TEST_SUITE_P(Vendors, TransportBasics,
                          ::testing::Values(Vendor::kInProcess, Vendor::kFast, Vendor::kCyclone),
                          [](const auto& info) { return std::string(to_string(info.param)); });
