@@ -87,12 +87,6 @@ int run_farm_command(const fs::path& scenario_file, fs::path out_dir, bool plots
   return 0;
 }
 
-std::string replace_all(std::string text, const std::string& from, const std::string& to) {
-  for (auto at = text.find(from); at != std::string::npos; at = text.find(from, at + to.size()))
-    text.replace(at, from.size(), to);
-  return text;
-}
-
 // The multi-process run over DDS (launcher.h): services as child processes, recorder here.
 int run_dds_command(const fs::path& scenario_file, fs::path out_dir, bool plots, bool quiet,
                     sim::LaunchOptions options) {
@@ -105,6 +99,8 @@ int run_dds_command(const fs::path& scenario_file, fs::path out_dir, bool plots,
   const fs::path logs = fs::path(out_dir.string() + ".logs");
   fs::remove_all(logs);
   options.log_dir = logs;
+  // The logs move into the results folder below: a failure that names a log names it there.
+  options.reported_log_dir = sim::results_folder_path(out_dir) / "logs";
   if (options.service_dir.empty()) options.service_dir = sim::default_service_dir();
   ProgressBar bar(!quiet);
   const auto t0 = std::chrono::steady_clock::now();
@@ -162,10 +158,7 @@ int run_dds_command(const fs::path& scenario_file, fs::path out_dir, bool plots,
            {"real_time_factor",
             r.run.stepping_wall_s > 0 ? scenario.duration_s / r.run.stepping_wall_s : 0.0}};
   w.complete = r.run.complete;
-  // The children's logs move into the results folder below: a failure that names a log names
-  // it where it will be.
-  w.failure = replace_all(r.run.failure, (logs / "").string(),
-                          (sim::results_folder_path(out_dir) / "logs" / "").string());
+  w.failure = r.run.failure;
   const fs::path folder = sim::write_farm_results(out_dir, scenario, r.run.result, w);
   std::error_code ec;
   fs::remove_all(folder / "logs", ec);

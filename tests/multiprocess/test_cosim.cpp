@@ -269,6 +269,9 @@ TEST_F(Cosim, AnAgentKilledMidRunFailsTheRunNamingTurbineAndStep) {
   EXPECT_NE(failure.find("its log: " + log.string()), std::string::npos) << failure;
   EXPECT_NE(r.output.find("its log: " + log.string()), std::string::npos) << r.output;
   EXPECT_TRUE(fs::exists(log)) << log;
+  // Nothing printed names the folder the logs were in while the run went on.
+  const std::string staging = (dir_ / "out.logs").string();
+  EXPECT_EQ(r.output.find(staging), std::string::npos) << r.output;
 }
 
 TEST_F(Cosim, AnAgentSilentMidRunTimesOutNamingTurbineAndStep) {

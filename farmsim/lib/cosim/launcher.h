@@ -39,7 +39,10 @@ struct LaunchOptions {
   std::set<std::string> external;
   // Fault injection (tests): turbine id -> the step at which its agent kills itself (SIGKILL).
   std::map<std::uint16_t, long> agent_crash_at_step;
-  std::filesystem::path log_dir;      // required
+  std::filesystem::path log_dir;  // required
+  // Where the logs will be once the run is over (farmsim run moves them into the results
+  // folder): the messages that name a child's log name it there. Empty: log_dir.
+  std::filesystem::path reported_log_dir;
   std::filesystem::path service_dir;  // where farm_plant, turbine_agent, farm_controller are
 };
 
@@ -53,6 +56,7 @@ struct ChildProcess {
   std::string exit;       // "exit 0", "signal 9 (Killed)", ...
   long peak_rss_kib = 0;  // its peak resident set (VmHWM), from its exit (0: not reaped)
   std::filesystem::path log;
+  std::filesystem::path reported_log;  // where the messages say it is (reported_log_dir)
 };
 
 struct LaunchResult {
