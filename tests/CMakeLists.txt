@@ -60,3 +60,17 @@ add_test(NAME bench.plot_cosim_scaling
          COMMAND ${BENCH_PLOT_PYTHON} -B ${CMAKE_CURRENT_SOURCE_DIR}/bench/test_plot_cosim_scaling.py
                  ${CMAKE_SOURCE_DIR}/scripts/plot_cosim_scaling.py)
 set_tests_properties(bench.plot_cosim_scaling PROPERTIES TIMEOUT 300 LABELS "bench")
+
+# The code is clang-formatted (.clang-format at the root): every C++ file of the project's folders.
+find_program(FARM_CLANG_FORMAT clang-format)
+if(FARM_CLANG_FORMAT)
+  set(_farm_cxx_globs)
+  foreach(folder core plant turbine_agent farm_controller transport farmsim bench tests)
+    list(APPEND _farm_cxx_globs ${CMAKE_SOURCE_DIR}/${folder}/*.cpp ${CMAKE_SOURCE_DIR}/${folder}/*.h)
+  endforeach()
+  file(GLOB_RECURSE _farm_cxx CONFIGURE_DEPENDS ${_farm_cxx_globs})
+  add_test(NAME style.clang_format COMMAND ${FARM_CLANG_FORMAT} --dry-run --Werror ${_farm_cxx})
+  set_tests_properties(style.clang_format PROPERTIES TIMEOUT 300 LABELS "style")
+else()
+  message(STATUS "clang-format not found: the style.clang_format test is left out (scripts/setup installs it)")
+endif()

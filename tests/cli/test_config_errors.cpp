@@ -155,7 +155,9 @@ TEST_F(ConfigErrors, UnknownThrustModelPreset) {
 }
 
 TEST_F(ConfigErrors, NonFinitePowerReferenceInScenario) {
-  edit("scenario.yaml", "wind:", "references:\n  power_w: {type: steps, initial: 5.0e6, times_s: [10], values: [nan]}\nwind:");
+  edit(
+      "scenario.yaml", "wind:",
+      "references:\n  power_w: {type: steps, initial: 5.0e6, times_s: [10], values: [nan]}\nwind:");
   expect_error("scenario.yaml", "references.power_w", "finite");
 }
 
