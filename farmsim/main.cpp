@@ -96,11 +96,14 @@ int run_dds_command(const fs::path& scenario_file, fs::path out_dir, bool plots,
   if (options.settings.start_timeout <= std::chrono::nanoseconds::zero())
     options.settings.start_timeout = sim::default_start_timeout(scenario.farm.turbines.size());
   if (out_dir.empty()) out_dir = fs::path("results") / scenario.name;
-  const fs::path logs = fs::path(out_dir.string() + ".logs");
+  // The children log beside the results folder while the run goes on (results/x.logs for
+  // results/x, and for results/x/ too), then the logs move into it: a failure that names a log
+  // names it there.
+  const fs::path folder_path = sim::results_folder_path(out_dir);
+  const fs::path logs = folder_path.parent_path() / (folder_path.filename().string() + ".logs");
   fs::remove_all(logs);
   options.log_dir = logs;
-  // The logs move into the results folder below: a failure that names a log names it there.
-  options.reported_log_dir = sim::results_folder_path(out_dir) / "logs";
+  options.reported_log_dir = folder_path / "logs";
   if (options.service_dir.empty()) options.service_dir = sim::default_service_dir();
   ProgressBar bar(!quiet);
   const auto t0 = std::chrono::steady_clock::now();
@@ -163,6 +166,9 @@ int run_dds_command(const fs::path& scenario_file, fs::path out_dir, bool plots,
   std::error_code ec;
   fs::remove_all(folder / "logs", ec);
   fs::rename(logs, folder / "logs", ec);
+  if (ec)
+    spdlog::warn("farmsim: the services' logs stay in {} (cannot move them into {}: {})",
+                 logs.string(), (folder / "logs").string(), ec.message());
   if (!r.run.complete) {
     std::fprintf(stderr, "error: the run failed: %s\nincomplete results: %s\n", w.failure.c_str(),
                  fs::absolute(folder).string().c_str());

@@ -61,9 +61,13 @@ add_test(NAME bench.plot_cosim_scaling
                  ${CMAKE_SOURCE_DIR}/scripts/plot_cosim_scaling.py)
 set_tests_properties(bench.plot_cosim_scaling PROPERTIES TIMEOUT 300 LABELS "bench")
 
-# The code is clang-formatted (.clang-format at the root): every C++ file of the project's folders.
-find_program(FARM_CLANG_FORMAT clang-format)
+# The code is clang-formatted (.clang-format at the root): every C++ file of the project's folders,
+# with Debian 12's clang-format 14 (another major version formats some constructs differently).
+find_program(FARM_CLANG_FORMAT NAMES clang-format-14 clang-format)
 if(FARM_CLANG_FORMAT)
+  execute_process(COMMAND ${FARM_CLANG_FORMAT} --version OUTPUT_VARIABLE _farm_clang_format_version)
+endif()
+if(FARM_CLANG_FORMAT AND _farm_clang_format_version MATCHES "version 14\\.")
   set(_farm_cxx_globs)
   foreach(folder core plant turbine_agent farm_controller transport farmsim bench tests)
     list(APPEND _farm_cxx_globs ${CMAKE_SOURCE_DIR}/${folder}/*.cpp ${CMAKE_SOURCE_DIR}/${folder}/*.h)
@@ -72,5 +76,6 @@ if(FARM_CLANG_FORMAT)
   add_test(NAME style.clang_format COMMAND ${FARM_CLANG_FORMAT} --dry-run --Werror ${_farm_cxx})
   set_tests_properties(style.clang_format PROPERTIES TIMEOUT 300 LABELS "style")
 else()
-  message(STATUS "clang-format not found: the style.clang_format test is left out (scripts/setup installs it)")
+  message(STATUS "clang-format 14 not found: the style.clang_format test is left out "
+                 "(scripts/setup installs it)")
 endif()

@@ -35,7 +35,9 @@ RunOutcome run_farmsim(const fs::path& scenario, const fs::path& out,
                                    "--out",   out.string(), "--no-plots",
                                    "--quiet", "--run-id",   run_id};
   argv.insert(argv.end(), extra.begin(), extra.end());
-  ChildRun child(argv, out.string() + ".out");
+  // The output file beside the results folder ("x.out" for x and for x/).
+  const fs::path folder = out.has_filename() ? out : out.parent_path();
+  ChildRun child(argv, folder.string() + ".out");
   RunOutcome r;
   r.exit_code = child.wait();
   r.output = child.output();
@@ -253,8 +255,10 @@ TEST_F(Cosim, ServicesInheritNoSocketOfTheLauncher) {
 
 TEST_F(Cosim, AnAgentKilledMidRunFailsTheRunNamingTurbineAndStep) {
   const fs::path scenario = short_row(dir_, 60, 30);
+  // --out with a trailing slash: the logs still go beside the results folder while the run
+  // goes on, not into it.
   const RunOutcome r =
-      run_farmsim(scenario, dir_ / "out", {"--inject-agent-crash", "2:300"}, run_id_);
+      run_farmsim(scenario, dir_ / "out" / "", {"--inject-agent-crash", "2:300"}, run_id_);
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("agent of turbine 2"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("signal 9"), std::string::npos) << r.output;
@@ -272,6 +276,8 @@ TEST_F(Cosim, AnAgentKilledMidRunFailsTheRunNamingTurbineAndStep) {
   // Nothing printed names the folder the logs were in while the run went on.
   const std::string staging = (dir_ / "out.logs").string();
   EXPECT_EQ(r.output.find(staging), std::string::npos) << r.output;
+  EXPECT_FALSE(fs::exists(dir_ / "out.logs"));
+  EXPECT_FALSE(fs::exists(dir_ / "out" / ".logs"));
 }
 
 TEST_F(Cosim, AnAgentSilentMidRunTimesOutNamingTurbineAndStep) {

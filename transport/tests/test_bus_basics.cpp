@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <fstream>
+#include <iterator>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -169,28 +170,42 @@ TEST_P(TransportBasics, OptionsAreKept) {
   EXPECT_EQ(bus->options().network, Network::kLoopback);
 }
 
+// The lines of /proc/self/maps that map a file of /dev/shm.
+std::vector<std::string> shared_memory_mappings() {
+  std::ifstream maps("/proc/self/maps");
+  EXPECT_TRUE(maps) << "cannot read /proc/self/maps";
+  std::vector<std::string> shared;
+  for (std::string line; std::getline(maps, line);)
+    if (line.find("/dev/shm/") != std::string::npos) shared.push_back(line.substr(line.find('/')));
+  std::sort(shared.begin(), shared.end());
+  return shared;
+}
+
 // Every sample goes over UDP (network.h): no adapter maps shared memory. Fast DDS would
 // otherwise use its data-sharing delivery for the unkeyed topics (Start, Stop, FarmStatus) and
-// its shared-memory transport, whose files in /dev/shm outlive a killed process. Each test runs
-// in a process of its own, so this process's mappings are this bus's.
+// its shared-memory transport, whose files in /dev/shm outlive a killed process. Compared with
+// what the process mapped before the bus, so that another library's mappings do not count.
 TEST_P(TransportBasics, NoEndpointMapsSharedMemory) {
+  const std::vector<std::string> before = shared_memory_mappings();
   auto bus = make();
   Received r = subscribe(*bus, {kAllTopics.begin(), kAllTopics.end()});
   for (Topic t : kAllTopics) bus->advertise(t);
-  ASSERT_TRUE(eventually([&] { return bus->matched_readers(Topic::kStart) == 1; }));
+  ASSERT_TRUE(eventually([&] {
+    return bus->matched_readers(Topic::kStart) == 1 && bus->matched_readers(Topic::kStop) == 1 &&
+           bus->matched_readers(Topic::kFarmStatus) == 1;
+  }));
   bus->publish(start(3));
   bus->publish(stop(4));
   bus->publish(farm_status(5));
   ASSERT_TRUE(receive_until(*bus, r, [&] {
     return r.starts.size() == 1 && r.stops.size() == 1 && r.farm_statuses.size() == 1;
   }));
-  std::ifstream maps("/proc/self/maps");
-  ASSERT_TRUE(maps) << "cannot read /proc/self/maps";
-  std::vector<std::string> shared;
-  for (std::string line; std::getline(maps, line);)
-    if (line.find("/dev/shm/") != std::string::npos) shared.push_back(line);
-  EXPECT_TRUE(shared.empty()) << shared.size() << " mappings of /dev/shm, the first: "
-                              << (shared.empty() ? "" : shared.front());
+  std::vector<std::string> added;
+  const std::vector<std::string> after = shared_memory_mappings();
+  std::set_difference(after.begin(), after.end(), before.begin(), before.end(),
+                      std::back_inserter(added));
+  EXPECT_TRUE(added.empty()) << added.size() << " mappings of /dev/shm, the first: "
+                             << (added.empty() ? "" : added.front());
 }
 
 INSTANTIATE_TEST_SUITE_P(Vendors, TransportBasics,
