@@ -269,8 +269,6 @@ LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, cons
         throw std::runtime_error("service executable not found: " + path.string() +
                                  " (build the project, or set FARM_SERVICE_DIR)");
       c.log = o.log_dir / (c.name + ".log");
-      c.reported_log =
-          (o.reported_log_dir.empty() ? o.log_dir : o.reported_log_dir) / (c.name + ".log");
       c.pid = spawn(path, args, c.log);
       out.children.push_back(c);
     }
@@ -285,6 +283,10 @@ LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, cons
   transport::lockstep::Participant participant(*bus, identity,
                                                signals ? &signals->requested() : nullptr);
   std::set<int> tolerated;  // real time: agents and the farm controller may be lost
+  // Where a message says a child's log is (LaunchOptions::reported_log_dir).
+  auto reported_log = [&](const ChildProcess& c) {
+    return (o.reported_log_dir.empty() ? c.log : o.reported_log_dir / c.log.filename()).string();
+  };
   participant.set_watchdog([&] {
     reap(false, Clock::now());
     for (const auto& c : out.children) {
@@ -293,7 +295,7 @@ LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, cons
         spdlog::warn(
             "farmsim: {} (pid {}) ended with {} at step {}; real-time mode: the run goes "
             "on without it (its log: {})",
-            c.name, c.pid, c.exit, current_step, c.reported_log.string());
+            c.name, c.pid, c.exit, current_step, reported_log(c));
         tolerated.insert(c.pid);
         continue;
       }
@@ -302,7 +304,7 @@ LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, cons
           (c.role == Role::kAgent ? "agent of turbine " + std::to_string(c.turbine_id)
                                   : std::string(transport::lockstep::role_name(c.role))) +
               " (pid " + std::to_string(c.pid) + ") ended with " + c.exit + " at step " +
-              std::to_string(current_step) + "; its log: " + c.reported_log.string(),
+              std::to_string(current_step) + "; its log: " + reported_log(c),
           current_step);
     }
   });

@@ -56,7 +56,6 @@ struct ChildProcess {
   std::string exit;       // "exit 0", "signal 9 (Killed)", ...
   long peak_rss_kib = 0;  // its peak resident set (VmHWM), from its exit (0: not reaped)
   std::filesystem::path log;
-  std::filesystem::path reported_log;  // where the messages say it is (reported_log_dir)
 };
 
 struct LaunchResult {
