@@ -155,6 +155,7 @@ int run_dds_command(const fs::path& scenario_file, fs::path out_dir, bool plots,
            {"mode", options.settings.real_time ? "real_time" : "lock_step"},
            {"start_wall_ns", r.run.start_wall_ns},
            {"domain_id", r.domain_id},
+           {"stop_acknowledged", r.stop_acknowledged},
            {"wall_time_s", wall_s},
            {"join_wall_s", r.run.join_wall_s},
            {"stepping_wall_s", r.run.stepping_wall_s},
@@ -174,6 +175,13 @@ int run_dds_command(const fs::path& scenario_file, fs::path out_dir, bool plots,
                  fs::absolute(folder).string().c_str());
     return r.run.reason == transport::StopReason::kInterrupted ? 130 : 1;
   }
+  // The results are complete (the recorder had every sample before the Stop), but a service that
+  // ended otherwise than by exit 0 is worth a look: e.g. Debian's Fast DDS 2.9.1 can abort one
+  // while many participants leave (launch_and_record).
+  for (const auto& c : r.children)
+    if (!c.exit.empty() && c.exit != "exit 0")
+      spdlog::warn("farmsim: the run is complete, but {} (pid {}) ended with {}; its log: {}",
+                   c.name, c.pid, c.exit, (folder / "logs" / c.log.filename()).string());
   if (!quiet) {
     print_farm_summary(scenario, r.run.result.summary, wall_s);
     if (const auto rt = r.run.result.summary.find("real_time"); rt != r.run.result.summary.end()) {
@@ -464,7 +472,8 @@ int main(int argc, char** argv) {
       ->delimiter(',');
   std::vector<std::string> crash_agents;
   run->add_option("--inject-agent-crash", crash_agents,
-                  "fault injection: TURBINE:STEP, that agent kills itself (SIGKILL) at that step")
+                  "fault injection: TURBINE:STEP, that agent kills itself (SIGKILL) at that "
+                  "step; TURBINE:leave, it aborts (SIGABRT) when it leaves a completed run")
       ->group("Fault injection")
       ->delimiter(',');
   run->add_option("--start-timeout-s", start_timeout_s,
@@ -582,11 +591,15 @@ int main(int argc, char** argv) {
         const auto colon = c.find(':');
         try {
           if (colon == std::string::npos) throw std::invalid_argument(c);
-          launch.agent_crash_at_step[static_cast<std::uint16_t>(std::stoi(c.substr(0, colon)))] =
-              std::stol(c.substr(colon + 1));
+          const auto turbine = static_cast<std::uint16_t>(std::stoi(c.substr(0, colon)));
+          const std::string when = c.substr(colon + 1);
+          if (when == "leave")
+            launch.agent_abort_when_leaving.insert(turbine);
+          else
+            launch.agent_crash_at_step[turbine] = std::stol(when);
         } catch (const std::exception&) {
           throw core::ConfigError("command line", "--inject-agent-crash",
-                                  "TURBINE:STEP, got '" + c + "'");
+                                  "TURBINE:STEP or TURBINE:leave, got '" + c + "'");
         }
       }
       launch.settings.start_timeout =

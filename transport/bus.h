@@ -549,6 +549,13 @@ class Bus {
   virtual std::size_t matched_readers(Topic topic) const = 0;
   virtual std::size_t matched_writers(Topic topic) const = 0;
 
+  // Blocks until every reader that the writers of `topic` have matched has acknowledged every
+  // sample published on them (true), or `timeout` has passed (false). True at once if the topic
+  // has no writer here, or in-process (delivery is done when publish() returns). A process that
+  // publishes its last word (the conductor's Stop) waits here before deleting its participant:
+  // a reliable sample is resent only while its writer exists.
+  virtual bool wait_acknowledged(Topic topic, std::chrono::nanoseconds timeout) = 0;
+
  protected:
   Bus() = default;
 };

@@ -539,6 +539,17 @@ class CycloneBus final : public QueuedBus {
     }
     return fewest;
   }
+  bool wait_acknowledged(Topic topic, std::chrono::nanoseconds timeout) override {
+    if (!has_writer(topic)) return true;
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    for (const auto& w : endpoints_[topic_index(topic)].writers) {
+      const auto left = std::max<std::chrono::nanoseconds>(
+          deadline - std::chrono::steady_clock::now(), std::chrono::nanoseconds::zero());
+      if (dds_wait_for_acks(w->writer, static_cast<dds_duration_t>(left.count())) != DDS_RETCODE_OK)
+        return false;
+    }
+    return true;
+  }
 
  protected:
   void create_reader(Topic topic) override {

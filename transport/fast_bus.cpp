@@ -551,6 +551,18 @@ class FastBus final : public QueuedBus {
     }
     return fewest;
   }
+  bool wait_acknowledged(Topic topic, std::chrono::nanoseconds timeout) override {
+    if (!has_writer(topic)) return true;
+    const auto deadline = std::chrono::steady_clock::now() + timeout;
+    for (const auto& w : endpoints_[topic_index(topic)].writers) {
+      const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+          deadline - std::chrono::steady_clock::now());
+      if (w->writer->wait_for_acknowledgments(duration_of(std::max(left, {}))) !=
+          ReturnCode_t::RETCODE_OK)
+        return false;
+    }
+    return true;
+  }
 
  protected:
   void create_reader(Topic topic) override {

@@ -114,6 +114,9 @@ class InProcessBus final : public QueuedBus {
   std::size_t matched_writers(Topic topic) const override {
     return has_reader(topic) ? broker_->writers(topic, this) : 0;
   }
+  bool wait_acknowledged(Topic /*topic*/, std::chrono::nanoseconds /*timeout*/) override {
+    return true;  // publish() delivered to every reader before it returned
+  }
 
  protected:
   void create_reader(Topic topic) override { broker_->add_reader(topic, this); }

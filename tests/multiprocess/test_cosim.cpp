@@ -125,6 +125,8 @@ TEST_F(Cosim, ThrustLimitedRowIsBitIdenticalInProcessAndOverEveryVendorMix) {
       EXPECT_EQ(vendors, std::set<std::string>{vendor});
     }
     EXPECT_EQ(dds.summary["rejected_samples"]["total"], 0);
+    // The recorder left the DDS domain once every service had the Stop.
+    EXPECT_TRUE(dds.manifest["run"]["stop_acknowledged"].get<bool>()) << vendor;
   }
 }
 
@@ -278,6 +280,34 @@ TEST_F(Cosim, AnAgentKilledMidRunFailsTheRunNamingTurbineAndStep) {
   EXPECT_EQ(r.output.find(staging), std::string::npos) << r.output;
   EXPECT_FALSE(fs::exists(dir_ / "out.logs"));
   EXPECT_FALSE(fs::exists(dir_ / "out" / ".logs"));
+}
+
+// A service that dies after the Stop (as Debian's Fast DDS 2.9.1 can abort one while many
+// participants leave) takes nothing with it: the recorder had every sample. The run is complete,
+// and farmsim says who ended how, naming the log.
+TEST_F(Cosim, AnAgentAbortingAsItLeavesLeavesTheRunCompleteAndIsNamed) {
+  const fs::path scenario = short_row(dir_, 20, 10);
+  const RunOutcome r = run_farmsim(scenario, dir_ / "out",
+                                   {"--dds", "fast", "--inject-agent-crash", "3:leave"}, run_id_);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_FALSE(r.manifest.is_null()) << r.output;
+  EXPECT_TRUE(r.manifest["complete"].get<bool>());
+  EXPECT_EQ(r.summary["steps_recorded"], 401);  // steps 0..400
+  const fs::path log = fs::absolute(dir_ / "out" / "logs" / "agent_3.log").lexically_normal();
+  EXPECT_NE(r.output.find("agent_3 (pid "), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("ended with signal 6 (Aborted); its log: " + log.string()),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(farm::test::read_file(log).find("fault injection: aborting instead of leaving"),
+            std::string::npos);
+  std::size_t aborted = 0;
+  for (const auto& p : r.manifest["processes"]) {
+    if (p["role"] == "recorder") continue;
+    const bool is_t3 = p["role"] == "agent" && p["turbine"] == 3;
+    EXPECT_EQ(p["exit"], is_t3 ? "signal 6 (Aborted)" : "exit 0") << p.dump();
+    aborted += is_t3;
+  }
+  EXPECT_EQ(aborted, 1u);
 }
 
 TEST_F(Cosim, AnAgentSilentMidRunTimesOutNamingTurbineAndStep) {

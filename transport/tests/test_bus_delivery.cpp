@@ -4,6 +4,10 @@
 // publish order; run control reaches a late subscriber and per-step data does not; a bus on
 // another domain receives nothing.
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <functional>
@@ -313,6 +317,46 @@ TEST_P(TransportDelivery, ABusOnAnotherDomainReceivesNothing) {
   EXPECT_EQ(s.total(), 0u);
   for (Topic t : kEveryTopic) EXPECT_EQ(stranger->matched_writers(t), 0u) << topic_name(t);
   EXPECT_EQ(pub->matched_readers(Topic::kTurbineStatus), 1u) << "only the same-domain reader";
+}
+
+// Bus::wait_acknowledged: false while a matched reader cannot acknowledge (its process is
+// stopped), true once it has. The reader lives in a child process, forked before this one starts
+// any middleware thread.
+TEST_P(TransportDelivery, WaitAcknowledgedWaitsForEveryMatchedReader) {
+  if (GetParam().publisher == Vendor::kInProcess) GTEST_SKIP() << "no reader in another process";
+  int ready[2];
+  ASSERT_EQ(::pipe(ready), 0);
+  const pid_t child = ::fork();
+  ASSERT_GE(child, 0);
+  if (child == 0) {
+    ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // gone with the test, whatever happens to it
+    ::close(ready[0]);
+    auto sub = make(GetParam().subscriber, "child");
+    sub->subscribe(Topic::kStop);
+    const char byte = 1;
+    if (::write(ready[1], &byte, 1) != 1) ::_exit(2);
+    for (;;) ::pause();
+  }
+  ::close(ready[1]);
+  char byte = 0;
+  ASSERT_EQ(::read(ready[0], &byte, 1), 1);
+  ::close(ready[0]);
+  auto pub = make(GetParam().publisher, "pub");
+  pub->advertise(Topic::kStop);
+  EXPECT_TRUE(eventually([&] { return pub->matched_readers(Topic::kStop) >= 1; }));
+  EXPECT_TRUE(pub->wait_acknowledged(Topic::kStop, 0ms)) << "nothing published yet";
+
+  ::kill(child, SIGSTOP);
+  int status = 0;
+  ASSERT_EQ(::waitpid(child, &status, WUNTRACED), child);
+  ASSERT_TRUE(WIFSTOPPED(status));
+  pub->publish(stop(40));
+  EXPECT_FALSE(pub->wait_acknowledged(Topic::kStop, 300ms)) << "a stopped reader acknowledged";
+  ::kill(child, SIGCONT);
+  EXPECT_TRUE(pub->wait_acknowledged(Topic::kStop, kGenerous));
+
+  ::kill(child, SIGKILL);
+  ::waitpid(child, &status, 0);
 }
 
 // Bus::wait_ready: the receive path runs drain and ready as samples arrive and wakes the caller

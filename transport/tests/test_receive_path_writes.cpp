@@ -23,6 +23,7 @@ class FullOnDemandBus final : public detail::QueuedBus {
   explicit FullOnDemandBus(BusOptions options = {}) : QueuedBus(std::move(options)) {}
   std::size_t matched_readers(Topic) const override { return 1; }
   std::size_t matched_writers(Topic) const override { return 1; }
+  bool wait_acknowledged(Topic, std::chrono::nanoseconds) override { return true; }
 
   // The next `n` writes find the history full.
   void fill(int n) { full_writes_ = n; }

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstring>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -263,6 +264,7 @@ LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, cons
           args.push_back("--crash-at-step");
           args.push_back(std::to_string(it->second));
         }
+        if (o.agent_abort_when_leaving.count(c.turbine_id)) args.push_back("--abort-when-leaving");
       }
       const fs::path path = o.service_dir / exe;
       if (!fs::exists(path))
@@ -280,14 +282,14 @@ LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, cons
 
   transport::lockstep::Identity identity{Role::kRecorder, 0, out.run_id, scenario_hash(s),
                                          "recorder"};
-  transport::lockstep::Participant participant(*bus, identity,
-                                               signals ? &signals->requested() : nullptr);
+  std::optional<transport::lockstep::Participant> participant;
+  participant.emplace(*bus, identity, signals ? &signals->requested() : nullptr);
   std::set<int> tolerated;  // real time: agents and the farm controller may be lost
   // Where a message says a child's log is (LaunchOptions::reported_log_dir).
   auto reported_log = [&](const ChildProcess& c) {
     return (o.reported_log_dir.empty() ? c.log : o.reported_log_dir / c.log.filename()).string();
   };
-  participant.set_watchdog([&] {
+  participant->set_watchdog([&] {
     reap(false, Clock::now());
     for (const auto& c : out.children) {
       if (c.exit.empty() || tolerated.count(c.pid)) continue;
@@ -308,10 +310,26 @@ LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, cons
           current_step);
     }
   });
-  out.run = run_recorder_service(participant, s, o.settings, [&](long k, long n) {
+  out.run = run_recorder_service(*participant, s, o.settings, [&](long k, long n) {
     current_step = k + 1;
     if (progress) progress(k, n);
   });
+
+  // The recorder leaves the DDS domain before the services do, once they have the Stop (a
+  // reliable sample is resent only while its writer exists). Its results are then in memory,
+  // out of reach of the middleware while a hundred participants leave at once: Debian's Fast DDS
+  // 2.9.1 can abort a process on an assertion there (a remote participant's lease timer firing
+  // while it is removed; bench/README.md, session 12), which took the results with it. A reader
+  // of a process that is gone stays matched until its lease ends and never acknowledges, so a
+  // failed run waits less.
+  const auto ack_wait = out.run.complete ? std::chrono::seconds(10) : std::chrono::seconds(2);
+  out.stop_acknowledged = bus->wait_acknowledged(transport::Topic::kStop, ack_wait);
+  if (!out.stop_acknowledged)
+    spdlog::warn("farmsim: the Stop was not acknowledged by every service within {} s",
+                 ack_wait.count());
+  if (signals) signals->attach(nullptr);
+  participant.reset();
+  bus.reset();
 
   // Every child ends: after the Stop they leave by themselves; stragglers are terminated.
   const auto grace = std::chrono::seconds(out.run.complete ? 30 : 10);
@@ -324,7 +342,6 @@ LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, cons
       reap(true, Clock::now() + std::chrono::seconds(10));
     }
   }
-  if (signals) signals->attach(nullptr);
   return out;
 }
 

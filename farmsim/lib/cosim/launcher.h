@@ -39,6 +39,8 @@ struct LaunchOptions {
   std::set<std::string> external;
   // Fault injection (tests): turbine id -> the step at which its agent kills itself (SIGKILL).
   std::map<std::uint16_t, long> agent_crash_at_step;
+  // Fault injection (tests): the agents that abort (SIGABRT) when they leave a completed run.
+  std::set<std::uint16_t> agent_abort_when_leaving;
   std::filesystem::path log_dir;  // required
   // Where the logs will be once the run is over (farmsim run moves them into the results
   // folder): the messages that name a child's log name it there. Empty: log_dir.
@@ -64,6 +66,9 @@ struct LaunchResult {
   int domain_id = 0;
   std::string recorder_vendor;
   int recorder_participant_index = transport::kAutoParticipantIndex;
+  // Every service still matched had acknowledged the run's Stop when the recorder left the DDS
+  // domain (it leaves before them; launch_and_record).
+  bool stop_acknowledged = false;
   std::vector<ChildProcess> children;
 };
 

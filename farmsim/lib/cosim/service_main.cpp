@@ -1,6 +1,7 @@
 #include "farmsim/lib/cosim/service_main.h"
 
 #include <spdlog/spdlog.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -117,6 +118,11 @@ int service_main(int argc, char** argv, Role role) {
     app.add_option("--crash-at-step", settings.crash_at_step,
                    "fault injection: kill this process (SIGKILL) at this step")
         ->group("Fault injection");
+  if (role == Role::kAgent)
+    app.add_flag("--abort-when-leaving", settings.abort_when_leaving,
+                 "fault injection: after a completed run, abort (SIGABRT, no core dump) instead "
+                 "of deleting the DDS entities")
+        ->group("Fault injection");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -169,6 +175,12 @@ int service_main(int argc, char** argv, Role role) {
       if (role == Role::kFarmController)
         run_farm_controller_service(participant, scenario, settings);
       spdlog::info("{}: run {} completed", identity.name, run_id);
+      if (settings.abort_when_leaving) {
+        spdlog::warn("{}: fault injection: aborting instead of leaving", identity.name);
+        const rlimit no_core{0, 0};
+        ::setrlimit(RLIMIT_CORE, &no_core);
+        std::abort();
+      }
     } catch (const transport::lockstep::RunAborted& e) {
       if (e.reason() == transport::StopReason::kInterrupted) {
         spdlog::warn("{}: interrupted (signal {}), leaving", identity.name,

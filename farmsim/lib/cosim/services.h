@@ -64,6 +64,9 @@ struct ServiceSettings {
   int observers = 0;  // extra TurbineStatus subscribers (role OBSERVER) the run waits for
   // Fault injection for tests: an agent kills itself (SIGKILL) before computing this step.
   long crash_at_step = -1;
+  // Fault injection for tests: after a completed run, an agent aborts (SIGABRT) instead of
+  // deleting its DDS entities, as Debian's Fast DDS 2.9.1 can while participants leave.
+  bool abort_when_leaving = false;
   // Real-time mode (real_time_services.cpp): steps paced to the wall clock, late inputs held and
   // counted, lost participants survived (the scenario's `real_time:` fault model). Every
   // participant of a run must agree (Start.real_time). step_timeout is then how long an agent or
