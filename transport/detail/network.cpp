@@ -8,6 +8,9 @@
 
 #include <algorithm>
 #include <stdexcept>
+#include <string>
+
+#include "transport/detail/qos.h"
 
 namespace farm::transport::detail {
 namespace {
@@ -165,6 +168,13 @@ std::string cyclone_config_xml(const BusOptions& o) {
   // they were; NACKs (repairs) keep their own NackDelay. Measured with the same binaries,
   // alternately (bench/README.md, session 8): 100 turbines 0.75-0.99 of the step time, every
   // process using less CPU; 1 and 10 turbines faster in most runs.
+  // Lock-step: an hour's participant lease, announcements as often as with the default
+  // (qos.h, kLockStepParticipantLease).
+  if (!o.real_time) {
+    discovery += "<LeaseDuration>" + std::to_string(kLockStepParticipantLease.count()) +
+                 "s</LeaseDuration><SPDPInterval>" + std::to_string(kCycloneSpdpInterval.count()) +
+                 "s</SPDPInterval>";
+  }
   return "<CycloneDDS><Domain Id=\"any\"><General>" + general + "</General><Discovery>" +
          discovery +
          "</Discovery><Compatibility><ManySocketsMode>none</ManySocketsMode></Compatibility>"

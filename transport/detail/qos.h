@@ -120,6 +120,20 @@ struct TopicQos {
 // gets its turbine's references in force at once (issue 7: late joiners get them).
 inline constexpr std::int32_t kRealTimeDepth = 8;
 
+// The participant lease of a lock-step run, both vendors (their defaults, 20 s Fast DDS and 10 s
+// Cyclone, in real time). Lock-step never relies on it: a process that dies or falls silent
+// fails the run through the protocol's own step and start timeouts, and every process of the run
+// then leaves. What a lease does there is fire each remote participant's lease timer once per
+// lease in every Fast DDS process, and Debian's Fast DDS 2.9.1 aborts the process (an assertion
+// in PDP::check_remote_participant_liveliness) when that timer fires while the participant is
+// being removed, as a hundred are when a run ends (bench/README.md, sessions 12 and 13): with an
+// hour's lease no timer comes due in a run shorter than that. The price, a killed participant
+// staying matched until the run ends, is one lock-step pays anyway. Cyclone resends its
+// participant announcement 2 s before its lease ends, at most every SPDPInterval (30 s by
+// default), so kCycloneSpdpInterval keeps the 8 s of its default lease.
+inline constexpr std::chrono::seconds kLockStepParticipantLease{3600};
+inline constexpr std::chrono::seconds kCycloneSpdpInterval{8};
+
 inline TopicQos topic_qos(Topic topic, bool real_time) {
   TopicQos q;
   if (is_run_control(topic)) {

@@ -11,6 +11,10 @@ add_executable(transport_tests
   test_bus_delivery.cpp
   test_bus_discovery.cpp
   test_bus_partitions.cpp
+  test_participant_lease.cpp
   test_receive_path_writes.cpp)
-target_link_libraries(transport_tests PRIVATE farm_transport GTest::gtest GTest::gtest_main)
+# fastrtps: test_participant_lease.cpp reads the announced leases with a bare Fast DDS participant.
+find_package(fastrtps REQUIRED)
+target_link_libraries(transport_tests PRIVATE farm_transport fastrtps GTest::gtest
+                                              GTest::gtest_main)
 gtest_discover_tests(transport_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS transport)
