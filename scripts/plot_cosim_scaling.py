@@ -3,8 +3,8 @@
 
 Usage: scripts/plot_cosim_scaling.py RUN.json OUT.png
 
-Left: real-time factor against the farm size, per mode (relay solid, dispatch dashed), with
-issue 5's targets (1 turbine > 300x, 10 > 50x, 100 > 5x). Right: the step's median and 99th
+Left: real-time factor against the farm size, per mode (relay solid, ramp dotted, dispatch
+dashed), with issue 5's targets (1 turbine > 300x, 10 > 50x, 100 > 5x). Right: the step's median and 99th
 percentile over DDS, with the ping-pong round trip of each vendor at 1 turbine.
 """
 import json
@@ -48,7 +48,7 @@ def main():
 
     fig, (rtf_ax, step_ax) = plt.subplots(1, 2, figsize=(13, 5.5))
     for mode in COLOURS:
-        for refs, style in (("relay", "-"), ("dispatch", "--")):
+        for refs, style in (("relay", "-"), ("ramp", ":"), ("dispatch", "--")):
             rows = sorted((r for r in runs if r["mode"] == mode and r["references"] == refs),
                           key=lambda r: r["turbines"])
             if not rows:

@@ -113,6 +113,9 @@ struct FarmReference {
   std::int64_t effective_step = 0;
   double power_reference_w = 0;
   double thrust_limit_n = 0;  // +infinity: no limit
+  // Control steps it holds for, from effective_step (>= 1): no other reference is effective
+  // before effective_step + hold_steps (idl/farm.idl).
+  std::uint32_t hold_steps = 1;
   bool operator==(const FarmReference&) const = default;
 };
 

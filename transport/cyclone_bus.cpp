@@ -235,6 +235,7 @@ void to_wire(const FarmReference& s, farm_FarmReference& w) {
   w.effective_step = s.effective_step;
   w.power_reference_w = s.power_reference_w;
   w.thrust_limit_n = s.thrust_limit_n;
+  w.hold_steps = s.hold_steps;
 }
 void from_wire(const farm_FarmReference& w, FarmReference& s) {
   s.turbine_id = w.turbine_id;
@@ -242,6 +243,7 @@ void from_wire(const farm_FarmReference& w, FarmReference& s) {
   s.effective_step = w.effective_step;
   s.power_reference_w = w.power_reference_w;
   s.thrust_limit_n = w.thrust_limit_n;
+  s.hold_steps = w.hold_steps;
 }
 
 void to_wire(const PlantTruth& s, farm_PlantTruth& w) {

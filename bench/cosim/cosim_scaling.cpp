@@ -16,10 +16,14 @@
 // (scripts/plot_cosim_scaling.py).
 //
 // The farms are near-square grids of DTU 10 MW at 5 D (generated in a temporary folder), 9 m/s
-// from the west. Two kinds of farm control (--references):
-//   relay     no farm_controller block: the farm controller relays the scenario's references,
-//             every turbine's FarmReference every step (sent kRelayLeadSteps ahead), the heaviest
-//             traffic;
+// from the west. Three kinds of farm control (--references):
+//   relay     no farm_controller block: the farm controller relays the scenario's references
+//             (sent kRelayLeadSteps ahead); here they are constant, so each FarmReference holds
+//             for kRelayMaxHoldSteps (FarmReference::hold_steps);
+//   ramp      the same, with every turbine's power reference ramping down over the run (10 to
+//             9.5 MW, above what the wind offers: the turbines stay greedy), so that each
+//             turbine's reference changes every step: a FarmReference per turbine and step, the
+//             heaviest traffic;
 //   dispatch  a farm_controller block: demand 90 % of the available power, dispatched every 20
 //             steps (1 s), as the project's farm scenarios do: the agents wait for the dispatch
 //             step's references.
@@ -245,7 +249,7 @@ fs::path source_path(const std::string& relative) {
 }
 
 // A near-square grid (rows <= columns) of n DTU 10 MW at 5 D and its 9 m/s scenario.
-fs::path write_scenario(const fs::path& dir, int n, double duration_s, bool dispatch) {
+fs::path write_scenario(const fs::path& dir, int n, double duration_s, const std::string& kind) {
   int rows = 1;
   for (int r = 1; r * r <= n; ++r)
     if (n % r == 0) rows = r;
@@ -261,8 +265,7 @@ fs::path write_scenario(const fs::path& dir, int n, double duration_s, bool disp
     << "  shear_exponent: 0.0\n  reference_height_m: -1\n  air_density_kg_m3: 1.225\n"
     << "wake:\n  velocity_model: gauss\n  rotor_points: 3\n";
   f.close();
-  const fs::path scenario =
-      dir / ("scenario_" + std::to_string(n) + (dispatch ? "_dispatch" : "") + ".yaml");
+  const fs::path scenario = dir / ("scenario_" + std::to_string(n) + "_" + kind + ".yaml");
   std::ofstream s(scenario);
   s << "name: bench_cosim_" << n << "\n"
     << "description: cosim_scaling, " << n << " turbines\n"
@@ -272,7 +275,13 @@ fs::path write_scenario(const fs::path& dir, int n, double duration_s, bool disp
     << "wake_dynamics:\n  wake_step_s: 1.0\n  ct_filter_time_constant_s: 5.0\n"
     << "  advection_factor: 1.0\n"
     << "wind:\n  speed_m_s: 9.0\n  direction_deg: 270.0\n";
-  if (dispatch)
+  if (kind == "ramp") {
+    s << "references:\n  turbines:\n";
+    for (int id = 1; id <= n; ++id)
+      s << "    - id: " << id << "\n      power_w: {type: ramps, times_s: [0, " << duration_s
+        << "], values: [10.0e6, 9.5e6]}\n";
+  }
+  if (kind == "dispatch")
     s << "farm_controller:\n  period_steps: 20\n"
       << "  demand: {type: fraction_of_available, base_fraction: 0.90, amplitude_fraction: 0.05}\n"
       << "  dispatch: {split: proportional, redistribution: true}\n";
@@ -284,7 +293,7 @@ fs::path write_scenario(const fs::path& dir, int n, double duration_s, bool disp
 
 struct RunRecord {
   std::string mode;
-  std::string references;  // relay | dispatch
+  std::string references;  // relay | ramp | dispatch
   int turbines = 0;
   long steps = 0;
   bool ok = false;
@@ -756,8 +765,9 @@ int main(int argc, char** argv) {
   std::string references_s = "relay";
   app.add_option("--turbines", turbines_s, "farm sizes, comma separated")->capture_default_str();
   app.add_option("--references", references_s,
-                 "relay (a FarmReference every step), dispatch (a farm_controller block, every "
-                 "20 steps), or both, comma separated")
+                 "relay (the scenario's constant references, each held 256 steps), ramp "
+                 "(relayed references that change every step: one per turbine and step), "
+                 "dispatch (a farm_controller block, every 20 steps); comma separated")
       ->capture_default_str();
   app.add_option("--modes", modes_s, "inproc, lockstep, cyclone, fast, mixed (comma separated)")
       ->capture_default_str();
@@ -822,14 +832,14 @@ int main(int argc, char** argv) {
   std::vector<RunRecord> runs;
   const auto references = split(references_s);
   for (const auto& ref : references)
-    if (ref != "relay" && ref != "dispatch") {
-      std::fprintf(stderr, "--references: '%s' is neither relay nor dispatch\n", ref.c_str());
+    if (ref != "relay" && ref != "ramp" && ref != "dispatch") {
+      std::fprintf(stderr, "--references: '%s' is not relay, ramp or dispatch\n", ref.c_str());
       return 2;
     }
   for (int n : sizes) {
     if (signals.requested().load()) break;
     for (const auto& ref : references) {
-      const fs::path file = write_scenario(work, n, duration_for(n), ref == "dispatch");
+      const fs::path file = write_scenario(work, n, duration_for(n), ref);
       const sim::FarmScenario s = sim::load_farm_scenario(file);
       std::optional<std::uint64_t> reference_hash;
       for (const auto& m : modes) {

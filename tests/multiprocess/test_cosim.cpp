@@ -399,15 +399,16 @@ TEST_F(Cosim, BadSamplesAreRejectedCountedAndChangeNothing) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const double inf = std::numeric_limits<double>::infinity();
   const std::int64_t future = 5000;
-  bus->publish(farm::transport::TurbineCommand{2, future, nan, 1e6});       // non-finite
-  bus->publish(farm::transport::TurbineCommand{2, future, 0.1, inf});       // non-finite
-  bus->publish(farm::transport::TurbineCommand{99, future, 0.1, 1e6});      // unknown turbine
-  bus->publish(farm::transport::TurbineCommand{2, 1, 0.1, 1e6});            // past step
-  bus->publish(farm::transport::FarmReference{3, 0, future, nan, 450e3});   // non-finite
-  bus->publish(farm::transport::FarmReference{3, 0, future, inf, 450e3});   // non-finite
-  bus->publish(farm::transport::FarmReference{3, 0, future, 3e6, -1.0});    // negative limit
-  bus->publish(farm::transport::FarmReference{77, 0, future, 3e6, 450e3});  // unknown turbine
-  bus->publish(farm::transport::FarmReference{3, 0, 1, 3e6, 450e3});        // past step
+  bus->publish(farm::transport::TurbineCommand{2, future, nan, 1e6});         // non-finite
+  bus->publish(farm::transport::TurbineCommand{2, future, 0.1, inf});         // non-finite
+  bus->publish(farm::transport::TurbineCommand{99, future, 0.1, 1e6});        // unknown turbine
+  bus->publish(farm::transport::TurbineCommand{2, 1, 0.1, 1e6});              // past step
+  bus->publish(farm::transport::FarmReference{3, 0, future, nan, 450e3});     // non-finite
+  bus->publish(farm::transport::FarmReference{3, 0, future, inf, 450e3});     // non-finite
+  bus->publish(farm::transport::FarmReference{3, 0, future, 3e6, -1.0});      // negative limit
+  bus->publish(farm::transport::FarmReference{3, 0, future, 3e6, 450e3, 0});  // holds no step
+  bus->publish(farm::transport::FarmReference{77, 0, future, 3e6, 450e3});    // unknown turbine
+  bus->publish(farm::transport::FarmReference{3, 0, 1, 3e6, 450e3});          // past step
   // Plant records of the farm's one block (turbines 1..5), well formed but for one defect each.
   auto record = [](std::uint16_t block, std::int64_t step) {
     farm::transport::PlantRecord rec;
@@ -452,20 +453,20 @@ TEST_F(Cosim, BadSamplesAreRejectedCountedAndChangeNothing) {
   // Nothing a bad sample carried reached a computation.
   EXPECT_EQ(manifest["output_hash"], clean.manifest["output_hash"]);
   const auto& r = summary["rejected_samples"];
-  // plant: 2 non-finite, 1 unknown, 1 past; agent 3: 2 non-finite, 1 out of range, 1 unknown,
+  // plant: 2 non-finite, 1 unknown, 1 past; agent 3: 2 non-finite, 2 out of range, 1 unknown,
   // 1 past; agents 1, 2, 4, 5: 1 unknown each; recorder (reads the plant's and the farm
   // controller's records, each rejected whole, once): 2 non-finite, 2 unknown, 2 past.
   EXPECT_EQ(r["non_finite"], 6) << r.dump(1);
-  EXPECT_EQ(r["out_of_range"], 1) << r.dump(1);
+  EXPECT_EQ(r["out_of_range"], 2) << r.dump(1);
   EXPECT_EQ(r["unknown_turbine"], 8) << r.dump(1);
   EXPECT_EQ(r["past_step"].get<int>() + r["duplicate"].get<int>(), 4) << r.dump(1);
-  EXPECT_EQ(r["total"], 19) << r.dump(1);
+  EXPECT_EQ(r["total"], 20) << r.dump(1);
   bool recorder_counted = false;
   for (const auto& p : r["by_participant"]) {
     if (p["role"] == "plant") {
       EXPECT_EQ(p["total"], 4);
     } else if (p["role"] == "agent") {
-      EXPECT_EQ(p["total"], p["turbine"] == 3 ? 5 : 1) << p.dump();
+      EXPECT_EQ(p["total"], p["turbine"] == 3 ? 6 : 1) << p.dump();
     } else if (p["role"] == "recorder") {
       EXPECT_EQ(p["total"], 6) << p.dump();
       recorder_counted = true;

@@ -56,6 +56,7 @@ Result check_reference(const FarmReference& r) {
   if (r.thrust_limit_n <= 0)
     return std::pair{Rejection::kOutOfRange,
                      "thrust_limit_n " + std::to_string(r.thrust_limit_n) + " <= 0"};
+  if (r.hold_steps < 1) return std::pair{Rejection::kOutOfRange, "hold_steps 0 < 1"};
   return std::nullopt;
 }
 

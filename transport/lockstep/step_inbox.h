@@ -144,6 +144,16 @@ class StepInbox {
   // Real time: a sample for a step already handed out increments *counter (late) instead of
   // being rejected as from the past (nullptr: rejected, the lock-step rule).
   void count_past_as_late(std::uint32_t* counter) { late_ = counter; }
+  // Hands out no step before `step`: what is filed for the steps in between is rejected (past
+  // step, `why`), and so is what comes for them later. An agent does this for the steps a
+  // reference holds for (FarmReference::hold_steps): no other may take effect there.
+  void reject_before(std::int64_t step, const std::string& why) {
+    for (auto it = pending_.begin(); it != pending_.end() && it->first < step;
+         it = pending_.erase(it))
+      for (const auto& s : it->second)
+        if (s) reject(*s, Rejection::kPastStep, why);
+    skip_to(step);
+  }
   // Drops every step before `step` (a participant that does not need them).
   void skip_to(std::int64_t step) {
     pending_.erase(pending_.begin(), pending_.lower_bound(step));

@@ -131,9 +131,13 @@ inline TurbineStatus status(int seed, bool special_values = false) {
 }
 inline FarmReference reference(int seed, bool special_values = false) {
   auto v = [&](int f) { return special_values ? special(seed + f) : value(seed, f); };
-  return FarmReference{static_cast<std::uint16_t>(65535 - seed % 65535),
-                       std::numeric_limits<std::int64_t>::max() - seed,
-                       std::numeric_limits<std::int64_t>::min() + seed, v(1), v(2)};
+  return FarmReference{
+      static_cast<std::uint16_t>(65535 - seed % 65535),
+      std::numeric_limits<std::int64_t>::max() - seed,
+      std::numeric_limits<std::int64_t>::min() + seed,
+      v(1),
+      v(2),
+      std::numeric_limits<std::uint32_t>::max() - static_cast<std::uint32_t>(seed)};
 }
 inline PlantTruth truth(int seed, bool special_values = false) {
   auto v = [&](int f) { return special_values ? special(seed + f) : value(seed, f); };
@@ -296,6 +300,7 @@ inline void expect_same(const FarmReference& a, const FarmReference& b) {
   FARM_EXPECT_SAME(a, b, effective_step)
   FARM_EXPECT_SAME_DOUBLE(a, b, power_reference_w)
   FARM_EXPECT_SAME_DOUBLE(a, b, thrust_limit_n)
+  FARM_EXPECT_SAME(a, b, hold_steps)
 }
 inline void expect_same(const PlantTruth& a, const PlantTruth& b) {
   FARM_EXPECT_SAME(a, b, turbine_id)

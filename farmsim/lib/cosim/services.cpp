@@ -206,8 +206,9 @@ void run_agent_service(Participant& p, const FarmScenario& s, const ServiceSetti
     drain_into(bus, r_scratch, references);
   };
   transport::FarmReference reference;
+  long reference_until = 0;  // the reference in force holds before this step (hold_steps)
   long k = 0;
-  auto reference_due_now = [&] { return reference_due(k, period_steps); };
+  auto reference_due_now = [&] { return reference_due(k, period_steps) && k >= reference_until; };
   p.run_steps(
       drain,
       [&] {
@@ -221,7 +222,11 @@ void run_agent_service(Participant& p, const FarmScenario& s, const ServiceSetti
         }
         const auto mk = measurements.take(k).front();
         if (k == 0) agent.initialise(trims.take(0).front(), mk);
-        if (reference_due_now()) reference = references.take(k).front();
+        if (reference_due_now()) {
+          reference = references.take(k).front();
+          reference_until = k + static_cast<long>(reference.hold_steps);
+          references.reject_before(reference_until, "inside the hold of the reference in force");
+        }
         const auto [command, status] = agent.step(k, mk, reference);
         bus.publish(command);
         bus.publish(status);
@@ -259,26 +264,26 @@ void run_farm_controller_service(Participant& p, const FarmScenario& s, const Se
   // Relaying the scenario's references, the farm controller knows them ahead of time: it sends
   // them at least kRelayLeadSteps early, so that no agent waits for them (the round trip agent
   // -> farm controller -> agent leaves each step's critical path; what the agents compute is the
-  // same), kRelayBatchSteps steps at a time, turbine by turbine: over Cyclone a turbine's batch
-  // is one datagram (Bus::publish_all), so an agent receives one every kRelayBatchSteps steps.
+  // same), and each one holds for as long as the scenario's signals keep its values
+  // (FarmReference::hold_steps, at most kRelayMaxHoldSteps): a constant reference costs a sample
+  // per turbine every kRelayMaxHoldSteps steps, not one every step. Signals that change every
+  // step go kRelayBatchSteps steps at a time, turbine by turbine: over Cyclone a turbine's batch
+  // is one datagram (Bus::publish_all).
   // Dispatched references depend on the dispatch step's statuses: they cannot be early.
-  long relayed_to = 0;  // the references effective at j + 1 are sent for every j < relayed_to
+  std::vector<long> next_effective(ids.size(), 1);  // turbine i's first reference not yet sent
   std::vector<transport::FarmReference> relay_batch;
   auto relay_ahead = [&](long k) {  // at step k
-    if (relayed_to > k + kRelayLeadSteps || relayed_to >= s.steps) return;
-    const long end = std::min(relayed_to + kRelayBatchSteps, s.steps);
-    const auto batch_steps = static_cast<std::size_t>(end - relayed_to);
-    relay_batch.resize(ids.size() * batch_steps);
-    for (long j = relayed_to; j < end; ++j) {
-      const auto refs = fc.step(j, {}).references;  // one per turbine, farm order
-      for (std::size_t i = 0; i < refs.size(); ++i) {
-        auto& r = relay_batch[i * batch_steps + static_cast<std::size_t>(j - relayed_to)];
-        r = refs[i];
-        r.step = k;  // issued now
+    relay_batch.clear();
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      if (next_effective[i] > k + kRelayLeadSteps + 1) continue;
+      while (next_effective[i] <= std::min<long>(k + kRelayLeadSteps + kRelayBatchSteps, s.steps)) {
+        relay_batch.push_back(
+            fc.relayed_reference(i, next_effective[i], kRelayMaxHoldSteps, s.steps));
+        relay_batch.back().step = k;  // issued now
+        next_effective[i] += relay_batch.back().hold_steps;
       }
     }
-    bus.publish_all(relay_batch);  // turbine by turbine
-    relayed_to = end;
+    if (!relay_batch.empty()) bus.publish_all(relay_batch);  // turbine by turbine
   };
   for (const auto& r : fc.initial_references()) bus.publish(r);
   if (!fc.dispatches()) relay_ahead(0);

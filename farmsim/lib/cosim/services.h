@@ -14,8 +14,9 @@
 //           truths and applied commands, six turbines a sample)
 //   farm controller, at k % M == 0 --FarmReference(effective k + 1)--> agents,
 //           --FarmStatus(k)--> recorder; relaying the scenario's references (M = 1) it sends
-//           them kRelayLeadSteps to kRelayLeadSteps + kRelayBatchSteps early instead,
-//           kRelayBatchSteps steps of them at a time
+//           them at least kRelayLeadSteps early instead, each held for as long as the
+//           signals keep its values (FarmReference::hold_steps, at most kRelayMaxHoldSteps;
+//           an agent needs a reference only at a step its reference in force no longer holds)
 // At the start the plant publishes each turbine's TurbineTrim and the farm controller the
 // references effective at step 0. Each participant waits for its complete input set of a step
 // (StepInbox), so the results do not depend on scheduling, load or vendor; over DDS the step runs
@@ -38,9 +39,12 @@ namespace farm::sim {
 // How many steps ahead a farm controller that relays the scenario's references sends them (a
 // few: each is one sample per turbine in flight, far below the 256 a writer holds).
 inline constexpr long kRelayLeadSteps = 4;
-// How many steps of relayed references it sends at once (per turbine one datagram over
-// Cyclone): the agents' references then cost a datagram every 8 steps, not every step.
+// How many steps of relayed references it sends at once when they change every step (per
+// turbine one datagram over Cyclone): the agents' references then cost a datagram every 8 steps.
 inline constexpr long kRelayBatchSteps = 8;
+// The longest a relayed reference holds for (FarmReference::hold_steps) when the scenario's
+// signals keep its values: bounds how far ahead the farm controller evaluates them at once.
+inline constexpr long kRelayMaxHoldSteps = 256;
 
 // farmsim run's start timeout when none is given: 120 s, or 4 s per turbine above 30 turbines.
 // Discovery grows with participants x endpoints: a 100-turbine farm joined in 96 to 138 s on 2

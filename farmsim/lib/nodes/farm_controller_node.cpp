@@ -2,6 +2,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include <algorithm>
+#include <bit>
+#include <cstdint>
 #include <limits>
 
 #include "farm_controller/dispatch/farm_controller.h"
@@ -29,6 +32,24 @@ transport::FarmReference FarmControllerNode::scenario_reference(std::size_t i, l
   const double t = static_cast<double>(k) * s_.control_step_s;
   const auto id = static_cast<std::uint16_t>(s_.farm.turbines[i].id);
   return {id, k, k, s_.references[i].power_w->at(t), thrust_limit_at(s_.references[i], k, t)};
+}
+
+transport::FarmReference FarmControllerNode::relayed_reference(std::size_t i, long from,
+                                                               long max_hold_steps,
+                                                               long last_step) const {
+  auto r = scenario_reference(i, from);
+  r.step = from - 1;
+  auto same = [&r](const transport::FarmReference& o) {
+    return std::bit_cast<std::uint64_t>(o.power_reference_w) ==
+               std::bit_cast<std::uint64_t>(r.power_reference_w) &&
+           std::bit_cast<std::uint64_t>(o.thrust_limit_n) ==
+               std::bit_cast<std::uint64_t>(r.thrust_limit_n);
+  };
+  const long end = std::min(from + max_hold_steps, last_step + 1);  // exclusive
+  long k = from + 1;
+  while (k < end && same(scenario_reference(i, k))) ++k;
+  r.hold_steps = static_cast<std::uint32_t>(k - from);
+  return r;
 }
 
 std::vector<transport::FarmReference> FarmControllerNode::initial_references() const {
@@ -90,9 +111,11 @@ FarmControllerNode::StepOutput FarmControllerNode::dispatch(
   in.turbines = turbines;
   const auto o = controller_->step(in);
   for (std::size_t i = 0; i < n; ++i) {
+    // Held until the next dispatch takes effect, M steps later.
     out.references.push_back({static_cast<std::uint16_t>(s_.farm.turbines[i].id), k, k + 1,
                               o.dispatch.turbines[i].power_reference_w,
-                              o.dispatch.turbines[i].thrust_limit_n});
+                              o.dispatch.turbines[i].thrust_limit_n,
+                              static_cast<std::uint32_t>(period_steps_)});
   }
   out.status = transport::FarmStatus{k, o.demand.demand_w, o.dispatch.redistributed_w,
                                      controller_->demand().state().available_at_start_w};

@@ -47,6 +47,11 @@ class FarmControllerNode {
   };
   // Step k (steps_at(k)), with step k's statuses in farm order.
   StepOutput step(long k, const std::vector<transport::TurbineStatus>& statuses);
+  // Relaying (!dispatches()): turbine i's reference effective at step `from` (>= 1), held for
+  // as many steps as the scenario's signals keep both its values, bit for bit, and at most
+  // `max_hold_steps` and through step `last_step` (the run's last). Its `step` is `from` - 1.
+  transport::FarmReference relayed_reference(std::size_t i, long from, long max_hold_steps,
+                                             long last_step) const;
   // Real time: step k with each turbine's latest status (farm order; nullopt: none yet), of
   // whatever step it came: one older than the dispatch's stale_after_steps makes that turbine
   // lost, and its share goes to the others.
