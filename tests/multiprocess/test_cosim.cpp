@@ -409,6 +409,9 @@ TEST_F(Cosim, BadSamplesAreRejectedCountedAndChangeNothing) {
   bus->publish(farm::transport::FarmReference{3, 0, future, 3e6, 450e3, 0});  // holds no step
   bus->publish(farm::transport::FarmReference{77, 0, future, 3e6, 450e3});    // unknown turbine
   bus->publish(farm::transport::FarmReference{3, 0, 1, 3e6, 450e3});          // past step
+  // Well formed, but inside the hold of the reference that will be in force: turbine 3's
+  // relayed references hold 256 steps (1 + 256 m on), so the one from step 4865 holds to 5120.
+  bus->publish(farm::transport::FarmReference{3, 0, future, 3e6, 450e3});
   // Plant records of the farm's one block (turbines 1..5), well formed but for one defect each.
   auto record = [](std::uint16_t block, std::int64_t step) {
     farm::transport::PlantRecord rec;
@@ -454,19 +457,19 @@ TEST_F(Cosim, BadSamplesAreRejectedCountedAndChangeNothing) {
   EXPECT_EQ(manifest["output_hash"], clean.manifest["output_hash"]);
   const auto& r = summary["rejected_samples"];
   // plant: 2 non-finite, 1 unknown, 1 past; agent 3: 2 non-finite, 2 out of range, 1 unknown,
-  // 1 past; agents 1, 2, 4, 5: 1 unknown each; recorder (reads the plant's and the farm
+  // 2 past; agents 1, 2, 4, 5: 1 unknown each; recorder (reads the plant's and the farm
   // controller's records, each rejected whole, once): 2 non-finite, 2 unknown, 2 past.
   EXPECT_EQ(r["non_finite"], 6) << r.dump(1);
   EXPECT_EQ(r["out_of_range"], 2) << r.dump(1);
   EXPECT_EQ(r["unknown_turbine"], 8) << r.dump(1);
-  EXPECT_EQ(r["past_step"].get<int>() + r["duplicate"].get<int>(), 4) << r.dump(1);
-  EXPECT_EQ(r["total"], 20) << r.dump(1);
+  EXPECT_EQ(r["past_step"].get<int>() + r["duplicate"].get<int>(), 5) << r.dump(1);
+  EXPECT_EQ(r["total"], 21) << r.dump(1);
   bool recorder_counted = false;
   for (const auto& p : r["by_participant"]) {
     if (p["role"] == "plant") {
       EXPECT_EQ(p["total"], 4);
     } else if (p["role"] == "agent") {
-      EXPECT_EQ(p["total"], p["turbine"] == 3 ? 6 : 1) << p.dump();
+      EXPECT_EQ(p["total"], p["turbine"] == 3 ? 7 : 1) << p.dump();
     } else if (p["role"] == "recorder") {
       EXPECT_EQ(p["total"], 6) << p.dump();
       recorder_counted = true;
