@@ -177,11 +177,12 @@ int run_dds_command(const fs::path& scenario_file, fs::path out_dir, bool plots,
   }
   // The results are complete (the recorder had every sample before the Stop), but a service that
   // ended otherwise than by exit 0 is worth a look: e.g. Debian's Fast DDS 2.9.1 can abort one
-  // while many participants leave (launch_and_record).
+  // while many participants leave (transport/detail/qos.h, kLockStepParticipantLease).
+  const fs::path logs_now = fs::absolute(ec ? logs : folder / "logs");
   for (const auto& c : r.children)
     if (!c.exit.empty() && c.exit != "exit 0")
       spdlog::warn("farmsim: the run is complete, but {} (pid {}) ended with {}; its log: {}",
-                   c.name, c.pid, c.exit, (folder / "logs" / c.log.filename()).string());
+                   c.name, c.pid, c.exit, (logs_now / c.log.filename()).string());
   if (!quiet) {
     print_farm_summary(scenario, r.run.result.summary, wall_s);
     if (const auto rt = r.run.result.summary.find("real_time"); rt != r.run.result.summary.end()) {

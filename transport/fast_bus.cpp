@@ -477,13 +477,13 @@ dds::DomainParticipantQos participant_qos(const BusOptions& o) {
       }
     }
   }
-  // The heartbeat piggybacked on the data every kFastHeartbeatBytes (qos.h): Fast DDS counts
-  // against the send-buffer size, and its largest datagram may not exceed it (16 KiB still
-  // holds Cyclone's largest, 14720 bytes).
   if (!o.real_time) {  // qos.h, kLockStepParticipantLease; the announcements stay every 3 s
     pq.wire_protocol().builtin.discovery_config.leaseDuration =
         duration_of(kLockStepParticipantLease);
   }
+  // The heartbeat piggybacked on the data every kFastHeartbeatBytes (qos.h): Fast DDS counts
+  // against the send-buffer size, and its largest datagram may not exceed it (16 KiB still
+  // holds Cyclone's largest, 14720 bytes).
   udp->sendBufferSize = kFastHeartbeatBytes;
   udp->maxMessageSize = kFastHeartbeatBytes;
   udp->receiveBufferSize = kSocketReceiveBufferBytes;  // capped by net.core.rmem_max

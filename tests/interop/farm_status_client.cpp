@@ -19,7 +19,7 @@
 //     (RELIABLE, TRANSIENT_LOCAL, KEEP_ALL).
 //  3. Once its TurbineStatus reader has matched N writers (the N turbine agents), publishes one
 //     Announce on farm/Announce (RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1): role ROLE_OBSERVER,
-//     turbine_id 0, step 0, state STATE_READY, protocol_version 1, vendor "fast", pid, run_id "",
+//     turbine_id 0, step 0, state STATE_READY, protocol_version 2, vendor "fast", pid, run_id "",
 //     scenario_hash 0. A conductor started with `--observers 1` waits for it before Start.
 //  4. Collects every TurbineStatus until a Stop arrives, then keeps collecting until the Start
 //     is there and every turbine has reached the Stop's step, or --drain-s seconds pass (the
@@ -91,7 +91,7 @@ using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
 using Clock = std::chrono::steady_clock;
 
 constexpr const char* kProgram = "farm_status_client";
-constexpr std::uint16_t kProtocolVersion = 1;
+constexpr std::uint16_t kProtocolVersion = 2;
 // Resource limits of farm.idl: 256 samples per instance, every uint16 key.
 constexpr std::int32_t kMaxInstances = 65536;
 constexpr std::int32_t kMaxSamplesPerInstance = 256;

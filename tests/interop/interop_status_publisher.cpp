@@ -487,7 +487,7 @@ class Publisher {
     expect(a.turbine_id == 0, "turbine_id != 0");
     expect(a.step == 0, "step != 0");
     expect(a.state == farm_STATE_READY, "state != STATE_READY");
-    expect(a.protocol_version == 1, "protocol_version != 1");
+    expect(a.protocol_version == 2, "protocol_version != 2");
     expect(std::strcmp(a.vendor, "fast") == 0, "vendor != 'fast'");
     expect(a.pid != 0, "pid == 0");
     expect(a.run_id[0] == '\0', "run_id not empty");

@@ -127,10 +127,13 @@ inline constexpr std::int32_t kRealTimeDepth = 8;
 // lease in every Fast DDS process, and Debian's Fast DDS 2.9.1 aborts the process (an assertion
 // in PDP::check_remote_participant_liveliness) when that timer fires while the participant is
 // being removed, as a hundred are when a run ends (bench/README.md, sessions 12 and 13): with an
-// hour's lease no timer comes due in a run shorter than that. The price, a killed participant
-// staying matched until the run ends, is one lock-step pays anyway. Cyclone resends its
-// participant announcement 2 s before its lease ends, at most every SPDPInterval (30 s by
-// default), so kCycloneSpdpInterval keeps the 8 s of its default lease.
+// hour's lease (the longest Cyclone's configuration accepts) no timer comes due in a run shorter
+// than that. The price, a killed participant
+// staying matched until the run ends, is one lock-step pays anyway. Real time keeps the
+// defaults: there a lost participant must be dropped while the run goes on (a dead reader costs
+// its writers a resend every step), so a real-time run can still meet the abort as it ends.
+// Cyclone resends its participant announcement 2 s before its lease ends, at most every
+// SPDPInterval (30 s by default), so kCycloneSpdpInterval keeps the 8 s of its default lease.
 inline constexpr std::chrono::seconds kLockStepParticipantLease{3600};
 inline constexpr std::chrono::seconds kCycloneSpdpInterval{8};
 

@@ -382,7 +382,8 @@ ShutdownSignals::ShutdownSignals() {
       if (sig == SIGUSR2) continue;
       signal_.store(sig);
       requested_.store(true);
-      if (Bus* b = bus_.load()) b->interrupt();
+      std::lock_guard lock(bus_mutex_);  // attach(nullptr) waits for this interrupt
+      if (bus_) bus_->interrupt();
     }
   });
 }
@@ -394,7 +395,8 @@ ShutdownSignals::~ShutdownSignals() {
 }
 
 void ShutdownSignals::attach(Bus* bus) {
-  bus_.store(bus);
+  std::lock_guard lock(bus_mutex_);
+  bus_ = bus;
   if (bus && requested_.load()) bus->interrupt();
 }
 

@@ -17,6 +17,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <mutex>
 #include <stdexcept>
 #include <string>
 #include <thread>
@@ -26,7 +27,8 @@
 
 namespace farm::transport::lockstep {
 
-inline constexpr std::uint16_t kProtocolVersion = 1;
+// 2: FarmReference.hold_steps (an agent needs a reference only where the one in force ends).
+inline constexpr std::uint16_t kProtocolVersion = 2;
 
 // The run ended before its last step: a Stop arrived, a deadline passed or the user interrupted.
 class RunAborted : public std::runtime_error {
@@ -175,7 +177,8 @@ class ShutdownSignals {
   ~ShutdownSignals();
   ShutdownSignals(const ShutdownSignals&) = delete;
   ShutdownSignals& operator=(const ShutdownSignals&) = delete;
-  // The bus to interrupt when a signal comes (set once it exists; nullptr to clear).
+  // The bus to interrupt when a signal comes (set once it exists; nullptr to clear). Returns once
+  // an interrupt of the bus attached before is over, so the caller may then destroy that bus.
   void attach(Bus* bus);
   const std::atomic<bool>& requested() const { return requested_; }
   int signal_number() const { return signal_.load(); }
@@ -183,7 +186,8 @@ class ShutdownSignals {
  private:
   std::atomic<bool> requested_{false};
   std::atomic<int> signal_{0};
-  std::atomic<Bus*> bus_{nullptr};
+  std::mutex bus_mutex_;
+  Bus* bus_ = nullptr;  // guarded by bus_mutex_
   std::atomic<bool> quit_{false};
   std::thread thread_;
 };

@@ -4,6 +4,7 @@
 // publish order; run control reaches a late subscriber and per-step data does not; a bus on
 // another domain receives nothing.
 #include <gtest/gtest.h>
+#include <poll.h>
 #include <signal.h>
 #include <sys/prctl.h>
 #include <sys/wait.h>
@@ -321,25 +322,33 @@ TEST_P(TransportDelivery, ABusOnAnotherDomainReceivesNothing) {
 
 // Bus::wait_acknowledged: false while a matched reader cannot acknowledge (its process is
 // stopped), true once it has. The reader lives in a child process, forked before this one starts
-// any middleware thread.
+// any middleware thread (CTest runs every test in a process of its own).
 TEST_P(TransportDelivery, WaitAcknowledgedWaitsForEveryMatchedReader) {
   if (GetParam().publisher == Vendor::kInProcess) GTEST_SKIP() << "no reader in another process";
   int ready[2];
   ASSERT_EQ(::pipe(ready), 0);
+  const pid_t parent = ::getpid();
   const pid_t child = ::fork();
   ASSERT_GE(child, 0);
   if (child == 0) {
     ::prctl(PR_SET_PDEATHSIG, SIGKILL);  // gone with the test, whatever happens to it
+    if (::getppid() != parent) ::_exit(1);
     ::close(ready[0]);
-    auto sub = make(GetParam().subscriber, "child");
-    sub->subscribe(Topic::kStop);
-    const char byte = 1;
-    if (::write(ready[1], &byte, 1) != 1) ::_exit(2);
-    for (;;) ::pause();
+    try {
+      auto sub = make(GetParam().subscriber, "child");
+      sub->subscribe(Topic::kStop);
+      const char byte = 1;
+      if (::write(ready[1], &byte, 1) != 1) ::_exit(2);
+      for (;;) ::pause();
+    } catch (...) {
+      ::_exit(3);  // never back into the test framework: the parent sees the pipe close
+    }
   }
   ::close(ready[1]);
+  pollfd ready_fd{ready[0], POLLIN, 0};
+  ASSERT_EQ(::poll(&ready_fd, 1, static_cast<int>(kGenerous.count() * 1000)), 1);
   char byte = 0;
-  ASSERT_EQ(::read(ready[0], &byte, 1), 1);
+  ASSERT_EQ(::read(ready[0], &byte, 1), 1) << "the child could not make its bus";
   ::close(ready[0]);
   auto pub = make(GetParam().publisher, "pub");
   pub->advertise(Topic::kStop);

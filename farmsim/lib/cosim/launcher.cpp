@@ -310,18 +310,28 @@ LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, cons
           current_step);
     }
   });
-  out.run = run_recorder_service(*participant, s, o.settings, [&](long k, long n) {
-    current_step = k + 1;
-    if (progress) progress(k, n);
-  });
+  try {
+    out.run = run_recorder_service(*participant, s, o.settings, [&](long k, long n) {
+      current_step = k + 1;
+      if (progress) progress(k, n);
+    });
+  } catch (...) {  // not a failed run (that returns) but an error here: no child outlives it
+    if (signals) signals->attach(nullptr);
+    signal_all(SIGTERM);
+    if (reap(true, Clock::now() + std::chrono::seconds(5))) {
+      signal_all(SIGKILL);
+      reap(true, Clock::now() + std::chrono::seconds(10));
+    }
+    throw;
+  }
 
-  // The recorder leaves the DDS domain before the services do, once they have the Stop (a
-  // reliable sample is resent only while its writer exists). Its results are then in memory,
-  // out of reach of the middleware while a hundred participants leave at once: Debian's Fast DDS
-  // 2.9.1 can abort a process on an assertion there (a remote participant's lease timer firing
-  // while it is removed; bench/README.md, session 12), which took the results with it. A reader
-  // of a process that is gone stays matched until its lease ends and never acknowledges, so a
-  // failed run waits less.
+  // The recorder leaves the DDS domain as soon as every service has the Stop (a reliable sample
+  // is resent only while its writer exists), not once they have all exited. The services leave
+  // as they take the Stop, so it still sees them go while it waits here. (Debian's Fast DDS
+  // 2.9.1 can abort a process there, when a remote participant's lease timer fires while it is
+  // removed: lock-step runs announce an hour's lease, so that none comes due; real-time runs keep
+  // the vendors' default; transport/detail/qos.h.) A reader of a process that is gone stays
+  // matched until its lease ends and never acknowledges, so a failed run waits less.
   const auto ack_wait = out.run.complete ? std::chrono::seconds(10) : std::chrono::seconds(2);
   out.stop_acknowledged = bus->wait_acknowledged(transport::Topic::kStop, ack_wait);
   if (!out.stop_acknowledged)

@@ -1,14 +1,17 @@
 #pragma once
 // FarmControllerNode: the farm controller's computation with the lock-step interface. Two modes:
 //  * scenario references (no `farm_controller:` block): it relays each turbine's power reference
-//    and thrust limit from the scenario's signals, for every step (M = 1): references effective
-//    at step k + 1 are the signals at t_{k+1};
+//    and thrust limit from the scenario's signals (M = 1): references effective at step k + 1 are
+//    the signals at t_{k+1} (step), and relayed_reference holds one for as long as the signals
+//    keep its values (FarmReference::hold_steps);
 //  * dispatch (`farm_controller:` block): farm demand, health schedule and redistribution
 //    (farm_controller/dispatch/farm_controller.h), every M control steps: the statuses of a
 //    dispatch step k (k % M == 0) give references effective from step k + 1. Before the first,
 //    every turbine is greedy (rated power) under the health schedule's thrust limit at t = 0.
-// Either way the references of step 0 come from initial_references(), and an agent at step j
-// uses the reference effective at j when j == 0 or (j - 1) % M == 0 (Start.reference_period_steps).
+// Either way the references of step 0 come from initial_references() (holding 1 step), and a
+// lock-step agent at step j takes the reference effective at j when j == 0 or (j - 1) % M == 0
+// (Start.reference_period_steps) and the one in force no longer holds; dispatched references
+// hold M steps.
 #include <memory>
 #include <optional>
 #include <vector>
@@ -68,7 +71,8 @@ class FarmControllerNode {
   std::vector<double> rated_power_w_;
 };
 
-// True when an agent at step j uses a reference effective at j (Start.reference_period_steps M).
+// True when a reference may take effect at step j (Start.reference_period_steps M); a lock-step
+// agent then takes one unless the one in force still holds.
 inline bool reference_due(long j, long period_steps) {
   return j == 0 || (j - 1) % period_steps == 0;
 }
