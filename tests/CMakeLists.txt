@@ -28,8 +28,10 @@ add_subdirectory(interop)
 # resource lock so that at most one of these tests loads the 2 cores at a time.
 file(GLOB _mp_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/multiprocess/*.cpp)
 add_executable(multiprocess_tests ${_mp_sources})
-target_link_libraries(multiprocess_tests PRIVATE farm_transport nlohmann_json::nlohmann_json
-                                                 GTest::gtest GTest::gtest_main)
+# farm_cosim: one test calls launch_and_record itself, with a progress callback that throws.
+target_link_libraries(multiprocess_tests PRIVATE farm_cosim farm_transport
+                                                 nlohmann_json::nlohmann_json GTest::gtest
+                                                 GTest::gtest_main)
 target_include_directories(multiprocess_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
 target_compile_definitions(multiprocess_tests PRIVATE FARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                                       FARMSIM_EXE="$<TARGET_FILE:farmsim>")

@@ -9,6 +9,8 @@
 #include <sstream>
 #include <thread>
 
+#include "farmsim/lib/cosim/launcher.h"
+#include "farmsim/lib/farm_scenario.h"
 #include "process_harness.h"
 #include "transport/bus.h"
 #include "transport/domain_lease.h"
@@ -308,6 +310,31 @@ TEST_F(Cosim, AnAgentAbortingAsItLeavesLeavesTheRunCompleteAndIsNamed) {
     aborted += is_t3;
   }
   EXPECT_EQ(aborted, 1u);
+}
+
+// An error in the recorder itself (not a failed run, which returns) stops every child before it
+// reaches the caller: none is left running (TearDown), and the signal thread lets go of the bus.
+TEST_F(Cosim, AnErrorInTheRecorderStopsEveryChild) {
+  const fs::path scenario = short_row(dir_, 60, 30);
+  farm::sim::LaunchOptions o;
+  o.run_id = run_id_;
+  o.log_dir = dir_ / "logs";
+  o.service_dir = fs::path(farmsim()).parent_path();
+  const auto s = farm::sim::load_farm_scenario(scenario);
+  farm::transport::lockstep::ShutdownSignals signals;
+  bool thrown = false;
+  try {
+    farm::sim::launch_and_record(
+        s, scenario, o,
+        [](long k, long) {
+          if (k == 100) throw std::runtime_error("progress display failed");
+        },
+        &signals);
+  } catch (const std::runtime_error& e) {
+    thrown = std::string(e.what()) == "progress display failed";
+  }
+  EXPECT_TRUE(thrown) << "the callback's error reaches the caller";
+  EXPECT_TRUE(farm::test::processes_with(run_id_).empty()) << "children left running";
 }
 
 TEST_F(Cosim, AnAgentSilentMidRunTimesOutNamingTurbineAndStep) {

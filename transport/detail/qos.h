@@ -128,8 +128,9 @@ inline constexpr std::int32_t kRealTimeDepth = 8;
 // in PDP::check_remote_participant_liveliness) when that timer fires while the participant is
 // being removed, as a hundred are when a run ends (bench/README.md, sessions 12 and 13): with an
 // hour's lease (the longest Cyclone's configuration accepts) no timer comes due in a run shorter
-// than that. The price, a killed participant
-// staying matched until the run ends, is one lock-step pays anyway. Real time keeps the
+// than that, among the processes farmsim run starts (an observer started elsewhere announces its
+// own). The price, a killed participant staying matched for up to an hour in every process still
+// alive, is one lock-step pays anyway: the run fails and its processes leave. Real time keeps the
 // defaults: there a lost participant must be dropped while the run goes on (a dead reader costs
 // its writers a resend every step), so a real-time run can still meet the abort as it ends.
 // Cyclone resends its participant announcement 2 s before its lease ends, at most every

@@ -192,6 +192,23 @@ class ShutdownSignals {
   std::thread thread_;
 };
 
+// Attaches a bus to ShutdownSignals for its own lifetime (nullptr signals: nothing). Declared
+// after the bus, it detaches before the bus is destroyed, on every way out of the scope.
+class AttachedBus {
+ public:
+  AttachedBus(ShutdownSignals* signals, Bus* bus) : signals_(signals) {
+    if (signals_) signals_->attach(bus);
+  }
+  ~AttachedBus() {
+    if (signals_) signals_->attach(nullptr);
+  }
+  AttachedBus(const AttachedBus&) = delete;
+  AttachedBus& operator=(const AttachedBus&) = delete;
+
+ private:
+  ShutdownSignals* signals_;
+};
+
 std::string_view role_name(Role role);
 
 }  // namespace farm::transport::lockstep

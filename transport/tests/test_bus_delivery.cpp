@@ -320,11 +320,21 @@ TEST_P(TransportDelivery, ABusOnAnotherDomainReceivesNothing) {
   EXPECT_EQ(pub->matched_readers(Topic::kTurbineStatus), 1u) << "only the same-domain reader";
 }
 
-// Bus::wait_acknowledged: false while a matched reader cannot acknowledge (its process is
-// stopped), true once it has. The reader lives in a child process, forked before this one starts
-// any middleware thread (CTest runs every test in a process of its own).
+// Bus::wait_acknowledged: over DDS, false while a matched reader cannot acknowledge (its
+// process is stopped), true once it has; in-process, true at once. The DDS reader lives in a
+// child process, forked before this one starts any middleware thread: CTest runs every test in a
+// process of its own (run the binary with --gtest_filter for this test alone).
 TEST_P(TransportDelivery, WaitAcknowledgedWaitsForEveryMatchedReader) {
-  if (GetParam().publisher == Vendor::kInProcess) GTEST_SKIP() << "no reader in another process";
+  if (GetParam().publisher == Vendor::kInProcess) {
+    // In-process delivery is over when publish() returns: acknowledged at once, sample there.
+    auto pub = make(Vendor::kInProcess, "pub");
+    auto sub = make(Vendor::kInProcess, "sub");
+    sub->subscribe(Topic::kStop);
+    pub->publish(stop(41));
+    EXPECT_TRUE(pub->wait_acknowledged(Topic::kStop, 0ms));
+    expect_same_sequence(sub->take<Stop>(), {stop(41)});
+    return;
+  }
   int ready[2];
   ASSERT_EQ(::pipe(ready), 0);
   const pid_t parent = ::getpid();
@@ -344,6 +354,15 @@ TEST_P(TransportDelivery, WaitAcknowledgedWaitsForEveryMatchedReader) {
       ::_exit(3);  // never back into the test framework: the parent sees the pipe close
     }
   }
+  // Killed and reaped however the test ends.
+  struct Reaper {
+    pid_t pid;
+    ~Reaper() {
+      ::kill(pid, SIGKILL);
+      int status = 0;
+      ::waitpid(pid, &status, 0);
+    }
+  } reaper{child};
   ::close(ready[1]);
   pollfd ready_fd{ready[0], POLLIN, 0};
   ASSERT_EQ(::poll(&ready_fd, 1, static_cast<int>(kGenerous.count() * 1000)), 1);
@@ -363,9 +382,6 @@ TEST_P(TransportDelivery, WaitAcknowledgedWaitsForEveryMatchedReader) {
   EXPECT_FALSE(pub->wait_acknowledged(Topic::kStop, 300ms)) << "a stopped reader acknowledged";
   ::kill(child, SIGCONT);
   EXPECT_TRUE(pub->wait_acknowledged(Topic::kStop, kGenerous));
-
-  ::kill(child, SIGKILL);
-  ::waitpid(child, &status, 0);
 }
 
 // Bus::wait_ready: the receive path runs drain and ready as samples arrive and wakes the caller

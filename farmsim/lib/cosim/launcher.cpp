@@ -209,7 +209,8 @@ LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, cons
   bo.peers = o.peers;
   bo.real_time = o.settings.real_time;
   auto bus = transport::make_bus(bo);
-  if (signals) signals->attach(bus.get());
+  std::optional<transport::lockstep::AttachedBus> attached;
+  attached.emplace(signals, bus.get());
 
   auto reap = [&](bool block_until, Clock::time_point deadline) {
     for (;;) {
@@ -283,48 +284,46 @@ LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, cons
   transport::lockstep::Identity identity{Role::kRecorder, 0, out.run_id, scenario_hash(s),
                                          "recorder"};
   std::optional<transport::lockstep::Participant> participant;
-  participant.emplace(*bus, identity, signals ? &signals->requested() : nullptr);
   std::set<int> tolerated;  // real time: agents and the farm controller may be lost
   // Where a message says a child's log is (LaunchOptions::reported_log_dir).
   auto reported_log = [&](const ChildProcess& c) {
     return (o.reported_log_dir.empty() ? c.log : o.reported_log_dir / c.log.filename()).string();
   };
-  participant->set_watchdog([&] {
-    reap(false, Clock::now());
-    for (const auto& c : out.children) {
-      if (c.exit.empty() || tolerated.count(c.pid)) continue;
-      if (o.settings.real_time && c.role != Role::kPlant) {
-        spdlog::warn(
-            "farmsim: {} (pid {}) ended with {} at step {}; real-time mode: the run goes "
-            "on without it (its log: {})",
-            c.name, c.pid, c.exit, current_step, reported_log(c));
-        tolerated.insert(c.pid);
-        continue;
-      }
-      throw transport::lockstep::RunAborted(
-          transport::StopReason::kFailed,
-          (c.role == Role::kAgent ? "agent of turbine " + std::to_string(c.turbine_id)
-                                  : std::string(transport::lockstep::role_name(c.role))) +
-              " (pid " + std::to_string(c.pid) + ") ended with " + c.exit + " at step " +
-              std::to_string(current_step) + "; its log: " + reported_log(c),
-          current_step);
-    }
-  });
   try {
+    participant.emplace(*bus, identity, signals ? &signals->requested() : nullptr);
+    participant->set_watchdog([&] {
+      reap(false, Clock::now());
+      for (const auto& c : out.children) {
+        if (c.exit.empty() || tolerated.count(c.pid)) continue;
+        if (o.settings.real_time && c.role != Role::kPlant) {
+          spdlog::warn(
+              "farmsim: {} (pid {}) ended with {} at step {}; real-time mode: the run goes "
+              "on without it (its log: {})",
+              c.name, c.pid, c.exit, current_step, reported_log(c));
+          tolerated.insert(c.pid);
+          continue;
+        }
+        throw transport::lockstep::RunAborted(
+            transport::StopReason::kFailed,
+            (c.role == Role::kAgent ? "agent of turbine " + std::to_string(c.turbine_id)
+                                    : std::string(transport::lockstep::role_name(c.role))) +
+                " (pid " + std::to_string(c.pid) + ") ended with " + c.exit + " at step " +
+                std::to_string(current_step) + "; its log: " + reported_log(c),
+            current_step);
+      }
+    });
     out.run = run_recorder_service(*participant, s, o.settings, [&](long k, long n) {
       current_step = k + 1;
       if (progress) progress(k, n);
     });
   } catch (...) {  // not a failed run (that returns) but an error here: no child outlives it
-    if (signals) signals->attach(nullptr);
     signal_all(SIGTERM);
     if (reap(true, Clock::now() + std::chrono::seconds(5))) {
       signal_all(SIGKILL);
       reap(true, Clock::now() + std::chrono::seconds(10));
     }
-    throw;
+    throw;  // `attached` detaches the signals before the bus goes
   }
-
   // The recorder leaves the DDS domain as soon as every service has the Stop (a reliable sample
   // is resent only while its writer exists), not once they have all exited. The services leave
   // as they take the Stop, so it still sees them go while it waits here. (Debian's Fast DDS
@@ -337,7 +336,7 @@ LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, cons
   if (!out.stop_acknowledged)
     spdlog::warn("farmsim: the Stop was not acknowledged by every service within {} s",
                  ack_wait.count());
-  if (signals) signals->attach(nullptr);
+  attached.reset();
   participant.reset();
   bus.reset();
 

@@ -166,7 +166,7 @@ int service_main(int argc, char** argv, Role role) {
                                             : turbine_ids(scenario);
     options.real_time = settings.real_time;
     auto bus = transport::make_bus(options);
-    signals.attach(bus.get());
+    const transport::lockstep::AttachedBus attached(&signals, bus.get());
     transport::lockstep::Participant participant(*bus, identity, &signals.requested());
     int rc = 0;
     try {
@@ -198,7 +198,6 @@ int service_main(int argc, char** argv, Role role) {
         rc = 1;
       }
     }
-    signals.attach(nullptr);
     return rc;
   } catch (const core::ConfigError& e) {
     spdlog::error("{}", e.what());
