@@ -67,7 +67,7 @@ struct LaunchResult {
   std::string recorder_vendor;
   int recorder_participant_index = transport::kAutoParticipantIndex;
   // Every service still matched had acknowledged the run's Stop when the recorder left the DDS
-  // domain (it leaves before them; launch_and_record).
+  // domain (it leaves once they have the Stop, not once they have exited; launch_and_record).
   bool stop_acknowledged = false;
   std::vector<ChildProcess> children;
 };

@@ -274,9 +274,10 @@ void run_farm_controller_service(Participant& p, const FarmScenario& s, const Se
   std::vector<transport::FarmReference> relay_batch;
   auto relay_ahead = [&](long k) {  // at step k
     relay_batch.clear();
+    const long horizon = std::min<long>(k + kRelayLeadSteps + kRelayBatchSteps, s.steps);
     for (std::size_t i = 0; i < ids.size(); ++i) {
       if (next_effective[i] > k + kRelayLeadSteps + 1) continue;
-      while (next_effective[i] <= std::min<long>(k + kRelayLeadSteps + kRelayBatchSteps, s.steps)) {
+      while (next_effective[i] <= horizon) {
         relay_batch.push_back(
             fc.relayed_reference(i, next_effective[i], kRelayMaxHoldSteps, s.steps));
         relay_batch.back().step = k;  // issued now
