@@ -15,11 +15,12 @@ add_library(farm_transport STATIC
   cyclone_bus.cpp
   detail/network.cpp
   detail/queued_bus.cpp
+  detail/thread_id_cache.cpp
   lockstep/participant.cpp
   lockstep/step_inbox.cpp)
 target_include_directories(farm_transport PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(farm_transport
-  PUBLIC Threads::Threads spdlog::spdlog
+  PUBLIC Threads::Threads spdlog::spdlog ${CMAKE_DL_LIBS}
   PRIVATE farm_idl_fast farm_idl_cyclone)
 
 if(FARM_BUILD_TESTS)

@@ -7,6 +7,7 @@
 // which also saves a thread hand-off per hop (shared/notes/latency.md).
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
+#include <spdlog/spdlog.h>
 #include <fastdds/dds/domain/DomainParticipant.hpp>
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
@@ -34,6 +35,7 @@
 #include "transport/detail/network.h"
 #include "transport/detail/qos.h"
 #include "transport/detail/queued_bus.h"
+#include "transport/detail/thread_id_cache.h"
 
 namespace farm::transport::detail {
 namespace {
@@ -747,6 +749,11 @@ class FastBus final : public QueuedBus {
 }  // namespace
 
 std::unique_ptr<Bus> make_fast_bus(const BusOptions& options) {
+  // Also what links the thread-id cache into every program with this adapter.
+  if (!thread_id_cache_in_use())
+    spdlog::debug(
+        "Fast DDS: syscall() is libc's in this program, so every sample received "
+        "costs eight gettid system calls (transport/detail/thread_id_cache.h)");
   return std::make_unique<FastBus>(options);
 }
 

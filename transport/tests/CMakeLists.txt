@@ -12,7 +12,8 @@ add_executable(transport_tests
   test_bus_discovery.cpp
   test_bus_partitions.cpp
   test_participant_lease.cpp
-  test_receive_path_writes.cpp)
+  test_receive_path_writes.cpp
+  test_thread_id_cache.cpp)
 # fastrtps: test_participant_lease.cpp reads the announced leases with a bare Fast DDS participant.
 find_package(fastrtps REQUIRED)
 target_link_libraries(transport_tests PRIVATE farm_transport fastrtps GTest::gtest

@@ -1,0 +1,28 @@
+#pragma once
+// A per-thread cache of the kernel thread id behind syscall(SYS_gettid), for Fast DDS.
+//
+// Why: Debian builds Fast DDS 2.9.1 without NDEBUG, which compiles the SHOULD_DEBUG_LINUX checks
+// of rtps/reader/WriterProxy.cpp in: each WriterProxy member asserts that the calling thread
+// holds its reader's mutex, comparing the mutex's owner with syscall(__NR_gettid). A received
+// data sample passes through eight of them on the receive thread: eight system calls per sample,
+// 2,600 a step in a 100-turbine lock-step run, at about 0.9 us each in this kind of VM
+// (bench/README.md, session 14).
+//
+// How: thread_id_cache.cpp defines syscall() in every executable that links the transport. The
+// dynamic linker resolves libfastrtps's (and any other library's) call to it before libc's, so
+// SYS_gettid is answered from a thread_local, filled by the thread's first call and cleared in
+// a forked child (pthread_atfork), whose one thread has a new id. Every other number goes to
+// libc's syscall() unchanged, with its result and errno. The answer is the one the kernel
+// gives; only the system call is saved. Cyclone DDS makes no such calls.
+#include <cstdint>
+
+namespace farm::transport::detail {
+
+// True if syscall() resolves to the cache in this process (the executable exports it): what
+// makes the Fast DDS adapter link the cache in, and what its tests check.
+bool thread_id_cache_in_use();
+
+// How many SYS_gettid calls the cache has answered in this process.
+std::uint64_t thread_id_cache_answers();
+
+}  // namespace farm::transport::detail
