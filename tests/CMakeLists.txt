@@ -81,3 +81,13 @@ else()
   message(STATUS "clang-format 14 not found: the style.clang_format test is left out "
                  "(scripts/setup installs it)")
 endif()
+
+# Every service and farmsim (which holds the recorder) export syscall(), the thread-id cache of
+# transport/detail/thread_id_cache.h: without the export Fast DDS's calls go to libc's, and every
+# sample received costs eight system calls more, with nothing else to show it.
+foreach(_target farm_plant_service turbine_agent_service farm_controller_service farmsim)
+  add_test(NAME transport.exports_syscall.${_target}
+           COMMAND ${CMAKE_COMMAND} -DBINARY=$<TARGET_FILE:${_target}> -DSYMBOL=syscall
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/check_exported_symbol.cmake)
+  set_tests_properties(transport.exports_syscall.${_target} PROPERTIES TIMEOUT 60 LABELS "transport")
+endforeach()

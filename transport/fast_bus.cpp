@@ -21,6 +21,7 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <chrono>
 #include <limits>
 #include <memory>
@@ -750,10 +751,12 @@ class FastBus final : public QueuedBus {
 
 std::unique_ptr<Bus> make_fast_bus(const BusOptions& options) {
   // Also what links the thread-id cache into every program with this adapter.
-  if (!thread_id_cache_in_use())
-    spdlog::debug(
-        "Fast DDS: syscall() is libc's in this program, so every sample received "
-        "costs eight gettid system calls (transport/detail/thread_id_cache.h)");
+  static std::atomic<bool> warned{false};
+  if (!thread_id_cache_in_use() && !warned.exchange(true)) {
+    spdlog::warn(
+        "Fast DDS: syscall() is libc's in this program, not the thread-id cache, so every "
+        "sample received costs eight gettid system calls (transport/detail/thread_id_cache.h)");
+  }
   return std::make_unique<FastBus>(options);
 }
 
