@@ -61,7 +61,7 @@ TEST(SwitchingThrustController, BelowTheLimitPassesThePowerReferenceBitForBit) {
   }
   const auto at_limit = c.step(at(kLimit));
   EXPECT_EQ(at_limit.demanded_power_w, kPref);
-  EXPECT_EQ(c.state().error_integral_n_s, 0.0);
+  EXPECT_EQ(c.state().integral_w, 0.0);
   EXPECT_EQ(c.state().mode_switches, 0);
 }
 
@@ -99,7 +99,7 @@ TEST_P(SwitchingRandom, UIsNeverNegativeAndNeverAsksForMoreThanPref) {
     ASSERT_GE(out.u_w, 0.0) << k;
     ASSERT_LE(out.demanded_power_w, p_ref) << k;
     ASSERT_EQ(out.demanded_power_w, p_ref - out.u_w) << k;
-    ASSERT_LE(c.state().error_integral_n_s, 0.0) << k;
+    ASSERT_GE(c.state().integral_w, 0.0) << k;  // u_I = -K_I e_I, e_I <= 0
     if (kp == 0.0) {
       ASSERT_GE(out.demanded_power_w, kPmin * (1 - 1e-12)) << k;
     }
@@ -121,7 +121,7 @@ TEST(SwitchingThrustController, ReturnsToExactlyZeroWithinTheIntegralsTime) {
   const double excess = 20.0e3, margin = 10.0e3;
   const int n_above = 400;  // 20 s above the limit
   for (int k = 0; k < n_above; ++k) c.step(at(kLimit + excess));
-  const double e_i = c.state().error_integral_n_s;
+  const double e_i = -c.state().integral_w / paper_ki();
   EXPECT_NEAR(e_i, -n_above * kDt * excess, 1e-9 * n_above * kDt * excess);
   ASSERT_GT(c.step(at(kLimit - margin)).u_w, 0.0);  // still reducing just after the drop
   // The integral climbs back at dt * margin a step: it needs |e_I| / (dt margin) = 800 steps.
@@ -140,7 +140,7 @@ TEST(SwitchingThrustController, ReturnsToExactlyZeroWithinTheIntegralsTime) {
   ASSERT_GT(zero_at, 0) << "u never returned to 0";
   EXPECT_GE(zero_at, needed - 2);
   EXPECT_LE(zero_at, needed + 1);
-  EXPECT_EQ(c.state().error_integral_n_s, 0.0);
+  EXPECT_EQ(c.state().integral_w, 0.0);
   // From the next step on: open loop, power tracking, P_dem == P_ref bit for bit.
   for (int k = 0; k < 100; ++k) {
     const auto out = c.step(at(kLimit - margin));
@@ -159,7 +159,7 @@ TEST(SwitchingThrustController, AntiWindupSaturatesAtPrefMinusMinimumAndRecovers
   for (int k = 0; k < 40000; ++k) out = c.step(at(kLimit + 300.0e3));
   EXPECT_NEAR(out.u_w, kPref - kPmin, 1e-6);
   EXPECT_NEAR(out.demanded_power_w, kPmin, 1e-6);
-  EXPECT_NEAR(c.state().error_integral_n_s, -(kPref - kPmin) / ki, 1e-9);
+  EXPECT_NEAR(c.state().integral_w, kPref - kPmin, 1e-6);
   // A lower P_ref moves the bound with it at once.
   out = c.step(at(kLimit + 300.0e3, 3.0e6));
   EXPECT_NEAR(out.u_w, 3.0e6 - kPmin, 1e-6);
@@ -219,7 +219,7 @@ TEST(SwitchingThrustController, ModeSwitchesCountsTransitions) {
   EXPECT_EQ(c.state().mode_switches, 12);
   c.reset();
   EXPECT_EQ(c.state().mode_switches, 0);
-  EXPECT_EQ(c.state().error_integral_n_s, 0.0);
+  EXPECT_EQ(c.state().integral_w, 0.0);
 }
 
 TEST(SwitchingThrustController, ActivationFromGreedyStartsAtTheAvailablePower) {
@@ -256,4 +256,92 @@ TEST(SwitchingThrustController, InitialiseHoldingHoldsU) {
   c.initialise_holding(0.0);
   EXPECT_EQ(c.step(at(kLimit)).u_w, 0.0);
   EXPECT_EQ(c.state().mode, Mode::kPowerTracking);
+}
+
+// The feed-forward: P_dem goes to P_ff through the first-order filter, from what the turbine makes.
+namespace {
+control::SwitchingThrustController make_ff(double corner_rad_s = 0.2) {
+  return control::SwitchingThrustController({2.0, 0.3, kPmin, kDt, 0.0, corner_rad_s});
+}
+control::SwitchingThrustController::Inputs ff_at(double thrust, double p_ff, double p_ref = kPref,
+                                                 double p_av = kPref, double kp = -1,
+                                                 double ki = -1) {
+  return {p_ref, kLimit, thrust, p_av, p_ff, kp, ki};
+}
+}  // namespace
+
+TEST(SwitchingFeedforward, DemandGoesToTheFeedforwardThroughItsFilterFromTheAvailablePower) {
+  auto c = make_ff(0.2);
+  const double p_av = 4.0e6, p_ff = 3.0e6;
+  // At the target (e = 0) only the feed-forward moves u.
+  auto out = c.step(ff_at(kLimit, p_ff, 8.0e6, p_av));
+  const double alpha = 1.0 - std::exp(-0.2 * kDt);
+  EXPECT_NEAR(out.demanded_power_w, p_av + alpha * (p_ff - p_av), 1e-6);
+  EXPECT_EQ(out.mode, Mode::kThrustTracking);
+  for (int k = 0; k < 2000; ++k) out = c.step(ff_at(kLimit, p_ff, 8.0e6, p_av));
+  EXPECT_NEAR(out.demanded_power_w, p_ff, 1.0);
+  // A P_ref step while limited leaves P_dem where the limit holds.
+  out = c.step(ff_at(kLimit, p_ff, 9.0e6, p_av));
+  EXPECT_NEAR(out.demanded_power_w, p_ff, 1.0);
+}
+
+TEST(SwitchingFeedforward, ReleasesToExactlyPrefOnceTheLimitCannotBind) {
+  auto c = make_ff(0.2);
+  for (int k = 0; k < 400; ++k) c.step(ff_at(kLimit, 3.0e6));
+  // The wind falls: no feed-forward, thrust below the target; the filter climbs back to P_c,
+  // the integral unwinds, and from then on P_dem == P_ref bit for bit.
+  control::SwitchingThrustController::Outputs out;
+  int open_at = -1;
+  for (int k = 0; k < 20000; ++k) {
+    out = c.step(ff_at(kLimit - 50.0e3, control::SwitchingThrustController::kNoFeedforward));
+    if (out.mode == Mode::kPowerTracking && open_at < 0) open_at = k;
+  }
+  ASSERT_GT(open_at, 0);
+  EXPECT_EQ(out.u_w, 0.0);
+  EXPECT_EQ(out.demanded_power_w, kPref);
+  EXPECT_FALSE(c.state().feedforward_active);
+  EXPECT_EQ(c.state().integral_w, 0.0);
+}
+
+TEST(SwitchingFeedforward, ScheduledGainsChangeTheIncrementsNotTheStoredIntegral) {
+  auto c = make_ff(0.0);
+  for (int k = 0; k < 100; ++k) c.step(ff_at(kLimit + 10.0e3, 3.0e6, kPref, kPref, 2.0, 0.3));
+  // At e = 0 a tenfold gain change leaves u where it was: no bump.
+  const double u0 = c.step(ff_at(kLimit, 3.0e6, kPref, kPref, 2.0, 0.3)).u_w;
+  const double u1 = c.step(ff_at(kLimit, 3.0e6, kPref, kPref, 20.0, 3.0)).u_w;
+  EXPECT_EQ(u0, u1);
+}
+
+TEST(SwitchingFeedforward, NeverNegativeNeverAbovePrefWithGainsAndFeedforwardMoving) {
+  auto c = make_ff(0.2);
+  std::mt19937_64 g(7);
+  for (int k = 0; k < 50000; ++k) {
+    const double p_ref = 1.0e7 * unit(g) + 1.0;
+    const double p_ff =
+        unit(g) < 0.2 ? control::SwitchingThrustController::kNoFeedforward : 1.0e7 * unit(g);
+    const auto out = c.step(ff_at(kLimit * (0.5 + unit(g)), p_ff, p_ref, 1.0e7 * unit(g),
+                                  5.0 * unit(g), 1.0 * unit(g)));
+    ASSERT_GE(out.u_w, 0.0) << k;
+    ASSERT_LE(out.demanded_power_w, p_ref) << k;
+    ASSERT_GE(out.demanded_power_w, std::min(p_ref, kPmin) * (1 - 1e-12)) << k;
+  }
+}
+
+TEST(SwitchingFeedforward, TrimmedStartHoldsTheTrimmedDemandAtTheFirstStep) {
+  auto c = make_ff(0.2);
+  const double p_ref = 8.0e6, p_ff = 3.1e6, p_trim = 3.0e6;  // the trim differs from the map
+  c.initialise_holding(p_ref - p_trim, p_ref, p_ff);
+  const auto out = c.step(ff_at(kLimit, p_ff, p_ref, 5.0e6));
+  EXPECT_NEAR(out.demanded_power_w, p_trim, 1e-6);
+  EXPECT_EQ(out.mode, Mode::kThrustTracking);
+}
+
+TEST(SwitchingFeedforward, ThrustMarginTracksBelowTheLimit) {
+  control::SwitchingThrustController c({2.0, 0.3, kPmin, kDt, 0.05, 0.2});
+  const auto out = c.step(ff_at(kLimit, control::SwitchingThrustController::kNoFeedforward));
+  EXPECT_DOUBLE_EQ(out.thrust_target_n, 0.95 * kLimit);
+  EXPECT_LT(out.error_n, 0.0);  // at the limit is above the target: the loop closes
+  EXPECT_EQ(out.mode, Mode::kThrustTracking);
+  EXPECT_THROW(control::SwitchingThrustController({2.0, 0.3, kPmin, kDt, 0.5, 0.2}),
+               std::invalid_argument);
 }

@@ -129,7 +129,9 @@ TEST(TurbineController, BothReferencesBadGiveTwoEventsAtTheirStep) {
 TEST(TurbineController, InfiniteThrustLimitMeansNoLimit) {
   Started s;
   control::TurbineControllerOutputs out;
-  for (int k = 0; k < 100; ++k) out = s.c.step(s.m, {5.0e6, kInf});
+  // The feed-forward that the 600 kN limit started releases through its filter (at least 1 % of
+  // P_c a second): well within 100 s.
+  for (int k = 0; k < 2000; ++k) out = s.c.step(s.m, {5.0e6, kInf});
   EXPECT_EQ(s.c.rejected_references(), 0);
   EXPECT_TRUE(s.c.take_events().empty());
   EXPECT_EQ(out.thrust_limit_n, kInf);

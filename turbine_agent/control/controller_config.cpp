@@ -94,6 +94,15 @@ ControllerConfig load_controller_config(const std::filesystem::path& file,
   const YamlMap dr = top.map("down_regulator");
   c.down_regulator.speed_reference_corner_frequency_rad_s =
       dr.number("speed_reference_corner_frequency_rad_s", {0.001, 100.0});
+  if (dr.has("pitch_gains")) {
+    const YamlMap pg = dr.map("pitch_gains");
+    c.down_regulator.operating_point_gains = true;
+    c.down_regulator.pitch_damping_ratio = pg.number("damping_ratio", {0.05, 5.0});
+    c.down_regulator.pitch_natural_frequency_rad_s =
+        pg.number("natural_frequency_rad_s", {0.01, 10.0});
+    c.down_regulator.max_gain_factor = pg.number_or("max_gain_factor", 1.0, {0.1, 100.0});
+    pg.finish();
+  }
   dr.finish();
 
   const YamlMap we = top.map("wind_speed_estimator");
@@ -116,6 +125,26 @@ ControllerConfig load_controller_config(const std::filesystem::path& file,
   c.thrust.paper = read_model("paper");
   c.thrust.damping_ratio = th.number("damping_ratio", {0.0, 5.0, true, false});
   c.thrust.min_demanded_power_w = th.number_or("min_demanded_power_w", 0.0, Range::non_negative());
+  c.thrust.thrust_margin = th.number_or("thrust_margin", 0.0, {0.0, 0.5, false, true});
+  c.thrust.feedforward = th.boolean_or("feedforward", true);
+  c.thrust.feedforward_corner_frequency_rad_s =
+      th.number_or("feedforward_corner_frequency_rad_s",
+                   c.down_regulator.speed_reference_corner_frequency_rad_s, {0.0, 100.0});
+  if (th.has("schedule")) {
+    const YamlMap sc = th.map("schedule");
+    c.thrust.schedule_wind_m_s = sc.numbers("wind_m_s", {0.0, 50.0});
+    c.thrust.schedule_kp_w_per_n = sc.numbers("kp_w_per_n", Range::non_negative());
+    c.thrust.schedule_ki_w_per_n_s = sc.numbers("ki_w_per_n_s", Range::positive());
+    require_ascending(sc, "wind_m_s", c.thrust.schedule_wind_m_s);
+    const std::size_t n = c.thrust.schedule_wind_m_s.size();
+    if (c.thrust.schedule_kp_w_per_n.size() != n) {
+      sc.fail("kp_w_per_n", "expected as many values as wind_m_s (" + std::to_string(n) + ")");
+    }
+    if (c.thrust.schedule_ki_w_per_n_s.size() != n) {
+      sc.fail("ki_w_per_n_s", "expected as many values as wind_m_s (" + std::to_string(n) + ")");
+    }
+    sc.finish();
+  }
   th.finish();
   if (c.thrust.min_demanded_power_w >= turbine.generator.rated_power_w) {
     top.fail("thrust_control.min_demanded_power_w",

@@ -41,6 +41,12 @@ struct PitchControlConfig {
 // APC-pitch down-regulator.
 struct DownRegulatorConfig {
   double speed_reference_corner_frequency_rad_s = 0;  // LPF of omega_ref(P_dem)
+  // Pitch-PI gains while down-regulated: placed at the operating point for this speed loop
+  // (operating_point_pitch_gains.h) when set, else the region-3 schedule of `pitch`.
+  bool operating_point_gains = false;
+  double pitch_damping_ratio = 0;            // ROSCO zeta_pc
+  double pitch_natural_frequency_rad_s = 0;  // ROSCO omega_pc
+  double max_gain_factor = 1;  // caps |K_P|, |K_I| at this times the schedule's largest
 };
 
 // I&I estimator gains (see ii_wind_speed_estimator.h for the tuning rule).
@@ -57,6 +63,14 @@ struct ThrustControlConfig {
   FirstOrderModel paper;             // the seed paper's A = 0.067625, B = 0.625
   double damping_ratio = 0.7;        // zeta of the designed closed loop
   double min_demanded_power_w = 0;   // P_dem never goes below this (anti-windup bound)
+  double thrust_margin = 0;          // fraction of F_ref the loop tracks below the limit
+  bool feedforward = true;           // P_ff from the steady thrust map (identified design only)
+  double feedforward_corner_frequency_rad_s = 0.20944;  // its low-pass filter
+  // Gains of the identified design, scheduled on the estimated wind (farmsim identify --write):
+  // linear between the points, held flat outside.
+  std::vector<double> schedule_wind_m_s;
+  std::vector<double> schedule_kp_w_per_n;
+  std::vector<double> schedule_ki_w_per_n_s;
 
   const FirstOrderModel& design_model() const { return model == "paper" ? paper : identified; }
 };

@@ -31,8 +31,10 @@ double GainScheduledPi::interpolate(const std::vector<double>& y, double x) cons
 }
 
 double GainScheduledPi::step(double e, double schedule_pitch_rad) {
-  const double kp_now = kp(schedule_pitch_rad);
-  const double ki_now = ki(schedule_pitch_rad);
+  return step_with_gains(e, kp(schedule_pitch_rad), ki(schedule_pitch_rad));
+}
+
+double GainScheduledPi::step_with_gains(double e, double kp_now, double ki_now) {
   state_.integrator_rad = std::clamp(state_.integrator_rad + p_.dt_s * ki_now * e,
                                      p_.min_output_rad, p_.max_output_rad);
   return std::clamp(kp_now * e + state_.integrator_rad, p_.min_output_rad, p_.max_output_rad);

@@ -28,6 +28,8 @@ class GainScheduledPi {
   explicit GainScheduledPi(Parameters p);
   // One step: speed error in rad/s, scheduling pitch in rad; returns the pitch command.
   double step(double speed_error_rad_s, double schedule_pitch_rad);
+  // One step with gains given by the caller (an operating-point schedule) instead of the table.
+  double step_with_gains(double speed_error_rad_s, double kp_s, double ki);
   void reset(double output_rad) { state_.integrator_rad = output_rad; }
   double kp(double pitch_rad) const { return interpolate(p_.kp_s, pitch_rad); }
   double ki(double pitch_rad) const { return interpolate(p_.ki, pitch_rad); }

@@ -20,6 +20,7 @@ PowerDownRegulator::PowerDownRegulator(const ControllerConfig& config,
       dt_s_(dt_s),
       rated_power_w_(turbine.generator.rated_power_w),
       efficiency_(turbine.drivetrain.generator_efficiency),
+      gearbox_ratio_(turbine.drivetrain.gearbox_ratio),
       max_torque_n_m_(turbine.generator.max_torque_n_m),
       max_torque_step_n_m_(turbine.generator.max_torque_rate_n_m_s * dt_s),
       torque_law_(make_torque_law(config, turbine)),
@@ -27,6 +28,20 @@ PowerDownRegulator::PowerDownRegulator(const ControllerConfig& config,
           {config.speed_filter.corner_frequency_rad_s, config.speed_filter.damping_ratio, dt_s}),
       reference_filter_({config.down_regulator.speed_reference_corner_frequency_rad_s, dt_s}),
       pitch_pi_(pitch_parameters(config, dt_s)) {
+  if (config.down_regulator.operating_point_gains) {
+    const auto largest = [](const std::vector<double>& v) {
+      double m = 0;
+      for (double x : v) m = std::max(m, std::abs(x));
+      return m;
+    };
+    const double f = config.down_regulator.max_gain_factor;
+    tracking_gains_.emplace(OperatingPointPitchGains::Parameters{
+        turbine.rotor.radius_m, turbine.air_density_kg_m3, turbine.drivetrain_inertia_kg_m2(),
+        turbine.drivetrain.gearbox_ratio, turbine.drivetrain.generator_efficiency,
+        config.down_regulator.pitch_damping_ratio,
+        config.down_regulator.pitch_natural_frequency_rad_s, f * largest(config.pitch.kp_s),
+        f * largest(config.pitch.ki), turbine.performance});
+  }
   // P(omega) is strictly increasing from cut-in up to region 3, so sampling it gives the inverse.
   const double w0 = torque_law_.parameters().cut_in_generator_speed_rad_s;
   const double w1 = torque_law_.region3_speed_rad_s();
@@ -106,7 +121,15 @@ PowerDownRegulator::Outputs PowerDownRegulator::step(const Inputs& in) {
   out.torque_command_n_m = std::clamp(tau, state_.last_torque_n_m - max_torque_step_n_m_,
                                       state_.last_torque_n_m + max_torque_step_n_m_);
 
-  const double theta = pitch_pi_.step(out.speed_reference_rad_s - w, state_.last_pitch_rad);
+  const double e = out.speed_reference_rad_s - w;
+  double theta;
+  if (!out.greedy && tracking_gains_ && std::isfinite(in.wind_estimate_m_s)) {
+    const auto g = tracking_gains_->gains(
+        {in.wind_estimate_m_s, w / gearbox_ratio_, state_.last_pitch_rad, p_dem});
+    theta = pitch_pi_.step_with_gains(e, g.kp_s, g.ki);
+  } else {
+    theta = pitch_pi_.step(e, state_.last_pitch_rad);
+  }
   const double max_pitch_step = config_.pitch.max_rate_rad_s * dt_s_;
   out.pitch_command_rad = std::clamp(theta, state_.last_pitch_rad - max_pitch_step,
                                      state_.last_pitch_rad + max_pitch_step);

@@ -22,12 +22,20 @@
 // fine + switch, which the baseline reads as "region 3" (constant rated-power torque). Until the
 // pitch has come back below fine + switch (or the speed reaches region 3) after a release, the
 // greedy torque is the below-rated law, so the release does not spike torque and power.
+// While down-regulated, the pitch PI's gains are placed at the operating point (wind estimate,
+// rotor speed, pitch, P_dem) when the config asks for it (operating_point_pitch_gains.h): the
+// region-3 schedule leaves the speed loop of a down-regulated rotor below rated wind lightly
+// damped (a P_dem step then rings for a minute at about 0.3 rad/s), and the thrust loop closes
+// around this loop. Greedy operation keeps the schedule.
 // With P_dem = +infinity this block is the baseline controller, bit for bit.
+#include <limits>
+#include <optional>
 #include <vector>
 
 #include "turbine_agent/control/controller_config.h"
 #include "turbine_agent/control/gain_scheduled_pi.h"
 #include "turbine_agent/control/low_pass_filter.h"
+#include "turbine_agent/control/operating_point_pitch_gains.h"
 #include "turbine_agent/control/torque_law.h"
 
 namespace farm::control {
@@ -37,6 +45,8 @@ class PowerDownRegulator {
   struct Inputs {
     double generator_speed_rad_s = 0;
     double demanded_power_w = 0;
+    // Rotor-effective wind estimate, for the operating-point pitch gains (NaN: the schedule).
+    double wind_estimate_m_s = std::numeric_limits<double>::quiet_NaN();
   };
   struct Outputs {
     double pitch_command_rad = 0;
@@ -79,12 +89,14 @@ class PowerDownRegulator {
   double dt_s_;
   double rated_power_w_;
   double efficiency_;
+  double gearbox_ratio_;
   double max_torque_n_m_;
   double max_torque_step_n_m_;
   TorqueLaw torque_law_;
   SecondOrderLowPass speed_filter_;
   FirstOrderLowPass reference_filter_;
   GainScheduledPi pitch_pi_;
+  std::optional<OperatingPointPitchGains> tracking_gains_;
   std::vector<double> table_speed_rad_s_;  // P(omega) sampled for the inverse
   std::vector<double> table_power_w_;
   State state_;

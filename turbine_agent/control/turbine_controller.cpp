@@ -36,9 +36,43 @@ TurbineController::TurbineController(const ControllerConfig& config,
                   kMaxWindEstimate_m_s, turbine.performance}),
       thrust_estimator_({turbine.rotor.radius_m, turbine.air_density_kg_m3,
                          config.thrust.calibration, turbine.performance}),
-      thrust_controller_(
-          {design_.kp_w_per_n, design_.ki_w_per_n_s, config.thrust.min_demanded_power_w, dt_s}),
-      regulator_(config, turbine, dt_s) {}
+      thrust_controller_({design_.kp_w_per_n, design_.ki_w_per_n_s,
+                          config.thrust.min_demanded_power_w, dt_s, config.thrust.thrust_margin,
+                          config.thrust.feedforward_corner_frequency_rad_s}),
+      regulator_(config, turbine, dt_s) {
+  if (config.thrust.model != "paper" && config.thrust.feedforward) {
+    SteadyThrustMap::Parameters p;
+    p.rotor_radius_m = turbine.rotor.radius_m;
+    p.air_density_kg_m3 = turbine.air_density_kg_m3;
+    p.generator_efficiency = turbine.drivetrain.generator_efficiency;
+    p.gearbox_ratio = turbine.drivetrain.gearbox_ratio;
+    p.fine_pitch_rad = config.pitch.fine_pitch_rad;
+    p.max_pitch_rad = config.pitch.max_pitch_rad;
+    p.calibration = config.thrust.calibration;
+    p.performance = turbine.performance;
+    thrust_map_.emplace(p, regulator_);
+  }
+}
+
+std::pair<double, double> TurbineController::thrust_gains(double v) const {
+  const auto& t = config_.thrust;
+  const auto& xs = t.schedule_wind_m_s;
+  if (t.model == "paper" || xs.empty()) return {design_.kp_w_per_n, design_.ki_w_per_n_s};
+  if (!(v > xs.front())) return {t.schedule_kp_w_per_n.front(), t.schedule_ki_w_per_n_s.front()};
+  if (v >= xs.back()) return {t.schedule_kp_w_per_n.back(), t.schedule_ki_w_per_n_s.back()};
+  const std::size_t i =
+      static_cast<std::size_t>(std::upper_bound(xs.begin(), xs.end(), v) - xs.begin());
+  const double w = (v - xs[i - 1]) / (xs[i] - xs[i - 1]);
+  const auto lerp = [&](const std::vector<double>& y) { return y[i - 1] + w * (y[i] - y[i - 1]); };
+  return {lerp(t.schedule_kp_w_per_n), lerp(t.schedule_ki_w_per_n_s)};
+}
+
+double TurbineController::feedforward_power_w(double f_ref, double v) const {
+  if (!thrust_map_ || !std::isfinite(f_ref) || !std::isfinite(v)) {
+    return SwitchingThrustController::kNoFeedforward;
+  }
+  return thrust_map_->inverse_power_w(thrust_controller_.thrust_target_n(f_ref), v);
+}
 
 double TurbineController::available_power_w(double v) const {
   return std::min(rated_power_w_, half_rho_area_eta_cp_ * v * v * v);
@@ -48,6 +82,7 @@ void TurbineController::initialise(const TurbineMeasurement& m, double wind_m_s,
   last_valid_measurement_ = m;
   estimator_.initialise(wind_m_s, m.rotor_speed_rad_s);
   thrust_controller_.initialise_holding(u_w);
+  pending_hold_u_w_ = u_w;
   regulator_.initialise(m.generator_speed_rad_s, m.pitch_rad, m.generator_torque_n_m);
 }
 
@@ -102,13 +137,22 @@ TurbineControllerOutputs TurbineController::step(const TurbineMeasurement& measu
       thrust_estimator_.thrust_n(out.wind_estimate_m_s, m.rotor_speed_rad_s, m.pitch_rad);
   out.available_power_w = available_power_w(out.wind_estimate_m_s);
 
-  const auto t = thrust_controller_.step(
-      {ref.power_w, ref.thrust_limit_n, out.thrust_estimate_n, out.available_power_w});
+  const auto [kp, ki] = thrust_gains(out.wind_estimate_m_s);
+  const double p_ff = feedforward_power_w(ref.thrust_limit_n, out.wind_estimate_m_s);
+  if (pending_hold_u_w_ > 0 && std::isfinite(p_ff)) {
+    // A trimmed constrained start: the part of u the feed-forward gives is not the integral's.
+    thrust_controller_.initialise_holding(pending_hold_u_w_, ref.power_w, p_ff);
+  }
+  pending_hold_u_w_ = 0;
+  const auto t = thrust_controller_.step({ref.power_w, ref.thrust_limit_n, out.thrust_estimate_n,
+                                          out.available_power_w, p_ff, kp, ki});
   out.demanded_power_w = t.demanded_power_w;
   out.u_w = t.u_w;
+  out.feedforward_u_w = t.feedforward_u_w;
   out.mode = t.mode;
 
-  const auto d = regulator_.step({m.generator_speed_rad_s, out.demanded_power_w});
+  const auto d =
+      regulator_.step({m.generator_speed_rad_s, out.demanded_power_w, out.wind_estimate_m_s});
   out.pitch_command_rad = d.pitch_command_rad;
   out.torque_command_n_m = d.torque_command_n_m;
   out.greedy = d.greedy;
