@@ -16,6 +16,7 @@
 #include "farmsim/lib/deploy/deploy_cli.h"
 #include "farmsim/lib/farm_simulation.h"
 #include "farmsim/lib/identification.h"
+#include "farmsim/lib/loop_identification.h"
 #include "farmsim/lib/results.h"
 #include "farmsim/lib/simulation.h"
 #include "farmsim/lib/steady_farm.h"
@@ -291,29 +292,95 @@ int trim_command(const fs::path& scenario_file, const std::vector<double>& winds
   return 0;
 }
 
+struct LoopGridOptions {
+  double from_wind_m_s = 6.0;
+  double to_wind_m_s = 13.0;
+  int levels = 4;
+  bool chirp = true;
+  fs::path frf_csv;
+};
+
+// The identified loop at every operating point of the grid, its fits and the thrust loop's
+// margins with the controller's gains; returns the smallest margins.
+control::SampledLoopMargins print_loop_grid(const core::TurbineConfig& turbine,
+                                            const control::ControllerConfig& controller,
+                                            const LoopGridOptions& o) {
+  const sim::LoopIdentificationSetup setup;
+  const control::TurbineController c(controller, turbine, setup.dt_s);
+  const auto grid =
+      sim::loop_operating_grid(turbine, controller, o.from_wind_m_s, o.to_wind_m_s, o.levels);
+  std::printf("\nloop P_dem -> F_hat (down-regulator closed, thrust loop open), %zu points:\n",
+              grid.size());
+  std::printf("%6s %8s %8s %9s %6s %7s %7s %26s %7s | %7s %7s %8s %6s\n", "v m/s", "P_dem MW",
+              "F kN", "kN/MW", "OS %", "R2 1st", "R2 2nd", "2nd+zero: Tz s, wn, zeta", "chirp",
+              "GM dB", "PM deg", "wc rad/s", "Ms");
+  std::FILE* csv = nullptr;
+  if (!o.frf_csv.empty()) {
+    csv = std::fopen(o.frf_csv.c_str(), "w");
+    if (!csv) throw std::runtime_error("cannot write " + o.frf_csv.string());
+    std::fprintf(
+        csv,
+        "wind_m_s,demanded_power_W,w_rad_s,thrust_est_mag_N_per_W,thrust_est_phase_deg,"
+        "thrust_mag_N_per_W,thrust_phase_deg,tower_moment_mag_Nm_per_W,"
+        "tower_moment_phase_deg,chirp_thrust_est_mag_N_per_W,chirp_thrust_est_phase_deg\n");
+  }
+  control::SampledLoopMargins worst;
+  worst.gain_margin_db = worst.phase_margin_deg = std::numeric_limits<double>::infinity();
+  for (const auto& point : grid) {
+    const auto r = sim::identify_loop(turbine, controller, point, setup, o.chirp);
+    const auto [kp, ki] = c.thrust_gains(r.wind_estimate_m_s);
+    const auto m = sim::thrust_loop_margins(turbine, controller, r, kp, ki, setup.dt_s);
+    worst.gain_margin_db = std::min(worst.gain_margin_db, m.gain_margin_db);
+    worst.phase_margin_deg = std::min(worst.phase_margin_deg, m.phase_margin_deg);
+    worst.sensitivity_peak = std::max(worst.sensitivity_peak, m.sensitivity_peak);
+    char chirp[16] = "-";
+    if (o.chirp) std::snprintf(chirp, sizeof chirp, "%.1f%%", 100 * r.chirp_difference);
+    std::printf(
+        "%6.1f %8.2f %8.1f %9.1f %6.0f %7.3f %7.3f %10.2f %7.3f %7.2f %7s | %7.1f %7.1f %8.3f "
+        "%6.2f\n",
+        point.wind_m_s, point.demanded_power_w / 1e6, r.thrust_estimate_n / 1e3,
+        r.second_order.gain * 1e3, 100 * r.step_overshoot, r.first_order.r_squared,
+        r.second_order.r_squared, r.second_order.zero_s, r.second_order.natural_frequency_rad_s,
+        r.second_order.damping_ratio, chirp, m.gain_margin_db, m.phase_margin_deg,
+        m.crossover_rad_s, m.sensitivity_peak);
+    if (csv) {
+      const double deg = 180.0 / std::numbers::pi;
+      for (std::size_t i = 0; i < r.w_rad_s.size(); ++i) {
+        const auto ch = o.chirp ? r.chirp_thrust_estimate[i] : std::complex<double>(NAN, NAN);
+        std::fprintf(csv, "%g,%g,%.6g,%.6g,%.4f,%.6g,%.4f,%.6g,%.4f,%.6g,%.4f\n", point.wind_m_s,
+                     point.demanded_power_w, r.w_rad_s[i], std::abs(r.thrust_estimate[i]),
+                     std::arg(r.thrust_estimate[i]) * deg, std::abs(r.thrust[i]),
+                     std::arg(r.thrust[i]) * deg, std::abs(r.tower_moment[i]),
+                     std::arg(r.tower_moment[i]) * deg, std::abs(ch), std::arg(ch) * deg);
+      }
+    }
+  }
+  if (csv) {
+    std::fclose(csv);
+    std::printf("  frequency responses written to %s\n", o.frf_csv.string().c_str());
+  }
+  std::printf(
+      "  smallest margins with the %s gains: GM %.1f dB, PM %.1f deg, Ms %.2f (need GM >= 6 "
+      "dB, PM >= 45 deg)\n",
+      controller.thrust.model.c_str(), worst.gain_margin_db, worst.phase_margin_deg,
+      worst.sensitivity_peak);
+  return worst;
+}
+
 int identify_command(const fs::path& turbine_file, const fs::path& controller_file,
-                     const sim::IdentificationSetup& setup, const fs::path& csv) {
+                     const sim::IdentificationSetup& setup, const fs::path& csv,
+                     const LoopGridOptions& grid) {
   const auto turbine = core::load_turbine_config(turbine_file);
   const auto controller = control::load_controller_config(controller_file, turbine);
   const auto r = sim::identify_thrust_model(turbine, controller, setup);
   std::printf("identification: %s, %.1f m/s, P_dem step %.2f -> %.2f MW at t = %.1f s\n",
               turbine.name.c_str(), setup.wind_m_s, setup.power_from_w / 1e6,
               setup.power_to_w / 1e6, setup.step_time_s);
-  std::printf("  thrust %.1f -> %.1f kN; fit R^2 = %.5f\n", r.initial_thrust_n / 1e3,
-              r.final_thrust_n / 1e3, r.r_squared);
-  auto report = [](const char* label, const control::FirstOrderModel& g, double zeta) {
-    const auto d = control::design_thrust_loop(g, zeta);
-    const auto m = control::loop_margins(g, d);
-    std::printf("  %-10s A = %.6g N/(W s)  B = %.6g 1/s  (DC gain %.1f kN/MW, tau %.2f s)\n", label,
-                g.a_n_per_w_s, g.b_per_s, g.a_n_per_w_s / g.b_per_s * 1e3, 1.0 / g.b_per_s);
-    std::printf(
-        "  %-10s zeta = %.2f: w_n = %.4f rad/s, K_P = 0, K_I = %.4f W/(N s); "
-        "L = K G: crossover %.4f rad/s (%.4f Hz), phase margin %.2f deg, gain margin inf\n",
-        "", zeta, d.natural_frequency_rad_s, d.ki_w_per_n_s, m.crossover_rad_s,
-        m.crossover_rad_s / (2 * std::numbers::pi), m.phase_margin_deg);
-  };
-  report("identified", r.model, controller.thrust.damping_ratio);
-  report("paper", controller.thrust.paper, controller.thrust.damping_ratio);
+  std::printf("  thrust %.1f -> %.1f kN; first-order fit R^2 = %.5f (the paper's G(s) = A/(s+B))\n",
+              r.initial_thrust_n / 1e3, r.final_thrust_n / 1e3, r.r_squared);
+  std::printf("  fitted A = %.6g N/(W s)  B = %.6g 1/s  (DC gain %.1f kN/MW, tau %.2f s)\n",
+              r.model.a_n_per_w_s, r.model.b_per_s, r.model.a_n_per_w_s / r.model.b_per_s * 1e3,
+              1.0 / r.model.b_per_s);
   if (!csv.empty()) {
     std::FILE* f = std::fopen(csv.c_str(), "w");
     if (!f) throw std::runtime_error("cannot write " + csv.string());
@@ -326,7 +393,27 @@ int identify_command(const fs::path& turbine_file, const fs::path& controller_fi
     std::fclose(f);
     std::printf("  response written to %s\n", csv.string().c_str());
   }
-  return 0;
+  const auto worst = print_loop_grid(turbine, controller, grid);
+  // The paper's design on the same loop: K_P = 0, K_I from its first-order G(s), no feed-forward.
+  control::ControllerConfig paper = controller;
+  paper.thrust.model = "paper";
+  paper.thrust.feedforward = false;
+  const auto d =
+      control::design_thrust_loop(controller.thrust.paper, controller.thrust.damping_ratio);
+  const sim::LoopIdentificationSetup su;
+  double gm = std::numeric_limits<double>::infinity(), pm = gm;
+  for (const auto& point : sim::loop_operating_grid(turbine, controller, grid.from_wind_m_s,
+                                                    grid.to_wind_m_s, grid.levels)) {
+    const auto lr = sim::identify_loop(turbine, paper, point, su, false);
+    const auto m =
+        sim::thrust_loop_margins(turbine, paper, lr, d.kp_w_per_n, d.ki_w_per_n_s, su.dt_s);
+    gm = std::min(gm, m.gain_margin_db), pm = std::min(pm, m.phase_margin_deg);
+  }
+  std::printf(
+      "  the paper's design (K_P = 0, K_I = %.4f W/(N s), no feed-forward) on this loop: "
+      "GM %.1f dB, PM %.1f deg\n",
+      d.ki_w_per_n_s, gm, pm);
+  return worst.gain_margin_db >= 6.0 && worst.phase_margin_deg >= 45.0 ? 0 : 3;
 }
 
 int table2_command(bool turbulent, const fs::path& out_dir, bool plots) {
@@ -514,11 +601,13 @@ int main(int argc, char** argv) {
   trim->add_option("scenario", scenario_file, "scenario YAML")->required();
   trim->add_option("--wind-speed", winds, "wind speeds, m/s")->required();
 
-  fs::path id_turbine = "configs/turbines/dtu10mw.yaml",
-           id_controller = "configs/controllers/dtu10mw.yaml", id_csv;
+  fs::path id_turbine = sim::data_path("configs/turbines") / "dtu10mw.yaml",
+           id_controller = sim::data_path("configs/controllers") / "dtu10mw.yaml", id_csv;
+  LoopGridOptions id_grid;
   sim::IdentificationSetup id_setup;
   auto* ident = app.add_subcommand(
-      "identify", "identify G(s) = A/(s+B) from a demanded-power step and design K(s)");
+      "identify",
+      "identify the thrust loop (frequency responses, fits, margins) at a grid of points");
   ident->add_option("--turbine", id_turbine, "turbine YAML (default DTU 10 MW)");
   ident->add_option("--controller", id_controller, "controller YAML (default DTU 10 MW)");
   ident->add_option("--wind-speed", id_setup.wind_m_s, "uniform wind, m/s (default 9)");
@@ -529,6 +618,12 @@ int main(int argc, char** argv) {
   ident->add_option("--csv", id_csv, "write the response and the fitted model to this CSV");
   ident->add_flag("--estimated", id_setup.use_estimated_thrust,
                   "fit the estimated thrust F_hat instead of the true thrust");
+  ident->add_option("--from-wind", id_grid.from_wind_m_s, "grid: lowest wind, m/s (default 6)");
+  ident->add_option("--to-wind", id_grid.to_wind_m_s, "grid: highest wind, m/s (default 13)");
+  ident->add_option("--levels", id_grid.levels, "grid: demanded powers per wind (default 4)");
+  ident->add_option("--frf-csv", id_grid.frf_csv, "write every frequency response to this CSV");
+  bool id_no_chirp = false;
+  ident->add_flag("--no-chirp", id_no_chirp, "skip the chirp cross-check (faster)");
 
   double tune_wind = 9.0, tune_wn = 0.39, tune_zeta = 0.78;
   auto* tune =
@@ -624,7 +719,10 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*trim) return trim_command(scenario_file, winds);
-    if (*ident) return identify_command(id_turbine, id_controller, id_setup, id_csv);
+    if (*ident) {
+      id_grid.chirp = !id_no_chirp;
+      return identify_command(id_turbine, id_controller, id_setup, id_csv, id_grid);
+    }
     if (*steady)
       return steady_command(steady_farm, steady_speeds, steady_dirs, steady_ti, steady_model,
                             steady_out, steady_controllers);
