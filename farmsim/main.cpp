@@ -20,6 +20,7 @@
 #include "farmsim/lib/simulation.h"
 #include "farmsim/lib/steady_farm.h"
 #include "farmsim/lib/study_table2.h"
+#include "farmsim/lib/study_wake_models.h"
 
 namespace fs = std::filesystem;
 using namespace farm;
@@ -547,6 +548,20 @@ int main(int argc, char** argv) {
                    "use paper_turbulent_9ms (TI 5 %) instead of uniform 9 m/s");
   table2->add_option("--out", study_out, "output folder")->required();
   table2->add_flag("--no-plots", no_plots, "skip the PNG plots");
+  fs::path wm_farm;
+  sim::WakeModelStudyOptions wm;
+  auto* wake_models = study->add_subcommand(
+      "wake-models", "row power along a farm's main direction for every wake model and grid");
+  wake_models->add_option("farm", wm_farm, "farm YAML (ours or FLORIS input)")->required();
+  wake_models->add_option("--out", study_out, "output folder")->required();
+  wake_models->add_option("--sigma", wm.sigma_deg,
+                          "direction uncertainty, standard deviation in deg (default 5; 0: none)");
+  wake_models->add_option("--direction", wm.direction_deg,
+                          "main direction, deg (default: the farm's)");
+  wake_models->add_option("--direction-step", wm.direction_step_deg, "deg (default 1)");
+  wake_models->add_option("--wind-speed", wm.wind_speed_m_s, "m/s (default: the farm's)");
+  wake_models->add_option("--ti", wm.turbulence_intensity, "ambient TI (default: the farm's)");
+  wake_models->add_flag("--no-plots", no_plots, "skip the PNG plot");
 
   fs::path steady_farm, steady_out;
   std::string steady_speeds, steady_dirs, steady_model;
@@ -558,8 +573,10 @@ int main(int argc, char** argv) {
   steady->add_option("--direction", steady_dirs, "deg (270 = from west), or start:stop:step")
       ->required();
   steady->add_option("--ti", steady_ti, "ambient turbulence intensity (default 0.06)");
-  steady->add_option("--model", steady_model, "gauss | jensen (default: the farm file's)")
-      ->check(CLI::IsMember({"gauss", "jensen"}));
+  steady
+      ->add_option("--model", steady_model,
+                   "gauss | jensen | empirical_gauss (default: the farm file's)")
+      ->check(CLI::IsMember({"gauss", "jensen", "empirical_gauss"}));
   steady->add_option("--out", steady_out, "CSV file (default: standard output)");
   fs::path steady_controllers;
   steady->add_option("--controllers", steady_controllers,
@@ -630,6 +647,7 @@ int main(int argc, char** argv) {
                             steady_out, steady_controllers);
     if (*redis) return redistribution_command(redis_scenario, study_out, !no_plots);
     if (*table2) return table2_command(turbulent, study_out, !no_plots);
+    if (*wake_models) return sim::wake_models_command(wm_farm, study_out, wm, !no_plots);
     if (*tune) return tune_estimator_command(scenario_file, tune_wind, tune_wn, tune_zeta);
     if (deploy_cli.parsed()) return deploy_cli.run();
   } catch (const core::ConfigError& e) {

@@ -34,6 +34,8 @@ constexpr double kWattsPerKilowatt = 1e3;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 // Turbine grid resolution: 1 (hub point only) up to a 16 x 16 grid, far finer than FLORIS needs.
 constexpr int kMaxRotorPoints = 16;
+// Cubature grid: N = 1 to 6 (N^2 points; FLORIS tabulates up to 10, its examples use 2 to 4).
+constexpr int kMaxCubaturePoints = 6;
 // Guards against a typo generating millions of turbines; far larger than any real farm.
 constexpr int kMaxGridRowsOrColumns = 1000;
 // Air densities closer than this are the same for the density check below.
@@ -133,7 +135,7 @@ LoadedType read_floris_turbine(const YAML::Node& node, const fs::path& file,
   }
   only_supported(t, {"turbine_type", "rotor_diameter", "hub_height", "power_thrust_table", "TSR",
                      "operation_model", "generator_efficiency", "correct_cp_ct_for_tilt",
-                     "multi_dimensional_cp_ct"});
+                     "multi_dimensional_cp_ct", "power_thrust_data_file"});
 
   auto type = std::make_shared<FarmTurbineType>();
   type->file = type_file;
@@ -157,6 +159,8 @@ LoadedType read_floris_turbine(const YAML::Node& node, const fs::path& file,
     t.map.fail("multi_dimensional_cp_ct",
                "expected false: multidimensional power/thrust tables are not supported");
   }
+  // The file of a multidimensional table: FLORIS reads it only with multi_dimensional_cp_ct.
+  if (t.map.has("power_thrust_data_file")) t.map.string("power_thrust_data_file");
 
   const Block pt = block(t.map, "power_thrust_table");
   if (pt.map.has("thrust") && !pt.map.has("thrust_coefficient")) {
@@ -164,10 +168,11 @@ LoadedType read_floris_turbine(const YAML::Node& node, const fs::path& file,
                 "a FLORIS v3 table (Cp under power, Ct under thrust): farmsim reads the "
                 "FLORIS v4 format (power in kW, thrust_coefficient)");
   }
-  only_supported(pt, {"wind_speed", "power", "thrust_coefficient", "ref_air_density", "ref_tilt",
-                      "cosine_loss_exponent_yaw", "cosine_loss_exponent_tilt",
-                      "peak_shaving_fraction", "peak_shaving_TI_threshold", "helix_a",
-                      "helix_power_b", "helix_power_c", "helix_thrust_b", "helix_thrust_c"});
+  only_supported(pt,
+                 {"wind_speed", "power", "thrust_coefficient", "ref_air_density", "ref_tilt",
+                  "cosine_loss_exponent_yaw", "cosine_loss_exponent_tilt", "peak_shaving_fraction",
+                  "peak_shaving_TI_threshold", "helix_a", "helix_power_b", "helix_power_c",
+                  "helix_thrust_b", "helix_thrust_c", "controller_dependent_turbine_parameters"});
   auto table = std::make_shared<PowerThrustTable>();
   table->wind_speed_m_s = pt.map.numbers("wind_speed", Range::non_negative(), 2);
   const std::vector<double> power_kw = pt.map.numbers("power", Range::non_negative(), 2);
@@ -196,12 +201,19 @@ LoadedType read_floris_turbine(const YAML::Node& node, const fs::path& file,
     out.table_air_density_kg_m3 = pt.map.number("ref_air_density", Range::closed(0.5, 1.5));
     out.table_air_density_where = file.string() + ": " + pt.map.key_path("ref_air_density");
   }
+  // The rotor's tilt of a fixed-bottom turbine (FLORIS sets every tilt to ref_tilt): it tilts the
+  // empirical Gaussian wake (sigma_z0, amplitude and vertical deflection), and no other model.
+  type->ref_tilt_deg = pt.map.number_or("ref_tilt", 0.0, Range::closed(-90.0, 90.0));
   // Yaw and tilt exponents act only under yaw or a tilt away from ref_tilt (neither exists
-  // here); the peak-shaving and helix coefficients only under their operation models.
+  // here); the peak-shaving and helix coefficients only under their operation models, and the
+  // controller-dependent parameters only under the controller-dependent one.
+  if (pt.map.has("controller_dependent_turbine_parameters")) {
+    pt.map.node("controller_dependent_turbine_parameters");
+  }
   for (const char* ignored :
-       {"ref_tilt", "cosine_loss_exponent_yaw", "cosine_loss_exponent_tilt",
-        "peak_shaving_fraction", "peak_shaving_TI_threshold", "helix_a", "helix_power_b",
-        "helix_power_c", "helix_thrust_b", "helix_thrust_c"}) {
+       {"cosine_loss_exponent_yaw", "cosine_loss_exponent_tilt", "peak_shaving_fraction",
+        "peak_shaving_TI_threshold", "helix_a", "helix_power_b", "helix_power_c", "helix_thrust_b",
+        "helix_thrust_c"}) {
     pt.map.number_or(ignored, 0.0);
   }
   pt.map.finish();
@@ -351,6 +363,43 @@ std::vector<const LoadedType*> distinct(const std::vector<const LoadedType*>& pe
 // ---------------------------------------------------------------------------------------------
 // The project's farm YAML
 
+// The wake expansion rates and their breakpoints: one more rate than breakpoints.
+void check_expansion(const YamlMap& m, const std::string& rates_key,
+                     const std::vector<double>& rates, const std::vector<double>& breakpoints) {
+  if (rates.size() != breakpoints.size() + 1) {
+    m.fail(rates_key, "expected one more wake expansion rate than breakpoints (" +
+                          std::to_string(breakpoints.size()) + " breakpoints), got " +
+                          std::to_string(rates.size()));
+  }
+}
+
+// The empirical Gaussian, its deflection and wake-induced mixing (docs/wake_models.md maps each
+// key to its FLORIS parameter); read whatever the model, so that a typo is always caught.
+void read_empirical_keys(const YamlMap& w, WakeSettings& s) {
+  if (w.has("emg_wake_expansion_rates")) {
+    s.emg_wake_expansion_rates = w.numbers("emg_wake_expansion_rates", Range::non_negative(), 1);
+  }
+  if (w.has("emg_breakpoints_d")) {
+    s.emg_breakpoints_d = w.numbers("emg_breakpoints_d", Range::non_negative(), 0);
+  }
+  check_expansion(w, "emg_wake_expansion_rates", s.emg_wake_expansion_rates, s.emg_breakpoints_d);
+  s.emg_sigma_0_d = w.number_or("emg_sigma_0_d", s.emg_sigma_0_d, Range::positive());
+  s.emg_smoothing_length_d =
+      w.number_or("emg_smoothing_length_d", s.emg_smoothing_length_d, Range::positive());
+  s.emg_mixing_gain_velocity =
+      w.number_or("emg_mixing_gain_velocity", s.emg_mixing_gain_velocity, Range::non_negative());
+  s.emg_horizontal_deflection_gain_d =
+      w.number_or("emg_horizontal_deflection_gain_d", s.emg_horizontal_deflection_gain_d);
+  s.emg_vertical_deflection_gain_d =
+      w.number_or("emg_vertical_deflection_gain_d", s.emg_vertical_deflection_gain_d);
+  s.emg_deflection_rate =
+      w.number_or("emg_deflection_rate", s.emg_deflection_rate, Range::positive());
+  s.emg_mixing_gain_deflection = w.number_or("emg_mixing_gain_deflection",
+                                             s.emg_mixing_gain_deflection, Range::non_negative());
+  s.wim_atmospheric_ti_gain =
+      w.number_or("wim_atmospheric_ti_gain", s.wim_atmospheric_ti_gain, Range::non_negative());
+}
+
 FarmConfig load_project_farm(const YAML::Node& root, const fs::path& file) {
   const YamlMap top(root, file);
   FarmConfig c;
@@ -436,10 +485,21 @@ FarmConfig load_project_farm(const YAML::Node& root, const fs::path& file) {
 
   const YamlMap w = top.map("wake");
   WakeSettings& s = c.wake;
-  s.velocity_model = w.choice("velocity_model", {"gauss", "jensen"});
+  s.velocity_model = w.choice("velocity_model", {"gauss", "jensen", "empirical_gauss"});
   s.combination_model = w.choice_or("combination_model", {"sosfs"}, s.combination_model);
-  s.turbulence_model = w.choice_or("turbulence_model", {"crespo_hernandez"}, s.turbulence_model);
-  s.rotor_points = w.integer_or("rotor_points", s.rotor_points, 1, kMaxRotorPoints);
+  const bool empirical = s.velocity_model == "empirical_gauss";
+  if (empirical) {
+    s.turbulence_model =
+        w.choice_or("turbulence_model", {"wake_induced_mixing"}, "wake_induced_mixing");
+  } else {
+    s.turbulence_model = w.choice_or("turbulence_model", {"crespo_hernandez"}, s.turbulence_model);
+  }
+  s.rotor_grid = w.choice_or("rotor_grid", {"turbine_grid", "turbine_cubature_grid"}, s.rotor_grid);
+  s.rotor_points =
+      w.integer_or("rotor_points", s.rotor_points, 1,
+                   s.rotor_grid == "turbine_cubature_grid" ? kMaxCubaturePoints : kMaxRotorPoints);
+  read_empirical_keys(w, s);
+  const double tilt_deg = w.number_or("rotor_tilt_deg", 0.0, Range::closed(-90.0, 90.0));
   s.gauss_alpha = w.number_or("gauss_alpha", s.gauss_alpha, Range::positive());
   s.gauss_beta = w.number_or("gauss_beta", s.gauss_beta, Range::positive());
   s.gauss_ka = w.number_or("gauss_ka", s.gauss_ka, Range::non_negative());
@@ -452,6 +512,7 @@ FarmConfig load_project_farm(const YAML::Node& root, const fs::path& file) {
   s.ch_downstream = w.number_or("ch_downstream", s.ch_downstream, {-kInf, 0.0, false, true});
   w.finish();
   top.finish();
+  s.rotor_tilt_deg.assign(c.turbines.size(), tilt_deg);
 
   validate_farm(c, distinct(per_turbine),
                 {"ambient.air_density_kg_m3", "ambient.reference_height_m", [&](std::size_t i) {
@@ -470,16 +531,26 @@ void read_floris_wake(const Block& wake, const fs::path& file, WakeSettings& s) 
                         "wake_deflection_parameters", "wake_velocity_parameters",
                         "wake_turbulence_parameters"});
   const YamlMap& w = wake.map;
+  bool empirical = false;
   {
     const Block ms = block(w, "model_strings");
     only_supported(ms,
                    {"velocity_model", "deflection_model", "combination_model", "turbulence_model"});
-    s.velocity_model = ms.map.choice("velocity_model", {"gauss", "jensen"});
-    // Every deflection model gives zero deflection at zero yaw, and there is no yaw here.
-    ms.map.choice_or("deflection_model", {"gauss", "jimenez", "none"}, "gauss");
+    s.velocity_model = ms.map.choice("velocity_model", {"gauss", "jensen", "empirical_gauss"});
+    empirical = s.velocity_model == "empirical_gauss";
+    // FLORIS's empirical solver calls the empirical deflection and mixing models (with their
+    // mixing terms and gains); its sequential solver the others. So they come as a set.
+    if (empirical) {
+      ms.map.choice_or("deflection_model", {"empirical_gauss"}, "empirical_gauss");
+      s.turbulence_model =
+          ms.map.choice_or("turbulence_model", {"wake_induced_mixing"}, "wake_induced_mixing");
+    } else {
+      // Every deflection model gives zero deflection at zero yaw, and there is no yaw here.
+      ms.map.choice_or("deflection_model", {"gauss", "jimenez", "none"}, "gauss");
+      s.turbulence_model =
+          ms.map.choice_or("turbulence_model", {"crespo_hernandez"}, "crespo_hernandez");
+    }
     s.combination_model = ms.map.choice_or("combination_model", {"sosfs"}, "sosfs");
-    s.turbulence_model =
-        ms.map.choice_or("turbulence_model", {"crespo_hernandez"}, "crespo_hernandez");
     ms.map.finish();
   }
 
@@ -490,7 +561,16 @@ void read_floris_wake(const Block& wake, const fs::path& file, WakeSettings& s) 
   std::vector<std::string> gch_on;
   for (const char* flag :
        {"enable_secondary_steering", "enable_yaw_added_recovery", "enable_transverse_velocities"}) {
-    if (w.boolean_or(flag, false)) gch_on.push_back(w.key_path(flag));
+    if (!w.boolean_or(flag, false)) continue;
+    // The empirical model: yaw-added mixing is nil at zero yaw; FLORIS itself refuses the others
+    // with this model.
+    if (empirical && std::string(flag) == "enable_yaw_added_recovery") continue;
+    if (empirical) {
+      w.fail(flag,
+             "expected false with velocity_model empirical_gauss (FLORIS's empirical solver "
+             "does not implement it either)");
+    }
+    gch_on.push_back(w.key_path(flag));
   }
   if (!gch_on.empty()) {
     spdlog::warn(
@@ -501,8 +581,27 @@ void read_floris_wake(const Block& wake, const fs::path& file, WakeSettings& s) 
   if (w.boolean_or("enable_active_wake_mixing", false)) {
     w.fail("enable_active_wake_mixing", "expected false: active wake mixing is not modelled");
   }
-  if (w.has("wake_deflection_parameters")) {
-    block(w, "wake_deflection_parameters");  // read: deflection is zero without yaw
+  if (const auto dp = optional_block(w, "wake_deflection_parameters")) {
+    // Deflection is zero without yaw, except the empirical model's vertical one (rotor tilt).
+    if (const auto e = empirical ? optional_block(dp->map, "empirical_gauss") : std::nullopt) {
+      only_supported(*e, {"horizontal_deflection_gain_D", "vertical_deflection_gain_D",
+                          "deflection_rate", "mixing_gain_deflection", "yaw_added_mixing_gain"});
+      s.emg_horizontal_deflection_gain_d =
+          e->map.number_or("horizontal_deflection_gain_D", s.emg_horizontal_deflection_gain_d);
+      s.emg_vertical_deflection_gain_d =
+          e->map.number_or("vertical_deflection_gain_D", s.emg_vertical_deflection_gain_d);
+      s.emg_deflection_rate =
+          e->map.number_or("deflection_rate", s.emg_deflection_rate, Range::positive());
+      s.emg_mixing_gain_deflection = e->map.number_or(
+          "mixing_gain_deflection", s.emg_mixing_gain_deflection, Range::non_negative());
+      e->map.number_or("yaw_added_mixing_gain", 0.0);  // acts only under yaw
+      e->map.finish();
+    }
+    for (auto it = dp->node.begin(); it != dp->node.end(); ++it) {
+      const std::string key = it->first.as<std::string>();
+      if (!(empirical && key == "empirical_gauss")) dp->map.node(key);
+    }
+    dp->map.finish();
   }
 
   // FLORIS allows parameter blocks for models that are not selected; those are ignored.
@@ -522,8 +621,34 @@ void read_floris_wake(const Block& wake, const fs::path& file, WakeSettings& s) 
       s.jensen_we = j->map.number_or("we", s.jensen_we, Range::positive());
       j->map.finish();
     }
+    if (const auto e = empirical ? optional_block(vp->map, "empirical_gauss") : std::nullopt) {
+      only_supported(*e,
+                     {"wake_expansion_rates", "breakpoints_D", "sigma_0_D", "smoothing_length_D",
+                      "mixing_gain_velocity", "awc_mode", "awc_wake_exp", "awc_wake_denominator"});
+      if (e->map.has("wake_expansion_rates")) {
+        s.emg_wake_expansion_rates =
+            e->map.numbers("wake_expansion_rates", Range::non_negative(), 1);
+      }
+      if (e->map.has("breakpoints_D")) {
+        s.emg_breakpoints_d = e->map.numbers("breakpoints_D", Range::non_negative(), 0);
+      }
+      check_expansion(e->map, "wake_expansion_rates", s.emg_wake_expansion_rates,
+                      s.emg_breakpoints_d);
+      s.emg_sigma_0_d = e->map.number_or("sigma_0_D", s.emg_sigma_0_d, Range::positive());
+      s.emg_smoothing_length_d =
+          e->map.number_or("smoothing_length_D", s.emg_smoothing_length_d, Range::positive());
+      s.emg_mixing_gain_velocity = e->map.number_or(
+          "mixing_gain_velocity", s.emg_mixing_gain_velocity, Range::non_negative());
+      // Active wake control: only "baseline" (none) is modelled; its constants act only with it.
+      e->map.choice_or("awc_mode", {"baseline"}, "baseline");
+      e->map.number_or("awc_wake_exp", 1.2);
+      e->map.number_or("awc_wake_denominator", 400.0);
+      e->map.finish();
+    }
     for (const char* inactive : {"cc", "turbopark", "turboparkgauss", "empirical_gauss", "none"}) {
-      if (vp->map.has(inactive)) vp->map.node(inactive);
+      if (vp->map.has(inactive) && !(empirical && std::string(inactive) == "empirical_gauss")) {
+        vp->map.node(inactive);
+      }
     }
     vp->map.finish();
   }
@@ -537,8 +662,16 @@ void read_floris_wake(const Block& wake, const fs::path& file, WakeSettings& s) 
       s.ch_downstream = ch->map.number_or("downstream", s.ch_downstream, {-kInf, 0.0, false, true});
       ch->map.finish();
     }
+    if (const auto m = empirical ? optional_block(tp->map, "wake_induced_mixing") : std::nullopt) {
+      only_supported(*m, {"atmospheric_ti_gain"});
+      s.wim_atmospheric_ti_gain =
+          m->map.number_or("atmospheric_ti_gain", s.wim_atmospheric_ti_gain, Range::non_negative());
+      m->map.finish();
+    }
     for (const char* inactive : {"wake_induced_mixing", "none"}) {
-      if (tp->map.has(inactive)) tp->map.node(inactive);
+      if (tp->map.has(inactive) && !(empirical && std::string(inactive) == "wake_induced_mixing")) {
+        tp->map.node(inactive);
+      }
     }
     tp->map.finish();
   }
@@ -632,13 +765,16 @@ FarmConfig load_floris_farm(const YAML::Node& root, const fs::path& file) {
   // solver
   if (const auto solver = optional_block(top.map, "solver")) {
     // The type first: other solvers bring their own keys, and the type is the real problem.
-    solver->map.choice("type", {"turbine_grid"});
+    c.wake.rotor_grid = solver->map.choice("type", {"turbine_grid", "turbine_cubature_grid"});
     only_supported(*solver, {"type", "turbine_grid_points"});
-    c.wake.rotor_points =
-        solver->map.integer_or("turbine_grid_points", c.wake.rotor_points, 1, kMaxRotorPoints);
+    c.wake.rotor_points = solver->map.integer_or(
+        "turbine_grid_points", c.wake.rotor_points, 1,
+        c.wake.rotor_grid == "turbine_cubature_grid" ? kMaxCubaturePoints : kMaxRotorPoints);
     solver->map.finish();
   }
   top.map.finish();
+  c.wake.rotor_tilt_deg.clear();
+  for (const FarmTurbine& t : c.turbines) c.wake.rotor_tilt_deg.push_back(t.type->ref_tilt_deg);
 
   validate_farm(c, distinct(per_turbine),
                 {"flow_field.air_density", "flow_field.reference_wind_height",

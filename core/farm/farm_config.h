@@ -22,6 +22,7 @@ struct FarmTurbineType {
   std::filesystem::path file;
   double rotor_diameter_m = 0;
   double hub_height_m = 0;
+  double ref_tilt_deg = 0;  // rotor tilt (FLORIS ref_tilt); 0 for our turbine configs
   std::shared_ptr<const TurbineConfig>
       dynamics;  // our turbine model; nullptr for a FLORIS-only type
   std::shared_ptr<const PowerThrustTable> table;  // nullptr when the type has no table

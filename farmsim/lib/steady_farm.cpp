@@ -87,7 +87,11 @@ std::vector<SteadyRow> evaluate_steady_farm(const core::FarmConfig& farm,
     placements.push_back({t.x_m, t.y_m, t.type->rotor_diameter_m, t.type->hub_height_m});
   }
   core::WakeSettings wake = farm.wake;
-  if (!model.empty()) wake.velocity_model = model;
+  if (!model.empty() && model != wake.velocity_model) {
+    // Another velocity model brings its own turbulence model (FLORIS pairs them so).
+    wake.velocity_model = model;
+    wake.turbulence_model = model == "empirical_gauss" ? "wake_induced_mixing" : "crespo_hernandez";
+  }
   const plant::WakeModel wm(placements, wake);
 
   std::vector<SteadyRow> rows;
@@ -102,7 +106,7 @@ std::vector<SteadyRow> evaluate_steady_farm(const core::FarmConfig& farm,
       for (std::size_t i = 0; i < farm.turbines.size(); ++i) {
         const double v = sol.rotor_wind_m_s[i];
         rows.push_back({u, d, farm.turbines[i].id, farm.turbines[i].x_m, farm.turbines[i].y_m, v,
-                        curve_of[i]->power_at(v) * 1e-3, curve_of[i]->ct_at(v),
+                        curve_of[i]->power_at(sol.power_wind_m_s[i]) * 1e-3, curve_of[i]->ct_at(v),
                         sol.turbulence_intensity[i]});
       }
     }

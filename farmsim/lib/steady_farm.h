@@ -30,7 +30,7 @@ struct SteadyRow {
   int id = 0;
   double x_m = 0, y_m = 0;
   double wind_m_s = 0;  // rotor-averaged
-  double power_kW = 0;
+  double power_kW = 0;  // from the power-effective wind (WakeSolution::power_wind_m_s)
   double ct = 0;
   double turbulence_intensity = 0;
 };

@@ -9,8 +9,10 @@
 #include <utility>
 
 #include "plant/wake/crespo_hernandez.h"
+#include "plant/wake/empirical_gauss_deficit.h"
 #include "plant/wake/gauss_deficit.h"
 #include "plant/wake/jensen_deficit.h"
+#include "plant/wake/rotor_grid.h"
 
 // Implementation notes (the equations are in wake_model.h and the three model headers).
 //
@@ -22,6 +24,10 @@
 // problem (FLORIS's sequential solver) and the same pass serves the delayed-Ct evaluation. The
 // work is O(N^2) pair tests plus O(n^2) per interacting pair; only n and n^2 doubles of scratch
 // per call, nothing allocated inside the loops.
+//
+// Rotor grids: on FLORIS's turbine_grid the n x n points are separable (the y and z offsets are
+// one linspace), so the Gaussian deficits take 2n (empirical: 3n) exponentials per pair, not
+// n^2; a cubature grid is a list of points with weights, evaluated point by point.
 
 namespace farm::plant {
 namespace {
@@ -34,14 +40,15 @@ constexpr double kCtMax = 0.9999;
 // digits anyone reads) and can never reach the 0.05 m/s overlap threshold of the added TI.
 constexpr double kGaussNegligibleExponent = 27.6;
 
-enum class VelocityModel { kGauss, kJensen };
+enum class VelocityModel { kGauss, kJensen, kEmpiricalGauss };
 enum class Combination { kSosfs, kFls, kMax };
-enum class TurbulenceModel { kCrespoHernandez, kNone };
+enum class TurbulenceModel { kCrespoHernandez, kWakeInducedMixing, kNone };
 
 struct Models {
   VelocityModel velocity = VelocityModel::kGauss;
   Combination combination = Combination::kSosfs;
   TurbulenceModel turbulence = TurbulenceModel::kCrespoHernandez;
+  wake::RotorGridType grid = wake::RotorGridType::kTurbineGrid;
 };
 
 Models parse_models(const core::WakeSettings& s) {
@@ -50,9 +57,11 @@ Models parse_models(const core::WakeSettings& s) {
     m.velocity = VelocityModel::kGauss;
   } else if (s.velocity_model == "jensen") {
     m.velocity = VelocityModel::kJensen;
+  } else if (s.velocity_model == "empirical_gauss") {
+    m.velocity = VelocityModel::kEmpiricalGauss;
   } else {
     throw std::invalid_argument("WakeModel: unknown velocity_model '" + s.velocity_model +
-                                "' (expected gauss or jensen)");
+                                "' (expected gauss, jensen or empirical_gauss)");
   }
   if (s.combination_model == "sosfs") {
     m.combination = Combination::kSosfs;
@@ -66,11 +75,36 @@ Models parse_models(const core::WakeSettings& s) {
   }
   if (s.turbulence_model == "crespo_hernandez") {
     m.turbulence = TurbulenceModel::kCrespoHernandez;
+  } else if (s.turbulence_model == "wake_induced_mixing") {
+    m.turbulence = TurbulenceModel::kWakeInducedMixing;
   } else if (s.turbulence_model == "none") {
     m.turbulence = TurbulenceModel::kNone;
   } else {
     throw std::invalid_argument("WakeModel: unknown turbulence_model '" + s.turbulence_model +
-                                "' (expected crespo_hernandez or none)");
+                                "' (expected crespo_hernandez, wake_induced_mixing or none)");
+  }
+  // FLORIS pairs them this way: its empirical solver reads the mixing model's parameters, and
+  // the sequential solver calls an added-turbulence model.
+  if ((m.velocity == VelocityModel::kEmpiricalGauss) !=
+      (m.turbulence == TurbulenceModel::kWakeInducedMixing)) {
+    throw std::invalid_argument(
+        "WakeModel: velocity_model empirical_gauss goes with turbulence_model "
+        "wake_induced_mixing, and wake_induced_mixing only with empirical_gauss (got " +
+        s.velocity_model + " with " + s.turbulence_model + ")");
+  }
+  m.grid = wake::parse_rotor_grid(s.rotor_grid);
+  if (m.velocity == VelocityModel::kEmpiricalGauss) {
+    const auto& k = s.emg_wake_expansion_rates;
+    if (k.empty() || k.size() != s.emg_breakpoints_d.size() + 1) {
+      throw std::invalid_argument(
+          "WakeModel: empirical_gauss needs one more wake expansion rate than breakpoints (got " +
+          std::to_string(k.size()) + " rates and " + std::to_string(s.emg_breakpoints_d.size()) +
+          " breakpoints)");
+    }
+    if (!(s.emg_sigma_0_d > 0.0) || !(s.emg_smoothing_length_d > 0.0)) {
+      throw std::invalid_argument(
+          "WakeModel: empirical_gauss sigma_0_D and smoothing_length_D must be > 0");
+    }
   }
   return m;
 }
@@ -139,10 +173,34 @@ struct Inflow {
   }
 };
 
+// Cubature rotor average (FLORIS "simple-cubature"): sum_k w_k u_k.
+double weighted_mean(const double* u, const double* w, int count) {
+  double sum = 0.0;
+  for (int k = 0; k < count; ++k) sum += w[k] * u[k];
+  return sum;
+}
+
+// (sum_k w_k u_k^3)^(1/3): the power-effective wind of a cubature grid.
+double weighted_cubic_mean(const double* u, const double* w, int count) {
+  double sum = 0.0;
+  for (int k = 0; k < count; ++k) sum += w[k] * u[k] * u[k] * u[k];
+  return std::cbrt(sum);
+}
+
 // Rotor average of turbine t's free-stream inflow, with the same arithmetic as a wakeless target
 // in Pass::run() (u = u_init - 0 at each point, summed in the same order), so an unwaked
 // turbine's wind ratio is exactly 1.
-double free_stream_average(const TurbinePlacement& t, int n, const Inflow& inflow) {
+double free_stream_average(const TurbinePlacement& t, int n, wake::RotorGridType grid,
+                           const Inflow& inflow) {
+  if (grid == wake::RotorGridType::kCubature) {
+    const auto pts = wake::rotor_points(grid, n, t.rotor_diameter_m);
+    std::vector<double> u, w;
+    for (const auto& p : pts) {
+      u.push_back(inflow.at(t.hub_height_m + p.dz_m) - 0.0);
+      w.push_back(p.weight);
+    }
+    return weighted_mean(u.data(), w.data(), static_cast<int>(u.size()));
+  }
   std::vector<double> off(static_cast<std::size_t>(n));
   rotor_offsets(t.rotor_diameter_m, n, off.data());
   std::vector<double> u(static_cast<std::size_t>(n) * static_cast<std::size_t>(n));
@@ -157,9 +215,11 @@ double free_stream_average(const TurbinePlacement& t, int n, const Inflow& inflo
 // What one source turbine's wake needs, built for the Ct it was last asked for.
 struct SourceState {
   double ct = std::numeric_limits<double>::quiet_NaN();  // NaN: not built yet
-  double ti = 0;  // local TI, final once the turbine has been visited as a target
+  double ti = 0;      // local TI, final once the turbine has been visited as a target
+  double mixing = 0;  // wake-induced mixing, final once the turbine has been visited as a target
   wake::GaussSource gauss;
   wake::JensenSource jensen;
+  wake::EmpiricalGaussSource empirical;
   double axial_induction = 0;
   // constant a^ai I0^initial, computed when first needed (NaN until then): most pairs never
   // reach a rotor within Crespo's 2 D x 15 D box, and evaluate() rebuilds a source per pair.
@@ -179,16 +239,50 @@ class Pass {
         ambient_ti_pow_initial_(std::pow(ambient.turbulence_intensity, settings.ch_initial)),
         n_(settings.rotor_points),
         points_(settings.rotor_points * settings.rotor_points),
+        cubature_(models_.grid == wake::RotorGridType::kCubature),
         gauss_{settings.gauss_alpha, settings.gauss_beta, settings.gauss_ka, settings.gauss_kb},
-        crespo_{settings.ch_constant, settings.ch_ai, settings.ch_initial, settings.ch_downstream} {
+        crespo_{settings.ch_constant, settings.ch_ai, settings.ch_initial, settings.ch_downstream},
+        empirical_{settings.emg_wake_expansion_rates,
+                   settings.emg_breakpoints_d,
+                   settings.emg_sigma_0_d,
+                   settings.emg_smoothing_length_d,
+                   settings.emg_mixing_gain_velocity,
+                   settings.emg_horizontal_deflection_gain_d,
+                   settings.emg_vertical_deflection_gain_d,
+                   settings.emg_deflection_rate,
+                   settings.emg_mixing_gain_deflection,
+                   settings.wim_atmospheric_ti_gain} {
     const std::size_t count = turbines.size();
     rotate(ambient.direction_deg);
+    if (cubature_) {
+      // Points of every rotor, their weights (the same for every rotor) and u_init per point.
+      const std::size_t pc = static_cast<std::size_t>(points_);
+      point_dy_.resize(count * pc);
+      point_dz_.resize(count * pc);
+      point_u_init_.resize(count * pc);
+      half_width_.resize(count);
+      for (std::size_t t = 0; t < count; ++t) {
+        const auto pts = wake::rotor_points(models_.grid, n_, turbines[t].rotor_diameter_m);
+        if (t == 0) {
+          weights_.clear();
+          for (const auto& p : pts) weights_.push_back(p.weight);
+        }
+        double hw = 0.0;
+        for (std::size_t k = 0; k < pc; ++k) {
+          point_dy_[t * pc + k] = pts[k].dy_m;
+          point_dz_[t * pc + k] = pts[k].dz_m;
+          point_u_init_[t * pc + k] = inflow_.at(turbines[t].hub_height_m + pts[k].dz_m);
+          hw = std::max({hw, std::abs(pts[k].dy_m), std::abs(pts[k].dz_m)});
+        }
+        half_width_[t] = hw;
+      }
+    }
     // Rotor points and the free-stream inflow at their heights: per turbine, n values each
     // (the y and z offsets are the same linspace; u_init depends on z only).
     offsets_.resize(count * static_cast<std::size_t>(n_));
     u_init_.resize(count * static_cast<std::size_t>(n_));
     half_width_.resize(count);
-    for (std::size_t t = 0; t < count; ++t) {
+    for (std::size_t t = 0; t < count && !cubature_; ++t) {
       double* off = &offsets_[t * static_cast<std::size_t>(n_)];
       rotor_offsets(turbines[t].rotor_diameter_m, n_, off);
       half_width_[t] = n_ == 1 ? 0.0 : -off[0];
@@ -213,12 +307,19 @@ class Pass {
     WakeSolution out;
     out.rotor_wind_m_s.assign(static_cast<std::size_t>(count), 0.0);
     out.turbulence_intensity.assign(static_cast<std::size_t>(count), ambient_ti_);
+    out.wake_induced_mixing.assign(static_cast<std::size_t>(count), 0.0);
+    out.power_wind_m_s.assign(static_cast<std::size_t>(count), 0.0);
     for (int k = 0; k < count; ++k) {
       const int i = order_[static_cast<std::size_t>(k)];
       const double ti = visit(i, k, source_ct);
       sources_[static_cast<std::size_t>(i)].ti = ti;
       out.turbulence_intensity[static_cast<std::size_t>(i)] = ti;
-      const double u_rotor = cubic_mean(u_.data(), points_);
+      out.wake_induced_mixing[static_cast<std::size_t>(i)] =
+          sources_[static_cast<std::size_t>(i)].mixing;
+      const double u_rotor = cubature_ ? weighted_mean(u_.data(), weights_.data(), points_)
+                                       : cubic_mean(u_.data(), points_);
+      out.power_wind_m_s[static_cast<std::size_t>(i)] =
+          cubature_ ? weighted_cubic_mean(u_.data(), weights_.data(), points_) : u_rotor;
       out.rotor_wind_m_s[static_cast<std::size_t>(i)] = u_rotor;
       solved(i, u_rotor);
     }
@@ -272,6 +373,13 @@ class Pass {
     s.ct = ct;
     if (models_.velocity == VelocityModel::kGauss) {
       s.gauss = wake::make_gauss_source(x, y, t.hub_height_m, t.rotor_diameter_m, ct, s.ti, gauss_);
+    } else if (models_.velocity == VelocityModel::kEmpiricalGauss) {
+      const auto& tilts = settings_.rotor_tilt_deg;
+      const double tilt_deg =
+          static_cast<std::size_t>(j) < tilts.size() ? tilts[static_cast<std::size_t>(j)] : 0.0;
+      s.empirical = wake::make_empirical_gauss_source(x, y, t.hub_height_m, t.rotor_diameter_m, ct,
+                                                      tilt_deg * (std::numbers::pi / 180.0),
+                                                      s.mixing, empirical_);
     } else {
       s.jensen = wake::make_jensen_source(x, y, t.hub_height_m, t.rotor_diameter_m, a,
                                           settings_.jensen_we);
@@ -296,6 +404,17 @@ class Pass {
       return false;
     }
     const double amplitude = wake::gauss_amplitude(g, sigma, sigma);
+    if (cubature_) {
+      const std::size_t base = ti * static_cast<std::size_t>(points_);
+      for (int k = 0; k < points_; ++k) {
+        const std::size_t m = base + static_cast<std::size_t>(k);
+        const double ey = dy + point_dy_[m];
+        const double ez = dz + point_dz_[m];
+        deficit_[static_cast<std::size_t>(k)] =
+            amplitude * std::exp(-(ey * ey + ez * ez) * inv_two_var) * point_u_init_[m];
+      }
+      return true;
+    }
     const double* off = &offsets_[ti * static_cast<std::size_t>(n_)];
     const double* u0 = &u_init_[ti * static_cast<std::size_t>(n_)];
     // Separable at zero veer: exp(-ry - rz) = exp(-ry) exp(-rz), 2n exponentials, not n^2.
@@ -329,6 +448,19 @@ class Pass {
     const double dz_near = std::max(0.0, std::abs(dz) - half_width_[ti]);
     if (dy_near * dy_near + dz_near * dz_near >= radius * radius) return false;
     const double d = wake::jensen_inside_deficit(j, dx);
+    if (cubature_) {
+      bool any = false;
+      const std::size_t base = ti * static_cast<std::size_t>(points_);
+      for (int k = 0; k < points_; ++k) {
+        const std::size_t m = base + static_cast<std::size_t>(k);
+        const double ey = dy + point_dy_[m];
+        const double ez = dz + point_dz_[m];
+        const bool inside = std::sqrt(ey * ey + ez * ez) < radius;
+        any = any || inside;
+        deficit_[static_cast<std::size_t>(k)] = inside ? d * point_u_init_[m] : 0.0;
+      }
+      return any;
+    }
     const double* off = &offsets_[ti * static_cast<std::size_t>(n_)];
     const double* u0 = &u_init_[ti * static_cast<std::size_t>(n_)];
     bool any = false;
@@ -345,6 +477,63 @@ class Pass {
     return any;
   }
 
+  // Empirical Gaussian wake (with its ground mirror) of source s at target i's rotor points into
+  // deficit_ (m/s); false if it is nil or negligible at every point.
+  bool empirical_deficits(const SourceState& s, int i) {
+    const wake::EmpiricalGaussSource& g = s.empirical;
+    const std::size_t ti = static_cast<std::size_t>(i);
+    wake::EmpiricalGaussSection sec;
+    if (!wake::empirical_gauss_section(g, empirical_, x_[ti] - g.x_m, &sec)) return false;
+    const double dy = y_[ti] - g.y_m;
+    const double hub = turbines_[ti].hub_height_m;
+    const double dz_real = hub - g.hub_height_m - sec.delta_z_m;  // from the wake centre
+    const double dz_mirror = hub + g.hub_height_m - sec.delta_z_m;
+    const double inv_y = 1.0 / (2.0 * sec.sigma_y_m * sec.sigma_y_m);
+    const double inv_z = 1.0 / (2.0 * sec.sigma_z_m * sec.sigma_z_m);
+    const double hw = half_width_[ti];
+    const double ny = std::max(0.0, std::abs(dy) - hw);
+    const double nz =
+        std::min(std::max(0.0, std::abs(dz_real) - hw), std::max(0.0, std::abs(dz_mirror) - hw));
+    if (ny * ny * inv_y + nz * nz * inv_z > wake::kEmpiricalNegligibleExponent) return false;
+    const double c = sec.amplitude;
+    if (cubature_) {
+      const std::size_t base = ti * static_cast<std::size_t>(points_);
+      for (int k = 0; k < points_; ++k) {
+        const std::size_t m = base + static_cast<std::size_t>(k);
+        const double ey = dy + point_dy_[m];
+        const double er = dz_real + point_dz_[m];
+        const double em = dz_mirror + point_dz_[m];
+        const double fy = std::exp(-ey * ey * inv_y);
+        const double fr = std::exp(-er * er * inv_z);
+        const double fm = std::exp(-em * em * inv_z);
+        deficit_[static_cast<std::size_t>(k)] =
+            c * fy * std::sqrt(fr * fr + fm * fm) * point_u_init_[m];
+      }
+      return true;
+    }
+    const double* off = &offsets_[ti * static_cast<std::size_t>(n_)];
+    const double* u0 = &u_init_[ti * static_cast<std::size_t>(n_)];
+    // sqrt((C fy fr)^2 + (C fy fm)^2) = C fy sqrt(fr^2 + fm^2): 3n exponentials.
+    for (int p = 0; p < n_; ++p) {
+      const double e = dy + off[p];
+      ey_[static_cast<std::size_t>(p)] = std::exp(-e * e * inv_y);
+    }
+    for (int q = 0; q < n_; ++q) {
+      const double er = dz_real + off[q];
+      const double em = dz_mirror + off[q];
+      const double fr = std::exp(-er * er * inv_z);
+      const double fm = std::exp(-em * em * inv_z);
+      ez_[static_cast<std::size_t>(q)] = c * std::sqrt(fr * fr + fm * fm) * u0[q];
+    }
+    for (int p = 0; p < n_; ++p) {
+      for (int q = 0; q < n_; ++q) {
+        deficit_[static_cast<std::size_t>(p * n_ + q)] =
+            ey_[static_cast<std::size_t>(p)] * ez_[static_cast<std::size_t>(q)];
+      }
+    }
+    return true;
+  }
+
   // Sums the wakes of the turbines ahead of target i (position k in the order) at its rotor
   // points, leaves u = u_init - W in u_, and returns its local TI.
   template <class SourceCt>
@@ -352,6 +541,7 @@ class Pass {
     const std::size_t ti = static_cast<std::size_t>(i);
     std::fill(wake_.begin(), wake_.end(), 0.0);
     double local_ti = ambient_ti_;
+    double mixing_sq = 0.0;  // sum of the squared mixing contributions
     const double inv_points = 1.0 / static_cast<double>(points_);
     for (int kk = 0; kk < k; ++kk) {
       const int j = order_[static_cast<std::size_t>(kk)];
@@ -362,8 +552,9 @@ class Pass {
       const double ct = source_ct(i, j);
       if (sources_[tj].ct != ct) build_source(j, ct);
       SourceState& s = sources_[tj];
-      const bool any =
-          models_.velocity == VelocityModel::kGauss ? gauss_deficits(s, i) : jensen_deficits(s, i);
+      const bool any = models_.velocity == VelocityModel::kGauss    ? gauss_deficits(s, i)
+                       : models_.velocity == VelocityModel::kJensen ? jensen_deficits(s, i)
+                                                                    : empirical_deficits(s, i);
       if (!any) continue;
       int overlap = 0;
       for (int p = 0; p < points_; ++p) {
@@ -394,9 +585,27 @@ class Pass {
           local_ti = std::max(local_ti, std::sqrt(added * added + ambient_ti_ * ambient_ti_));
         }
       }
+      if (models_.turbulence == TurbulenceModel::kWakeInducedMixing && overlap > 0) {
+        const double m =
+            wake::mixing_contribution(static_cast<double>(overlap) * inv_points, s.axial_induction,
+                                      dx, turbines_[ti].rotor_diameter_m);
+        mixing_sq += m * m;
+      }
+    }
+    if (models_.turbulence == TurbulenceModel::kWakeInducedMixing) {
+      const double own = empirical_.atmospheric_ti_gain * ambient_ti_;
+      sources_[ti].mixing = std::sqrt(own * own + mixing_sq);
+    }
+    const bool squares = models_.combination == Combination::kSosfs;
+    if (cubature_) {
+      const std::size_t base = ti * static_cast<std::size_t>(points_);
+      for (int k = 0; k < points_; ++k) {
+        const std::size_t m = static_cast<std::size_t>(k);
+        u_[m] = point_u_init_[base + m] - (squares ? std::sqrt(wake_[m]) : wake_[m]);
+      }
+      return local_ti;
     }
     const double* u0 = &u_init_[ti * static_cast<std::size_t>(n_)];
-    const bool squares = models_.combination == Combination::kSosfs;
     for (int p = 0; p < n_; ++p) {
       for (int q = 0; q < n_; ++q) {
         const std::size_t m = static_cast<std::size_t>(p * n_ + q);
@@ -414,8 +623,12 @@ class Pass {
   double ambient_ti_pow_initial_;  // I0^initial of Crespo-Hernandez, the same for every source
   int n_;
   int points_;
+  bool cubature_;
   wake::GaussCoefficients gauss_;
   wake::CrespoCoefficients crespo_;
+  wake::EmpiricalGaussCoefficients empirical_;
+  // cubature grid: per turbine, points_ offsets and free-stream winds; one set of weights
+  std::vector<double> point_dy_, point_dz_, point_u_init_, weights_;
   std::vector<double> x_, y_;  // wind frame, input order
   std::vector<int> order_;
   std::vector<double> offsets_, u_init_, half_width_;
@@ -427,9 +640,15 @@ class Pass {
 
 WakeModel::WakeModel(std::vector<TurbinePlacement> turbines, core::WakeSettings settings)
     : turbines_(std::move(turbines)), settings_(std::move(settings)) {
-  parse_models(settings_);  // throws on an unknown name
+  const Models models = parse_models(settings_);  // throws on an unknown name
   if (settings_.rotor_points < 1) {
     throw std::invalid_argument("WakeModel: rotor_points must be >= 1, got " +
+                                std::to_string(settings_.rotor_points));
+  }
+  if (models.grid == wake::RotorGridType::kCubature &&
+      settings_.rotor_points > wake::kMaxCubaturePoints) {
+    throw std::invalid_argument("WakeModel: turbine_cubature_grid takes 1 to " +
+                                std::to_string(wake::kMaxCubaturePoints) + " points, got " +
                                 std::to_string(settings_.rotor_points));
   }
   for (std::size_t t = 0; t < turbines_.size(); ++t) {
@@ -474,7 +693,7 @@ double WakeModel::free_stream_rotor_wind_m_s(const core::AmbientConditions& ambi
   }
   const Inflow inflow(ambient, turbines_);
   return free_stream_average(turbines_[static_cast<std::size_t>(i)], settings_.rotor_points,
-                             inflow);
+                             wake::parse_rotor_grid(settings_.rotor_grid), inflow);
 }
 
 }  // namespace farm::plant

@@ -1,9 +1,11 @@
 #pragma once
 // WakeModel: steady engineering wake model of a farm, as FLORIS v4 implements it
-// (/work/shared/notes/models.md): Gaussian (Bastankhah & Porte-Agel 2016) or Jensen top-hat
-// velocity deficits, sum-of-squares superposition of free-stream deficits, Crespo-Hernandez
-// added turbulence, rotor-averaged wind over n x n rotor points (cube-root of the mean cube),
-// any wind direction (rotated into the wind frame about the layout's bounding-box centre).
+// (docs/wake_models.md): Gaussian (Bastankhah & Porte-Agel 2016) or Jensen top-hat velocity
+// deficits with Crespo-Hernandez added turbulence, or FLORIS's empirical Gaussian with
+// wake-induced mixing and tilt deflection (empirical_gauss_deficit.h); sum-of-squares
+// superposition of free-stream deficits; rotor-averaged wind over FLORIS's n x n turbine grid
+// (cube root of the mean cube) or its cubature grid (weighted mean, rotor_grid.h); any wind
+// direction (rotated into the wind frame about the layout's bounding-box centre).
 //
 // The thrust coefficients are an input matrix so the same model serves steady and dynamic use:
 // ct_seen(i, j) is the Ct of turbine j as turbine i sees it (the dynamic plant passes each
@@ -26,9 +28,14 @@ struct TurbinePlacement {
 struct WakeSolution {
   std::vector<double> rotor_wind_m_s;        // rotor-averaged wind at each turbine
   std::vector<double> turbulence_intensity;  // local TI at each turbine (ambient + added)
-  std::vector<int> order;                    // turbines sorted upstream first
-  std::vector<double> streamwise_m;          // x in the wind frame (for advection delays)
-  std::vector<double> spanwise_m;            // y in the wind frame
+  std::vector<double> wake_induced_mixing;   // empirical Gaussian's mixing term (0 otherwise)
+  // Power-effective wind: on a cubature grid the weighted cubic mean (sum_k w_k u_k^3)^(1/3),
+  // which is what FLORIS's power uses for its equal-weight grids (N = 2, 4); the rotor wind
+  // itself on a turbine grid.
+  std::vector<double> power_wind_m_s;
+  std::vector<int> order;            // turbines sorted upstream first
+  std::vector<double> streamwise_m;  // x in the wind frame (for advection delays)
+  std::vector<double> spanwise_m;    // y in the wind frame
 };
 
 class WakeModel {

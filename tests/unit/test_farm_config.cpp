@@ -648,17 +648,19 @@ TEST(FarmConfigErrors, FlorisMoreThanOneConditionPointsToSweeps) {
 TEST(FarmConfigErrors, FlorisUnsupportedModelsNameKeyAndWhatIsSupported) {
   const test::ScratchDir scratch("farmcfg");
   const fs::path& dir = scratch.path();
-  for (const char* model : {"cc", "turbopark", "empirical_gauss"}) {
+  for (const char* model : {"cc", "turbopark"}) {
     const fs::path f = write(dir / "v.yaml", edit(floris_farm(), "velocity_model: gauss",
                                                   std::string("velocity_model: ") + model));
-    expect_config_error(f, {"wake.model_strings.velocity_model", "{gauss, jensen}", model});
+    expect_config_error(
+        f, {"wake.model_strings.velocity_model", "{gauss, jensen, empirical_gauss}", model});
   }
   expect_config_error(write(dir / "c.yaml", edit(floris_farm(), "combination_model: sosfs",
                                                  "combination_model: fls")),
                       {"wake.model_strings.combination_model", "{sosfs}"});
-  expect_config_error(write(dir / "s.yaml", edit(floris_farm(), "type: turbine_grid",
-                                                 "type: flow_field_planar_grid")),
-                      {"solver.type", "{turbine_grid}", "flow_field_planar_grid"});
+  expect_config_error(
+      write(dir / "s.yaml",
+            edit(floris_farm(), "type: turbine_grid", "type: flow_field_planar_grid")),
+      {"solver.type", "{turbine_grid, turbine_cubature_grid}", "flow_field_planar_grid"});
   expect_config_error(
       write(dir / "h.yaml", edit(floris_farm(), "  air_density: 1.225\n",
                                  "  air_density: 1.225\n  heterogeneous_inflow_config: {}\n")),
@@ -758,7 +760,7 @@ TEST(FarmConfigErrors, UnknownKeysAndHalfFlorisFiles) {
                       {"flow_field", "both farm: and flow_field:"});
   expect_config_error(
       write(dir / "vm.yaml", edit(project_farm(), "velocity_model: gauss", "velocity_model: cc")),
-      {"wake.velocity_model", "{gauss, jensen}"});
+      {"wake.velocity_model", "{gauss, jensen, empirical_gauss}"});
 }
 
 }  // namespace
