@@ -13,24 +13,35 @@ find_program(FASTDDSGEN_EXECUTABLE fastddsgen REQUIRED)
 
 set(FARM_IDL ${CMAKE_CURRENT_SOURCE_DIR}/farm.idl)
 
-# The wire rules, checked before any code is generated: every struct @final (the only
-# extensibility Fast DDS 2.9 and Cyclone DDS 0.10 agree on), nothing optional or unbounded.
-file(READ ${FARM_IDL} _farm_idl_text)
-string(REGEX REPLACE "//[^\n]*" "" _farm_idl_code "${_farm_idl_text}")
-string(REGEX MATCHALL "(@[a-z_]+[ \t\n]+)*struct[ \t\n]+[A-Za-z0-9_]+" _farm_structs
-             "${_farm_idl_code}")
-foreach(_s IN LISTS _farm_structs)
-  if(NOT _s MATCHES "@final")
-    message(FATAL_ERROR "idl/farm.idl: every struct must be @final (XCDR1), found '${_s}'")
-  endif()
-endforeach()
-foreach(_bad "@appendable" "@mutable" "@optional" "sequence<[^,>]*>" "string[ \t\n]+[a-z_]+[ \t]*;")
-  if(_farm_idl_code MATCHES "${_bad}")
-    message(FATAL_ERROR "idl/farm.idl: '${CMAKE_MATCH_0}' is not allowed (Fast DDS 2.9 / Cyclone "
-                        "0.10 interop: @final, no @optional, bounded strings only)")
-  endif()
-endforeach()
-set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${FARM_IDL})
+# The C++ side of the schema, generated from the IDL by generate.py (standard-library Python, the
+# system interpreter), which also enforces the wire rules (every struct @final, nothing optional,
+# unbounded or a sequence) and fails with file:line on anything it does not understand:
+#   farm_schema       plain structs, Topic, TopicOf<T>, Messages, Schema<T>::fields:
+#                     "idl/farm_messages.h" (standard library only: any target may include it)
+#   fast/farm_wire.h, cyclone/farm_wire.h: to_wire()/from_wire() and Wire<T> for each vendor, seen
+#                     through farm_idl_fast and farm_idl_cyclone
+find_program(FARM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT FARM_PYTHON)
+  find_program(FARM_PYTHON python3 REQUIRED)
+endif()
+set(FARM_IDL_GENERATOR ${CMAKE_CURRENT_SOURCE_DIR}/generate.py)
+set(FARM_SCHEMA_DIR ${CMAKE_CURRENT_BINARY_DIR}/schema)
+set(FARM_SCHEMA_HEADERS ${FARM_SCHEMA_DIR}/idl/farm_messages.h
+                        ${CMAKE_CURRENT_BINARY_DIR}/fast/farm_wire.h
+                        ${CMAKE_CURRENT_BINARY_DIR}/cyclone/farm_wire.h)
+add_custom_command(
+  OUTPUT ${FARM_SCHEMA_HEADERS}
+  COMMAND ${FARM_PYTHON} ${FARM_IDL_GENERATOR} ${FARM_IDL}
+          --plain ${FARM_SCHEMA_DIR}/idl/farm_messages.h
+          --fast ${CMAKE_CURRENT_BINARY_DIR}/fast/farm_wire.h
+          --cyclone ${CMAKE_CURRENT_BINARY_DIR}/cyclone/farm_wire.h
+  DEPENDS ${FARM_IDL} ${FARM_IDL_GENERATOR}
+  COMMENT "generate.py idl/farm.idl"
+  VERBATIM)
+add_custom_target(farm_schema_generate DEPENDS ${FARM_SCHEMA_HEADERS})
+add_library(farm_schema INTERFACE)
+target_include_directories(farm_schema INTERFACE ${FARM_SCHEMA_DIR})
+add_dependencies(farm_schema farm_schema_generate)
 
 # --- Fast DDS: fastddsgen (no CMake helper in 2.9) into the build tree
 set(FARM_IDL_FAST_DIR ${CMAKE_CURRENT_BINARY_DIR}/fast)
@@ -39,13 +50,14 @@ add_custom_command(
   OUTPUT ${FARM_IDL_FAST_SOURCES} ${FARM_IDL_FAST_DIR}/farm.h ${FARM_IDL_FAST_DIR}/farmPubSubTypes.h
   COMMAND ${CMAKE_COMMAND} -E make_directory ${FARM_IDL_FAST_DIR}
   COMMAND ${FASTDDSGEN_EXECUTABLE} -replace -d ${FARM_IDL_FAST_DIR} ${FARM_IDL}
-  DEPENDS ${FARM_IDL}
+  # After generate.py: an IDL that breaks the wire rules fails there, with its line.
+  DEPENDS ${FARM_IDL} ${FARM_SCHEMA_DIR}/idl/farm_messages.h
   COMMENT "fastddsgen idl/farm.idl"
   VERBATIM)
 add_library(farm_idl_fast STATIC ${FARM_IDL_FAST_SOURCES})
 # SYSTEM: the generated headers are not ours to keep warning-free.
 target_include_directories(farm_idl_fast SYSTEM PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(farm_idl_fast PUBLIC fastrtps fastcdr)
+target_link_libraries(farm_idl_fast PUBLIC farm_schema fastrtps fastcdr)
 target_compile_options(farm_idl_fast PRIVATE -w)
 set_target_properties(farm_idl_fast PROPERTIES POSITION_INDEPENDENT_CODE ON)
 

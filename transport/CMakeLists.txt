@@ -20,7 +20,7 @@ add_library(farm_transport STATIC
   lockstep/step_inbox.cpp)
 target_include_directories(farm_transport PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(farm_transport
-  PUBLIC Threads::Threads spdlog::spdlog ${CMAKE_DL_LIBS}
+  PUBLIC farm_schema Threads::Threads spdlog::spdlog ${CMAKE_DL_LIBS}
   PRIVATE farm_idl_fast farm_idl_cyclone)
 
 if(FARM_BUILD_TESTS)

@@ -8,38 +8,6 @@
 
 namespace farm::transport {
 
-std::string_view topic_name(Topic topic) {
-  switch (topic) {
-    case Topic::kTurbineMeasurement:
-      return "farm/TurbineMeasurement";
-    case Topic::kTurbineCommand:
-      return "farm/TurbineCommand";
-    case Topic::kTurbineStatus:
-      return "farm/TurbineStatus";
-    case Topic::kFarmReference:
-      return "farm/FarmReference";
-    case Topic::kPlantTruth:
-      return "farm/PlantTruth";
-    case Topic::kTurbineTrim:
-      return "farm/TurbineTrim";
-    case Topic::kFarmStatus:
-      return "farm/FarmStatus";
-    case Topic::kPlantRecord:
-      return "farm/PlantRecord";
-    case Topic::kStatusRecord:
-      return "farm/StatusRecord";
-    case Topic::kAnnounce:
-      return "farm/Announce";
-    case Topic::kStart:
-      return "farm/Start";
-    case Topic::kStop:
-      return "farm/Stop";
-    case Topic::kParticipantReport:
-      return "farm/ParticipantReport";
-  }
-  throw std::invalid_argument("unknown topic " + std::to_string(static_cast<int>(topic)));
-}
-
 bool is_run_control(Topic topic) {
   return topic == Topic::kAnnounce || topic == Topic::kStart || topic == Topic::kStop ||
          topic == Topic::kParticipantReport;

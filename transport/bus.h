@@ -2,7 +2,7 @@
 // farm::transport: the bus between the plant, the turbine agents, the farm controller and the
 // recorder. The only part of the project that knows DDS exists; this header includes none.
 //
-// Samples are plain structs that mirror idl/farm.idl field by field (SI units, unit suffixes in
+// Samples are plain structs generated from idl/farm.idl, field by field (SI units, unit suffixes in
 // names). A Bus is one participant: it publishes samples, queues what arrives on the topics it
 // subscribed to, and hands them out with a non-blocking take in arrival order; wait() blocks
 // (condition variable, no polling) until something arrives, a timeout passes or interrupt().
@@ -57,243 +57,31 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <variant>
 #include <vector>
+
+#include "idl/farm_messages.h"
 
 namespace farm::transport {
 
-// Bound of every string field (string<64> in farm.idl), in bytes.
-inline constexpr std::size_t kMaxStringBytes = 64;
+// ---- samples and topics ----------------------------------------------------------------------
+//
+// Generated from idl/farm.idl (idl/generate.py): the sample structs, their constants and enums
+// (kMaxStringBytes, kPlantRecordTurbines, Role, ...), Topic with kAllTopics and topic_name(),
+// TopicOf<T> / topic_of<T>, Messages (every sample type) and Schema<T>::fields (the field list
+// behind for_each_field).
 
-// ---- samples --------------------------------------------------------------------------------
+// A pointer to one sample of any type, to a vector of them, to a vector to take into.
+template <class T>
+using SamplePtr = const T*;
+template <class T>
+using SamplesPtr = const std::vector<T>*;
+template <class T>
+using SampleOutPtr = std::vector<T>*;
+using SampleRef = Messages::ApplyEach<std::variant, SamplePtr>;
+using SamplesRef = Messages::ApplyEach<std::variant, SamplesPtr>;
+using SampleOutRef = Messages::ApplyEach<std::variant, SampleOutPtr>;
 
-struct TurbineMeasurement {
-  std::uint16_t turbine_id = 0;  // key
-  std::int64_t step = 0;
-  double rotor_speed_rad_s = 0;
-  double generator_speed_rad_s = 0;
-  double generator_torque_n_m = 0;
-  double pitch_rad = 0;
-  double electrical_power_w = 0;
-  bool local_control = false;  // real time: under the turbine's local safe-mode controller
-  bool operator==(const TurbineMeasurement&) const = default;
-};
-
-struct TurbineCommand {
-  std::uint16_t turbine_id = 0;  // key
-  std::int64_t step = 0;
-  double pitch_command_rad = 0;
-  double torque_command_n_m = 0;
-  bool operator==(const TurbineCommand&) const = default;
-};
-
-// TurbineStatus::mode (MODE_* in farm.idl)
-inline constexpr std::uint8_t kModePowerTracking = 0;
-inline constexpr std::uint8_t kModeThrustTracking = 1;
-
-struct TurbineStatus {
-  std::uint16_t turbine_id = 0;  // key
-  std::int64_t step = 0;
-  double power_reference_w = 0;
-  double demanded_power_w = 0;
-  double u_w = 0;
-  double power_w = 0;
-  double thrust_estimate_n = 0;
-  double wind_estimate_m_s = 0;
-  double thrust_limit_n = 0;  // +infinity: no limit
-  std::uint8_t mode = kModePowerTracking;
-  bool greedy = false;
-  double available_power_w = 0;
-  double region = 0;  // torque-law region: 1, 1.5, 2, 2.5 or 3
-  bool operator==(const TurbineStatus&) const = default;
-};
-
-struct FarmReference {
-  std::uint16_t turbine_id = 0;  // key
-  std::int64_t step = 0;
-  std::int64_t effective_step = 0;
-  double power_reference_w = 0;
-  double thrust_limit_n = 0;  // +infinity: no limit
-  // Control steps it holds for, from effective_step (>= 1): no other reference is effective
-  // before effective_step + hold_steps (idl/farm.idl).
-  std::uint32_t hold_steps = 1;
-  bool operator==(const FarmReference&) const = default;
-};
-
-struct PlantTruth {
-  std::uint16_t turbine_id = 0;  // key
-  std::int64_t step = 0;
-  double wind_m_s = 0;
-  double thrust_n = 0;
-  double tower_base_moment_n_m = 0;
-  double aero_torque_n_m = 0;
-  double tower_top_displacement_m = 0;
-  double tower_top_velocity_m_s = 0;
-  double tip_speed_ratio = 0;
-  double power_coefficient = 0;
-  double thrust_coefficient = 0;
-  bool operator==(const PlantTruth&) const = default;
-};
-
-// The closed-loop operating point the plant trimmed a turbine at (once, at the start step).
-struct TurbineTrim {
-  std::uint16_t turbine_id = 0;  // key
-  std::int64_t step = 0;
-  double wind_m_s = 0;
-  double u_w = 0;
-  double demanded_power_w = 0;  // P_dem at the trim
-  bool operator==(const TurbineTrim&) const = default;
-};
-
-// The plant's record of one step for up to kPlantRecordTurbines turbines, for the recorder
-// (lock-step mode): the measurements and truths at t_k and the commands the plant applied over
-// [t_k, t_k+1), in farm order. A step's Measurement, PlantTruth and Command otherwise reach the
-// recorder as three datagrams per turbine, more than a third of a lock-step step's traffic; in
-// blocks they are one datagram per kPlantRecordTurbines turbines (a block stays under Cyclone's
-// 1344-byte fragment size, so no vendor fragments it). Keyed by block: block b holds the farm-
-// order turbines 6 b .. 6 b + count - 1; entries from `count` on are zero.
-inline constexpr std::size_t kPlantRecordTurbines = 6;
-struct PlantRecord {
-  std::uint16_t block = 0;  // key
-  std::int64_t step = 0;
-  std::uint8_t count = 0;  // 1..kPlantRecordTurbines
-  std::array<TurbineMeasurement, kPlantRecordTurbines> measurements{};
-  std::array<TurbineCommand, kPlantRecordTurbines> commands{};
-  std::array<PlantTruth, kPlantRecordTurbines> truths{};
-  bool operator==(const PlantRecord&) const = default;
-};
-
-// The farm controller's record of one step's statuses for up to kStatusRecordTurbines turbines,
-// for the recorder (lock-step mode), in farm order. The recorder otherwise reads every agent's
-// TurbineStatus itself, so each agent sends its status twice a step (to the farm controller and
-// to the recorder); forwarded in blocks by the farm controller, which reads them anyway, that is
-// one datagram per kStatusRecordTurbines turbines instead of one per turbine. A block stays under
-// Cyclone's 1344-byte fragment size. Keyed by block: block b holds the farm-order turbines
-// 12 b .. 12 b + count - 1; entries from `count` on are zero.
-inline constexpr std::size_t kStatusRecordTurbines = 12;
-struct StatusRecord {
-  std::uint16_t block = 0;  // key
-  std::int64_t step = 0;
-  std::uint8_t count = 0;  // 1..kStatusRecordTurbines
-  std::array<TurbineStatus, kStatusRecordTurbines> statuses{};
-  bool operator==(const StatusRecord&) const = default;
-};
-
-// The farm controller's farm-level view at a dispatch step (keyless).
-struct FarmStatus {
-  std::int64_t step = 0;
-  double demand_w = 0;
-  double redistributed_w = 0;
-  double available_at_start_w = 0;
-  bool operator==(const FarmStatus&) const = default;
-};
-
-// Announce::role, ParticipantReport::role (ROLE_* in farm.idl). A value received from another
-// program may be none of these; compare, don't switch exhaustively.
-enum class Role : std::uint8_t {
-  kPlant = 1,
-  kAgent = 2,
-  kFarmController = 3,
-  kRecorder = 4,
-  kObserver = 5
-};
-// Announce::state (STATE_*)
-enum class ParticipantState : std::uint8_t { kJoining = 1, kReady = 2, kLeaving = 3, kFailed = 4 };
-// Stop::reason_code (STOP_*)
-enum class StopReason : std::uint8_t {
-  kCompleted = 0,
-  kFailed = 1,
-  kTimeout = 2,
-  kInterrupted = 3
-};
-
-struct Announce {
-  Role role = Role::kPlant;      // key
-  std::uint16_t turbine_id = 0;  // key; 0 for roles other than kAgent
-  std::int64_t step = 0;
-  ParticipantState state = ParticipantState::kJoining;
-  std::uint16_t protocol_version = 0;
-  std::string vendor;  // <= kMaxStringBytes
-  std::uint32_t pid = 0;
-  std::string run_id;  // <= kMaxStringBytes
-  std::uint64_t scenario_hash = 0;
-  bool operator==(const Announce&) const = default;
-};
-
-struct Start {
-  std::string run_id;  // <= kMaxStringBytes
-  std::int64_t step = 0;
-  std::int64_t n_steps = 0;
-  std::uint16_t n_turbines = 0;
-  std::int64_t dt_ns = 0;
-  std::int64_t reference_period_steps = 1;
-  bool real_time = false;          // paced to the wall clock (else lock-step)
-  std::int64_t start_wall_ns = 0;  // real time: step 0 begins, ns since the Unix epoch
-  bool operator==(const Start&) const = default;
-};
-
-struct Stop {
-  std::string run_id;  // <= kMaxStringBytes
-  std::int64_t step = 0;
-  StopReason reason_code = StopReason::kCompleted;
-  std::string reason;  // <= kMaxStringBytes
-  bool operator==(const Stop&) const = default;
-};
-
-// What a participant rejected and counted during the run (once, after its last step).
-struct ParticipantReport {
-  Role role = Role::kPlant;      // key
-  std::uint16_t turbine_id = 0;  // key
-  std::string run_id;            // <= kMaxStringBytes
-  std::int64_t step = 0;
-  std::uint32_t rejected_non_finite = 0;
-  std::uint32_t rejected_out_of_range = 0;
-  std::uint32_t rejected_unknown_turbine = 0;
-  std::uint32_t rejected_past_step = 0;
-  std::uint32_t rejected_duplicate = 0;
-  std::uint32_t mode_switches = 0;
-  std::uint32_t controller_rejections = 0;
-  std::uint64_t solver_rhs_evaluations = 0;
-  std::uint64_t solver_internal_steps = 0;
-  std::uint32_t late_inputs = 0;        // real time: inputs missing at their deadline
-  std::uint32_t safe_mode_entries = 0;  // plant, real time: falls back to local control
-  std::uint32_t retakes = 0;            // plant, real time: hand-backs to an agent
-  bool operator==(const ParticipantReport&) const = default;
-};
-
-// ---- topics ---------------------------------------------------------------------------------
-
-enum class Topic : std::uint8_t {
-  kTurbineMeasurement,
-  kTurbineCommand,
-  kTurbineStatus,
-  kFarmReference,
-  kPlantTruth,
-  kTurbineTrim,
-  kFarmStatus,
-  kPlantRecord,
-  kStatusRecord,
-  kAnnounce,
-  kStart,
-  kStop,
-  kParticipantReport,
-};
-inline constexpr std::size_t kTopicCount = 13;
-inline constexpr std::array<Topic, kTopicCount> kAllTopics = {
-    Topic::kTurbineMeasurement, Topic::kTurbineCommand, Topic::kTurbineStatus,
-    Topic::kFarmReference,      Topic::kPlantTruth,     Topic::kTurbineTrim,
-    Topic::kFarmStatus,         Topic::kPlantRecord,    Topic::kStatusRecord,
-    Topic::kAnnounce,           Topic::kStart,          Topic::kStop,
-    Topic::kParticipantReport};
-// kAllTopics lists every enumerator once, in order (topic_index() relies on it).
-static_assert([] {
-  for (std::size_t i = 0; i < kTopicCount; ++i) {
-    if (static_cast<std::size_t>(kAllTopics[i]) != i) return false;
-  }
-  return static_cast<std::size_t>(Topic::kParticipantReport) + 1 == kTopicCount;
-}());
-
-// The DDS topic name, e.g. "farm/TurbineStatus" (its type is "farm::TurbineStatus").
-std::string_view topic_name(Topic topic);
 // True for Announce, Start, Stop and ParticipantReport (transient-local: kept for late
 // subscribers).
 bool is_run_control(Topic topic);
@@ -304,63 +92,6 @@ bool is_per_turbine(Topic topic);
 std::string turbine_partition(std::uint16_t turbine_id);
 // The partition (a wildcard) that a bus without turbines writes per-turbine samples in, besides "".
 inline constexpr const char* kEveryTurbinePartition = "farm.turbine.*";
-
-template <class T>
-struct TopicOf;
-template <>
-struct TopicOf<TurbineMeasurement> {
-  static constexpr Topic value = Topic::kTurbineMeasurement;
-};
-template <>
-struct TopicOf<TurbineCommand> {
-  static constexpr Topic value = Topic::kTurbineCommand;
-};
-template <>
-struct TopicOf<TurbineStatus> {
-  static constexpr Topic value = Topic::kTurbineStatus;
-};
-template <>
-struct TopicOf<FarmReference> {
-  static constexpr Topic value = Topic::kFarmReference;
-};
-template <>
-struct TopicOf<PlantTruth> {
-  static constexpr Topic value = Topic::kPlantTruth;
-};
-template <>
-struct TopicOf<TurbineTrim> {
-  static constexpr Topic value = Topic::kTurbineTrim;
-};
-template <>
-struct TopicOf<FarmStatus> {
-  static constexpr Topic value = Topic::kFarmStatus;
-};
-template <>
-struct TopicOf<PlantRecord> {
-  static constexpr Topic value = Topic::kPlantRecord;
-};
-template <>
-struct TopicOf<StatusRecord> {
-  static constexpr Topic value = Topic::kStatusRecord;
-};
-template <>
-struct TopicOf<Announce> {
-  static constexpr Topic value = Topic::kAnnounce;
-};
-template <>
-struct TopicOf<Start> {
-  static constexpr Topic value = Topic::kStart;
-};
-template <>
-struct TopicOf<Stop> {
-  static constexpr Topic value = Topic::kStop;
-};
-template <>
-struct TopicOf<ParticipantReport> {
-  static constexpr Topic value = Topic::kParticipantReport;
-};
-template <class T>
-inline constexpr Topic topic_of = TopicOf<T>::value;
 
 // ---- options --------------------------------------------------------------------------------
 
@@ -461,19 +192,9 @@ class Bus {
   // std::invalid_argument for a string longer than kMaxStringBytes or containing a NUL (nothing
   // is sent), std::runtime_error if the middleware fails (for example a reader stopped
   // acknowledging and the writer's history stayed full for 10 s).
-  virtual void publish(const TurbineMeasurement& sample) = 0;
-  virtual void publish(const TurbineCommand& sample) = 0;
-  virtual void publish(const TurbineStatus& sample) = 0;
-  virtual void publish(const FarmReference& sample) = 0;
-  virtual void publish(const PlantTruth& sample) = 0;
-  virtual void publish(const TurbineTrim& sample) = 0;
-  virtual void publish(const FarmStatus& sample) = 0;
-  virtual void publish(const PlantRecord& sample) = 0;
-  virtual void publish(const StatusRecord& sample) = 0;
-  virtual void publish(const Announce& sample) = 0;
-  virtual void publish(const Start& sample) = 0;
-  virtual void publish(const Stop& sample) = 0;
-  virtual void publish(const ParticipantReport& sample) = 0;
+  template <class T>
+  requires is_message<T>
+  void publish(const T& sample) { publish_sample(SampleRef{&sample}); }
   // Publishes the samples in order, as publish() one by one would (same delivery, same errors).
   // An adapter may pack them into fewer datagrams: Cyclone DDS sends what one writer wrote for
   // one set of readers as one RTPS message, up to its maximum message size
@@ -481,25 +202,15 @@ class Bus {
   // plant as 2 datagrams instead of 17 and wake the recorder twice, not 17 times. Fast DDS and
   // in-process send them one by one. With per-turbine routing (BusOptions::turbines) each
   // turbine has its own writer: a turbine's samples share datagrams when they are contiguous.
-  virtual void publish_all(const std::vector<PlantRecord>& samples) = 0;
-  virtual void publish_all(const std::vector<StatusRecord>& samples) = 0;
-  virtual void publish_all(const std::vector<FarmReference>& samples) = 0;
-
+  template <class T>
+  requires is_message<T>
+  void publish_all(const std::vector<T>& samples) { publish_samples(SamplesRef{&samples}); }
   // Non-blocking: moves every sample received so far on the topic to the end of `out`, oldest
   // first, and returns how many. Throws std::logic_error if the topic was not subscribed.
-  virtual std::size_t take_into(std::vector<TurbineMeasurement>& out) = 0;
-  virtual std::size_t take_into(std::vector<TurbineCommand>& out) = 0;
-  virtual std::size_t take_into(std::vector<TurbineStatus>& out) = 0;
-  virtual std::size_t take_into(std::vector<FarmReference>& out) = 0;
-  virtual std::size_t take_into(std::vector<PlantTruth>& out) = 0;
-  virtual std::size_t take_into(std::vector<TurbineTrim>& out) = 0;
-  virtual std::size_t take_into(std::vector<FarmStatus>& out) = 0;
-  virtual std::size_t take_into(std::vector<PlantRecord>& out) = 0;
-  virtual std::size_t take_into(std::vector<StatusRecord>& out) = 0;
-  virtual std::size_t take_into(std::vector<Announce>& out) = 0;
-  virtual std::size_t take_into(std::vector<Start>& out) = 0;
-  virtual std::size_t take_into(std::vector<Stop>& out) = 0;
-  virtual std::size_t take_into(std::vector<ParticipantReport>& out) = 0;
+  template <class T>
+  requires is_message<T> std::size_t take_into(std::vector<T>& out) {
+    return take_samples(SampleOutRef{&out});
+  }
   template <class T>
   std::vector<T> take() {
     std::vector<T> out;
@@ -561,6 +272,11 @@ class Bus {
 
  protected:
   Bus() = default;
+
+  // What publish(), publish_all() and take_into() do, for the sample type in the variant.
+  virtual void publish_sample(SampleRef sample) = 0;
+  virtual void publish_samples(SamplesRef samples) = 0;
+  virtual std::size_t take_samples(SampleOutRef out) = 0;
 };
 
 // Makes a bus. Throws std::invalid_argument for bad options (domain id out of range, a

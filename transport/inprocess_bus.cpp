@@ -5,10 +5,12 @@
 // same matching and the same matched counts as the DDS endpoints) without threads or sockets:
 // publish() delivers synchronously.
 #include <algorithm>
+#include <cstdint>
 #include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
+#include <type_traits>
 #include <utility>
 #include <variant>
 #include <vector>
@@ -19,19 +21,49 @@
 namespace farm::transport::detail {
 namespace {
 
-using AnySample = std::variant<TurbineMeasurement, TurbineCommand, TurbineStatus, FarmReference,
-                               PlantTruth, TurbineTrim, FarmStatus, PlantRecord, StatusRecord,
-                               Announce, Start, Stop, ParticipantReport>;
+using AnySample = Messages::Apply<std::variant>;
 
-// The DDS instance a sample belongs to (its key fields), for keep-last-1 of run control.
-long instance_key(const AnySample& s) {
-  if (const auto* a = std::get_if<Announce>(&s)) {
-    return (static_cast<long>(a->role) << 16) | a->turbine_id;
+// The bits of a @key field (farm.idl allows them on integers, booleans and enums only).
+template <class M>
+std::uint64_t key_bits(M value) {
+  if constexpr (std::is_same_v<M, bool>) {
+    return value ? 1 : 0;
+  } else if constexpr (std::is_enum_v<M>) {
+    return key_bits(static_cast<std::underlying_type_t<M>>(value));
+  } else {
+    return static_cast<std::make_unsigned_t<M>>(value);
   }
-  if (const auto* p = std::get_if<ParticipantReport>(&s)) {
-    return (static_cast<long>(p->role) << 16) | p->turbine_id;
-  }
-  return 0;  // Start and Stop have no key: one instance
+}
+
+// The width of T's @key fields together, in bits.
+template <class T>
+constexpr std::size_t key_width() {
+  std::size_t bits = 0;
+  for_each_field<T>([&](const auto& field) {
+    if (field.key) bits += 8 * sizeof(typename std::remove_cvref_t<decltype(field)>::Type);
+  });
+  return bits;
+}
+
+// The DDS instance a sample belongs to, for keep-last-1 of run control: its @key fields
+// (farm.idl) side by side; 0 for a type without keys (one instance).
+std::uint64_t instance_key(const AnySample& sample) {
+  return std::visit(
+      [](const auto& s) {
+        using T = std::remove_cvref_t<decltype(s)>;
+        static_assert(key_width<T>() <= 64, "the keys of a run-control type fit in 64 bits");
+        std::uint64_t key = 0;
+        for_each_field<T>([&](const auto& field) {
+          using M = typename std::remove_cvref_t<decltype(field)>::Type;
+          if constexpr (std::is_integral_v<M> || std::is_enum_v<M>) {
+            // In two halves: a shift by the whole width of `key` (a 64-bit key) is undefined.
+            if (field.key)
+              key = ((key << (4 * sizeof(M))) << (4 * sizeof(M))) | key_bits(s.*(field.member));
+          }
+        });
+        return key;
+      },
+      sample);
 }
 
 class InProcessBus;
@@ -71,7 +103,7 @@ class Broker {
  private:
   struct Kept {
     InProcessBus* writer;
-    long key;
+    std::uint64_t key;
     AnySample sample;
   };
   std::mutex mutex_;  // held while delivering: a publish reaches every reader before the next
@@ -145,11 +177,17 @@ void Broker::add_reader(Topic topic, InProcessBus* bus) {
   for (const auto& k : kept_[i]) bus->receive(k.sample);  // transient-local replay
 }
 
-std::uint16_t turbine_of(const AnySample& s) {
-  if (const auto* m = std::get_if<TurbineMeasurement>(&s)) return m->turbine_id;
-  if (const auto* t = std::get_if<TurbineTrim>(&s)) return t->turbine_id;
-  if (const auto* r = std::get_if<FarmReference>(&s)) return r->turbine_id;
-  return 0;
+// The turbine of a per-turbine sample (is_per_turbine): its turbine_id; 0 for a type without one.
+std::uint16_t turbine_of(const AnySample& sample) {
+  return std::visit(
+      [](const auto& s) -> std::uint16_t {
+        if constexpr (requires { s.turbine_id; }) {
+          return s.turbine_id;
+        } else {
+          return 0;
+        }
+      },
+      sample);
 }
 
 std::size_t Broker::readers(Topic topic, const InProcessBus* writer) {
@@ -195,7 +233,7 @@ void Broker::publish(Topic topic, InProcessBus* writer, AnySample sample) {
   for (auto* reader : readers_[i])
     if (reader->receives(topic, *writer, turbine)) reader->receive(sample);
   if (is_run_control(topic)) {
-    const long key = instance_key(sample);
+    const std::uint64_t key = instance_key(sample);
     std::erase_if(kept_[i], [&](const Kept& k) { return k.writer == writer && k.key == key; });
     kept_[i].push_back(Kept{writer, key, std::move(sample)});
   }

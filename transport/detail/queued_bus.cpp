@@ -19,14 +19,16 @@ std::int64_t monotonic_source_time_ns(std::int64_t& last) {
   return last;
 }
 
-void validate_string(const std::string& value, const char* field) {
-  if (value.size() > kMaxStringBytes) {
-    throw std::invalid_argument(std::string(field) + ": " + std::to_string(value.size()) +
-                                " bytes, the wire allows at most " +
-                                std::to_string(kMaxStringBytes) + " (string<64> in farm.idl)");
+void validate_string(const std::string& value, std::size_t max_bytes, std::string_view structure,
+                     std::string_view field) {
+  const auto name = [&] { return std::string(structure) + "." + std::string(field); };
+  if (value.size() > max_bytes) {
+    throw std::invalid_argument(name() + ": " + std::to_string(value.size()) +
+                                " bytes, the wire allows at most " + std::to_string(max_bytes) +
+                                " (string<" + std::to_string(max_bytes) + "> in farm.idl)");
   }
   if (value.find('\0') != std::string::npos) {
-    throw std::invalid_argument(std::string(field) + ": contains a NUL byte");
+    throw std::invalid_argument(name() + ": contains a NUL byte");
   }
 }
 
@@ -102,28 +104,6 @@ void QueuedBus::ensure_writer(Topic topic) {
   if (has_writer(topic)) return;
   create_writer(topic);
   writer_[topic_index(topic)].store(true);
-}
-
-void QueuedBus::publish(const Announce& sample) {
-  validate_string(sample.vendor, "Announce.vendor");
-  validate_string(sample.run_id, "Announce.run_id");
-  publish_ref(sample);
-}
-
-void QueuedBus::publish(const Start& sample) {
-  validate_string(sample.run_id, "Start.run_id");
-  publish_ref(sample);
-}
-
-void QueuedBus::publish(const Stop& sample) {
-  validate_string(sample.run_id, "Stop.run_id");
-  validate_string(sample.reason, "Stop.reason");
-  publish_ref(sample);
-}
-
-void QueuedBus::publish(const ParticipantReport& sample) {
-  validate_string(sample.run_id, "ParticipantReport.run_id");
-  publish_ref(sample);
 }
 
 WaitResult QueuedBus::wait(std::chrono::nanoseconds timeout) {

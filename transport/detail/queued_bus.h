@@ -14,6 +14,8 @@
 #include <exception>
 #include <functional>
 #include <mutex>
+#include <string>
+#include <string_view>
 #include <tuple>
 #include <type_traits>
 #include <unordered_map>
@@ -25,11 +27,7 @@
 namespace farm::transport::detail {
 
 // A pointer to one sample of any topic (what an adapter's write() gets).
-using SampleRef =
-    std::variant<const TurbineMeasurement*, const TurbineCommand*, const TurbineStatus*,
-                 const FarmReference*, const PlantTruth*, const TurbineTrim*, const FarmStatus*,
-                 const PlantRecord*, const StatusRecord*, const Announce*, const Start*,
-                 const Stop*, const ParticipantReport*>;
+using transport::SampleRef;
 
 // A received sample with its writer's source timestamp (ns since the epoch).
 template <class T>
@@ -64,8 +62,53 @@ inline std::size_t topic_index(Topic topic) {
   return static_cast<std::size_t>(topic);
 }
 
-// Throws std::invalid_argument if a string field is longer than kMaxStringBytes or holds a NUL.
-void validate_string(const std::string& value, const char* field);
+// Throws std::invalid_argument if `value` (the field `structure`.`field`) is longer than
+// `max_bytes` or holds a NUL.
+void validate_string(const std::string& value, std::size_t max_bytes, std::string_view structure,
+                     std::string_view field);
+
+// Whether a value of type M holds a string (in itself, an array or a nested sample).
+template <class M>
+constexpr bool holds_string() {
+  if constexpr (std::is_same_v<M, std::string>) {
+    return true;
+  } else if constexpr (is_message<M>) {
+    bool any = false;
+    for_each_field<M>([&](const auto& f) {
+      any = any || holds_string<typename std::remove_cvref_t<decltype(f)>::Type>();
+    });
+    return any;
+  } else if constexpr (requires { std::tuple_size<M>::value; }) {
+    return holds_string<typename M::value_type>();
+  } else {
+    return false;
+  }
+}
+
+// Throws std::invalid_argument if a string field of `sample` (at any depth) is longer than its
+// bound in farm.idl or holds a NUL (validate_string). Nothing to do for a type without strings.
+template <class T>
+void validate_strings(const T& sample) {
+  if constexpr (holds_string<T>()) {
+    for_each_field<T>([&](const auto& field) {
+      using M = typename std::remove_cvref_t<decltype(field)>::Type;
+      const M& value = sample.*(field.member);
+      if constexpr (std::is_same_v<M, std::string>) {
+        validate_string(value, field.max_bytes, Schema<T>::name, field.name);
+      } else if constexpr (is_message<M>) {
+        validate_strings(value);
+      } else if constexpr (requires { std::tuple_size<M>::value; }) {
+        for (const auto& element : value) {
+          if constexpr (std::is_same_v<typename M::value_type, std::string>) {
+            validate_string(element, field.max_bytes, Schema<T>::name, field.name);
+          } else if constexpr (is_message<typename M::value_type>) {
+            validate_strings(element);
+          }
+        }
+      }
+    });
+  }
+}
 
 class QueuedBus : public Bus {
  public:
@@ -76,37 +119,6 @@ class QueuedBus : public Bus {
   void subscribe(Topic topic) final;
   void advertise(Topic topic) final;
 
-  void publish(const TurbineMeasurement& sample) final { publish_ref(sample); }
-  void publish(const TurbineCommand& sample) final { publish_ref(sample); }
-  void publish(const TurbineStatus& sample) final { publish_ref(sample); }
-  void publish(const FarmReference& sample) final { publish_ref(sample); }
-  void publish(const PlantTruth& sample) final { publish_ref(sample); }
-  void publish(const TurbineTrim& sample) final { publish_ref(sample); }
-  void publish(const FarmStatus& sample) final { publish_ref(sample); }
-  void publish(const PlantRecord& sample) final { publish_ref(sample); }
-  void publish(const StatusRecord& sample) final { publish_ref(sample); }
-  void publish(const Announce& sample) final;
-  void publish(const Start& sample) final;
-  void publish(const Stop& sample) final;
-  void publish(const ParticipantReport& sample) final;
-  void publish_all(const std::vector<PlantRecord>& samples) final { publish_refs(samples); }
-  void publish_all(const std::vector<StatusRecord>& samples) final { publish_refs(samples); }
-  void publish_all(const std::vector<FarmReference>& samples) final { publish_refs(samples); }
-
-  std::size_t take_into(std::vector<TurbineMeasurement>& out) final { return take_queue(out); }
-  std::size_t take_into(std::vector<TurbineCommand>& out) final { return take_queue(out); }
-  std::size_t take_into(std::vector<TurbineStatus>& out) final { return take_queue(out); }
-  std::size_t take_into(std::vector<FarmReference>& out) final { return take_queue(out); }
-  std::size_t take_into(std::vector<PlantTruth>& out) final { return take_queue(out); }
-  std::size_t take_into(std::vector<TurbineTrim>& out) final { return take_queue(out); }
-  std::size_t take_into(std::vector<FarmStatus>& out) final { return take_queue(out); }
-  std::size_t take_into(std::vector<PlantRecord>& out) final { return take_queue(out); }
-  std::size_t take_into(std::vector<StatusRecord>& out) final { return take_queue(out); }
-  std::size_t take_into(std::vector<Announce>& out) final { return take_queue(out); }
-  std::size_t take_into(std::vector<Start>& out) final { return take_queue(out); }
-  std::size_t take_into(std::vector<Stop>& out) final { return take_queue(out); }
-  std::size_t take_into(std::vector<ParticipantReport>& out) final { return take_queue(out); }
-
   WaitResult wait(std::chrono::nanoseconds timeout) final;
   WaitResult wait_ready(std::chrono::nanoseconds timeout, const std::function<void()>& drain,
                         const std::function<bool()>& ready) final;
@@ -116,6 +128,28 @@ class QueuedBus : public Bus {
   void interrupt() final;
 
  protected:
+  // Validates (validate_strings) and writes, waiting while the writer's history is full.
+  void publish_sample(SampleRef sample) final {
+    std::visit(
+        [this](const auto* s) {
+          validate_strings(*s);
+          publish_ref(*s);
+        },
+        sample);
+  }
+  // Validates every sample, then writes them in order (nothing is sent if one is invalid).
+  void publish_samples(SamplesRef samples) final {
+    std::visit(
+        [this](const auto* v) {
+          for (const auto& s : *v) validate_strings(s);
+          publish_refs(*v);
+        },
+        samples);
+  }
+  std::size_t take_samples(SampleOutRef out) final {
+    return std::visit([this](auto* v) { return take_queue(*v); }, out);
+  }
+
   // Called once per topic, under the endpoint mutex, before any write() for it. For a
   // per_turbine() topic, the adapter makes one reader (writer) per turbine of the options.
   virtual void create_reader(Topic topic) = 0;
@@ -249,9 +283,7 @@ class QueuedBus : public Bus {
   std::chrono::steady_clock::time_point last_act_{};  // guarded by mutex_
   // What an act() on the receive path could not write (its writer's history was full), for the
   // caller to publish before it goes on; guarded by waiter_mutex_ (the act holds it).
-  using OwnedSample = std::variant<TurbineMeasurement, TurbineCommand, TurbineStatus, FarmReference,
-                                   PlantTruth, TurbineTrim, FarmStatus, PlantRecord, StatusRecord,
-                                   Announce, Start, Stop, ParticipantReport>;
+  using OwnedSample = Messages::Apply<std::variant>;
   struct Deferred {
     OwnedSample sample;
     std::size_t slot = 0;
@@ -261,12 +293,9 @@ class QueuedBus : public Bus {
 
   std::mutex mutex_;  // guards the queues, pending_, interrupted_, waiter_woken_
   std::condition_variable cv_;
-  std::tuple<std::deque<TurbineMeasurement>, std::deque<TurbineCommand>, std::deque<TurbineStatus>,
-             std::deque<FarmReference>, std::deque<PlantTruth>, std::deque<TurbineTrim>,
-             std::deque<FarmStatus>, std::deque<PlantRecord>, std::deque<StatusRecord>,
-             std::deque<Announce>, std::deque<Start>, std::deque<Stop>,
-             std::deque<ParticipantReport>>
-      queues_;
+  template <class T>
+  using Queue = std::deque<T>;
+  Messages::ApplyEach<std::tuple, Queue> queues_;  // one per topic
   std::size_t pending_ = 0;
   bool interrupted_ = false;
 };

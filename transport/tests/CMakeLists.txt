@@ -11,6 +11,7 @@ add_executable(transport_tests
   test_bus_delivery.cpp
   test_bus_discovery.cpp
   test_bus_partitions.cpp
+  test_message_text.cpp
   test_participant_lease.cpp
   test_receive_path_writes.cpp
   test_thread_id_cache.cpp)
@@ -19,3 +20,20 @@ find_package(fastrtps REQUIRED)
 target_link_libraries(transport_tests PRIVATE farm_transport fastrtps GTest::gtest
                                               GTest::gtest_main)
 gtest_discover_tests(transport_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 LABELS transport)
+
+# The schema generated from idl/farm.idl (idl/generate.py): every field of every message survives
+# both vendors' conversions (schema.round_trip), and a field added to a scratch copy of the IDL
+# reaches the plain structs, the field list and both vendors with no other edit
+# (schema.new_field_reaches_every_layer: runs both DDS generators and a compiler, about a minute).
+add_executable(schema_roundtrip schema_roundtrip.cpp)
+target_link_libraries(schema_roundtrip PRIVATE farm_idl_fast farm_idl_cyclone)
+add_test(NAME schema.round_trip COMMAND schema_roundtrip)
+find_program(FARM_IDLC idlc HINTS ${CycloneDDS_DIR}/../../../bin REQUIRED)
+add_test(NAME schema.new_field_reaches_every_layer
+         COMMAND ${FARM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/schema_new_field_test.py
+                 --source-dir ${CMAKE_SOURCE_DIR} --work-dir ${CMAKE_CURRENT_BINARY_DIR}/schema_scratch
+                 --cxx ${CMAKE_CXX_COMPILER} --cc ${CMAKE_C_COMPILER}
+                 --fastddsgen ${FASTDDSGEN_EXECUTABLE} --idlc ${FARM_IDLC})
+set_tests_properties(schema.round_trip schema.new_field_reaches_every_layer
+                     PROPERTIES LABELS "transport;schema")
+set_tests_properties(schema.new_field_reaches_every_layer PROPERTIES TIMEOUT 600)

@@ -14,10 +14,12 @@
 #include <string>
 #include <string_view>
 #include <thread>
+#include <type_traits>
 #include <vector>
 
 #include "transport/bus.h"
 #include "transport/domain_lease.h"
+#include "transport/message_text.h"
 
 namespace farm::transport::testing {
 
@@ -254,91 +256,37 @@ inline std::uint64_t bits(double x) {
 }
 
 // Same bits (so NaN payloads and signed zeros count), and == for every non-NaN value.
-inline void expect_same_double(double a, double b, const char* field) {
+inline void expect_same_double(double a, double b, const std::string& field) {
   EXPECT_EQ(bits(a), bits(b)) << field << ": " << a << " vs " << b;
   if (!std::isnan(a)) {
     EXPECT_TRUE(a == b) << field;
   }
 }
-#define FARM_EXPECT_SAME_DOUBLE(a, b, field) expect_same_double((a).field, (b).field, #field);
-#define FARM_EXPECT_SAME(a, b, field) EXPECT_EQ((a).field, (b).field) << #field;
 
-inline void expect_same(const TurbineMeasurement& a, const TurbineMeasurement& b) {
-  FARM_EXPECT_SAME(a, b, turbine_id)
-  FARM_EXPECT_SAME(a, b, step)
-  FARM_EXPECT_SAME_DOUBLE(a, b, rotor_speed_rad_s)
-  FARM_EXPECT_SAME_DOUBLE(a, b, generator_speed_rad_s)
-  FARM_EXPECT_SAME_DOUBLE(a, b, generator_torque_n_m)
-  FARM_EXPECT_SAME_DOUBLE(a, b, pitch_rad)
-  FARM_EXPECT_SAME_DOUBLE(a, b, electrical_power_w)
-  FARM_EXPECT_SAME(a, b, local_control)
-}
-inline void expect_same(const TurbineCommand& a, const TurbineCommand& b) {
-  FARM_EXPECT_SAME(a, b, turbine_id)
-  FARM_EXPECT_SAME(a, b, step)
-  FARM_EXPECT_SAME_DOUBLE(a, b, pitch_command_rad)
-  FARM_EXPECT_SAME_DOUBLE(a, b, torque_command_n_m)
-}
-inline void expect_same(const TurbineStatus& a, const TurbineStatus& b) {
-  FARM_EXPECT_SAME(a, b, turbine_id)
-  FARM_EXPECT_SAME(a, b, step)
-  FARM_EXPECT_SAME_DOUBLE(a, b, power_reference_w)
-  FARM_EXPECT_SAME_DOUBLE(a, b, demanded_power_w)
-  FARM_EXPECT_SAME_DOUBLE(a, b, u_w)
-  FARM_EXPECT_SAME_DOUBLE(a, b, power_w)
-  FARM_EXPECT_SAME_DOUBLE(a, b, thrust_estimate_n)
-  FARM_EXPECT_SAME_DOUBLE(a, b, wind_estimate_m_s)
-  FARM_EXPECT_SAME_DOUBLE(a, b, thrust_limit_n)
-  FARM_EXPECT_SAME(a, b, mode)
-  FARM_EXPECT_SAME(a, b, greedy)
-  FARM_EXPECT_SAME_DOUBLE(a, b, available_power_w)
-  FARM_EXPECT_SAME_DOUBLE(a, b, region)
-}
-inline void expect_same(const FarmReference& a, const FarmReference& b) {
-  FARM_EXPECT_SAME(a, b, turbine_id)
-  FARM_EXPECT_SAME(a, b, step)
-  FARM_EXPECT_SAME(a, b, effective_step)
-  FARM_EXPECT_SAME_DOUBLE(a, b, power_reference_w)
-  FARM_EXPECT_SAME_DOUBLE(a, b, thrust_limit_n)
-  FARM_EXPECT_SAME(a, b, hold_steps)
-}
-inline void expect_same(const PlantTruth& a, const PlantTruth& b) {
-  FARM_EXPECT_SAME(a, b, turbine_id)
-  FARM_EXPECT_SAME(a, b, step)
-  FARM_EXPECT_SAME_DOUBLE(a, b, wind_m_s)
-  FARM_EXPECT_SAME_DOUBLE(a, b, thrust_n)
-  FARM_EXPECT_SAME_DOUBLE(a, b, tower_base_moment_n_m)
-  FARM_EXPECT_SAME_DOUBLE(a, b, aero_torque_n_m)
-  FARM_EXPECT_SAME_DOUBLE(a, b, tower_top_displacement_m)
-  FARM_EXPECT_SAME_DOUBLE(a, b, tower_top_velocity_m_s)
-  FARM_EXPECT_SAME_DOUBLE(a, b, tip_speed_ratio)
-  FARM_EXPECT_SAME_DOUBLE(a, b, power_coefficient)
-  FARM_EXPECT_SAME_DOUBLE(a, b, thrust_coefficient)
-}
-inline void expect_same(const TurbineTrim& a, const TurbineTrim& b) {
-  FARM_EXPECT_SAME(a, b, turbine_id)
-  FARM_EXPECT_SAME(a, b, step)
-  FARM_EXPECT_SAME_DOUBLE(a, b, wind_m_s)
-  FARM_EXPECT_SAME_DOUBLE(a, b, u_w)
-  FARM_EXPECT_SAME_DOUBLE(a, b, demanded_power_w)
-}
-inline void expect_same(const FarmStatus& a, const FarmStatus& b) {
-  FARM_EXPECT_SAME(a, b, step)
-  FARM_EXPECT_SAME_DOUBLE(a, b, demand_w)
-  FARM_EXPECT_SAME_DOUBLE(a, b, redistributed_w)
-  FARM_EXPECT_SAME_DOUBLE(a, b, available_at_start_w)
-}
-inline void expect_same(const PlantRecord& a, const PlantRecord& b) {
-  FARM_EXPECT_SAME(a, b, block)
-  FARM_EXPECT_SAME(a, b, step)
-  FARM_EXPECT_SAME(a, b, count)
-  for (std::size_t j = 0; j < kPlantRecordTurbines; ++j) {
-    SCOPED_TRACE("entry " + std::to_string(j));
-    expect_same(a.measurements[j], b.measurements[j]);
-    expect_same(a.commands[j], b.commands[j]);
-    expect_same(a.truths[j], b.truths[j]);
+// Every field of a sample, at any depth, through the field list generated from farm.idl
+// (Schema<T>::fields): doubles bit for bit, arrays entry by entry, nested samples field by
+// field, the rest with ==. A field added to the IDL is compared with no edit here.
+template <class M>
+void expect_same_value(const M& a, const M& b, const std::string& path) {
+  if constexpr (std::is_floating_point_v<M>) {
+    expect_same_double(a, b, path);
+  } else if constexpr (is_message<M>) {
+    for_each_field<M>([&](const auto& field) {
+      expect_same_value(a.*(field.member), b.*(field.member), path + "." + std::string(field.name));
+    });
+  } else if constexpr (requires { std::tuple_size<M>::value; }) {
+    for (std::size_t j = 0; j < a.size(); ++j)
+      expect_same_value(a[j], b[j], path + "[" + std::to_string(j) + "]");
+  } else {
+    EXPECT_TRUE(a == b) << path;
   }
 }
+template <class T>
+requires is_message<T>
+void expect_same(const T& a, const T& b) {
+  expect_same_value(a, b, std::string(Schema<T>::name));
+}
+
 // The entries from `count` on are zero, bit for bit (a -0.0 is not zero).
 inline void expect_unused_entries_zero(const PlantRecord& r) {
   for (std::size_t j = r.count; j < kPlantRecordTurbines; ++j) {
@@ -348,76 +296,20 @@ inline void expect_unused_entries_zero(const PlantRecord& r) {
     expect_same(r.truths[j], PlantTruth{});
   }
 }
-inline void expect_same(const StatusRecord& a, const StatusRecord& b) {
-  FARM_EXPECT_SAME(a, b, block)
-  FARM_EXPECT_SAME(a, b, step)
-  FARM_EXPECT_SAME(a, b, count)
-  for (std::size_t j = 0; j < kStatusRecordTurbines; ++j) {
-    SCOPED_TRACE("entry " + std::to_string(j));
-    expect_same(a.statuses[j], b.statuses[j]);
-  }
-}
 inline void expect_unused_entries_zero(const StatusRecord& r) {
   for (std::size_t j = r.count; j < kStatusRecordTurbines; ++j) {
     SCOPED_TRACE("unused entry " + std::to_string(j) + " of block " + std::to_string(r.block));
     expect_same(r.statuses[j], TurbineStatus{});
   }
 }
-inline void expect_same(const Announce& a, const Announce& b) {
-  FARM_EXPECT_SAME(a, b, role)
-  FARM_EXPECT_SAME(a, b, turbine_id)
-  FARM_EXPECT_SAME(a, b, step)
-  FARM_EXPECT_SAME(a, b, state)
-  FARM_EXPECT_SAME(a, b, protocol_version)
-  FARM_EXPECT_SAME(a, b, vendor)
-  FARM_EXPECT_SAME(a, b, pid)
-  FARM_EXPECT_SAME(a, b, run_id)
-  FARM_EXPECT_SAME(a, b, scenario_hash)
-}
-inline void expect_same(const Start& a, const Start& b) {
-  FARM_EXPECT_SAME(a, b, run_id)
-  FARM_EXPECT_SAME(a, b, step)
-  FARM_EXPECT_SAME(a, b, n_steps)
-  FARM_EXPECT_SAME(a, b, n_turbines)
-  FARM_EXPECT_SAME(a, b, dt_ns)
-  FARM_EXPECT_SAME(a, b, reference_period_steps)
-  FARM_EXPECT_SAME(a, b, real_time)
-  FARM_EXPECT_SAME(a, b, start_wall_ns)
-}
-inline void expect_same(const Stop& a, const Stop& b) {
-  FARM_EXPECT_SAME(a, b, run_id)
-  FARM_EXPECT_SAME(a, b, step)
-  FARM_EXPECT_SAME(a, b, reason_code)
-  FARM_EXPECT_SAME(a, b, reason)
-}
-inline void expect_same(const ParticipantReport& a, const ParticipantReport& b) {
-  FARM_EXPECT_SAME(a, b, role)
-  FARM_EXPECT_SAME(a, b, turbine_id)
-  FARM_EXPECT_SAME(a, b, run_id)
-  FARM_EXPECT_SAME(a, b, step)
-  FARM_EXPECT_SAME(a, b, rejected_non_finite)
-  FARM_EXPECT_SAME(a, b, rejected_out_of_range)
-  FARM_EXPECT_SAME(a, b, rejected_unknown_turbine)
-  FARM_EXPECT_SAME(a, b, rejected_past_step)
-  FARM_EXPECT_SAME(a, b, rejected_duplicate)
-  FARM_EXPECT_SAME(a, b, mode_switches)
-  FARM_EXPECT_SAME(a, b, controller_rejections)
-  FARM_EXPECT_SAME(a, b, solver_rhs_evaluations)
-  FARM_EXPECT_SAME(a, b, solver_internal_steps)
-  FARM_EXPECT_SAME(a, b, late_inputs)
-  FARM_EXPECT_SAME(a, b, safe_mode_entries)
-  FARM_EXPECT_SAME(a, b, retakes)
-}
-
-// Field by field, bit for bit (expect_same), and with the struct's operator== (every field,
-// including one a later change adds to bus.h but not to expect_same). operator== cannot hold for
-// a sample with a NaN, so it is checked on the samples equal to themselves: every sample made
-// with ordinary values.
+// Field by field, bit for bit (expect_same), and with the struct's operator==. operator== cannot
+// hold for a sample with a NaN, so it is checked on the samples equal to themselves: every
+// sample made with ordinary values.
 template <class T>
 void expect_same_sequence(const std::vector<T>& got, const std::vector<T>& want) {
   ASSERT_EQ(got.size(), want.size());
   for (std::size_t i = 0; i < got.size(); ++i) {
-    SCOPED_TRACE("sample " + std::to_string(i));
+    SCOPED_TRACE("sample " + std::to_string(i) + ", expected " + describe(want[i]));
     expect_same(got[i], want[i]);
     const T copy = want[i];
     if (copy == want[i]) {
