@@ -927,8 +927,9 @@ def emit_wire(spec, idl_name, namespace, vendor):
     title = ("fastddsgen's classes (C++, accessors)" if vendor == "fast"
              else "idlc's C structs (bounded strings as char arrays)")
     out = [HEADER_NOTE.format(idl=idl_name), "#pragma once",
-           f"// The plain structs <-> {title}. Strings must have been validated (within their",
-           "// bound, no NUL): a longer one would be cut.", ""]
+           f"// The plain structs <-> {title}.",
+           "// Strings must have been validated (within their bound, no NUL): a longer one would be",
+           "// cut.", ""]
     out += ["#include <cstddef>", "#include <cstdint>"]
     if vendor == "cyclone":
         out += ["#include <cstring>"]
