@@ -21,6 +21,7 @@
 #include "farmsim/lib/simulation.h"
 #include "farmsim/lib/steady_farm.h"
 #include "farmsim/lib/study_table2.h"
+#include "farmsim/lib/study_thrust_margin.h"
 #include "farmsim/lib/study_wake_models.h"
 
 namespace fs = std::filesystem;
@@ -425,22 +426,47 @@ int table2_command(bool turbulent, const fs::path& out_dir, bool plots) {
   const auto rows = sim::run_table2(s, {500e3, 475e3, 450e3, 425e3}, out_dir, plots);
   std::printf("Table II (%s): this plant | paper (SOWFA, max thrust about 512 kN unconstrained)\n",
               s.name.c_str());
-  std::printf("%8s %10s %9s %11s %9s | %9s %11s %9s\n", "F_ref", "F_max", "dF %", "dP_max MW",
-              "dP %", "dF %", "dP_max MW", "dP %");
+  std::printf(
+      "dF %% = (F_max,unconstrained - F_max) / F_max,unconstrained (ours); paper's dF %% = "
+      "(F_max,unconstrained - F_ref) / F_max,unconstrained\n");
+  std::printf("%8s %10s %9s %11s %11s %9s | %9s %11s %9s\n", "F_ref", "F_max", "dF %",
+              "paper's dF%", "dP_max MW", "dP %", "dF %", "dP_max MW", "dP %");
   for (const auto& r : rows) {
     const sim::PaperTable2Row* p = nullptr;
     for (const auto& q : sim::paper_table2())
       if (q.thrust_ref_kN == r.thrust_ref_kN) p = &q;
     if (std::isnan(r.thrust_ref_kN)) {
-      std::printf("%8s %10.1f %9s %11s %9s |\n", "none", r.max_thrust_kN, "-", "-", "-");
+      std::printf("%8s %10.1f %9s %11s %11s %9s |\n", "none", r.max_thrust_kN, "-", "-", "-", "-");
     } else {
-      std::printf("%8.0f %10.1f %9.2f %11.4f %9.2f | %9.2f %11.4f %9.1f\n", r.thrust_ref_kN,
-                  r.max_thrust_kN, r.thrust_reduction_pct, r.max_power_loss_MW,
-                  r.power_reduction_pct, p->thrust_reduction_pct, p->max_power_loss_MW,
-                  p->power_reduction_pct);
+      std::printf("%8.0f %10.1f %9.2f %11.2f %11.4f %9.2f | %9.2f %11.4f %9.1f\n", r.thrust_ref_kN,
+                  r.max_thrust_kN, r.thrust_reduction_pct, r.paper_thrust_reduction_pct,
+                  r.max_power_loss_MW, r.power_reduction_pct, p->thrust_reduction_pct,
+                  p->max_power_loss_MW, p->power_reduction_pct);
     }
   }
   std::printf("results: %s\n", fs::absolute(out_dir / "table2.csv").string().c_str());
+  return 0;
+}
+
+int thrust_margin_command(const fs::path& scenario_file, const std::vector<double>& margins,
+                          const fs::path& out_dir, bool plots) {
+  const sim::Scenario s = sim::load_scenario(scenario_file);
+  std::vector<sim::ThrustMarginRow> rows;
+  try {
+    rows = sim::run_thrust_margin_study(s, margins, out_dir, plots);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "error: %s\n", e.what());
+    return core::kConfigErrorExitCode;
+  }
+  std::printf("thrust margin study (%s): the loop tracks (1 - m) F_ref\n", s.name.c_str());
+  std::printf("%8s %10s %12s %12s %10s %12s %12s\n", "m %", "peak/F_ref", "above F_ref s",
+              "above 1.02 %", "DEL MN m", "energy MWh", "lost kWh");
+  for (const auto& r : rows) {
+    std::printf("%8.1f %10.4f %12.1f %12.2f %10.2f %12.4f %12.1f\n", 100 * r.margin, r.peak_ratio,
+                r.time_above_limit_s, 100 * r.fraction_above_2pct, r.tower_del_kNm / 1e3,
+                r.energy_MWh, 1e3 * r.energy_lost_MWh);
+  }
+  std::printf("results: %s\n", fs::absolute(out_dir / "thrust_margin.csv").string().c_str());
   return 0;
 }
 
@@ -643,6 +669,18 @@ int main(int argc, char** argv) {
                    "use paper_turbulent_9ms (TI 5 %) instead of uniform 9 m/s");
   table2->add_option("--out", study_out, "output folder")->required();
   table2->add_flag("--no-plots", no_plots, "skip the PNG plots");
+  fs::path margin_scenario;
+  std::vector<double> margins{0.0, 0.01, 0.02, 0.03, 0.04, 0.05, 0.07, 0.10};
+  auto* margin_study = study->add_subcommand(
+      "thrust-margin", "a single-turbine scenario for each thrust margin below its limit");
+  margin_study->add_option("scenario", margin_scenario, "scenario YAML (with a thrust limit)")
+      ->required();
+  margin_study->add_option("--out", study_out, "output folder")->required();
+  margin_study
+      ->add_option("--margins", margins,
+                   "fractions of the limit (default 0 0.01 0.02 0.03 0.04 0.05 0.07 0.1)")
+      ->delimiter(',');
+  margin_study->add_flag("--no-plots", no_plots, "skip the PNG plot");
   fs::path wm_farm;
   sim::WakeModelStudyOptions wm;
   auto* wake_models = study->add_subcommand(
@@ -745,6 +783,7 @@ int main(int argc, char** argv) {
                             steady_out, steady_controllers);
     if (*redis) return redistribution_command(redis_scenario, study_out, !no_plots);
     if (*table2) return table2_command(turbulent, study_out, !no_plots);
+    if (*margin_study) return thrust_margin_command(margin_scenario, margins, study_out, !no_plots);
     if (*wake_models) return sim::wake_models_command(wm_farm, study_out, wm, !no_plots);
     if (*tune) return tune_estimator_command(scenario_file, tune_wind, tune_wn, tune_zeta);
     if (deploy_cli.parsed()) return deploy_cli.run();

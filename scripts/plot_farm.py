@@ -51,7 +51,14 @@ def main():
         axes[1].plot(c["Time_s"], [p / 1e3 for p in c["GenPwr_kW"]], lw=1, label="T" + label)
         line, = axes[2].plot(c["Time_s"], c["RotThrust_kN"], lw=1, label="T" + label)
         if "ThrustLim_kN" in c:
-            axes[2].plot(c["Time_s"], c["ThrustLim_kN"], "--", lw=0.8, color=line.get_color())
+            # Off (infinite, or a placeholder far above any thrust): not drawn, so the axis stays
+            # readable; on: the limit and its +2 % band.
+            cap = 5.0 * max(abs(f) for f in c["RotThrust_kN"])
+            lim = [v if math.isfinite(v) and v <= cap else math.nan for v in c["ThrustLim_kN"]]
+            if not all(math.isnan(v) for v in lim):
+                axes[2].plot(c["Time_s"], lim, "--", lw=0.8, color=line.get_color())
+                axes[2].fill_between(c["Time_s"], lim, [1.02 * v for v in lim],
+                                     color=line.get_color(), alpha=0.2, lw=0)
     axes[1].set_ylabel("power [MW]")
     axes[2].set_ylabel("thrust [kN]")
     axes[1].legend(fontsize=7, ncol=5)

@@ -8,6 +8,7 @@ Channels that a run does not have are skipped, so the same script serves every k
 Uses Debian's matplotlib with the Agg backend (no display needed).
 """
 import csv
+import math
 import os
 import sys
 
@@ -26,6 +27,13 @@ def read_columns(path):
             for n, v in zip(names, row):
                 cols[n].append(float(v))
     return cols
+
+
+def shown_limit(limit, thrust):
+    """The limit where it is one: NaN where it is off (infinite, or a placeholder such as 1e9 kN
+    far above any thrust), so the thrust axis stays readable."""
+    cap = 5.0 * max(abs(f) for f in thrust) if thrust else math.inf
+    return [v if math.isfinite(v) and v <= cap else math.nan for v in limit]
 
 
 PANELS = [
@@ -49,9 +57,18 @@ def main():
     fig, axes = plt.subplots(len(panels), 1, figsize=(10, 2.1 * len(panels)), sharex=True)
     for ax, (title, channels, unit) in zip(axes, panels):
         for name, label in channels:
-            if name in cols:
-                style = "--" if label in ("limit", "reference") else "-"
-                ax.plot(t, cols[name], style, lw=1.0, label=label)
+            if name not in cols:
+                continue
+            if name == "ThrustLim_kN":
+                lim = shown_limit(cols[name], cols.get("RotThrust_kN", []))
+                if all(math.isnan(v) for v in lim):
+                    continue
+                ax.plot(t, lim, "--", lw=1.0, color="k", label=label)
+                ax.fill_between(t, lim, [1.02 * v for v in lim], color="r", alpha=0.2, lw=0,
+                                label="+2 %")
+                continue
+            style = "--" if label in ("limit", "reference") else "-"
+            ax.plot(t, cols[name], style, lw=1.0, label=label)
         ax.set_ylabel(unit)
         ax.set_title(title, fontsize=9, loc="left")
         ax.grid(alpha=0.3)

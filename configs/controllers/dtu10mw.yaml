@@ -49,7 +49,8 @@ thrust_control:
     b_per_s: 0.625
   damping_ratio: 0.7          # zeta; K_P = 0, w_n = B/(2 zeta), K_I = w_n^2/A
   min_demanded_power_w: 1.0e6  # P_dem floor (anti-windup bound of the thrust loop)
-  thrust_margin: 0.0          # fraction of the limit tracked below it (0: at the limit)
+  thrust_margin: 0.03         # fraction of the limit tracked below it: covers turbulence (TI 10 %
+                              # at 11 m/s: peak 1.04 F_ref, 3.8 % of the time above 1.02 F_ref)
   feedforward: true           # P_dem for the limit at the estimated wind (steady thrust map)
   feedforward_corner_frequency_rad_s: 0.20944  # as the speed reference's filter
   # PI of the identified design on top of the feed-forward, on the estimated wind. One point:

@@ -27,6 +27,11 @@ pitch:
 down_regulator:
   # LPF of the APC speed reference omega_ref(P_dem) (ROSCO F_VSRefSpdCornerFreq, 1/30 Hz)
   speed_reference_corner_frequency_rad_s: 0.20944
+  # Pitch-PI gains while down-regulated, placed at the operating point with ROSCO's pitch tuning
+  # targets (NREL5MW.yaml of the ROSCO tuning: zeta_pc 0.7, omega_pc 0.6 rad/s).
+  pitch_gains:
+    damping_ratio: 0.7
+    natural_frequency_rad_s: 0.6
 wind_speed_estimator:
   # I&I with integral correction (Liu et al. 2022). Tuning rule: the linearised estimation error
   # obeys s^2 + (gamma k_v/J) s + beta k_v/J = 0, k_v = d(tau_a)/dv on the greedy curve; choose
@@ -44,3 +49,10 @@ thrust_control:
     b_per_s: 0.625
   damping_ratio: 0.7          # zeta; K_P = 0, w_n = B/(2 zeta), K_I = w_n^2/A
   min_demanded_power_w: 0.5e6  # P_dem floor (anti-windup bound of the thrust loop)
+  thrust_margin: 0.03         # fraction of the limit tracked below it
+  feedforward: true           # P_dem for the limit at the estimated wind (steady thrust map)
+  # PI on top of the feed-forward (margins on the identified loop: farmsim identify).
+  schedule:
+    wind_m_s: [9.0]
+    kp_w_per_n: [2.0]
+    ki_w_per_n_s: [0.3]

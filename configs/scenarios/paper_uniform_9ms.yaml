@@ -9,6 +9,7 @@ duration_s: 2400
 control_step_s: 0.05
 output_every: 2
 seed: 1
+thrust_margin: 0.0   # the paper tracks the limit itself
 wind: 9.0
 references:
   power_w:

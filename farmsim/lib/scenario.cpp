@@ -20,6 +20,10 @@ Scenario load_scenario(const std::filesystem::path& file) {
   s.seed = h.seed;
   s.turbine = core::load_turbine_config(top.path("turbine"));
   s.controller = control::load_controller_config(top.path("controller"), s.turbine);
+  // The scenario may ask the thrust loop for its own margin below the limit (the paper's case
+  // tracks the limit itself: 0).
+  s.controller.thrust.thrust_margin =
+      top.number_or("thrust_margin", s.controller.thrust.thrust_margin, {0.0, 0.5, false, true});
   s.wind = plant::parse_wind(top, "wind",
                              {s.turbine.rotor.radius_m, s.duration_s, s.control_step_s, s.seed});
   s.power_reference_w = core::make_constant(s.turbine.generator.rated_power_w);

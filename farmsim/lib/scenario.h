@@ -8,6 +8,8 @@
 //   control_step_s: 0.05
 //   output_every: 1          # write every n-th control step (default 1)
 //   seed: 1                  # explicit: every random draw of the run derives from it
+//   thrust_margin: 0.03      # optional: the thrust loop's margin below the limit (fraction;
+//                            # default: the controller's thrust_control.thrust_margin)
 //   wind: <signal>           # see core/signals/signal.h and plant/inflow/wind_factory.h
 //   references:              # optional; what the turbine controller is asked for
 //     power_w: <signal>      # P_ref (default: the rated power, i.e. greedy operation)

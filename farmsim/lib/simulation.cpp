@@ -6,6 +6,7 @@
 #include <limits>
 #include <numbers>
 
+#include "farmsim/lib/loop_identification.h"
 #include "farmsim/lib/summary.h"
 #include "farmsim/lib/turbine_channels.h"
 #include "plant/farm_plant.h"
@@ -38,21 +39,52 @@ ClosedLoopTrim trim_closed_loop(const plant::TurbineDynamics& turbine,
   ClosedLoopTrim c{plant::trim(turbine, operating_law(reg, p_ref), wind), p_ref, 0.0};
   // The loop holds the estimate F_hat = c F_T on the limit; at a trim v_hat = v, so F_hat = c F_T.
   const double c_cal = controller.thrust_calibration();
-  if (!(c_cal * c.state.outputs.aero.thrust_n > f_ref)) return c;
+  // The loop holds F_hat on its target, (1 - m) F_ref.
+  const double f_target = controller.thrust_controller().thrust_target_n(f_ref);
+  if (!(c_cal * c.state.outputs.aero.thrust_n > f_target)) return c;
   auto thrust_margin = [&](double p) {
-    return f_ref - c_cal * plant::trim(turbine, operating_law(reg, p), wind).outputs.aero.thrust_n;
+    return f_target -
+           c_cal * plant::trim(turbine, operating_law(reg, p), wind).outputs.aero.thrust_n;
   };
   const double p_min = controller.minimum_demanded_power_w();
   const auto bracket = plant::scan_for_descending_root(thrust_margin, p_min, p_ref, 40);
   if (!bracket) return c;  // the limit cannot be met in steady state: start at P_ref
-  c.demanded_power_w = plant::refine_root(thrust_margin, *bracket, f_ref);
+  c.demanded_power_w = plant::refine_root(thrust_margin, *bracket, f_target);
   c.u_w = p_ref - c.demanded_power_w;
   c.state = plant::trim(turbine, operating_law(reg, c.demanded_power_w), wind);
   return c;
 }
 
+namespace {
+// The paper's gain is designed on a first-order G(s) that is not this plant: say what margins it
+// has on the identified loop at the scenario's start.
+void warn_paper_design(const Scenario& s) {
+  const double v = s.wind->at(0.0);
+  const control::TurbineController c(s.controller, s.turbine, s.control_step_s);
+  const double p = std::min(s.power_reference_w->at(0.0), 0.8 * c.available_power_w(v));
+  try {
+    LoopIdentificationSetup su;
+    su.dt_s = s.control_step_s;
+    const auto r = identify_loop(s.turbine, s.controller, {v, p}, su, false);
+    const auto [kp, ki] = c.thrust_gains(v);
+    const auto m = thrust_loop_margins(s.turbine, s.controller, r, kp, ki, su.dt_s);
+    spdlog::warn(
+        "{}: thrust_control.model: paper (K_P = {:.3g}, K_I = {:.4g} W/(N s), no feed-forward) has "
+        "GM {:.1f} dB and PM {:.1f} deg on this plant's loop at {:.1f} m/s, {:.2f} MW (needs GM >= "
+        "6 dB, PM >= 45 deg; farmsim identify)",
+        s.controller.file.string(), kp, ki, m.gain_margin_db, m.phase_margin_deg, v, p / 1e6);
+  } catch (const std::exception& e) {
+    spdlog::warn(
+        "{}: thrust_control.model: paper: its margins on this plant could not be "
+        "identified at the start ({})",
+        s.controller.file.string(), e.what());
+  }
+}
+}  // namespace
+
 RunResult run_scenario(const Scenario& s, const ProgressCallback& progress) {
   const double dt = s.control_step_s;
+  if (s.controller.thrust.model == "paper" && s.thrust_limit_n) warn_paper_design(s);
   control::TurbineController controller(s.controller, s.turbine, dt);
 
   std::vector<plant::TurbineDynamics> turbines{plant::TurbineDynamics(s.turbine)};
@@ -110,12 +142,12 @@ RunResult run_scenario(const Scenario& s, const ProgressCallback& progress) {
   r.summary["control_step_s"] = s.control_step_s;
   r.summary["steps"] = s.steps;
   r.summary["channels"] = channel_statistics(r.series);
-  r.summary["thrust_controller"] = {
-      {"model", s.controller.thrust.model},
-      {"ki_W_per_N_s", controller.design().ki_w_per_n_s},
-      {"kp_W_per_N", controller.design().kp_w_per_n},
-      {"natural_frequency_rad_s", controller.design().natural_frequency_rad_s},
-      {"damping_ratio", controller.design().damping_ratio}};
+  const auto [kp0, ki0] = controller.thrust_gains(wind0);
+  r.summary["thrust_controller"] = {{"model", s.controller.thrust.model},
+                                    {"kp_W_per_N", kp0},
+                                    {"ki_W_per_N_s", ki0},
+                                    {"feedforward", controller.thrust_map() != nullptr},
+                                    {"thrust_margin", s.controller.thrust.thrust_margin}};
   r.summary["solver"] = {{"rhs_evaluations", plant.integrator().rhs_evaluations()},
                          {"internal_steps", plant.integrator().internal_steps()}};
   return r;

@@ -32,8 +32,9 @@ plant::OperatingLaw operating_law(const control::PowerDownRegulator& regulator,
 plant::OperatingLaw baseline_operating_law(const control::BaselineController& controller);
 
 // The steady state of the closed loop at t = 0: the trim at P_ref if its thrust is within the
-// limit, otherwise the trim at the demanded power whose thrust is exactly the limit (thrust is
-// monotone in P_dem under APC-pitch, the paper's premise), with u = P_ref - P_dem held.
+// thrust loop's target (1 - m) F_ref, otherwise the trim at the demanded power whose thrust is
+// that target (thrust is monotone in P_dem under APC-pitch, the paper's premise), with
+// u = P_ref - P_dem held.
 struct ClosedLoopTrim {
   plant::SteadyState state;
   double demanded_power_w = 0;

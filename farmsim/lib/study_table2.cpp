@@ -40,7 +40,7 @@ std::vector<Table2Row> run_table2(const Scenario& base, const std::vector<double
   const double f_max_ref = max_of(ref.series.column("RotThrust_kN"));
 
   std::vector<Table2Row> rows;
-  rows.push_back({std::numeric_limits<double>::quiet_NaN(), f_max_ref, 0.0, 0.0, 0.0,
+  rows.push_back({std::numeric_limits<double>::quiet_NaN(), f_max_ref, 0.0, 0.0, 0.0, 0.0,
                   ref.summary["turbines"][0]["mode_switches"].get<long>(), 0.0});
   for (double limit : limits_n) {
     Scenario s = base;
@@ -57,6 +57,7 @@ std::vector<Table2Row> run_table2(const Scenario& base, const std::vector<double
     row.thrust_ref_kN = limit / 1e3;
     row.max_thrust_kN = max_of(r.series.column("RotThrust_kN"));
     row.thrust_reduction_pct = 100.0 * (f_max_ref - row.max_thrust_kN) / f_max_ref;
+    row.paper_thrust_reduction_pct = 100.0 * (f_max_ref - row.thrust_ref_kN) / f_max_ref;
     row.max_power_loss_MW = loss_kw / 1e3;
     row.power_reduction_pct = 100.0 * loss_kw * 1e3 / p_base_w;
     row.mode_switches = r.summary["turbines"][0]["mode_switches"].get<long>();
@@ -67,16 +68,17 @@ std::vector<Table2Row> run_table2(const Scenario& base, const std::vector<double
   const fs::path csv = out_dir / "table2.csv";
   std::FILE* f = std::fopen(csv.c_str(), "w");
   if (!f) throw std::runtime_error("cannot write " + csv.string());
-  std::fprintf(
-      f,
-      "thrust_ref_kN,max_thrust_kN,thrust_reduction_pct,max_power_loss_MW,power_reduction_pct\n");
+  std::fprintf(f,
+               "thrust_ref_kN,max_thrust_kN,thrust_reduction_pct,paper_thrust_reduction_pct,"
+               "max_power_loss_MW,power_reduction_pct\n");
   for (const auto& r : rows) {
     if (std::isnan(r.thrust_ref_kN)) {
-      std::fprintf(f, "none,%.3f,%.3f,%.4f,%.3f\n", r.max_thrust_kN, r.thrust_reduction_pct,
+      std::fprintf(f, "none,%.3f,%.3f,0,%.4f,%.3f\n", r.max_thrust_kN, r.thrust_reduction_pct,
                    r.max_power_loss_MW, r.power_reduction_pct);
     } else {
-      std::fprintf(f, "%.0f,%.3f,%.3f,%.4f,%.3f\n", r.thrust_ref_kN, r.max_thrust_kN,
-                   r.thrust_reduction_pct, r.max_power_loss_MW, r.power_reduction_pct);
+      std::fprintf(f, "%.0f,%.3f,%.3f,%.3f,%.4f,%.3f\n", r.thrust_ref_kN, r.max_thrust_kN,
+                   r.thrust_reduction_pct, r.paper_thrust_reduction_pct, r.max_power_loss_MW,
+                   r.power_reduction_pct);
     }
   }
   std::fclose(f);

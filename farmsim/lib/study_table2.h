@@ -2,7 +2,10 @@
 // The seed paper's Table II on our plant: the scenario run without a thrust limit and with each
 // limit in turn. Per row (as the paper computes them):
 //   max_thrust_kN          largest true thrust of the run
-//   thrust_reduction_pct   (F_max,unconstrained - F_max) / F_max,unconstrained
+//   thrust_reduction_pct   (F_max,unconstrained - F_max) / F_max,unconstrained  (ours: what the
+//                          turbine's largest thrust became)
+//   paper_thrust_reduction_pct  (F_max,unconstrained - F_ref) / F_max,unconstrained (the paper's
+//                          metric: every row of its Table II back-solves to it, paper_claims)
 //   max_power_loss_MW      largest drop of generated power against the unconstrained run,
 //                          max_t (P_unconstrained(t) - P(t))
 //   power_reduction_pct    max_power_loss / P_base, P_base = P_ref(0) (3.5 MW in the paper, the
@@ -18,6 +21,7 @@ struct Table2Row {
   double thrust_ref_kN = 0;  // NaN: unconstrained
   double max_thrust_kN = 0;
   double thrust_reduction_pct = 0;
+  double paper_thrust_reduction_pct = 0;
   double max_power_loss_MW = 0;
   double power_reduction_pct = 0;
   long mode_switches = 0;

@@ -80,6 +80,12 @@ void TurbineMetrics::add(double power_w, double thrust_n, double thrust_est_n, d
     min_limit_n_ = has_limit_ ? std::min(min_limit_n_, limit_n) : limit_n;
     has_limit_ = true;
     if (thrust_n > 1.02 * limit_n) above_limit_s_ += dt_s_;  // more than 2 % above the limit
+    if (limit_n != episode_limit_n_) episode_limit_n_ = limit_n, in_band_ = false;
+    if (!in_band_ && thrust_n <= 1.02 * limit_n) in_band_ = entered_band_ = true;
+    if (in_band_) {
+      peak_after_band_ = std::max(peak_after_band_, thrust_n / limit_n);
+      if (thrust_n > 1.02 * limit_n) above_after_band_s_ += dt_s_;
+    }
   }
   power_sum_w_ += power_w;
   wind_sum_ += wind;
@@ -111,6 +117,12 @@ nlohmann::json TurbineMetrics::json(double duration_s) const {
     t["thrust_limit_kN"] = nullptr;
   }
   t["time_above_limit_s"] = above_limit_s_;
+  if (entered_band_) {
+    t["thrust_peak_after_band"] = peak_after_band_;
+  } else {
+    t["thrust_peak_after_band"] = nullptr;
+  }
+  t["time_above_limit_after_band_s"] = above_after_band_s_;
   return t;
 }
 

@@ -42,6 +42,11 @@ class TurbineMetrics {
   double wind_sum_ = 0, wind_error_sq_ = 0;
   double above_limit_s_ = 0, min_limit_n_ = 0;
   bool has_limit_ = false;
+  // Limit episodes: one starts whenever the limit takes a new value; from its first step at or
+  // below 1.02 F_ref on, the peak F / F_ref and the time above 1.02 F_ref count.
+  double episode_limit_n_ = 0;
+  bool in_band_ = false, entered_band_ = false;
+  double peak_after_band_ = 0, above_after_band_s_ = 0;
   std::vector<double> moment_n_m_;
 };
 

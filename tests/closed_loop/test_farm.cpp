@@ -6,10 +6,17 @@
 #include "farmsim/lib/farm_simulation.h"
 #include "farmsim/lib/steady_farm.h"
 #include "paths.h"
+#include "turbine_agent/control/controller_config.h"
 
 using namespace farm;
 
 namespace {
+// The shipped DTU 10 MW controller tracks the thrust this fraction below its limit.
+double shipped_thrust_margin() {
+  const auto turbine = core::load_turbine_config(test::config("turbines/dtu10mw.yaml"));
+  return control::load_controller_config(test::config("controllers/dtu10mw.yaml"), turbine)
+      .thrust.thrust_margin;
+}
 // Mean of a column over [t0, t1].
 double mean_over(const sim::TimeSeries& ts, const std::string& column, double t0, double t1) {
   const auto& t = ts.column("Time_s");
@@ -55,7 +62,8 @@ TEST(FarmRow5DerateUpstream, TurbinesBehindGainFromEachDerating) {
   EXPECT_GT(limited, derated * 1.01);
   // T1 itself: at 4 MW, then at its thrust limit.
   EXPECT_NEAR(mean_over(r.turbines[0], "GenPwr_kW", 550, 600), 4000.0, 40.0);
-  EXPECT_NEAR(mean_over(r.turbines[0], "RotThrust_kN", 850, 900) / 450.0, 1.0, 0.02);
+  EXPECT_NEAR(mean_over(r.turbines[0], "RotThrust_kN", 850, 900) / 450.0,
+              1.0 - shipped_thrust_margin(), 0.01);
   // The farm power is the sum of the turbines' powers.
   const auto& farm_kw = r.farm.column("FarmPwr_kW");
   double sum = 0;

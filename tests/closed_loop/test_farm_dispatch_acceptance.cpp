@@ -20,10 +20,17 @@
 #include "farmsim/lib/farm_scenario.h"
 #include "farmsim/lib/farm_simulation.h"
 #include "paths.h"
+#include "turbine_agent/control/controller_config.h"
 
 using namespace farm;
 
 namespace {
+// The shipped DTU 10 MW controller tracks the thrust this fraction below its limit.
+double shipped_thrust_margin() {
+  const auto turbine = core::load_turbine_config(test::config("turbines/dtu10mw.yaml"));
+  return control::load_controller_config(test::config("controllers/dtu10mw.yaml"), turbine)
+      .thrust.thrust_margin;
+}
 
 constexpr double kLimitKn = 450.0;  // T1's thrust limit from 600 s
 const std::string kScenario = "farm_row5_damaged_upstream.yaml";
@@ -214,7 +221,7 @@ TEST(FarmDispatchAcceptance, DamagedRowTracksDemandWithT1AtItsLimit) {
             << ")\n";
   EXPECT_LT(rmse, 0.02);
   EXPECT_LT(relative_rmse(r, 600.0, 1200.0), 0.02);
-  EXPECT_NEAR(f.mean_kn / kLimitKn, 1.0, 0.02);
+  EXPECT_NEAR(f.mean_kn / kLimitKn, 1.0 - shipped_thrust_margin(), 0.01);
   EXPECT_LE(f.max_kn, 1.02 * kLimitKn);
   // In thrust tracking at every sample from 700 s: it does not fall out of its limit.
   const auto& t = turbine_col(r, 0, "Time_s");
@@ -279,7 +286,7 @@ TEST(FarmDispatchAcceptance, WithoutRedistributionFarmMissesAtLeastT1sLoss) {
   EXPECT_GT(relative_rmse(base, 600.0, 1200.0), 0.02);
   EXPECT_LT(std::abs(redis_miss), 0.05 * loss);
   EXPECT_LT(relative_rmse(redis, 60.0, 1200.0), 0.02);
-  EXPECT_NEAR(t1_thrust(redis, 700.0).mean_kn / kLimitKn, 1.0, 0.02);
+  EXPECT_NEAR(t1_thrust(redis, 700.0).mean_kn / kLimitKn, 1.0 - shipped_thrust_margin(), 0.01);
 }
 
 // Item 2: a demand above what the farm can give saturates every turbine (all greedy, the farm at

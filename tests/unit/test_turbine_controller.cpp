@@ -174,7 +174,8 @@ TEST(TurbineController, ConstrainedTrimHoldsTheThrustOnTheLimit) {
   control::TurbineController c(d.cfg, d.turbine, kDt);
   const auto ct = sim::trim_closed_loop(d.dynamics, c, v, p_ref, limit);
   ASSERT_GT(ct.u_w, 0.0);
-  EXPECT_NEAR(ct.state.outputs.aero.thrust_n / limit, 1.0, 1e-3);
+  const double target = c.thrust_controller().thrust_target_n(limit);  // (1 - m) F_ref
+  EXPECT_NEAR(ct.state.outputs.aero.thrust_n / target, 1.0, 1e-3);
   c.initialise(measurement(ct.state.outputs), v, ct.u_w);
   plant::FarmPlant plant({d.dynamics}, {core::make_constant(v)});
   plant.reset(0.0, {ct.state.x.begin(), ct.state.x.end()});
@@ -183,7 +184,7 @@ TEST(TurbineController, ConstrainedTrimHoldsTheThrustOnTheLimit) {
     const auto out = c.step(measurement(y), {p_ref, limit});
     ASSERT_EQ(out.mode, control::SwitchingThrustController::Mode::kThrustTracking) << k;
     ASSERT_NEAR(out.thrust_estimate_n / y.aero.thrust_n, 1.0, 0.01) << k;
-    ASSERT_NEAR(y.aero.thrust_n / limit, 1.0, 0.01) << k;
+    ASSERT_NEAR(y.aero.thrust_n / target, 1.0, 0.01) << k;
     ASSERT_NEAR(out.demanded_power_w / ct.demanded_power_w, 1.0, 0.01) << k;
     ASSERT_NEAR(y.electrical_power_w / ct.demanded_power_w, 1.0, 0.01) << k;
     plant.set_commands(0, out.pitch_command_rad, out.torque_command_n_m);
@@ -243,7 +244,8 @@ TEST_P(TurbineControllerNanSample, DoesNotDisableTheThrustLoop) {
   EXPECT_EQ(c.rejected_measurements(), 1);
   EXPECT_TRUE(std::isfinite(out.thrust_estimate_n));
   EXPECT_NEAR(out.u_w / ct.u_w, 1.0, 0.05);
-  EXPECT_NEAR(plant.outputs(0).aero.thrust_n / limit, 1.0, 0.01);
+  EXPECT_NEAR(plant.outputs(0).aero.thrust_n / c.thrust_controller().thrust_target_n(limit), 1.0,
+              0.01);
 }
 
 INSTANTIATE_TEST_SUITE_P(TurbineControllerChannels, TurbineControllerNanSample,

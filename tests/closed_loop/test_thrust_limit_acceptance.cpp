@@ -1,0 +1,179 @@
+// Acceptance of the thrust loop on the real plant (one DTU 10 MW, its trimmed start, the
+// controller as shipped): the transients a user meets.
+//  * A limit switched on (from greedy and from derated operation), a limit lowered in steps, a
+//    power-reference step while limited, in uniform wind: once the thrust is within 2 % of the
+//    limit it stays at or below 1.02 F_ref (at most 2 s above in all), and the tower-base moment
+//    does not ring (its swing from 30 s after that is within what +/- 2 % of the limit gives).
+//    These run with no margin (the loop tracks the limit itself), the strictest case.
+//  * Wind rising 7 -> 13 m/s in 1 m/s gusts of 10 s rise under a limit, with the shipped margin:
+//    peak at most 1.05 F_ref and at most 5 s above 1.02 F_ref in each.
+//  * Turbulence (Kaimal, TI 10 %) with the shipped margin: peak at most 1.10 F_ref and at most
+//    5 % of the time above 1.02 F_ref.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "farmsim/lib/simulation.h"
+#include "paths.h"
+#include "scratch_dir.h"
+
+using namespace farm;
+
+namespace {
+
+struct Case {
+  std::string wind;   // the scenario's `wind:` value
+  std::string limit;  // the scenario's `thrust_limit_n:` value
+  std::string power;  // the scenario's `power_w:` value ("" for rated)
+  double duration_s = 300;
+  double margin = 0.0;  // negative: the controller's
+};
+
+sim::RunResult run(const Case& c) {
+  test::ScratchDir dir("thrust_acceptance");
+  std::ostringstream y;
+  y << "name: thrust_acceptance\n"
+    << "turbine: " << test::config("turbines/dtu10mw.yaml").string() << "\n"
+    << "controller: " << test::config("controllers/dtu10mw.yaml").string() << "\n"
+    << "duration_s: " << c.duration_s << "\ncontrol_step_s: 0.05\nseed: 7\n"
+    << "wind: " << c.wind << "\n";
+  if (c.margin >= 0) y << "thrust_margin: " << c.margin << "\n";
+  y << "references:\n  thrust_limit_n: " << c.limit << "\n";
+  if (!c.power.empty()) y << "  power_w: " << c.power << "\n";
+  const auto file = dir.path() / "scenario.yaml";
+  test::write_file(file, y.str());
+  return sim::run_scenario(sim::load_scenario(file));
+}
+
+struct Window {
+  double band_s = -1;           // first time in [from, to) at or below 1.02 F_ref; -1: never
+  double peak_ratio = 0;        // max F / F_ref from then on
+  double above_s = 0;           // time above 1.02 F_ref from then on
+  double moment_swing_n_m = 0;  // max - min of the tower-base moment from 30 s after band_s
+};
+
+Window window(const sim::RunResult& r, double from_s, double to_s) {
+  const auto& t = r.series.column("Time_s");
+  const auto& f = r.series.column("RotThrust_kN");
+  const auto& lim = r.series.column("ThrustLim_kN");
+  const auto& m = r.series.column("TwrBsMyt_kNm");
+  const double dt = t[1] - t[0];
+  Window w;
+  double m_lo = 1e300, m_hi = -1e300;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i] < from_s || t[i] >= to_s) continue;
+    if (w.band_s < 0 && f[i] <= 1.02 * lim[i]) w.band_s = t[i];
+    if (w.band_s < 0) continue;
+    w.peak_ratio = std::max(w.peak_ratio, f[i] / lim[i]);
+    if (f[i] > 1.02 * lim[i]) w.above_s += dt;
+    if (t[i] >= w.band_s + 30.0) m_lo = std::min(m_lo, m[i]), m_hi = std::max(m_hi, m[i]);
+  }
+  if (m_hi >= m_lo) w.moment_swing_n_m = (m_hi - m_lo) * 1e3;
+  return w;
+}
+
+// The tower-base moment swing that +/- 2 % of the limit gives at steady state (M = F h_hub).
+double allowed_moment_swing_n_m(double limit_n) {
+  static const double hub_height_m =
+      core::load_turbine_config(test::config("turbines/dtu10mw.yaml")).rotor.hub_height_m;
+  return 0.04 * limit_n * hub_height_m;
+}
+
+void expect_held(const sim::RunResult& r, double from_s, double to_s, double limit_n) {
+  const Window w = window(r, from_s, to_s);
+  ASSERT_GE(w.band_s, 0.0) << "the thrust never came within 2 % of the limit";
+  EXPECT_LE(w.above_s, 2.0) << "peak " << w.peak_ratio << " F_ref";
+  if (to_s - w.band_s > 60.0) {
+    EXPECT_LE(w.moment_swing_n_m, allowed_moment_swing_n_m(limit_n));
+  }
+}
+
+}  // namespace
+
+class LimitSwitchedOn : public ::testing::TestWithParam<double> {};
+
+TEST_P(LimitSwitchedOn, FromGreedyItHoldsWithoutRinging) {
+  const double v = GetParam();
+  const auto r = run({std::to_string(v),
+                      "{type: steps, initial: 1.0e12, times_s: [100], values: "
+                      "[450.0e3]}",
+                      ""});
+  expect_held(r, 100.0, 300.0, 450e3);
+}
+
+TEST_P(LimitSwitchedOn, FromDeratedOperationItHoldsWithoutRinging) {
+  const double v = GetParam();
+  // Derated to about 85 % of what the wind gives; the limit is well below that point's thrust.
+  const double p_ref = v < 8 ? 2.1e6 : (v < 10 ? 4.5e6 : 8.0e6);
+  const double limit = v < 8 ? 380e3 : 450e3;
+  const auto r = run(
+      {std::to_string(v),
+       "{type: steps, initial: 1.0e12, times_s: [100], values: [" + std::to_string(limit) + "]}",
+       std::to_string(p_ref)});
+  expect_held(r, 100.0, 300.0, limit);
+}
+
+INSTANTIATE_TEST_SUITE_P(Winds, LimitSwitchedOn, ::testing::Values(7.0, 9.0, 11.0));
+
+class LimitLowered : public ::testing::TestWithParam<double> {};
+
+TEST_P(LimitLowered, InStepsEachNewLimitHolds) {
+  const auto r = run({std::to_string(GetParam()),
+                      "{type: steps, initial: 500.0e3, times_s: [100, 200], values: [450.0e3, "
+                      "400.0e3]}",
+                      "", 300});
+  expect_held(r, 0.0, 100.0, 500e3);
+  expect_held(r, 100.0, 200.0, 450e3);
+  expect_held(r, 200.0, 300.0, 400e3);
+}
+
+INSTANTIATE_TEST_SUITE_P(Winds, LimitLowered, ::testing::Values(9.0, 11.0));
+
+TEST(PowerReferenceStep, DownAndUpWhileLimitedTheLimitHolds) {
+  const auto r =
+      run({"11.0", "450.0e3",
+           "{type: steps, initial: 9.0e6, times_s: [100, 200], values: [6.0e6, 9.0e6]}", 300});
+  expect_held(r, 0.0, 300.0, 450e3);
+  // The limit binds at both references: P_dem never goes back to P_ref.
+  const auto& mode = r.series.column("Mode");
+  EXPECT_EQ(*std::min_element(mode.begin(), mode.end()), 1.0);
+}
+
+TEST(WindGusts, RisingSevenToThirteenUnderALimitPeakAtMostFivePercent) {
+  // 1 m/s in 10 s every 60 s, from 7 to 13 m/s.
+  const auto r =
+      run({"{type: ramps, times_s: [0, 50, 60, 110, 120, 170, 180, 230, 240, 290, "
+           "300, 350, 360], values: [7, 7, 8, 8, 9, 9, 10, 10, 11, 11, 12, 12, 13]}",
+           "450.0e3", "", 420, -1.0});
+  for (int k = 1; k < 7; ++k) {
+    const Window w = window(r, 60.0 * k - 10.0, 60.0 * k + 50.0);
+    ASSERT_GE(w.band_s, 0.0) << k;
+    EXPECT_LE(w.peak_ratio, 1.05) << "gust " << k;
+    EXPECT_LE(w.above_s, 5.0) << "gust " << k;
+  }
+}
+
+class Turbulence : public ::testing::TestWithParam<double> {};
+
+TEST_P(Turbulence, TenPercentWithTheShippedMargin) {
+  const auto r = run({"{type: turbulent, mean_m_s: " + std::to_string(GetParam()) +
+                          ", turbulence_intensity: 0.10}",
+                      "450.0e3", "", 600, -1.0});
+  const auto& t = r.series.column("Time_s");
+  const auto& f = r.series.column("RotThrust_kN");
+  double peak = 0;
+  long above = 0, n = 0;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i] < 30.0) continue;
+    peak = std::max(peak, f[i] / 450.0);
+    above += f[i] > 1.02 * 450.0;
+    ++n;
+  }
+  EXPECT_LE(peak, 1.10);
+  EXPECT_LE(static_cast<double>(above) / static_cast<double>(n), 0.05);
+}
+
+INSTANTIATE_TEST_SUITE_P(MeanWinds, Turbulence, ::testing::Values(9.0, 11.0));
