@@ -35,16 +35,44 @@ if(FARM_GIT_DESCRIBE)
   set(FARM_VERSION "${PROJECT_VERSION}+${FARM_GIT_DESCRIBE}")
 endif()
 
+if(FARM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+endif()
+
+# farm_module_tests(MODULE LIBRARIES...): MODULE/tests/test_<block>.cpp, one file per block, into
+# one GoogleTest executable MODULE_tests; every TEST is its own CTest test, labelled MODULE.
+function(farm_module_tests module)
+  if(NOT FARM_BUILD_TESTS)
+    return()
+  endif()
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/test_*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_executable(${module}_tests ${sources})
+  target_link_libraries(${module}_tests PRIVATE ${ARGN} GTest::gtest GTest::gtest_main GTest::gmock)
+  target_include_directories(${module}_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/support)
+  target_compile_definitions(${module}_tests PRIVATE FARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                                                     FARM_BINARY_DIR="${CMAKE_BINARY_DIR}")
+  gtest_discover_tests(${module}_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${module})
+endfunction()
+
+# Dependencies run one way (docs/architecture.md): core; the pure blocks (plant, the agent's
+# control, the farm controller's dispatch); scenario; transport; the roles' nodes and services;
+# farmsim last.
 add_subdirectory(core)
+add_subdirectory(idl)
+add_subdirectory(transport)
 add_subdirectory(plant)
 add_subdirectory(turbine_agent)
 add_subdirectory(farm_controller)
-add_subdirectory(idl)
-add_subdirectory(transport)
+add_subdirectory(scenario)
+add_subdirectory(recorder)
 add_subdirectory(farmsim)
 
 if(FARM_BUILD_TESTS)
-  enable_testing()
   add_subdirectory(tests)
 endif()
 if(FARM_BUILD_BENCH)

@@ -2,7 +2,7 @@ find_package(benchmark REQUIRED)
 file(GLOB FARM_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(FARM_BENCH_SOURCES)
   add_executable(farm_bench ${FARM_BENCH_SOURCES})
-  target_link_libraries(farm_bench PRIVATE farm_sim farm_plant farm_control farm_core benchmark::benchmark)
+  target_link_libraries(farm_bench PRIVATE farmsim_lib benchmark::benchmark)
   target_compile_definitions(farm_bench PRIVATE FARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()
 
@@ -11,12 +11,13 @@ endif()
 # built beside farmsim, so it depends on them; farm_bench depends on it, so that building the
 # benchmarks builds both.
 add_executable(cosim_scaling cosim/cosim_scaling.cpp)
-target_link_libraries(cosim_scaling PRIVATE farm_cosim farm_sim farm_transport CLI11::CLI11
+target_link_libraries(cosim_scaling PRIVATE farmsim_lib plant_service turbine_agent_service
+                                            farm_controller_service recorder transport CLI11::CLI11
                                             nlohmann_json::nlohmann_json spdlog::spdlog)
 target_compile_definitions(cosim_scaling PRIVATE
   FARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-  FARM_SERVICE_DIR_DEFAULT="$<TARGET_FILE_DIR:farm_plant_service>")
-add_dependencies(cosim_scaling farm_plant_service turbine_agent_service farm_controller_service)
+  FARM_SERVICE_DIR_DEFAULT="$<TARGET_FILE_DIR:farm_plant>")
+add_dependencies(cosim_scaling farm_plant turbine_agent farm_controller)
 if(TARGET farm_bench)
   add_dependencies(farm_bench cosim_scaling)
 endif()

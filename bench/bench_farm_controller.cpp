@@ -1,4 +1,4 @@
-// Farm controller step cost (issue 6): one FarmController::step — demand, health, dispatch with
+// Farm controller step cost: one FarmController::step — demand, health, dispatch with
 // redistribution, integral compensation and anti-windup — for N turbines, with a tenth of them
 // thrust-limited (in thrust-tracking mode) so the redistribution path runs every step.
 #include <benchmark/benchmark.h>

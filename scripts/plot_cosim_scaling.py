@@ -4,7 +4,7 @@
 Usage: scripts/plot_cosim_scaling.py RUN.json OUT.png
 
 Left: real-time factor against the farm size, per mode (relay solid, ramp dotted, dispatch
-dashed), with issue 5's targets (1 turbine > 300x, 10 > 50x, 100 > 5x). Right: the step's median and 99th
+dashed), with the targets (1 turbine > 300x, 10 > 50x, 100 > 5x). Right: the step's median and 99th
 percentile over DDS, with the ping-pong round trip of each vendor at 1 turbine.
 """
 import json
@@ -17,7 +17,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 COLOURS = {"inproc": "tab:gray", "lockstep": "tab:olive", "cyclone": "tab:blue",
            "fast": "tab:red", "mixed": "tab:purple"}
-TARGETS = {1: 300, 10: 50, 100: 5}  # real-time factor, issue 5
+TARGETS = {1: 300, 10: 50, 100: 5}  # real-time factor targets
 RUN_KEYS = ("turbines", "mode", "references", "step_p50_ms", "step_p99_ms")
 
 
@@ -67,7 +67,7 @@ def main():
     shown = [(n, t) for n, t in TARGETS.items() if n in sizes]
     if shown:
         rtf_ax.scatter([n for n, _ in shown], [t for _, t in shown], marker="_", s=900,
-                       color="black", linewidths=3, zorder=5, label="target (issue 5)")
+                       color="black", linewidths=3, zorder=5, label="target")
     for p in pings if 1 in sizes else []:  # the floor of a 1-turbine step
         step_ax.scatter([1], [p["rtt_p50_ms"]], marker="*", s=150, zorder=5,
                         color=COLOURS.get(p["vendor"], "black"),

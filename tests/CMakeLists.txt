@@ -1,6 +1,5 @@
-find_package(GTest REQUIRED)
-include(GoogleTest)
-
+# The cross-module suites. A block's own tests live beside it, in <module>/tests/ (the root's
+# farm_module_tests); tests/unit holds the controller's closed-loop block tests on the plant.
 # One GoogleTest executable per folder; every TEST is its own CTest test.
 function(farm_test_folder name folder)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
@@ -15,9 +14,9 @@ function(farm_test_folder name folder)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-farm_test_folder(unit_tests unit farm_cosim farm_sim farm_plant farm_control farm_core)
-farm_test_folder(closed_loop_tests closed_loop farm_sim farm_plant farm_control farm_core)
-farm_test_folder(cli_tests cli farm_core)
+farm_test_folder(unit_tests unit farmsim_lib)
+farm_test_folder(closed_loop_tests closed_loop farmsim_lib)
+farm_test_folder(cli_tests cli core)
 if(TARGET cli_tests)
   add_dependencies(cli_tests farmsim)
   target_compile_definitions(cli_tests PRIVATE FARMSIM_EXE="$<TARGET_FILE:farmsim>")
@@ -28,8 +27,8 @@ add_subdirectory(interop)
 # resource lock so that at most one of these tests loads the 2 cores at a time.
 file(GLOB _mp_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/multiprocess/*.cpp)
 add_executable(multiprocess_tests ${_mp_sources})
-# farm_cosim: one test calls launch_and_record itself, with a progress callback that throws.
-target_link_libraries(multiprocess_tests PRIVATE farm_cosim farm_transport
+# farmsim_lib: one test calls launch_and_record itself, with a progress callback that throws.
+target_link_libraries(multiprocess_tests PRIVATE farmsim_lib transport
                                                  nlohmann_json::nlohmann_json GTest::gtest
                                                  GTest::gtest_main)
 target_include_directories(multiprocess_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
@@ -38,16 +37,15 @@ target_compile_definitions(multiprocess_tests PRIVATE FARM_SOURCE_DIR="${CMAKE_S
 add_dependencies(multiprocess_tests farmsim)
 gtest_discover_tests(multiprocess_tests DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 1200 RESOURCE_LOCK farm_cosim_runs)
-# Real-time mode's fault model (issue 7): agent, farm controller and plant killed mid-run.
+# Real-time mode's fault model: agent, farm controller and plant killed mid-run.
 add_executable(fault_tests faults/test_real_time_faults.cpp)
-target_link_libraries(fault_tests PRIVATE farm_transport nlohmann_json::nlohmann_json GTest::gtest
+target_link_libraries(fault_tests PRIVATE transport nlohmann_json::nlohmann_json GTest::gtest
                                           GTest::gtest_main)
 target_include_directories(fault_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support
                                                ${CMAKE_CURRENT_SOURCE_DIR}/multiprocess)
 target_compile_definitions(fault_tests PRIVATE FARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
                                                FARMSIM_EXE="$<TARGET_FILE:farmsim>")
-add_dependencies(fault_tests farmsim farm_plant_service turbine_agent_service
-                 farm_controller_service)
+add_dependencies(fault_tests farmsim farm_plant turbine_agent farm_controller)
 gtest_discover_tests(fault_tests DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 600 RESOURCE_LOCK farm_cosim_runs LABELS "faults;dds")
 add_subdirectory(multihost)
@@ -71,7 +69,8 @@ if(FARM_CLANG_FORMAT)
 endif()
 if(FARM_CLANG_FORMAT AND _farm_clang_format_version MATCHES "version 14\\.")
   set(_farm_cxx_globs)
-  foreach(folder core plant turbine_agent farm_controller transport farmsim bench tests)
+  foreach(folder core plant turbine_agent farm_controller scenario recorder transport farmsim bench
+                 tests)
     list(APPEND _farm_cxx_globs ${CMAKE_SOURCE_DIR}/${folder}/*.cpp ${CMAKE_SOURCE_DIR}/${folder}/*.h)
   endforeach()
   file(GLOB_RECURSE _farm_cxx CONFIGURE_DEPENDS ${_farm_cxx_globs})
@@ -85,9 +84,25 @@ endif()
 # Every service and farmsim (which holds the recorder) export syscall(), the thread-id cache of
 # transport/detail/thread_id_cache.h: without the export Fast DDS's calls go to libc's, and every
 # sample received costs eight system calls more, with nothing else to show it.
-foreach(_target farm_plant_service turbine_agent_service farm_controller_service farmsim)
+foreach(_target farm_plant turbine_agent farm_controller farmsim)
   add_test(NAME transport.exports_syscall.${_target}
            COMMAND ${CMAKE_COMMAND} -DBINARY=$<TARGET_FILE:${_target}> -DSYMBOL=syscall
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_exported_symbol.cmake)
   set_tests_properties(transport.exports_syscall.${_target} PROPERTIES TIMEOUT 60 LABELS "transport")
 endforeach()
+
+# The layering of docs/architecture.md on the sources' includes, and the check itself: on a tree
+# with one offending include of each kind it must fail.
+add_test(NAME architecture.layering
+         COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                 -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layering.cmake)
+foreach(_case farmsim_include dds_include)
+  add_test(NAME architecture.layering_rejects_${_case}
+           COMMAND ${CMAKE_COMMAND}
+                   -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/architecture/violations/${_case}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_layering.cmake)
+  set_tests_properties(architecture.layering_rejects_${_case} PROPERTIES WILL_FAIL TRUE)
+endforeach()
+set_tests_properties(architecture.layering architecture.layering_rejects_farmsim_include
+                     architecture.layering_rejects_dds_include
+                     PROPERTIES TIMEOUT 60 LABELS "architecture")

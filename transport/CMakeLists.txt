@@ -1,4 +1,4 @@
-# farm_transport: the bus (bus.h) with its three adapters, in-process, Fast DDS and Cyclone DDS, in
+# transport: the bus (bus.h) with its three adapters, in-process, Fast DDS and Cyclone DDS, in
 # one library; the vendor is chosen at run time (BusOptions::vendor). The generated bindings and
 # the DDS headers stay private: a consumer sees bus.h and domain_lease.h only.
 find_package(fastcdr REQUIRED)
@@ -7,7 +7,7 @@ find_package(CycloneDDS REQUIRED)
 find_package(Threads REQUIRED)
 find_package(spdlog REQUIRED)
 
-add_library(farm_transport STATIC
+add_library(transport STATIC
   bus.cpp
   domain_lease.cpp
   inprocess_bus.cpp
@@ -17,15 +17,16 @@ add_library(farm_transport STATIC
   detail/queued_bus.cpp
   detail/thread_id_cache.cpp
   lockstep/participant.cpp
-  lockstep/step_inbox.cpp)
-target_include_directories(farm_transport PUBLIC ${CMAKE_SOURCE_DIR})
-target_link_libraries(farm_transport
-  PUBLIC Threads::Threads spdlog::spdlog ${CMAKE_DL_LIBS}
+  lockstep/plant_records.cpp
+  lockstep/status_records.cpp
+  lockstep/step_inbox.cpp
+  service/loop_support.cpp
+  service/service_runtime.cpp)
+target_include_directories(transport PUBLIC ${CMAKE_SOURCE_DIR})
+target_link_libraries(transport
+  PUBLIC Threads::Threads spdlog::spdlog CLI11::CLI11 core ${CMAKE_DL_LIBS}
   PRIVATE farm_idl_fast farm_idl_cyclone)
 
 if(FARM_BUILD_TESTS)
-  # The root enables testing after the components are added; enabling it here as well (it is
-  # idempotent) registers transport/tests with CTest.
-  enable_testing()
   add_subdirectory(tests)
 endif()

@@ -16,8 +16,8 @@
 // ports the kernel hands out to sockets bound to port 0. Fast DDS binds its sending socket so in
 // every participant. With the run domains at 102..169, as before, such a socket could take the
 // well-known port of a participant started after it (at 100 turbines, about 100 such sockets
-// against the 210 ports of the run's block): a Cyclone participant then fails to start (seen
-// in session 7 with Cyclone's own such sockets), a Fast one moves to other ports. ROS 2 keeps
+// against the 210 ports of the run's block): a Cyclone participant then fails to start (as it
+// did with Cyclone's own such sockets), a Fast one moves to other ports. ROS 2 keeps
 // its domain ids to 0..101 for the same reason. Domain 0, the vendors' and ROS 2's default, is
 // left out.
 #include <string>

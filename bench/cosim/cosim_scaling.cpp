@@ -49,13 +49,17 @@
 #include <thread>
 #include <vector>
 
+#include "farm_controller/service/farm_controller_service.h"
 #include "farmsim/lib/cosim/launcher.h"
-#include "farmsim/lib/cosim/services.h"
-#include "farmsim/lib/farm_scenario.h"
 #include "farmsim/lib/farm_simulation.h"
 #include "farmsim/lib/results.h"
+#include "plant/service/plant_service.h"
+#include "recorder/service/recorder_service.h"
+#include "scenario/farm_references.h"
+#include "scenario/farm_scenario.h"
 #include "transport/bus.h"
 #include "transport/domain_lease.h"
+#include "turbine_agent/service/agent_service.h"
 
 namespace fs = std::filesystem;
 using namespace farm;
@@ -64,7 +68,7 @@ using Clock = std::chrono::steady_clock;
 namespace {
 
 // The first ~0.1 s of a lock-step run step 1.3 to 2 times slower than the rest on this machine,
-// at 1 and 10 turbines, over both vendors and in process alike (bench/README.md, session 11): the
+// at 1 and 10 turbines, over both vendors and in process alike: the
 // machine settling to the load, not the simulation. A 30 s run of 1 turbine lasts about 80 ms, so
 // it measured mostly that start. The runs are therefore long enough for it to weigh a few per cent:
 // 1200 simulated seconds divided by the farm size, at least 30 (1 turbine: 24 000 steps, 2-5 s
@@ -350,7 +354,7 @@ RunRecord run_lockstep_threads(const sim::FarmScenario& s) {
   };
   auto make = [&](transport::Role role, std::uint16_t id, std::string name) {
     Member m;
-    // The services' per-turbine routing (service_main.cpp): an agent its own turbine.
+    // The services' per-turbine routing (their main.cpp): an agent its own turbine.
     bo.turbines = role == transport::Role::kAgent ? std::vector<std::uint16_t>{id} : ids;
     m.bus = transport::make_bus(bo);
     m.participant = std::make_unique<transport::lockstep::Participant>(
@@ -478,7 +482,7 @@ RunRecord run_dds(const sim::FarmScenario& s, const fs::path& file, const std::s
 //            own receive thread. Nobody reads its own samples.
 //   app      one topic (TurbineCommand) both ways, each side waiting on its own thread
 //            (Bus::wait): two thread switches more per round trip, and each side also gets its
-//            own samples. The floor that sessions 3 to 8 reported.
+//            own samples: the floor of a thread-switching design.
 
 enum class Echo { kReceiveThread, kAppThread };
 
@@ -918,8 +922,8 @@ int main(int argc, char** argv) {
   if (!pings.empty()) {
     std::printf(
         "\nBare ping-pong over the Bus (two processes, the project's QoS; echo on the receive "
-        "thread: the floor of one exchange, as a step makes it; on the app thread: as sessions 3 "
-        "to 8 measured it)\n");
+        "thread: the floor of one exchange, as a step makes it; on the app thread: with two "
+        "thread switches more)\n");
     std::printf(
         "| vendor | echo | RTT p50 ms | RTT p99 ms | RTT mean ms | RTT max ms |"
         " 1-turbine step p50 / RTT p50 | step mean / RTT mean |\n"

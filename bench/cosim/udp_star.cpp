@@ -4,7 +4,7 @@
 // per turbine exchanges per step (a measurement out, a command back). Each child touches
 // --touch-kib of its own memory per round, standing in for the working set an agent brings back
 // into the caches when it wakes (a Cyclone DDS agent's receive, control and send path). Rounds
-// per second at a 0.05 s step give the real-time factor ceiling (bench/README.md, issue 5).
+// per second at a 0.05 s step give the real-time factor ceiling (bench/README.md).
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <sys/socket.h>

@@ -1,4 +1,4 @@
-# The real-time fault scenario (issue 7; `farmsim run --real-time`, tests/faults/): three DTU 10 MW
+# The real-time fault scenario (`farmsim run --real-time`, tests/faults/): three DTU 10 MW
 # in a row at 7 D, 9 m/s from the west, 60 s, under the farm controller with a constant demand of
 # 70 % of the farm's available power at the start. Turbine 1 (upstream) has a damaged tower and a
 # 450 kN thrust limit from the start: it runs in thrust tracking, held at what its limit allows,

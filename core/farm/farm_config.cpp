@@ -485,7 +485,7 @@ void read_floris_wake(const Block& wake, const fs::path& file, WakeSettings& s) 
 
   // FLORIS's default (GCH) switches these on, so rejecting them would reject most real FLORIS
   // files. At zero yaw only the wake-rotation part of the transverse velocities acts, worth
-  // ~0.5 % of a waked turbine's power (notes/models.md §1), so the file runs as FLORIS "gauss"
+  // ~0.5 % of a waked turbine's power (docs/wake_models.md), so the file runs as FLORIS "gauss"
   // with a warning rather than failing.
   std::vector<std::string> gch_on;
   for (const char* flag :

@@ -5,21 +5,22 @@
 //   kSignal               P_WF(t) = s(t) for any core::Signal from core::parse_signal: a constant,
 //                         a schedule (steps, ramps), a CSV time series, or the grid regulation
 //                         test signal scaled, s(t) = base + amplitude r(t + shift) (`type: agc`,
-//                         the affine form of farm_power_tracking.md / regd_signal.md).
+//                         the affine form of docs/models.md, "Farm controller").
 //   kAvailable            P_WF(t) = sum_i P_av,i(t): "as much as available", the sum of the
 //                         turbines' own available-power estimates (from their status; the
 //                         dispatcher's `available_power_w`, each clipped to [0, rated]).
 //   kFractionOfAvailable  P_WF(t) = f P_av(t0) + a P_av(t0) r(t), P_av(t0) the farm's available
 //                         power at the start: the sum above at the first step at which every
 //                         turbine reports (then latched and reported in Outputs; until then the
-//                         current sum is used). Issue 6's row scenario: f = 0.70, a = 0.05, r the
-//                         AGC test signal (regd_signal.md).
+//                         current sum is used). The row scenario farm_row5_damaged_upstream:
+//                         f = 0.70, a = 0.05, r the AGC test signal (docs/models.md).
 // The output is never negative and never NaN: a signal value below 0 gives 0, and a non-finite or
 // negative available power in the inputs counts as 0 and is counted in rejected_inputs (it does
 // not latch P_av(t0)). The config loader (dispatch_config.h) rejects negative demands at load time.
 //
-// Block pattern (DESIGN.md): Parameters validated at construction (std::invalid_argument), plain
-// State, one pure `step`. No clock: the caller gives t_s, computed from the integer step.
+// Block pattern (docs/architecture.md): Parameters validated at construction
+// (std::invalid_argument), plain State, one pure `step`. No clock: the caller gives t_s, computed
+// from the integer step.
 #include "core/signals/signal.h"
 
 namespace farm::farmctl {

@@ -2,7 +2,7 @@
 // PJM regulation performance score and the farm's power-tracking metrics, from sampled series.
 //
 // PJM performance score (PJM Manual 12 "Balancing Operations", sec. 4.4.6 / 4.5.6, as quoted and
-// implemented in UMich pjmScoringPassFailv5.m; farm_power_tracking.md sec. 4):
+// implemented in UMich pjmScoringPassFailv5.m; docs/models.md, "Farm controller"):
 //   Both series are down-sampled to 10 s (every n-th sample, n = 10 s / sample period, which must
 //   be an integer): Reg_j, Resp_j.
 //   For each scoring instant j and each delay delta = 0, 10, ..., 300 s (d = delta / 10 s):
@@ -21,12 +21,12 @@
 //   mean|Reg|. A Reg that varies against a flat Resp window has correlation 0.
 //   Precision P = clip(1 - (1/n) sum_j |Resp_j - Reg_j| / mean_j |Reg_j|, 0, 1) over all n
 //   10 s samples of the test ("hourly average regulation signal"; for a wind farm, Reg is the
-//   absolute farm power demand, farm_power_tracking.md).
+//   absolute farm power demand).
 //   Scoring instants: every j whose windows fit entirely in the test (j + 30 + 30 <= n - 1), so a
 //   test needs at least 61 samples (600 s). A and D are the means over the instants, and the
 //   composite score S = (A + D + P) / 3; PJM qualifies a resource at S >= 0.75.
 //
-// Farm metrics (issue 6, summary.json `farm`), from series sampled every dt (rectangle rule: sample
+// Farm metrics (summary.json `farm`), from series sampled every dt (rectangle rule: sample
 // k stands for [t_k, t_k + dt), as the controller holds its outputs between steps), over the
 // samples at or after from_s:
 //   demand_energy_MWh = sum D_k dt / 3.6e9,   energy_MWh = sum P_k dt / 3.6e9

@@ -180,7 +180,8 @@ class SimFarm {
   std::vector<Frozen> frozen_;
 };
 
-// The row of issue 6 in miniature: five 10 MW turbines, the downstream ones waked.
+// The row of farm_row5_damaged_upstream in miniature: five 10 MW turbines, the downstream ones
+// waked.
 inline std::vector<SimTurbine> row5() {
   std::vector<SimTurbine> t(5);
   const double avail[5] = {8.0e6, 5.0e6, 5.5e6, 6.0e6, 6.5e6};

@@ -1,5 +1,5 @@
 #pragma once
-// The dispatcher's sum rule on one step's outputs (issue 6, acceptance item 4), for the tests that
+// The dispatcher's sum rule on one step's outputs, for the tests that
 // run a FarmController or a PowerDispatcher in closed loop (with the simulated farm, or as a
 // shadow of the in-process farm run):
 //   C = max(0, D + u),   -D <= u <= max(0, sum_active c_i - D)        (the anti-windup bound)

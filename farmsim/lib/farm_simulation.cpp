@@ -1,7 +1,6 @@
 #include "farmsim/lib/farm_simulation.h"
 
 #include <spdlog/spdlog.h>
-#include <xxhash.h>
 
 #include <cmath>
 #include <limits>
@@ -10,27 +9,12 @@
 
 #include <tuple>
 
-#include "farmsim/lib/nodes/agent_node.h"
-#include "farmsim/lib/nodes/farm_controller_node.h"
-#include "farmsim/lib/nodes/plant_node.h"
-#include "farmsim/lib/nodes/recorder.h"
+#include "farm_controller/node/farm_controller_node.h"
+#include "plant/node/plant_node.h"
+#include "recorder/node/recorder.h"
+#include "turbine_agent/node/agent_node.h"
 
 namespace farm::sim {
-
-std::uint64_t FarmRunResult::hash() const {
-  std::uint64_t h[2];
-  XXH3_state_t* st = XXH3_createState();
-  XXH3_64bits_reset(st);
-  h[0] = farm.hash();
-  XXH3_64bits_update(st, &h[0], sizeof h[0]);
-  for (const auto& t : turbines) {
-    h[1] = t.hash();
-    XXH3_64bits_update(st, &h[1], sizeof h[1]);
-  }
-  const std::uint64_t out = XXH3_64bits_digest(st);
-  XXH3_freeState(st);
-  return out;
-}
 
 FarmRunResult run_farm_scenario(const FarmScenario& s,
                                 const std::function<void(long, long)>& progress) {

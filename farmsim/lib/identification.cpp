@@ -5,8 +5,8 @@
 #include <stdexcept>
 
 #include "farmsim/lib/simulation.h"
-#include "farmsim/lib/turbine_channels.h"
 #include "plant/farm_plant.h"
+#include "recorder/results/turbine_channels.h"
 #include "turbine_agent/control/turbine_controller.h"
 
 namespace farm::sim {

@@ -1,5 +1,5 @@
 #pragma once
-// The results folder of a run (DESIGN.md "Results"):
+// The results folder of a run (README.md, "Results"):
 //   manifest.json    scenario (name, file, text hash), version, seed, transport, output_hash,
 //                    complete: true
 //   timeseries.csv   one column per channel, units in the names
@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "farmsim/lib/farm_scenario.h"
 #include "farmsim/lib/farm_simulation.h"
 #include "farmsim/lib/scenario.h"
 #include "farmsim/lib/simulation.h"
+#include "scenario/farm_scenario.h"
 
 namespace farm::sim {
 

@@ -1,8 +1,8 @@
 #include "farmsim/lib/scenario.h"
 
 #include "core/config/yaml_reader.h"
-#include "farmsim/lib/run_header.h"
 #include "plant/inflow/wind_factory.h"
+#include "scenario/run_header.h"
 
 namespace farm::sim {
 

@@ -10,8 +10,9 @@
 #include <nlohmann/json.hpp>
 
 #include "farmsim/lib/scenario.h"
-#include "farmsim/lib/time_series.h"
+#include "plant/node/closed_loop_trim.h"
 #include "plant/trim/steady_state.h"
+#include "recorder/results/time_series.h"
 #include "turbine_agent/control/baseline_controller.h"
 #include "turbine_agent/control/turbine_controller.h"
 
@@ -24,24 +25,6 @@ struct RunResult {
 };
 
 using ProgressCallback = std::function<void(long step, long total_steps)>;
-
-// The steady behaviour of the down-regulator (greedy, i.e. the baseline, when the demanded
-// power is at or above rated), for the trim.
-plant::OperatingLaw operating_law(const control::PowerDownRegulator& regulator,
-                                  double demanded_power_w);
-plant::OperatingLaw baseline_operating_law(const control::BaselineController& controller);
-
-// The steady state of the closed loop at t = 0: the trim at P_ref if its thrust is within the
-// limit, otherwise the trim at the demanded power whose thrust is exactly the limit (thrust is
-// monotone in P_dem under APC-pitch, the paper's premise), with u = P_ref - P_dem held.
-struct ClosedLoopTrim {
-  plant::SteadyState state;
-  double demanded_power_w = 0;
-  double u_w = 0;
-};
-ClosedLoopTrim trim_closed_loop(const plant::TurbineDynamics& turbine,
-                                const control::TurbineController& controller, double wind_m_s,
-                                double power_reference_w, double thrust_limit_n);
 
 RunResult run_scenario(const Scenario& scenario, const ProgressCallback& progress = {});
 

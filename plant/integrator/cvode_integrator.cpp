@@ -59,7 +59,7 @@ struct CvodeIntegrator::Impl {
     realtype h = 0.0;
     // The step CVODE is attempting: it updates this with every change of h (cvRescale), and
     // the farm's trajectories equal the band solver's (whose DQ Jacobian reads h inside CVODE)
-    // bit for bit (tests/unit/test_cvode_integrator.cpp records it).
+    // bit for bit (plant/tests/test_cvode_integrator.cpp records it).
     if (CVodeGetCurrentStep(self->cvode, &h) < 0) return -1;
     if (CVodeGetErrWeights(self->cvode, self->ewt) < 0) return -1;
     return block_diagonal_dq_jacobian(&Impl::f, self, t, y, fy, self->ewt, h, J, {tmp2, tmp1});

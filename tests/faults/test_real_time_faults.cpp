@@ -1,4 +1,4 @@
-// Real-time mode's fault model (issue 7), on configs/scenarios/farm_row3_faults.yaml (60 s, three
+// Real-time mode's fault model, on configs/scenarios/farm_row3_faults.yaml (60 s, three
 // DTU 10 MW in a row, turbine 1 limited to 450 kN, demand 70 % of available): the participant
 // under test is started by the test (farmsim run --external ...), killed with SIGKILL and
 // started again, while farmsim runs the others in real time. Every run leases its own DDS domain;

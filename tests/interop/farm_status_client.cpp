@@ -1,4 +1,4 @@
-// farm_status_client: an independent observer of a wind-farm co-simulation run (issue 5, item 6).
+// farm_status_client: an independent observer of a wind-farm co-simulation run.
 //
 //   farm_status_client --domain D --turbines N --out FILE.csv [--timeout-s 300] [--drain-s 10]
 //                      [--participants-per-host 32]

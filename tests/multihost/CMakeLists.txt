@@ -1,4 +1,4 @@
-# tests/multihost: the deployment of a run across hosts (issue 7), in tests/CMakeLists.txt with
+# tests/multihost: the deployment of a run across hosts, in tests/CMakeLists.txt with
 # add_subdirectory(multihost).
 #
 #   multihost.<case>      tests/multihost/run_multihost_test.py: plant, farm controller, each

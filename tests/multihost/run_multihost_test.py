@@ -18,7 +18,7 @@ Cases:
   cyclone                    every process on Cyclone DDS
   plant_fast_agents_cyclone  the plant and the farm controller on Fast DDS, the agents and the
                              recorder on Cyclone DDS (both vendors on both sides of every topic)
-  realtime_link_cut          real-time mode (issue 7) on configs/scenarios/farm_row3_faults.yaml:
+  realtime_link_cut          real-time mode on configs/scenarios/farm_row3_faults.yaml:
                              agent 1's link is cut for 20 s and restored; its turbine runs the
                              plant's local safe mode meanwhile (thrust within 3 % of its limit, the
                              farm within 5 % of its demand) and the agent takes it back after
@@ -59,7 +59,7 @@ CASES = {
     "plant_fast_agents_cyclone": {"recorder": "cyclone", "plant": "fast",
                                   "farm_controller": "fast", "agents": "cyclone"},
     "fast": {"recorder": "fast", "plant": "fast", "farm_controller": "fast", "agents": "fast"},
-    # Real time (issue 7): agent 1's link is cut for 20 s and restored; see test_link_cut.
+    # Real time: agent 1's link is cut for 20 s and restored; see test_link_cut.
     "realtime_link_cut": {"recorder": "cyclone", "plant": "cyclone", "farm_controller": "cyclone",
                           "agents": "cyclone", "real_time": True},
 }

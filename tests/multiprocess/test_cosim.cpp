@@ -1,4 +1,4 @@
-// The multi-process co-simulation over DDS (issue 5): bit-identity with the in-process run for
+// The multi-process co-simulation over DDS: bit-identity with the in-process run for
 // every vendor mix and under CPU load, failures that end the run with a clear message and no
 // orphan, bad samples rejected and counted, and two runs at once. Every farmsim run leases its
 // own DDS domain; each test uses its own run id and results folders.
@@ -10,8 +10,8 @@
 #include <thread>
 
 #include "farmsim/lib/cosim/launcher.h"
-#include "farmsim/lib/farm_scenario.h"
 #include "process_harness.h"
+#include "scenario/farm_scenario.h"
 #include "transport/bus.h"
 #include "transport/domain_lease.h"
 
@@ -176,7 +176,7 @@ TEST_F(Cosim, InteropMatrixPlantAndAgentsOnDifferentVendors) {
   }
 }
 
-// Issue 6: the farm controller's dispatch (every M = 20 steps, references effective the step
+// The farm controller's dispatch (every M = 20 steps, references effective the step
 // after, FarmStatus to the recorder) gives the in-process result over both vendors.
 TEST_F(Cosim, FarmControllerScenarioIsBitIdenticalOverBothVendors) {
   auto scenario = farm::test::scenario_copy("farm_row5_damaged_upstream.yaml", dir_, "fc.yaml");

@@ -166,7 +166,7 @@ std::string cyclone_config_xml(const BusOptions& o) {
   // Debian 0.10 build's source was not at hand), and a lock-step step is shorter than
   // that, so a writer learnt later that its samples had arrived. The datagrams per step stay as
   // they were; NACKs (repairs) keep their own NackDelay. Measured with the same binaries,
-  // alternately (bench/README.md, session 8): 100 turbines 0.75-0.99 of the step time, every
+  // alternately: 100 turbines 0.75-0.99 of the step time, every
   // process using less CPU; 1 and 10 turbines faster in most runs.
   // Lock-step: an hour's participant lease, announcements as often as with the default
   // (qos.h, kLockStepParticipantLease).

@@ -6,7 +6,7 @@
 //   lo cannot multicast, and Cyclone turns it off there); discovery is unicast to 127.0.0.1,
 //   probing participant indices 0..participants_per_host-1 (Fast DDS maxInitialPeersRange,
 //   Cyclone MaxAutoParticipantIndex). Both vendors must be restricted the same way, or
-//   discovery fails one way (interop_pitfalls.md section 3).
+//   discovery fails one way (docs/protocol.md, "Discovery").
 // kPeers: default interfaces, unicast discovery to the listed hosts (same probing range).
 //   Cyclone turns multicast off; Fast DDS keeps its multicast discovery in addition.
 // kMulticast: the vendors' defaults (default interface, SPDP multicast), UDP only.

@@ -5,8 +5,7 @@
 // of rtps/reader/WriterProxy.cpp in: each WriterProxy member asserts that the calling thread
 // holds its reader's mutex, comparing the mutex's owner with syscall(__NR_gettid). A received
 // data sample passes through eight of them on the receive thread: eight system calls per sample,
-// about 2,600 a step in a 100-turbine lock-step run, at about 0.9 us each in this kind of VM
-// (bench/README.md, session 14).
+// about 2,600 a step in a 100-turbine lock-step run (docs/protocol.md, "QoS").
 //
 // How: thread_id_cache.cpp defines syscall() in every program that uses the Fast DDS adapter
 // (fast_bus.cpp calls thread_id_cache_in_use(), which links it in). The dynamic linker resolves

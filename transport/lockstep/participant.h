@@ -1,6 +1,6 @@
 #pragma once
-// Participant: one process's side of the lock-step protocol (shared/DESIGN.md, "Lock-step
-// protocol"; shared/notes/lockstep.md), over any Bus:
+// Participant: one process's side of the lock-step protocol (docs/protocol.md, "Lock-step"),
+// over any Bus:
 //   1. join: create the endpoints, announce STATE_JOINING, wait until discovery has matched every
 //      endpoint the run needs (readers with their writers, writers with their readers: a volatile
 //      sample sent before both sides matched is lost), announce STATE_READY;

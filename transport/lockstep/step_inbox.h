@@ -1,7 +1,7 @@
 #pragma once
 // StepInbox: one lock-step input of a participant — the samples of one topic that it needs for
 // each step, one per expected turbine — with the rule that makes a run deterministic and robust
-// to bad samples (shared/notes/lockstep.md section 2.2):
+// to bad samples (docs/protocol.md, "Bad samples"):
 //  * a step is complete when every expected turbine's sample for it has arrived; its samples
 //    are then handed out in farm order (never arrival order);
 //  * a sample is checked when it arrives. A sample for a turbine the run does not have, for a

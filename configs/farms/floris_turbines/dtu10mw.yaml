@@ -1,5 +1,5 @@
 # DTU 10 MW Reference Wind Turbine as a FLORIS v4 turbine (steady power and thrust curves).
-# Source: /work/shared/data/turbines/dtu10mw/DTU10MW_power_ct_curve_PyWake.csv, itself from
+# Source: tests/data/pywake/DTU10MW_power_ct_curve_PyWake.csv (a copy), itself from
 # DTUWindEnergy/PyWake py_wake/examples/data/dtu10mw/__init__.py (commit 708d0cf4), which cites
 # Bak et al. 2013, DTU Wind Energy Report-I-0092, Table 3.5 (HAWCStab2 operational data).
 #

@@ -15,6 +15,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "scenario/farm_references.h"
 #include "transport/domain_lease.h"
 
 namespace farm::sim {

@@ -9,6 +9,8 @@
 // Each child's log goes to LOG_DIR/<name>.log. A child that exits during the run fails the run at
 // once, naming it and the step. The domain id is leased for the run (domain_lease.h) unless
 // given, so concurrent runs never see each other.
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -17,10 +19,19 @@
 #include <string>
 #include <vector>
 
-#include "farmsim/lib/cosim/services.h"
+#include "recorder/service/recorder_service.h"
+#include "scenario/farm_scenario.h"
 #include "transport/bus.h"
+#include "transport/service/service_settings.h"
 
 namespace farm::sim {
+
+// farmsim run's start timeout when none is given: 120 s, or 4 s per turbine above 30 turbines.
+// Discovery grows with participants x endpoints: a 100-turbine farm joined in 96 to 138 s on 2
+// cores (bench/README.md), more than 120 s.
+inline std::chrono::nanoseconds default_start_timeout(std::size_t turbines) {
+  return std::chrono::seconds(std::max<long>(120, 4 * static_cast<long>(turbines)));
+}
 
 struct LaunchOptions {
   // "fast" | "cyclone" | "mixed" (alternate between processes: recorder, plant, agents in turbine

@@ -15,7 +15,7 @@
 #include "core/config/config_error.h"
 #include "core/config/yaml_reader.h"
 #include "farmsim/lib/results.h"
-#include "farmsim/lib/time_series.h"
+#include "recorder/results/time_series.h"
 
 #ifndef FARM_VERSION
 #define FARM_VERSION "unknown"

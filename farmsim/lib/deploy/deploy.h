@@ -30,7 +30,7 @@
 #include <vector>
 
 #include "farmsim/lib/deploy/yaml_value.h"
-#include "farmsim/lib/farm_scenario.h"
+#include "scenario/farm_scenario.h"
 
 namespace farm::sim::deploy {
 
