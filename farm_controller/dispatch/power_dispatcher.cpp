@@ -207,7 +207,7 @@ PowerDispatcher::Availability PowerDispatcher::availability(
   return a;
 }
 
-PowerDispatcher::Outputs PowerDispatcher::step(const Inputs& in, double dt_s) {
+void PowerDispatcher::check_inputs(const Inputs& in, double dt_s) const {
   const std::size_t n = size();
   if (!std::isfinite(dt_s) || !(dt_s > 0)) {
     throw std::invalid_argument("PowerDispatcher::step: dt must be finite and > 0 s");
@@ -221,24 +221,23 @@ PowerDispatcher::Outputs PowerDispatcher::step(const Inputs& in, double dt_s) {
         "PowerDispatcher::step: " + std::to_string(in.thrust_limit_n.size()) +
         " thrust limits for " + std::to_string(n) + " turbines");
   }
-  const long k = in.step;
-  Outputs out;
-  out.turbines.resize(n);
+}
 
-  // Demand.
-  if (std::isfinite(in.demand_w) && in.demand_w >= 0) {
-    state_.demand_w = in.demand_w;
+double PowerDispatcher::accept_demand(long k, double demand_w) {
+  if (std::isfinite(demand_w) && demand_w >= 0) {
+    state_.demand_w = demand_w;
   } else {
     ++state_.rejected_demands;
-    record(k, -1, "farm demand must be finite and >= 0 W", in.demand_w);
+    record(k, -1, "farm demand must be finite and >= 0 W", demand_w);
   }
-  const double demand_w = state_.demand_w;
+  return state_.demand_w;
+}
 
-  // Statuses, thrust limits and classes.
-  const bool first = !state_.started;
+void PowerDispatcher::classify(const Inputs& in, Step& st, Outputs& out) {
+  const std::size_t n = size();
+  const long k = st.k;
+  const bool first = st.first;
   const bool hold = p_.redistribution && p_.hold_at_limit;
-  std::size_t active = 0, saturated = 0;
-  bool event = false;
   for (std::size_t i = 0; i < n; ++i) {
     TurbineState& t = state_.turbines[i];
     const TurbineStatus& s = in.turbines[i];
@@ -295,89 +294,87 @@ PowerDispatcher::Outputs PowerDispatcher::step(const Inputs& in, double dt_s) {
     old_.held[i] = first ? now_.held[i] : t.held;
     if (now_.cls[i] != old_.cls[i] || now_.limited[i] != old_.limited[i] ||
         now_.held[i] != old_.held[i]) {
-      event = true;
+      st.event = true;
     }
     if (!lost) {
-      ++active;
+      ++st.active;
       o.thrust_limited = now_.cls[i] == Class::kThrust;
       o.saturated = o.thrust_limited || t.last_valid.power_w >= c_normal - tol;
-      if (o.saturated) ++saturated;
+      if (o.saturated) ++st.saturated;
     }
     o.lost = lost;
     o.thrust_limit_n = t.thrust_limit_n;
     o.limited = now_.limited[i];
     o.held = held;
   }
-  const auto returning = [&](std::size_t i) {
-    return !first && old_.cls[i] == Class::kLost && now_.cls[i] != Class::kLost;
-  };
+}
 
-  // Measured farm power and capability.
-  double sum_power_w = 0, capability_w = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    capability_w += capability_of(i, now_.cls[i]);
+bool PowerDispatcher::returning(std::size_t i, bool first) const {
+  return !first && old_.cls[i] == Class::kLost && now_.cls[i] != Class::kLost;
+}
+
+void PowerDispatcher::measure(const Inputs& in, Step& st) {
+  double sum_power_w = 0;
+  for (std::size_t i = 0; i < size(); ++i) {
+    st.capability_w += capability_of(i, now_.cls[i]);
     sum_power_w += now_.cls[i] == Class::kLost ? capability_of(i, Class::kLost)
                                                : state_.turbines[i].last_valid.power_w;
   }
-  double farm_power_w = sum_power_w;
+  st.farm_power_w = sum_power_w;
   if (in.metered_farm_power_w.has_value()) {
     if (std::isfinite(*in.metered_farm_power_w)) {
-      farm_power_w = *in.metered_farm_power_w;
+      st.farm_power_w = *in.metered_farm_power_w;
     } else {
-      record(k, -1, "metered farm power rejected: not finite", *in.metered_farm_power_w);
+      record(st.k, -1, "metered farm power rejected: not finite", *in.metered_farm_power_w);
     }
   }
+}
 
-  // Integral action with the reference model and anti-windup.
+void PowerDispatcher::integrate(double dt_s, Step& st) {
   const double alpha =
       p_.response_time_constant_s > 0 ? 1.0 - std::exp(-dt_s / p_.response_time_constant_s) : 1.0;
   double model_sum_w = 0;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < size(); ++i) {
     TurbineState& t = state_.turbines[i];
     if (now_.cls[i] == Class::kLost) {
       t.model_w = capability_of(i, Class::kLost);  // l_i: the same on both sides of e_I
       model_sum_w += t.model_w;
       continue;
     }
-    if (first || returning(i) || now_.cls[i] == Class::kThrust) {
+    if (st.first || returning(i, st.first) || now_.cls[i] == Class::kThrust) {
       t.model_w = t.last_valid.power_w;
     } else {
       t.model_w += alpha * (std::min(t.reference_w, capability_of(i, now_.cls[i])) - t.model_w);
     }
     model_sum_w += t.model_w;
   }
-  bool frozen = false;
-  if (p_.redistribution && !first) {
+  if (p_.redistribution && !st.first) {
     state_.integral_model_w += alpha * (state_.integral_w - state_.integral_model_w);
-    const double e_i = model_sum_w - state_.integral_model_w - farm_power_w;
-    const bool all_saturated = active == 0 || saturated == active;
-    frozen =
+    const double e_i = model_sum_w - state_.integral_model_w - st.farm_power_w;
+    const bool all_saturated = st.active == 0 || st.saturated == st.active;
+    st.frozen =
         (e_i > 0 && (all_saturated || state_.infeasible)) || (e_i < 0 && state_.command_w <= 0);
-    if (!frozen && std::isfinite(p_.integral_time_s)) {
+    if (!st.frozen && std::isfinite(p_.integral_time_s)) {
       state_.integral_w += dt_s * e_i / p_.integral_time_s;
     }
-    state_.integral_w = clip(state_.integral_w, -demand_w, std::max(0.0, capability_w - demand_w));
+    state_.integral_w =
+        clip(state_.integral_w, -st.demand_w, std::max(0.0, st.capability_w - st.demand_w));
   } else {
     state_.integral_w = 0;
     state_.integral_model_w = 0;
   }
-  const double command_w = std::max(0.0, demand_w + state_.integral_w);
+  st.command_w = std::max(0.0, st.demand_w + state_.integral_w);
+}
 
-  // Allocation, and the bumpless transfer on class changes.
-  const Allocation a =
-      allocate(command_w, now_, share_, target_, allocated_, redistributed_, capability_);
-  if (event) {
-    allocate(command_w, old_, old_share_, old_target_, old_allocated_, old_redistributed_,
-             old_capability_);
-  }
+void PowerDispatcher::transfer(double dt_s, const Step& st, Outputs& out) {
   const bool bumpless = p_.transfer_time_constant_s > 0;
   const double beta = bumpless ? std::exp(-dt_s / p_.transfer_time_constant_s) : 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = 0; i < size(); ++i) {
     TurbineState& t = state_.turbines[i];
     const double rated = p_.rated_power_w[i];
     t.transfer_w *= beta;
-    if (bumpless && event) {
-      if (returning(i)) {  // back from lost: start from the power it gives now
+    if (bumpless && st.event) {
+      if (returning(i, st.first)) {  // back from lost: start from the power it gives now
         t.transfer_w = clip(t.last_valid.power_w, 0.0, rated) - target_[i];
       } else if (now_.cls[i] == Class::kLost && p_.lost_power_fraction > 0) {
         // A lost turbine in its local safe mode follows no reference: its reference is what it
@@ -394,7 +391,7 @@ PowerDispatcher::Outputs PowerDispatcher::step(const Inputs& in, double dt_s) {
     if (now_.held[i]) t.held_reference_w = target_[i];  // follows the share up, the excess down
     double ref = clip(target_[i] + t.transfer_w, 0.0, rated);
     if (!std::isfinite(ref)) {  // cannot happen with validated inputs; never send it
-      record(k, static_cast<int>(i), "non-finite reference replaced by the last one", ref);
+      record(st.k, static_cast<int>(i), "non-finite reference replaced by the last one", ref);
       ref = t.reference_w;
       t.transfer_w = 0;
     }
@@ -412,25 +409,48 @@ PowerDispatcher::Outputs PowerDispatcher::step(const Inputs& in, double dt_s) {
     o.capability_w = capability_[i];
     o.held_reference_w = t.held ? t.held_reference_w : 0.0;
   }
+}
 
-  const double eps_w = 1e-9 * std::max(1.0, command_w);
+PowerDispatcher::Outputs PowerDispatcher::step(const Inputs& in, double dt_s) {
+  check_inputs(in, dt_s);
+  const std::size_t n = size();
+  Outputs out;
+  out.turbines.resize(n);
+  Step st;
+  st.k = in.step;
+  st.demand_w = accept_demand(st.k, in.demand_w);
+  st.first = !state_.started;
+  classify(in, st, out);
+  measure(in, st);
+  integrate(dt_s, st);
+  // The allocation of this step's classes, and, when a class changed, of last step's with this
+  // step's inputs: the difference is what the bumpless transfer takes over.
+  const Allocation a =
+      allocate(st.command_w, now_, share_, target_, allocated_, redistributed_, capability_);
+  if (st.event) {
+    allocate(st.command_w, old_, old_share_, old_target_, old_allocated_, old_redistributed_,
+             old_capability_);
+  }
+  transfer(dt_s, st, out);
+
+  const double eps_w = 1e-9 * std::max(1.0, st.command_w);
   state_.infeasible = a.deficit_w > a.headroom_w + eps_w;
-  state_.command_w = command_w;
+  state_.command_w = st.command_w;
   state_.started = true;
   ++state_.steps;
 
-  out.demand_w = demand_w;
-  out.farm_power_w = farm_power_w;
-  out.farm_error_w = demand_w - farm_power_w;
+  out.demand_w = st.demand_w;
+  out.farm_power_w = st.farm_power_w;
+  out.farm_error_w = st.demand_w - st.farm_power_w;
   out.integral_w = state_.integral_w;
-  out.command_w = command_w;
-  out.capability_w = capability_w;
+  out.command_w = st.command_w;
+  out.capability_w = st.capability_w;
   out.deficit_w = a.deficit_w;
   out.redistributed_w = a.redistributed_w;
   out.shortfall_w = std::max(0.0, a.deficit_w - a.redistributed_w);
-  out.saturated_count = static_cast<int>(saturated);
-  out.lost_count = static_cast<int>(n - active);
-  out.integrator_frozen = frozen;
+  out.saturated_count = static_cast<int>(st.saturated);
+  out.lost_count = static_cast<int>(n - st.active);
+  out.integrator_frozen = st.frozen;
   out.infeasible = state_.infeasible;
   return out;
 }

@@ -1,5 +1,5 @@
 #pragma once
-// PowerDispatcher: the farm controller's dispatch law (farm_power_tracking.md, issue 6).
+// PowerDispatcher: the farm controller's dispatch law (docs/models.md, "Farm controller").
 // Splits the farm command over the turbines, dispatches a load-constrained turbine at what it can
 // give at its thrust limit and the healthy ones the rest, moves what saturated and lost turbines
 // cannot deliver to the others in proportion to their headroom, and closes the loop on the farm
@@ -45,14 +45,13 @@
 //    switching law, switching_thrust_controller.h) and opens once P_ref is below what the limit
 //    allows. Sent its share s_i, a constrained turbine falls out of thrust tracking whenever s_i
 //    drops under that (proportional split: the downstream P_av rise as its wake weakens; or the
-//    demand falls), and then gives less than it can (issue 6: T1 ended near 400 kN of 450 kN).
+//    demand falls), and then gives less than it can.
 //    Held at q_i >= P_i its loop stays closed and keeps it at its limit whatever its share does.
 //    Constant, not P_av,i or rated: every change of P_ref reaches P_dem at once and its integral
 //    (DTU 10 MW: K_I ~ 1.6 W/(N s)) removes it only over ~10 s, so a moving reference is a
 //    thrust error (a ramp r gives r / K_I); nor P_i + margin: that closes a second, undamped
 //    loop around the turbine's integrator. q_i is continuous with the reference in force (no
-//    jump at entry). On farm_row5_damaged_upstream T1's true thrust from 700 s averages 450.0 kN
-//    held, 423 kN (396 kN at the end) sent its share.
+//    jump at entry).
 //  Redistribution (water-filling in one pass)
 //    d_i = s_i - l_i (lost: signed),  s_i - g_i (held: signed; < 0 when its limit allows more
 //          than its share),
@@ -272,6 +271,24 @@ class PowerDispatcher {
     std::vector<Class> cls;
     std::vector<char> limited, held;
   };
+  // What one step carries from stage to stage.
+  struct Step {
+    long k = 0;          // control step
+    bool first = false;  // the dispatcher's first step
+    std::size_t active = 0, saturated = 0;
+    bool event = false;  // a turbine's class, limited or held flag changed
+    double demand_w = 0, farm_power_w = 0, capability_w = 0, command_w = 0;
+    bool frozen = false;  // the integrator did not integrate
+  };
+  // The stages of step(), in order.
+  void check_inputs(const Inputs& in, double dt_s) const;
+  double accept_demand(long k, double demand_w);  // D, the last valid demand
+  // Statuses, thrust limits, classes (lost, thrust, normal), limited and held flags.
+  void classify(const Inputs& in, Step& st, Outputs& out);
+  void measure(const Inputs& in, Step& st);  // P and sum c_i
+  void integrate(double dt_s, Step& st);     // u and C, with the reference model and anti-windup
+  void transfer(double dt_s, const Step& st, Outputs& out);  // bumpless transfer, ref_i
+  bool returning(std::size_t i, bool first) const;           // lost at the last step, not now
   bool status_valid(std::size_t i, const TurbineStatus& s) const;
   // Capability, share, target and expected delivery of every turbine for the classes `c`.
   Allocation allocate(double command_w, const Classes& c, std::vector<double>& share,
