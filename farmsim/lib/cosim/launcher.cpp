@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstring>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <thread>
@@ -110,118 +111,148 @@ ParticipantSlots participant_slots(std::size_t turbines, int observers) {
                           turbines};
 }
 
-LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, const LaunchOptions& o,
-                               const std::function<void(long, long)>& progress,
-                               transport::lockstep::ShutdownSignals* signals) {
-  check_vendor(o.vendor, "--dds");
-  for (const auto* v :
-       {&o.plant_vendor, &o.agents_vendor, &o.farm_controller_vendor, &o.recorder_vendor})
-    if (*v && **v == "mixed")
-      throw std::invalid_argument("a per-role vendor is fast or cyclone, not mixed");
-    else if (*v)
-      check_vendor(**v, "per-role vendor");
-  const auto ids = turbine_ids(s);
-  const ParticipantSlots slots = participant_slots(ids.size(), o.settings.observers);
-  const int per_host = slots.participants_per_host;
+namespace {
 
-  LaunchResult out;
-  std::optional<transport::DomainLease> lease;
-  if (o.domain_id) {
-    out.domain_id = *o.domain_id;
-  } else {
-    lease.emplace(transport::DomainLease::acquire(transport::kRunDomainFirst,
-                                                  transport::kRunDomainLast, ::getpid()));
-    out.domain_id = lease->id();
+// One `farmsim run --transport dds`: launch_and_record's stages, in the order run() calls them.
+class Launcher {
+ public:
+  Launcher(const FarmScenario& s, const fs::path& file, const LaunchOptions& o,
+           const std::function<void(long, long)>& progress,
+           transport::lockstep::ShutdownSignals* signals)
+      : s_(s), file_(file), o_(o), progress_(progress), signals_(signals), ids_(turbine_ids(s)) {}
+
+  LaunchResult run() {
+    check_options();
+    slots_ = participant_slots(ids_.size(), o_.settings.observers);
+    lease_domain();
+    plan_children();
+    open_recorder_bus();
+    start_children();
+    record();
+    leave_domain();
+    end_children();
+    return std::move(out_);
   }
-  out.run_id =
-      o.run_id.empty() ? s.name.substr(0, 40) + "-" + std::to_string(::getpid()) : o.run_id;
-  out.recorder_vendor = vendor_for(o, Role::kRecorder, 0);
-  fs::create_directories(o.log_dir);
 
-  auto common = [&](const std::string& vendor) {
+ private:
+  void check_options() const {
+    check_vendor(o_.vendor, "--dds");
+    for (const auto* v :
+         {&o_.plant_vendor, &o_.agents_vendor, &o_.farm_controller_vendor, &o_.recorder_vendor})
+      if (*v && **v == "mixed")
+        throw std::invalid_argument("a per-role vendor is fast or cyclone, not mixed");
+      else if (*v)
+        check_vendor(**v, "per-role vendor");
+  }
+
+  // The domain given, or one leased for the run; the run id; the recorder's vendor; the logs.
+  void lease_domain() {
+    if (o_.domain_id) {
+      out_.domain_id = *o_.domain_id;
+    } else {
+      lease_.emplace(transport::DomainLease::acquire(transport::kRunDomainFirst,
+                                                     transport::kRunDomainLast, ::getpid()));
+      out_.domain_id = lease_->id();
+    }
+    out_.run_id =
+        o_.run_id.empty() ? s_.name.substr(0, 40) + "-" + std::to_string(::getpid()) : o_.run_id;
+    out_.recorder_vendor = vendor_for(o_, Role::kRecorder, 0);
+    fs::create_directories(o_.log_dir);
+  }
+
+  // The options every service gets.
+  std::vector<std::string> common_arguments(const std::string& vendor) const {
     std::vector<std::string> a = {
         "--scenario",
-        fs::absolute(file).string(),
+        fs::absolute(file_).string(),
         "--dds",
         vendor,
         "--domain",
-        std::to_string(out.domain_id),
+        std::to_string(out_.domain_id),
         "--participants-per-host",
-        std::to_string(per_host),
+        std::to_string(slots_.participants_per_host),
         "--run-id",
-        out.run_id,
+        out_.run_id,
         "--observers",
-        std::to_string(o.settings.observers),
+        std::to_string(o_.settings.observers),
         "--start-timeout-s",
-        std::to_string(std::chrono::duration<double>(o.settings.start_timeout).count()),
+        std::to_string(std::chrono::duration<double>(o_.settings.start_timeout).count()),
         "--step-timeout-s",
-        std::to_string(std::chrono::duration<double>(o.settings.step_timeout).count())};
-    if (!o.peers.empty()) {
+        std::to_string(std::chrono::duration<double>(o_.settings.step_timeout).count())};
+    if (!o_.peers.empty()) {
       std::string list;
-      for (const auto& p : o.peers) list += (list.empty() ? "" : ",") + p;
+      for (const auto& p : o_.peers) list += (list.empty() ? "" : ",") + p;
       a.push_back("--peers");
       a.push_back(list);
     }
-    if (o.settings.real_time) a.push_back("--real-time");
+    if (o_.settings.real_time) a.push_back("--real-time");
     return a;
-  };
-  // The children, in process order: plant, agents, farm controller (the recorder is index 0).
-  std::vector<ChildProcess> wanted;
-  auto child = [&](Role role, std::uint16_t id, std::string name, std::size_t index) {
+  }
+
+  void add_child(Role role, std::uint16_t id, std::string name, std::size_t index) {
     ChildProcess c;
     c.role = role;
     c.turbine_id = id;
     c.name = std::move(name);
-    c.vendor = vendor_for(o, role, index);
-    wanted.push_back(c);
-  };
-  child(Role::kPlant, 0, "plant", 1);
-  for (std::size_t i = 0; i < ids.size(); ++i)
-    child(Role::kAgent, ids[i], "agent_" + std::to_string(ids[i]), 2 + i);
-  child(Role::kFarmController, 0, "farm_controller", 2 + ids.size());
-  // Fixed participant indices and hub-only announcements (ParticipantSlots) when this launcher
-  // starts every process of the run: a process started elsewhere takes the lowest free index,
-  // and with several of them that could be one of the slots before its child binds it.
-  const bool fixed_slots = o.external.empty() && o.network != transport::Network::kMulticast;
-  if (fixed_slots) {
-    std::size_t agents = 0;
-    for (auto& c : wanted) {
-      c.participant_index = c.role == Role::kPlant            ? slots.plant()
-                            : c.role == Role::kFarmController ? slots.farm_controller()
-                                                              : slots.agent(agents++);
+    c.vendor = vendor_for(o_, role, index);
+    wanted_.push_back(c);
+  }
+
+  // The children, in process order: plant, agents, farm controller (the recorder is index 0).
+  void plan_children() {
+    add_child(Role::kPlant, 0, "plant", 1);
+    for (std::size_t i = 0; i < ids_.size(); ++i)
+      add_child(Role::kAgent, ids_[i], "agent_" + std::to_string(ids_[i]), 2 + i);
+    add_child(Role::kFarmController, 0, "farm_controller", 2 + ids_.size());
+    // Fixed participant indices and hub-only announcements (ParticipantSlots) when this
+    // launcher starts every process of the run: a process started elsewhere takes the lowest
+    // free index, and with several of them that could be one of the slots before its child
+    // binds it.
+    fixed_slots_ = o_.external.empty() && o_.network != transport::Network::kMulticast;
+    if (fixed_slots_) {
+      std::size_t agents = 0;
+      for (auto& c : wanted_) {
+        c.participant_index = c.role == Role::kPlant            ? slots_.plant()
+                              : c.role == Role::kFarmController ? slots_.farm_controller()
+                                                                : slots_.agent(agents++);
+      }
     }
   }
-  auto is_external = [&](const ChildProcess& c) {
-    if (c.role == Role::kPlant) return o.external.count("plant") > 0;
-    if (c.role == Role::kFarmController) return o.external.count("farm_controller") > 0;
-    return o.external.count("agents") > 0 ||
-           o.external.count("agent:" + std::to_string(c.turbine_id)) > 0;
-  };
+
+  bool is_external(const ChildProcess& c) const {
+    if (c.role == Role::kPlant) return o_.external.count("plant") > 0;
+    if (c.role == Role::kFarmController) return o_.external.count("farm_controller") > 0;
+    return o_.external.count("agents") > 0 ||
+           o_.external.count("agent:" + std::to_string(c.turbine_id)) > 0;
+  }
 
   // The recorder's participant exists before any child, so the children find it at once.
-  transport::BusOptions bo;
-  bo.vendor = transport::parse_vendor(out.recorder_vendor);
-  bo.domain_id = out.domain_id;
-  bo.participants_per_host = per_host;
-  bo.participant_name = "recorder";
-  if (fixed_slots) bo.participant_index = out.recorder_participant_index = slots.recorder();
-  bo.turbines = ids;  // per-turbine routing: a reader per turbine (transport/bus.h)
-  bo.network = o.network;
-  bo.peers = o.peers;
-  bo.real_time = o.settings.real_time;
-  auto bus = transport::make_bus(bo);
-  std::optional<transport::lockstep::AttachedBus> attached;
-  attached.emplace(signals, bus.get());
+  void open_recorder_bus() {
+    transport::BusOptions bo;
+    bo.vendor = transport::parse_vendor(out_.recorder_vendor);
+    bo.domain_id = out_.domain_id;
+    bo.participants_per_host = slots_.participants_per_host;
+    bo.participant_name = "recorder";
+    if (fixed_slots_) bo.participant_index = out_.recorder_participant_index = slots_.recorder();
+    bo.turbines = ids_;  // per-turbine routing: a reader per turbine (transport/bus.h)
+    bo.network = o_.network;
+    bo.peers = o_.peers;
+    bo.real_time = o_.settings.real_time;
+    bus_ = transport::make_bus(bo);
+    attached_.emplace(signals_, bus_.get());
+  }
 
-  auto reap = [&](bool block_until, Clock::time_point deadline) {
+  // Reaps the children that have exited; returns whether any still runs. With `block_until`,
+  // waits until none does or the deadline.
+  bool reap(bool block_until, Clock::time_point deadline) {
     for (;;) {
       bool running = false;
-      for (auto& c : out.children) {
+      for (auto& c : out_.children) {
         if (c.pid <= 0 || !c.exit.empty()) continue;
         int status = 0;
         // The child's peak resident set comes with its exit status (ru_maxrss, KiB: its VmHWM),
-        // so the watchdog never reads /proc: a hundred children's status files every 50 ms
-        // cost the recorder about 1 ms of CPU per 100-turbine step (bench/README.md).
+        // so the watchdog never reads /proc, which for a hundred children every 50 ms would
+        // cost the recorder about 1 ms of CPU per 100-turbine step.
         struct rusage usage {};
         const pid_t r = ::wait4(c.pid, &status, WNOHANG, &usage);
         if (r == c.pid) {
@@ -234,125 +265,169 @@ LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, cons
       if (!running || !block_until || Clock::now() >= deadline) return running;
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
-  };
-  auto signal_all = [&](int sig) {
-    for (auto& c : out.children)
-      if (c.pid > 0 && c.exit.empty()) ::kill(c.pid, sig);
-  };
-
-  std::string agent_announce_to;  // the same list for every agent
-  for (int i : slots.agent_announce_to())
-    agent_announce_to += (agent_announce_to.empty() ? "" : ",") + std::to_string(i);
-  long current_step = 0;
-  try {
-    for (auto& c : wanted) {
-      if (is_external(c)) continue;
-      std::vector<std::string> args = common(c.vendor);
-      std::string exe = c.role == Role::kPlant            ? "farm_plant"
-                        : c.role == Role::kFarmController ? "farm_controller"
-                                                          : "turbine_agent";
-      if (c.participant_index != transport::kAutoParticipantIndex) {
-        args.push_back("--participant-index");
-        args.push_back(std::to_string(c.participant_index));
-        if (c.role == Role::kAgent) {
-          args.push_back("--announce-to");
-          args.push_back(agent_announce_to);
-        }
-      }
-      if (c.role == Role::kAgent) {
-        args.push_back("--turbine-id");
-        args.push_back(std::to_string(c.turbine_id));
-        if (auto it = o.agent_crash_at_step.find(c.turbine_id); it != o.agent_crash_at_step.end()) {
-          args.push_back("--crash-at-step");
-          args.push_back(std::to_string(it->second));
-        }
-        if (o.agent_abort_when_leaving.count(c.turbine_id)) args.push_back("--abort-when-leaving");
-      }
-      const fs::path path = o.service_dir / exe;
-      if (!fs::exists(path))
-        throw std::runtime_error("service executable not found: " + path.string() +
-                                 " (build the project, or set FARM_SERVICE_DIR)");
-      c.log = o.log_dir / (c.name + ".log");
-      c.pid = spawn(path, args, c.log);
-      out.children.push_back(c);
-    }
-  } catch (...) {
-    signal_all(SIGKILL);
-    reap(true, Clock::now() + std::chrono::seconds(10));
-    throw;
   }
 
-  transport::lockstep::Identity identity{Role::kRecorder, 0, out.run_id, scenario_hash(s),
-                                         "recorder"};
-  std::optional<transport::lockstep::Participant> participant;
-  std::set<int> tolerated;  // real time: agents and the farm controller may be lost
-  // Where a message says a child's log is (LaunchOptions::reported_log_dir).
-  auto reported_log = [&](const ChildProcess& c) {
-    return (o.reported_log_dir.empty() ? c.log : o.reported_log_dir / c.log.filename()).string();
-  };
-  try {
-    participant.emplace(*bus, identity, signals ? &signals->requested() : nullptr);
-    participant->set_watchdog([&] {
-      reap(false, Clock::now());
-      for (const auto& c : out.children) {
-        if (c.exit.empty() || tolerated.count(c.pid)) continue;
-        if (o.settings.real_time && c.role != Role::kPlant) {
-          spdlog::warn(
-              "farmsim: {} (pid {}) ended with {} at step {}; real-time mode: the run goes "
-              "on without it (its log: {})",
-              c.name, c.pid, c.exit, current_step, reported_log(c));
-          tolerated.insert(c.pid);
-          continue;
-        }
-        throw transport::lockstep::RunAborted(
-            transport::StopReason::kFailed,
-            (c.role == Role::kAgent ? "agent of turbine " + std::to_string(c.turbine_id)
-                                    : std::string(transport::lockstep::role_name(c.role))) +
-                " (pid " + std::to_string(c.pid) + ") ended with " + c.exit + " at step " +
-                std::to_string(current_step) + "; its log: " + reported_log(c),
-            current_step);
-      }
-    });
-    out.run = run_recorder_service(*participant, s, o.settings, [&](long k, long n) {
-      current_step = k + 1;
-      if (progress) progress(k, n);
-    });
-  } catch (...) {  // not a failed run (that returns) but an error here: no child outlives it
+  void signal_all(int sig) {
+    for (auto& c : out_.children)
+      if (c.pid > 0 && c.exit.empty()) ::kill(c.pid, sig);
+  }
+
+  // SIGTERM, then SIGKILL for any that is still there after 5 s.
+  void terminate_all() {
     signal_all(SIGTERM);
     if (reap(true, Clock::now() + std::chrono::seconds(5))) {
       signal_all(SIGKILL);
       reap(true, Clock::now() + std::chrono::seconds(10));
     }
-    throw;  // `attached` detaches the signals before the bus goes
   }
+
+  std::vector<std::string> arguments_of(const ChildProcess& c,
+                                        const std::string& agent_announce_to) const {
+    std::vector<std::string> args = common_arguments(c.vendor);
+    if (c.participant_index != transport::kAutoParticipantIndex) {
+      args.push_back("--participant-index");
+      args.push_back(std::to_string(c.participant_index));
+      if (c.role == Role::kAgent) {
+        args.push_back("--announce-to");
+        args.push_back(agent_announce_to);
+      }
+    }
+    if (c.role == Role::kAgent) {
+      args.push_back("--turbine-id");
+      args.push_back(std::to_string(c.turbine_id));
+      if (auto it = o_.agent_crash_at_step.find(c.turbine_id); it != o_.agent_crash_at_step.end()) {
+        args.push_back("--crash-at-step");
+        args.push_back(std::to_string(it->second));
+      }
+      if (o_.agent_abort_when_leaving.count(c.turbine_id)) args.push_back("--abort-when-leaving");
+    }
+    return args;
+  }
+
+  void start_children() {
+    std::string agent_announce_to;  // the same list for every agent
+    for (int i : slots_.agent_announce_to())
+      agent_announce_to += (agent_announce_to.empty() ? "" : ",") + std::to_string(i);
+    try {
+      for (auto& c : wanted_) {
+        if (is_external(c)) continue;
+        const std::vector<std::string> args = arguments_of(c, agent_announce_to);
+        const std::string exe = c.role == Role::kPlant            ? "farm_plant"
+                                : c.role == Role::kFarmController ? "farm_controller"
+                                                                  : "turbine_agent";
+        const fs::path path = o_.service_dir / exe;
+        if (!fs::exists(path))
+          throw std::runtime_error("service executable not found: " + path.string() +
+                                   " (build the project, or set FARM_SERVICE_DIR)");
+        c.log = o_.log_dir / (c.name + ".log");
+        c.pid = spawn(path, args, c.log);
+        out_.children.push_back(c);
+      }
+    } catch (...) {
+      signal_all(SIGKILL);
+      reap(true, Clock::now() + std::chrono::seconds(10));
+      throw;
+    }
+  }
+
+  // Where a message says a child's log is (LaunchOptions::reported_log_dir).
+  std::string reported_log(const ChildProcess& c) const {
+    return (o_.reported_log_dir.empty() ? c.log : o_.reported_log_dir / c.log.filename()).string();
+  }
+
+  // The recorder's watchdog: a child that ended fails the run, naming it, its exit and its log
+  // (real time: an agent or the farm controller is survived).
+  void check_children() {
+    reap(false, Clock::now());
+    for (const auto& c : out_.children) {
+      if (c.exit.empty() || tolerated_.count(c.pid)) continue;
+      if (o_.settings.real_time && c.role != Role::kPlant) {
+        spdlog::warn(
+            "farmsim: {} (pid {}) ended with {} at step {}; real-time mode: the run goes "
+            "on without it (its log: {})",
+            c.name, c.pid, c.exit, current_step_, reported_log(c));
+        tolerated_.insert(c.pid);
+        continue;
+      }
+      throw transport::lockstep::RunAborted(
+          transport::StopReason::kFailed,
+          (c.role == Role::kAgent ? "agent of turbine " + std::to_string(c.turbine_id)
+                                  : std::string(transport::lockstep::role_name(c.role))) +
+              " (pid " + std::to_string(c.pid) + ") ended with " + c.exit + " at step " +
+              std::to_string(current_step_) + "; its log: " + reported_log(c),
+          current_step_);
+    }
+  }
+
+  void record() {
+    const transport::lockstep::Identity identity{Role::kRecorder, 0, out_.run_id, scenario_hash(s_),
+                                                 "recorder"};
+    try {
+      participant_.emplace(*bus_, identity, signals_ ? &signals_->requested() : nullptr);
+      participant_->set_watchdog([this] { check_children(); });
+      out_.run = run_recorder_service(*participant_, s_, o_.settings, [this](long k, long n) {
+        current_step_ = k + 1;
+        if (progress_) progress_(k, n);
+      });
+    } catch (...) {  // not a failed run (that returns) but an error here: no child outlives it
+      terminate_all();
+      throw;  // `attached_` detaches the signals before the bus goes
+    }
+  }
+
   // The recorder leaves the DDS domain as soon as every service has the Stop (a reliable sample
   // is resent only while its writer exists), not once they have all exited. The services leave
-  // as they take the Stop, so it still sees them go while it waits here. (Debian's Fast DDS
-  // 2.9.1 can abort a process there, when a remote participant's lease timer fires while it is
-  // removed: lock-step runs announce an hour's lease, so that none comes due; real-time runs keep
-  // the vendors' default; transport/detail/qos.h.) A reader of a process that is gone stays
-  // matched until its lease ends and never acknowledges, so a failed run waits less.
-  const auto ack_wait = out.run.complete ? std::chrono::seconds(10) : std::chrono::seconds(2);
-  out.stop_acknowledged = bus->wait_acknowledged(transport::Topic::kStop, ack_wait);
-  if (!out.stop_acknowledged)
-    spdlog::warn("farmsim: the Stop was not acknowledged by every service within {} s",
-                 ack_wait.count());
-  attached.reset();
-  participant.reset();
-  bus.reset();
+  // as they take the Stop, so it still sees them go while it waits here. (Lock-step runs
+  // announce an hour's participant lease, so that no lease timer comes due while a hundred
+  // participants leave; docs/protocol.md.) A reader of a process that is gone stays matched
+  // until its lease ends and never acknowledges, so a failed run waits less.
+  void leave_domain() {
+    const auto ack_wait = out_.run.complete ? std::chrono::seconds(10) : std::chrono::seconds(2);
+    out_.stop_acknowledged = bus_->wait_acknowledged(transport::Topic::kStop, ack_wait);
+    if (!out_.stop_acknowledged)
+      spdlog::warn("farmsim: the Stop was not acknowledged by every service within {} s",
+                   ack_wait.count());
+    attached_.reset();
+    participant_.reset();
+    bus_.reset();
+  }
 
   // Every child ends: after the Stop they leave by themselves; stragglers are terminated.
-  const auto grace = std::chrono::seconds(out.run.complete ? 30 : 10);
-  if (reap(true, Clock::now() + grace)) {
-    spdlog::warn("farmsim: {} still running {} s after the Stop, sending SIGTERM", "some services",
-                 grace.count());
-    signal_all(SIGTERM);
-    if (reap(true, Clock::now() + std::chrono::seconds(5))) {
-      signal_all(SIGKILL);
-      reap(true, Clock::now() + std::chrono::seconds(10));
+  void end_children() {
+    const auto grace = std::chrono::seconds(out_.run.complete ? 30 : 10);
+    if (reap(true, Clock::now() + grace)) {
+      spdlog::warn("farmsim: {} still running {} s after the Stop, sending SIGTERM",
+                   "some services", grace.count());
+      terminate_all();
     }
   }
-  return out;
+
+  const FarmScenario& s_;
+  const fs::path& file_;
+  const LaunchOptions& o_;
+  const std::function<void(long, long)>& progress_;
+  transport::lockstep::ShutdownSignals* signals_;
+  const std::vector<std::uint16_t> ids_;
+  ParticipantSlots slots_;
+  bool fixed_slots_ = false;
+  // Destroyed in reverse: the participant, then the signals detached, then the bus, the lease
+  // last (once every child has been reaped).
+  std::optional<transport::DomainLease> lease_;
+  LaunchResult out_;
+  std::vector<ChildProcess> wanted_;
+  std::unique_ptr<transport::Bus> bus_;
+  std::optional<transport::lockstep::AttachedBus> attached_;
+  std::optional<transport::lockstep::Participant> participant_;
+  std::set<int> tolerated_;  // real time: agents and the farm controller may be lost
+  long current_step_ = 0;
+};
+
+}  // namespace
+
+LaunchResult launch_and_record(const FarmScenario& s, const fs::path& file, const LaunchOptions& o,
+                               const std::function<void(long, long)>& progress,
+                               transport::lockstep::ShutdownSignals* signals) {
+  return Launcher(s, file, o, progress, signals).run();
 }
 
 }  // namespace farm::sim

@@ -27,8 +27,8 @@
 namespace farm::sim {
 
 // farmsim run's start timeout when none is given: 120 s, or 4 s per turbine above 30 turbines.
-// Discovery grows with participants x endpoints: a 100-turbine farm joined in 96 to 138 s on 2
-// cores (bench/README.md), more than 120 s.
+// The join grows with the farm (every agent matches the hubs' per-turbine endpoints), and a
+// large farm over Fast DDS on 2 shared cores can take tens of seconds to join (bench/README.md).
 inline std::chrono::nanoseconds default_start_timeout(std::size_t turbines) {
   return std::chrono::seconds(std::max<long>(120, 4 * static_cast<long>(turbines)));
 }
