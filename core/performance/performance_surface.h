@@ -22,9 +22,8 @@
 //   tensor product is not strictly bounded by its corners, but it inherits the limited slopes.)
 // - Local: a cell is fixed by its 4 corners (values and slopes), so its 16 coefficients are
 //   precomputed and one evaluation is ~30 flops for the value (~60 with the gradient) after an
-//   O(1) cell lookup (uniform grids, detected at construction) or a binary search. Measured
-//   on the DTU table (Release, shared 2-core EPYC): 15-40 ns per value, 22-55 ns with the
-//   gradient; a non-uniform grid's binary search brings the value to about 50 ns.
+//   O(1) cell lookup (uniform grids, detected at construction) or a binary search (its cost:
+//   bench/README.md, BM_PerformanceSurfaceCp).
 //
 // Outside the table: each argument is clamped to its axis range. The value is held at the edge
 // value, the gradient along a clamped axis is zero (along the other axis it is the edge's), and

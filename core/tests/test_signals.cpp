@@ -365,14 +365,13 @@ TEST(SignalAgcFile, DefaultFileIsTheFortyMinuteTestSignal) {
   std::getline(f, second);
   EXPECT_EQ(first.rfind("# source: github.com/JeanGonzalezSilva/DR-basic", 0), 0u) << first;
   EXPECT_EQ(second,
-            "# converted from ../shared/data/signals/agc_test_signal_40min.csv by "
+            "# converted from tests/data/signals/agc_test_signal_40min.csv by "
             "farm::core::write_csv_series");
 }
 
-TEST(SignalAgcFile, ShippedFileEqualsTheSharedOriginalBitForBit) {
-  const fs::path original =
-      kSourceDir / ".." / "shared" / "data" / "signals" / "agc_test_signal_40min.csv";
-  if (!fs::exists(original)) GTEST_SKIP() << "no shared original at " << original;
+TEST(SignalAgcFile, ShippedFileEqualsTheOriginalBitForBit) {
+  const fs::path original = kSourceDir / "tests" / "data" / "signals" / "agc_test_signal_40min.csv";
+  ASSERT_TRUE(fs::exists(original)) << original;
   const CsvSeries a = read_csv_series(original, "time_s", "r");
   const CsvSeries b = read_csv_series(kShippedAgc, "time_s", "r");
   ASSERT_EQ(a.times_s.size(), b.times_s.size());
