@@ -139,7 +139,7 @@ struct BusOptions {
   // has each agent announce itself to those three only: agents never talk to each other, and
   // announcing every agent to every agent makes discovery N x N (every agent learns every other
   // agent's endpoints: at 100 turbines, minutes of discovery traffic on 2 cores and 10 MiB more
-  // per agent; bench/README.md, issue 5).
+  // per agent; bench/README.md).
   std::vector<int> announce_to;
   // Per-turbine routing of the per-turbine topics (is_per_turbine; see the header comment): the
   // turbines this bus publishes or reads them for. The plant and the farm controller list every

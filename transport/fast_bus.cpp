@@ -4,7 +4,7 @@
 // and no environment variable changes what a run does (the QoS objects are built from the
 // library's constants, which the XML default profile does not touch). Readers take inside
 // on_data_available (the listener runs on Fast's receive threads; it only converts and queues),
-// which also saves a thread hand-off per hop (shared/notes/latency.md).
+// which also saves a thread hand-off per hop.
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 #include <fastrtps/utils/IPLocator.h>
 #include <spdlog/spdlog.h>

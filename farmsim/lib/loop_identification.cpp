@@ -9,9 +9,9 @@
 #include <stdexcept>
 #include <string>
 
-#include "farmsim/lib/simulation.h"
-#include "farmsim/lib/turbine_channels.h"
 #include "plant/farm_plant.h"
+#include "plant/node/closed_loop_trim.h"
+#include "recorder/results/turbine_channels.h"
 #include "turbine_agent/control/turbine_controller.h"
 
 namespace farm::sim {

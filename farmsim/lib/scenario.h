@@ -10,6 +10,10 @@
 //   seed: 1                  # explicit: every random draw of the run derives from it
 //   thrust_margin: 0.03      # optional: the thrust loop's margin below the limit (fraction;
 //                            # default: the controller's thrust_control.thrust_margin)
+//   controller_model:        # optional: the controller's own description of the turbine, where
+//     turbine: PATH          #   it differs from the plant's (model mismatch): its turbine YAML
+//     air_density_kg_m3: 1.2 #   (performance table, inertia, ...), the air density it assumes,
+//     thrust_bias: 0.97      #   and a bias of its thrust estimate (F_hat = bias c F_model)
 //   wind: <signal>           # see core/signals/signal.h and plant/inflow/wind_factory.h
 //   references:              # optional; what the turbine controller is asked for
 //     power_w: <signal>      # P_ref (default: the rated power, i.e. greedy operation)
@@ -29,8 +33,9 @@ namespace farm::sim {
 struct Scenario {
   std::string name;
   std::filesystem::path file;
-  std::string text;  // the file's bytes, for the manifest and its hash
-  core::TurbineConfig turbine;
+  std::string text;                        // the file's bytes, for the manifest and its hash
+  core::TurbineConfig turbine;             // the plant's
+  core::TurbineConfig controller_turbine;  // the controller's model of it (default: the plant's)
   control::ControllerConfig controller;
   double duration_s = 0;
   double control_step_s = 0;

@@ -5,11 +5,13 @@
 //   thrust_reduction_pct   (F_max,unconstrained - F_max) / F_max,unconstrained  (ours: what the
 //                          turbine's largest thrust became)
 //   paper_thrust_reduction_pct  (F_max,unconstrained - F_ref) / F_max,unconstrained (the paper's
-//                          metric: every row of its Table II back-solves to it, paper_claims)
+//                          metric: every row of its Table II back-solves to it,
+//                          docs/thrust_control.md)
 //   max_power_loss_MW      largest drop of generated power against the unconstrained run,
 //                          max_t (P_unconstrained(t) - P(t))
 //   power_reduction_pct    max_power_loss / P_base, P_base = P_ref(0) (3.5 MW in the paper, the
-//                          base of its reference; the paper does not state it, paper_claims.md)
+//                          base of its reference; the paper does not state it,
+//                          docs/thrust_control.md)
 #include <filesystem>
 #include <vector>
 

@@ -1,7 +1,7 @@
 #pragma once
 // Crespo-Hernandez wake-added turbulence (Crespo & Hernandez 1996, as FLORIS v4 applies it,
 // core/wake_turbulence/crespo_hernandez.py and core/solver.py::sequential_solver;
-// /work/shared/notes/models.md sec. 4).
+// docs/models.md).
 //
 // Added TI of source turbine i (diameter D, axial induction a_i) at streamwise distance
 // dx = x - x_i > 0.1 m, with the AMBIENT turbulence intensity I0:

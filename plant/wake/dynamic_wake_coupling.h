@@ -1,6 +1,6 @@
 #pragma once
 // DynamicWakeCoupling: the steady wake model driven by delayed thrust coefficients
-// (advection-delay scheme, /work/shared/notes/dynamic_wakes.md sec. 1; Stanfel et al. 2021).
+// (advection-delay scheme, docs/wake_models.md; Stanfel et al. 2021).
 //
 //   Ct_f,i:    first-order low-pass of turbine i's live Ct (time constant T_f), so that a step
 //              of a set-point does not send an unphysical wake front downstream;

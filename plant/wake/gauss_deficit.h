@@ -1,6 +1,6 @@
 #pragma once
 // Gaussian velocity deficit of one upstream turbine (Bastankhah & Porte-Agel 2016, as FLORIS v4
-// "gauss" implements it, core/wake_velocity/gauss.py; /work/shared/notes/models.md sec. 1), at
+// "gauss" implements it, core/wake_velocity/gauss.py; docs/models.md), at
 // zero yaw and zero veer, in the wind frame (the wind blows toward +x).
 //
 // Source turbine i at (x_i, y_i), hub height HH, diameter D, thrust coefficient Ct (clipped to

@@ -1,6 +1,6 @@
 #pragma once
 // Jensen / Park top-hat velocity deficit of one upstream turbine (Jensen 1983, as FLORIS v4
-// "jensen" implements it, core/wake_velocity/jensen.py; /work/shared/notes/models.md sec. 2), at
+// "jensen" implements it, core/wake_velocity/jensen.py; docs/models.md), at
 // zero yaw, in the wind frame (the wind blows toward +x).
 //
 // Source turbine i at (x_i, y_i), hub height z_i, radius R = D/2, axial induction

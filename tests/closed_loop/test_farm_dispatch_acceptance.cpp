@@ -1,4 +1,4 @@
-// Issue 6's acceptance tests of the farm controller on the real plant: the in-process farm run
+// Acceptance tests of the farm controller on the real plant: the in-process farm run
 // (sim::run_farm_scenario) of farm_row5_damaged_upstream and variants of it (a copy with YAML
 // keys edited). Item 3 (a turbine whose status stops) needs statuses the in-process plant always
 // delivers, so it runs at the FarmController level: farm_controller/tests/
@@ -17,9 +17,9 @@
 #include "core/config/config_error.h"
 #include "farm_controller/dispatch/farm_controller.h"
 #include "farm_controller/tests/sum_rule.h"
-#include "farmsim/lib/farm_scenario.h"
 #include "farmsim/lib/farm_simulation.h"
 #include "paths.h"
+#include "scenario/farm_scenario.h"
 #include "turbine_agent/control/controller_config.h"
 
 using namespace farm;

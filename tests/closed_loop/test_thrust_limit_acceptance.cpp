@@ -7,6 +7,9 @@
 //    These run with no margin (the loop tracks the limit itself), the strictest case.
 //  * Wind rising 7 -> 13 m/s in 1 m/s gusts of 10 s rise under a limit, with the shipped margin:
 //    peak at most 1.05 F_ref and at most 5 s above 1.02 F_ref in each.
+//  * Model mismatch (the controller's own turbine description): a bias b of the thrust estimate
+//    leaves the true thrust at F_t / b in steady state (the paper's robustness result: integral
+//    action, e_ss = -T(0) x bias), which the margin covers.
 //  * Turbulence (Kaimal, TI 10 %) with the shipped margin: peak at most 1.10 F_ref and at most
 //    5 % of the time above 1.02 F_ref.
 #include <gtest/gtest.h>
@@ -24,25 +27,22 @@ using namespace farm;
 
 namespace {
 
-struct Case {
-  std::string wind;   // the scenario's `wind:` value
-  std::string limit;  // the scenario's `thrust_limit_n:` value
-  std::string power;  // the scenario's `power_w:` value ("" for rated)
-  double duration_s = 300;
-  double margin = 0.0;  // negative: the controller's
-};
-
-sim::RunResult run(const Case& c) {
+// One DTU 10 MW under the shipped controller; the arguments are the scenario's YAML values.
+sim::RunResult run(const std::string& wind, const std::string& limit, const std::string& power = "",
+                   double duration_s = 300,
+                   double margin = 0.0,  // negative: the controller's
+                   const std::string& extra = "") {
   test::ScratchDir dir("thrust_acceptance");
   std::ostringstream y;
   y << "name: thrust_acceptance\n"
     << "turbine: " << test::config("turbines/dtu10mw.yaml").string() << "\n"
     << "controller: " << test::config("controllers/dtu10mw.yaml").string() << "\n"
-    << "duration_s: " << c.duration_s << "\ncontrol_step_s: 0.05\nseed: 7\n"
-    << "wind: " << c.wind << "\n";
-  if (c.margin >= 0) y << "thrust_margin: " << c.margin << "\n";
-  y << "references:\n  thrust_limit_n: " << c.limit << "\n";
-  if (!c.power.empty()) y << "  power_w: " << c.power << "\n";
+    << "duration_s: " << duration_s << "\ncontrol_step_s: 0.05\nseed: 7\n"
+    << "wind: " << wind << "\n";
+  if (margin >= 0) y << "thrust_margin: " << margin << "\n";
+  y << extra;
+  y << "references:\n  thrust_limit_n: " << limit << "\n";
+  if (!power.empty()) y << "  power_w: " << power << "\n";
   const auto file = dir.path() / "scenario.yaml";
   test::write_file(file, y.str());
   return sim::run_scenario(sim::load_scenario(file));
@@ -97,10 +97,10 @@ class LimitSwitchedOn : public ::testing::TestWithParam<double> {};
 
 TEST_P(LimitSwitchedOn, FromGreedyItHoldsWithoutRinging) {
   const double v = GetParam();
-  const auto r = run({std::to_string(v),
-                      "{type: steps, initial: 1.0e12, times_s: [100], values: "
-                      "[450.0e3]}",
-                      ""});
+  const auto r = run(std::to_string(v),
+                     "{type: steps, initial: 1.0e12, times_s: [100], values: "
+                     "[450.0e3]}",
+                     "");
   expect_held(r, 100.0, 300.0, 450e3);
 }
 
@@ -109,10 +109,10 @@ TEST_P(LimitSwitchedOn, FromDeratedOperationItHoldsWithoutRinging) {
   // Derated to about 85 % of what the wind gives; the limit is well below that point's thrust.
   const double p_ref = v < 8 ? 2.1e6 : (v < 10 ? 4.5e6 : 8.0e6);
   const double limit = v < 8 ? 380e3 : 450e3;
-  const auto r = run(
-      {std::to_string(v),
-       "{type: steps, initial: 1.0e12, times_s: [100], values: [" + std::to_string(limit) + "]}",
-       std::to_string(p_ref)});
+  const auto r =
+      run(std::to_string(v),
+          "{type: steps, initial: 1.0e12, times_s: [100], values: [" + std::to_string(limit) + "]}",
+          std::to_string(p_ref));
   expect_held(r, 100.0, 300.0, limit);
 }
 
@@ -121,10 +121,10 @@ INSTANTIATE_TEST_SUITE_P(Winds, LimitSwitchedOn, ::testing::Values(7.0, 9.0, 11.
 class LimitLowered : public ::testing::TestWithParam<double> {};
 
 TEST_P(LimitLowered, InStepsEachNewLimitHolds) {
-  const auto r = run({std::to_string(GetParam()),
-                      "{type: steps, initial: 500.0e3, times_s: [100, 200], values: [450.0e3, "
-                      "400.0e3]}",
-                      "", 300});
+  const auto r = run(std::to_string(GetParam()),
+                     "{type: steps, initial: 500.0e3, times_s: [100, 200], values: [450.0e3, "
+                     "400.0e3]}",
+                     "", 300);
   expect_held(r, 0.0, 100.0, 500e3);
   expect_held(r, 100.0, 200.0, 450e3);
   expect_held(r, 200.0, 300.0, 400e3);
@@ -134,8 +134,8 @@ INSTANTIATE_TEST_SUITE_P(Winds, LimitLowered, ::testing::Values(9.0, 11.0));
 
 TEST(PowerReferenceStep, DownAndUpWhileLimitedTheLimitHolds) {
   const auto r =
-      run({"11.0", "450.0e3",
-           "{type: steps, initial: 9.0e6, times_s: [100, 200], values: [6.0e6, 9.0e6]}", 300});
+      run("11.0", "450.0e3",
+          "{type: steps, initial: 9.0e6, times_s: [100, 200], values: [6.0e6, 9.0e6]}", 300);
   expect_held(r, 0.0, 300.0, 450e3);
   // The limit binds at both references: P_dem never goes back to P_ref.
   const auto& mode = r.series.column("Mode");
@@ -145,9 +145,9 @@ TEST(PowerReferenceStep, DownAndUpWhileLimitedTheLimitHolds) {
 TEST(WindGusts, RisingSevenToThirteenUnderALimitPeakAtMostFivePercent) {
   // 1 m/s in 10 s every 60 s, from 7 to 13 m/s.
   const auto r =
-      run({"{type: ramps, times_s: [0, 50, 60, 110, 120, 170, 180, 230, 240, 290, "
-           "300, 350, 360], values: [7, 7, 8, 8, 9, 9, 10, 10, 11, 11, 12, 12, 13]}",
-           "450.0e3", "", 420, -1.0});
+      run("{type: ramps, times_s: [0, 50, 60, 110, 120, 170, 180, 230, 240, 290, "
+          "300, 350, 360], values: [7, 7, 8, 8, 9, 9, 10, 10, 11, 11, 12, 12, 13]}",
+          "450.0e3", "", 420, -1.0);
   for (int k = 1; k < 7; ++k) {
     const Window w = window(r, 60.0 * k - 10.0, 60.0 * k + 50.0);
     ASSERT_GE(w.band_s, 0.0) << k;
@@ -159,9 +159,9 @@ TEST(WindGusts, RisingSevenToThirteenUnderALimitPeakAtMostFivePercent) {
 class Turbulence : public ::testing::TestWithParam<double> {};
 
 TEST_P(Turbulence, TenPercentWithTheShippedMargin) {
-  const auto r = run({"{type: turbulent, mean_m_s: " + std::to_string(GetParam()) +
-                          ", turbulence_intensity: 0.10}",
-                      "450.0e3", "", 600, -1.0});
+  const auto r = run(
+      "{type: turbulent, mean_m_s: " + std::to_string(GetParam()) + ", turbulence_intensity: 0.10}",
+      "450.0e3", "", 600, -1.0);
   const auto& t = r.series.column("Time_s");
   const auto& f = r.series.column("RotThrust_kN");
   double peak = 0;
@@ -177,3 +177,37 @@ TEST_P(Turbulence, TenPercentWithTheShippedMargin) {
 }
 
 INSTANTIATE_TEST_SUITE_P(MeanWinds, Turbulence, ::testing::Values(9.0, 11.0));
+
+namespace {
+double mean_thrust_over(const sim::RunResult& r, double from_s) {
+  const auto& t = r.series.column("Time_s");
+  const auto& f = r.series.column("RotThrust_kN");
+  double sum = 0;
+  long n = 0;
+  for (std::size_t i = 0; i < t.size(); ++i)
+    if (t[i] >= from_s) sum += f[i], ++n;
+  return sum / static_cast<double>(n) * 1e3;
+}
+}  // namespace
+
+TEST(ModelMismatch, AThrustEstimateBiasLeavesTheSteadyErrorOfThePapersResult) {
+  // The estimate reads 3 % low: the loop holds F_hat on the limit, so the true thrust sits 1/0.97.
+  const auto r = run("9.0", "450.0e3", "", 200, 0.0, "controller_model: {thrust_bias: 0.97}\n");
+  EXPECT_NEAR(mean_thrust_over(r, 150.0) / (450e3 / 0.97), 1.0, 0.003);
+}
+
+TEST(ModelMismatch, TheMarginCoversTheBias) {
+  const auto r = run("9.0", "450.0e3", "", 200, 0.03, "controller_model: {thrust_bias: 0.97}\n");
+  EXPECT_LE(mean_thrust_over(r, 150.0), 1.003 * 450e3);
+  EXPECT_GE(mean_thrust_over(r, 150.0), 0.99 * 450e3);
+}
+
+TEST(ModelMismatch, AWrongAirDensityMovesTheThrustByLessThanItself) {
+  // The controller assumes 3 % less air than there is: the I&I estimate of the wind rises by
+  // about a third of that, and F_hat ~ rho_c v_hat^2 reads about 1 % low.
+  const auto r =
+      run("9.0", "450.0e3", "", 200, 0.0, "controller_model: {air_density_kg_m3: 1.188}\n");
+  const double ratio = mean_thrust_over(r, 150.0) / 450e3;
+  EXPECT_GT(ratio, 1.0);
+  EXPECT_LT(ratio, 1.02);
+}

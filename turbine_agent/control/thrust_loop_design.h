@@ -2,8 +2,8 @@
 // Design of the thrust-tracking PI K(s) = K_P + K_I/s on the identified model G(s) = A/(s + B)
 // (seed paper, sec. II-B). Closed loop: s^2 + (B + K_P A) s + K_I A = s^2 + 2 zeta w_n s + w_n^2.
 // With K_P = 0 (the paper's choice): w_n = B / (2 zeta), K_I = w_n^2 / A.
-// Units (paper_claims.md sec. C): thrust in N and power in W, so A is in N/(W s), B in 1/s and
-// K_I in W/(N s).
+// Units (docs/thrust_control.md, "Units"): thrust in N and power in W, so A is in N/(W s), B in 1/s
+// and K_I in W/(N s).
 //
 // Loop analysis of L(s) = K(s) G(s): |L(j w_c)| = 1 solves
 //   w^4 + (B^2 - K_P^2 A^2) w^2 - K_I^2 A^2 = 0,
