@@ -369,11 +369,10 @@ control::SampledLoopMargins print_loop_grid(const core::TurbineConfig& turbine,
   return worst;
 }
 
-int identify_command(const fs::path& turbine_file, const fs::path& controller_file,
-                     const sim::IdentificationSetup& setup, const fs::path& csv,
-                     const LoopGridOptions& grid) {
-  const auto turbine = core::load_turbine_config(turbine_file);
-  const auto controller = control::load_controller_config(controller_file, turbine);
+// The paper's identification: a first-order G(s) = A/(s+B) fitted to one P_dem step.
+void print_first_order_step(const core::TurbineConfig& turbine,
+                            const control::ControllerConfig& controller,
+                            const sim::IdentificationSetup& setup, const fs::path& csv) {
   const auto r = sim::identify_thrust_model(turbine, controller, setup);
   std::printf("identification: %s, %.1f m/s, P_dem step %.2f -> %.2f MW at t = %.1f s\n",
               turbine.name.c_str(), setup.wind_m_s, setup.power_from_w / 1e6,
@@ -394,6 +393,20 @@ int identify_command(const fs::path& turbine_file, const fs::path& controller_fi
     }
     std::fclose(f);
     std::printf("  response written to %s\n", csv.string().c_str());
+  }
+}
+
+int identify_command(const fs::path& turbine_file, const fs::path& controller_file,
+                     const sim::IdentificationSetup& setup, const fs::path& csv,
+                     const LoopGridOptions& grid) {
+  const auto turbine = core::load_turbine_config(turbine_file);
+  const auto controller = control::load_controller_config(controller_file, turbine);
+  try {
+    print_first_order_step(turbine, controller, setup, csv);
+  } catch (const std::runtime_error& e) {
+    // The paper's step (3 -> 4 MW at 9 m/s by default) needs both powers below what the wind
+    // gives; a smaller turbine has the grid below all the same.
+    std::printf("first-order step identification skipped: %s\n", e.what());
   }
   const auto worst = print_loop_grid(turbine, controller, grid);
   // The paper's design on the same loop: K_P = 0, K_I from its first-order G(s), no feed-forward.

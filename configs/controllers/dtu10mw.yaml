@@ -41,7 +41,8 @@ wind_speed_estimator:
 thrust_control:
   calibration: 1.0            # F_hat scale (paper's Remark on a bias); 1 = the Ct table as is
   model: identified           # design K(s) on: identified (our plant) | paper
-  identified:                 # farmsim identify (3 -> 4 MW demanded-power step at 9 m/s)
+  identified:                 # farmsim identify (3 -> 4 MW at 9 m/s): the paper's first-order form
+                              # (R^2 0.65); the schedule below is what the loop uses
     a_n_per_w_s: 0.0937318    # DC gain A/B = 174.3 kN/MW (BEM steady slope ~170)
     b_per_s: 0.537809         # tau = 1.86 s (paper: 1.6 s)
   paper:                      # seed paper: A = 0.067625 N/(W s), B = 0.625 1/s
@@ -53,8 +54,9 @@ thrust_control:
                               # at 11 m/s: peak 1.04 F_ref, 3.8 % of the time above 1.02 F_ref)
   feedforward: true           # P_dem for the limit at the estimated wind (steady thrust map)
   feedforward_corner_frequency_rad_s: 0.20944  # as the speed reference's filter
-  # PI of the identified design on top of the feed-forward, on the estimated wind. One point:
-  # the same gains at every wind (chosen on closed-loop limit-switch-on runs at 7, 9, 11 m/s).
+  # PI on top of the feed-forward, on the estimated wind. One point: the same gains at every wind
+  # (chosen on closed-loop limit switch-ons at 7, 9, 11 m/s). On the identified loop (farmsim
+  # identify, wind 6-13 m/s x 4 powers): GM >= 35.7 dB, PM >= 47.5 deg.
   schedule:
     wind_m_s: [9.0]
     kp_w_per_n: [2.0]

@@ -41,9 +41,9 @@ wind_speed_estimator:
 thrust_control:
   calibration: 1.0            # F_hat scale (paper's Remark on a bias); 1 = the Ct table as is
   model: identified           # design K(s) on: identified (our plant) | paper
-  identified:                 # farmsim identify (3 -> 4 MW demanded-power step at 9 m/s)
-    a_n_per_w_s: 0.067625
-    b_per_s: 0.625
+  identified:                 # farmsim identify --wind-speed 9 --from-w 1.5e6 --to-w 2e6: the
+    a_n_per_w_s: 0.249621     # first-order form (R^2 0.23; the PI below is what the loop uses)
+    b_per_s: 1.26898          # DC gain 196.7 kN/MW, tau 0.79 s
   paper:                      # seed paper: A = 0.067625 N/(W s), B = 0.625 1/s
     a_n_per_w_s: 0.067625
     b_per_s: 0.625
@@ -51,8 +51,10 @@ thrust_control:
   min_demanded_power_w: 0.5e6  # P_dem floor (anti-windup bound of the thrust loop)
   thrust_margin: 0.03         # fraction of the limit tracked below it
   feedforward: true           # P_dem for the limit at the estimated wind (steady thrust map)
-  # PI on top of the feed-forward (margins on the identified loop: farmsim identify).
+  # PI on top of the feed-forward, one point (the same gains at every wind). On the identified
+  # loop (farmsim identify --turbine configs/turbines/nrel5mw.yaml --controller this file):
+  # GM >= 12 dB, PM >= 89 deg at 23 of the 24 grid points; at 13 m/s and 4.75 MW GM is 0.4 dB.
   schedule:
     wind_m_s: [9.0]
-    kp_w_per_n: [2.0]
-    ki_w_per_n_s: [0.3]
+    kp_w_per_n: [0.1]
+    ki_w_per_n_s: [0.05]
