@@ -58,7 +58,7 @@ struct WindEstimatorConfig {
 // Thrust estimation and the switching thrust controller of the seed paper.
 struct ThrustControlConfig {
   double calibration = 1.0;          // F_hat scale (paper's Remark on bias)
-  std::string model = "identified";  // which G(s) the PI is designed on: identified | paper
+  std::string model = "identified";  // identified: feed-forward + the schedule; paper: its design
   FirstOrderModel identified;        // from `farmsim identify` on our plant
   FirstOrderModel paper;             // the seed paper's A = 0.067625, B = 0.625
   double damping_ratio = 0.7;        // zeta of the designed closed loop
