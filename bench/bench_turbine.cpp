@@ -56,6 +56,17 @@ static void BM_TurbineControllerStep(benchmark::State& state) {
 }
 BENCHMARK(BM_TurbineControllerStep);
 
+// Building a TurbineController (its down-regulator's tables and the feed-forward's steady thrust
+// map): paid once per turbine at the start of a run.
+static void BM_TurbineControllerConstruct(benchmark::State& state) {
+  Dtu d;
+  for (auto _ : state) {
+    control::TurbineController c(d.controller, d.turbine, 0.05);
+    benchmark::DoNotOptimize(&c);
+  }
+}
+BENCHMARK(BM_TurbineControllerConstruct)->Unit(benchmark::kMillisecond);
+
 // One Cp lookup of the C1 bicubic surface.
 static void BM_PerformanceSurfaceCp(benchmark::State& state) {
   Dtu d;

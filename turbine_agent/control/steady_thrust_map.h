@@ -10,17 +10,19 @@
 //   F(v, P) = c 1/2 rho pi R^2 v^2 Ct(theta, lambda)        (c: the estimator's calibration)
 // Where no pitch at or above fine gives P at omega_ref(P) the rotor is greedy and
 // F(v, P) = F_greedy(v), the thrust of the balance tau_a(omega_r, theta_fine, v) = N tau(N omega_r)
-// under the torque law. F is tabulated on a wind grid (every 0.25 m/s) times a power grid
-// (0 to P_av(v)) at construction; inverse_power_w interpolates linearly between the two
-// neighbouring winds of the grid. Units: m/s, W, N.
+// under the torque law. F is tabulated on a wind grid (every 0.5 m/s) times a power grid
+// (0 to P_av(v)); inverse_power_w interpolates linearly between the two neighbouring winds of
+// the grid. A wind's column is computed the first time a query needs it (a run visits a few
+// winds; a farm builds one map per turbine): the values do not depend on when, so results stay
+// bit-identical, but a map is not to be queried from two threads at once. Units: m/s, W, N.
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "core/performance/performance_surface.h"
+#include "turbine_agent/control/power_down_regulator.h"
 
 namespace farm::control {
-
-class PowerDownRegulator;
 
 class SteadyThrustMap {
  public:
@@ -34,8 +36,8 @@ class SteadyThrustMap {
     double calibration = 1.0;
     double min_wind_m_s = 3.0;
     double max_wind_m_s = 25.0;
-    double wind_step_m_s = 0.25;
-    int power_points = 64;
+    double wind_step_m_s = 0.5;
+    int power_points = 48;
     std::shared_ptr<const core::PerformanceSurface> performance;
   };
 
@@ -56,9 +58,15 @@ class SteadyThrustMap {
     double greedy_thrust_n = 0;
   };
   double column_inverse(const Column& c, double thrust_n) const;
+  const Column& column(std::size_t i) const;
+  Column build_column(double wind_m_s) const;
+  // The lower of the two columns around v and the weight of the upper one.
+  std::pair<std::size_t, double> bracket(double wind_m_s) const;
 
   Parameters p_;
-  std::vector<Column> columns_;
+  PowerDownRegulator regulator_;  // a copy: the map stands alone
+  std::size_t winds_ = 0;
+  mutable std::vector<std::optional<Column>> columns_;
 };
 
 }  // namespace farm::control
