@@ -10,7 +10,11 @@ namespace {
 constexpr double kReleaseRatePerS = 0.01;
 }  // namespace
 
-SwitchingThrustController::SwitchingThrustController(const Parameters& p) : p_(p) {
+SwitchingThrustController::SwitchingThrustController(const Parameters& p)
+    : p_(p),
+      feedforward_alpha_(p.feedforward_corner_frequency_rad_s > 0
+                             ? 1.0 - std::exp(-p.feedforward_corner_frequency_rad_s * p.dt_s)
+                             : 1.0) {
   if (!(p_.ki_w_per_n_s > 0)) throw std::invalid_argument("SwitchingThrustController: K_I <= 0");
   if (!(p_.kp_w_per_n >= 0)) throw std::invalid_argument("SwitchingThrustController: K_P < 0");
   if (!(p_.dt_s > 0)) throw std::invalid_argument("SwitchingThrustController: dt <= 0");
@@ -36,9 +40,7 @@ SwitchingThrustController::Outputs SwitchingThrustController::step(const Inputs&
     state_.feedforward_power_w = p_c;
   }
   if (state_.feedforward_active) {
-    const double wf = p_.feedforward_corner_frequency_rad_s;
-    const double alpha = wf > 0 ? 1.0 - std::exp(-wf * p_.dt_s) : 1.0;
-    double step = alpha * (target - state_.feedforward_power_w);
+    double step = feedforward_alpha_ * (target - state_.feedforward_power_w);
     if (target >= p_c) {
       // Released: climb at least 1 % of P_c a second, so the release ends in finite time.
       step = std::min(std::max(step, kReleaseRatePerS * p_c * p_.dt_s),

@@ -108,6 +108,7 @@ class SwitchingThrustController {
 
  private:
   Parameters p_;
+  double feedforward_alpha_;  // 1 - exp(-w_f dt): the feed-forward filter's step
   State state_;
 };
 
