@@ -302,11 +302,17 @@ struct LoopGridOptions {
   fs::path frf_csv;
 };
 
+struct GridMargins {
+  control::SampledLoopMargins shipped;  // the smallest with the controller's gains
+  control::SampledLoopMargins paper;    // the smallest with the paper's design
+};
+
 // The identified loop at every operating point of the grid, its fits and the thrust loop's
-// margins with the controller's gains; returns the smallest margins.
-control::SampledLoopMargins print_loop_grid(const core::TurbineConfig& turbine,
-                                            const control::ControllerConfig& controller,
-                                            const LoopGridOptions& o) {
+// margins with the controller's gains; the paper's design (K_P = 0, K_I from its first-order
+// G(s), no feed-forward) is evaluated on the same responses, which do not depend on the thrust
+// loop's gains (it is open while they are identified).
+GridMargins print_loop_grid(const core::TurbineConfig& turbine,
+                            const control::ControllerConfig& controller, const LoopGridOptions& o) {
   const sim::LoopIdentificationSetup setup;
   const control::TurbineController c(controller, turbine, setup.dt_s);
   const auto grid =
@@ -326,15 +332,28 @@ control::SampledLoopMargins print_loop_grid(const core::TurbineConfig& turbine,
         "thrust_mag_N_per_W,thrust_phase_deg,tower_moment_mag_Nm_per_W,"
         "tower_moment_phase_deg,chirp_thrust_est_mag_N_per_W,chirp_thrust_est_phase_deg\n");
   }
-  control::SampledLoopMargins worst;
-  worst.gain_margin_db = worst.phase_margin_deg = std::numeric_limits<double>::infinity();
+  control::ControllerConfig paper = controller;
+  paper.thrust.model = "paper";
+  paper.thrust.feedforward = false;
+  const auto paper_k =
+      control::design_thrust_loop(controller.thrust.paper, controller.thrust.damping_ratio);
+  GridMargins worst;
+  for (auto* w : {&worst.shipped, &worst.paper}) {
+    w->gain_margin_db = w->phase_margin_deg = std::numeric_limits<double>::infinity();
+  }
+  const auto keep_smallest = [](control::SampledLoopMargins& w,
+                                const control::SampledLoopMargins& m) {
+    w.gain_margin_db = std::min(w.gain_margin_db, m.gain_margin_db);
+    w.phase_margin_deg = std::min(w.phase_margin_deg, m.phase_margin_deg);
+    w.sensitivity_peak = std::max(w.sensitivity_peak, m.sensitivity_peak);
+  };
   for (const auto& point : grid) {
     const auto r = sim::identify_loop(turbine, controller, point, setup, o.chirp);
     const auto [kp, ki] = c.thrust_gains(r.wind_estimate_m_s);
     const auto m = sim::thrust_loop_margins(turbine, controller, r, kp, ki, setup.dt_s);
-    worst.gain_margin_db = std::min(worst.gain_margin_db, m.gain_margin_db);
-    worst.phase_margin_deg = std::min(worst.phase_margin_deg, m.phase_margin_deg);
-    worst.sensitivity_peak = std::max(worst.sensitivity_peak, m.sensitivity_peak);
+    keep_smallest(worst.shipped, m);
+    keep_smallest(worst.paper, sim::thrust_loop_margins(turbine, paper, r, paper_k.kp_w_per_n,
+                                                        paper_k.ki_w_per_n_s, setup.dt_s));
     char chirp[16] = "-";
     if (o.chirp) std::snprintf(chirp, sizeof chirp, "%.1f%%", 100 * r.chirp_difference);
     std::printf(
@@ -364,8 +383,12 @@ control::SampledLoopMargins print_loop_grid(const core::TurbineConfig& turbine,
   std::printf(
       "  smallest margins with the %s gains: GM %.1f dB, PM %.1f deg, Ms %.2f (need GM >= 6 "
       "dB, PM >= 45 deg)\n",
-      controller.thrust.model.c_str(), worst.gain_margin_db, worst.phase_margin_deg,
-      worst.sensitivity_peak);
+      controller.thrust.model.c_str(), worst.shipped.gain_margin_db, worst.shipped.phase_margin_deg,
+      worst.shipped.sensitivity_peak);
+  std::printf(
+      "  the paper's design (K_P = 0, K_I = %.4f W/(N s), no feed-forward) on this loop: "
+      "GM %.1f dB, PM %.1f deg\n",
+      paper_k.ki_w_per_n_s, worst.paper.gain_margin_db, worst.paper.phase_margin_deg);
   return worst;
 }
 
@@ -409,26 +432,7 @@ int identify_command(const fs::path& turbine_file, const fs::path& controller_fi
     std::printf("first-order step identification skipped: %s\n", e.what());
   }
   const auto worst = print_loop_grid(turbine, controller, grid);
-  // The paper's design on the same loop: K_P = 0, K_I from its first-order G(s), no feed-forward.
-  control::ControllerConfig paper = controller;
-  paper.thrust.model = "paper";
-  paper.thrust.feedforward = false;
-  const auto d =
-      control::design_thrust_loop(controller.thrust.paper, controller.thrust.damping_ratio);
-  const sim::LoopIdentificationSetup su;
-  double gm = std::numeric_limits<double>::infinity(), pm = gm;
-  for (const auto& point : sim::loop_operating_grid(turbine, controller, grid.from_wind_m_s,
-                                                    grid.to_wind_m_s, grid.levels)) {
-    const auto lr = sim::identify_loop(turbine, paper, point, su, false);
-    const auto m =
-        sim::thrust_loop_margins(turbine, paper, lr, d.kp_w_per_n, d.ki_w_per_n_s, su.dt_s);
-    gm = std::min(gm, m.gain_margin_db), pm = std::min(pm, m.phase_margin_deg);
-  }
-  std::printf(
-      "  the paper's design (K_P = 0, K_I = %.4f W/(N s), no feed-forward) on this loop: "
-      "GM %.1f dB, PM %.1f deg\n",
-      d.ki_w_per_n_s, gm, pm);
-  return worst.gain_margin_db >= 6.0 && worst.phase_margin_deg >= 45.0 ? 0 : 3;
+  return worst.shipped.gain_margin_db >= 6.0 && worst.shipped.phase_margin_deg >= 45.0 ? 0 : 3;
 }
 
 int table2_command(bool turbulent, const fs::path& out_dir, bool plots) {
