@@ -3,6 +3,7 @@
 
 #include <cmath>
 
+#include "bench/grid_scenario.h"
 #include "farmsim/lib/farm_simulation.h"
 
 using namespace farm;
@@ -12,9 +13,9 @@ std::filesystem::path config(const std::string& rel) {
   return std::filesystem::path(FARM_SOURCE_DIR) / "configs" / rel;
 }
 
-// A near-square grid of N DTU 10 MW at 5 D, 9 m/s from 270 deg (every turbine but the first
-// column waked), greedy, with 1 s wake steps and a 0.05 s control step.
-sim::FarmScenario grid_scenario(int n, double duration_s) {
+}  // namespace
+
+sim::FarmScenario bench::grid_scenario(int n, double duration_s) {
   auto type = std::make_shared<core::FarmTurbineType>();
   type->name = "dtu10mw";
   type->dynamics = std::make_shared<core::TurbineConfig>(
@@ -44,11 +45,10 @@ sim::FarmScenario grid_scenario(int n, double duration_s) {
   s.turbulence_intensity = 0.06;
   return s;
 }
-}  // namespace
 
 static void BM_FarmRealTime(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
-  const sim::FarmScenario s = grid_scenario(n, 60.0);
+  const sim::FarmScenario s = bench::grid_scenario(n, 60.0);
   for (auto _ : state) benchmark::DoNotOptimize(sim::run_farm_scenario(s));
   state.counters["turbines"] = n;
   state.counters["real_time_factor"] = benchmark::Counter(

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/grid_scenario.h"
 #include "core/farm/farm_config.h"
 #include "farmsim/lib/farm_simulation.h"
 #include "farmsim/lib/steady_farm.h"
@@ -87,37 +88,12 @@ void floris_steady(benchmark::State& state) {
       benchmark::Counter(kDirections * 100.0, benchmark::Counter::kIsIterationInvariantRate);
 }
 
-// The in-process farm plant: N DTU 10 MW in a near-square grid at 5 D, 9 m/s from 270 deg,
-// greedy, 0.05 s control step, 1 s wake step, 60 s simulated (the set-up of BM_FarmRealTime).
+// The in-process farm plant of BM_FarmRealTime (bench/grid_scenario.h), 60 s, with this wake
+// model and rotor grid.
 sim::FarmScenario dynamic_scenario(int n, const core::WakeSettings& wake) {
-  auto type = std::make_shared<core::FarmTurbineType>();
-  type->name = "dtu10mw";
-  type->dynamics = std::make_shared<core::TurbineConfig>(
-      core::load_turbine_config(source("configs/turbines/dtu10mw.yaml")));
-  type->rotor_diameter_m = 2 * type->dynamics->rotor.radius_m;
-  type->hub_height_m = type->dynamics->rotor.hub_height_m;
-  const auto controller =
-      control::load_controller_config(source("configs/controllers/dtu10mw.yaml"), *type->dynamics);
-  sim::FarmScenario s;
+  sim::FarmScenario s = bench::grid_scenario(n, 60.0);
   s.name = "bench_wake_models";
-  const int columns = static_cast<int>(std::ceil(std::sqrt(n)));
-  for (int i = 0; i < n; ++i) {
-    s.farm.turbines.push_back({i + 1, 5 * type->rotor_diameter_m * (i % columns),
-                               5 * type->rotor_diameter_m * (i / columns), type});
-    s.controllers.push_back(controller);
-    s.references.push_back({core::make_constant(10e6), nullptr, 0.0});
-  }
   s.farm.wake = wake;
-  s.farm.ambient.wind_speed_m_s = 9.0;
-  s.farm.ambient.direction_deg = 270.0;
-  s.duration_s = 60.0;
-  s.control_step_s = 0.05;
-  s.steps = std::lround(s.duration_s / s.control_step_s);
-  s.output_every = 20;
-  s.wake_every = 20;
-  s.wind_speed_m_s = core::make_constant(9.0);
-  s.wind_direction_deg = core::make_constant(270.0);
-  s.turbulence_intensity = 0.06;
   return s;
 }
 
