@@ -1,5 +1,5 @@
 # The cross-module suites. A block's own tests live beside it, in <module>/tests/ (the root's
-# farm_module_tests); tests/unit holds the controller's closed-loop block tests on the plant.
+# farm_module_tests); tests/closed_loop holds the controller's tests on the plant it controls.
 # One GoogleTest executable per folder; every TEST is its own CTest test.
 function(farm_test_folder name folder)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/*.cpp)
@@ -14,7 +14,6 @@ function(farm_test_folder name folder)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
 endfunction()
 
-farm_test_folder(unit_tests unit farmsim_lib)
 farm_test_folder(closed_loop_tests closed_loop farmsim_lib)
 farm_test_folder(cli_tests cli core)
 if(TARGET cli_tests)

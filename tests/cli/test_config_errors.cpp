@@ -184,3 +184,20 @@ TEST(StudyRedistribution, NeedsAFarmController) {
   EXPECT_NE(o.output.find("farm_controller"), std::string::npos) << o.output;
   fs::remove_all(dir);
 }
+
+// An argument the command line does not know, or a missing one, is bad input like a bad config:
+// exit 2 with CLI11's message (not CLI11's own exit codes, 105 and 106).
+TEST(CommandLineErrors, UnknownOptionExitsTwo) {
+  const Outcome o = run_farmsim("run " + test::config("scenarios/paper_uniform_9ms.yaml").string() +
+                                " --no-such-option 1");
+  EXPECT_EQ(o.exit_code, 2) << o.output;
+  EXPECT_NE(o.output.find("--no-such-option"), std::string::npos) << o.output;
+}
+
+TEST(CommandLineErrors, MissingSubcommandAndBadValueExitTwo) {
+  EXPECT_EQ(run_farmsim("").exit_code, 2);
+  const Outcome o = run_farmsim("run x.yaml --dds nosuchvendor");
+  EXPECT_EQ(o.exit_code, 2) << o.output;
+  EXPECT_NE(o.output.find("nosuchvendor"), std::string::npos) << o.output;
+  EXPECT_EQ(run_farmsim("--help").exit_code, 0);
+}

@@ -1,0 +1,61 @@
+// `farmsim run` in one process: a single-turbine scenario, or a farm with every role here.
+#include <chrono>
+#include <cstdio>
+
+#include "farmsim/commands/farm_summary.h"
+#include "farmsim/commands/progress_bar.h"
+#include "farmsim/commands/run_modes.h"
+#include "farmsim/lib/farm_simulation.h"
+#include "farmsim/lib/results.h"
+#include "farmsim/lib/simulation.h"
+
+namespace fs = std::filesystem;
+
+namespace farm::cli {
+namespace {
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+}  // namespace
+
+int run_farm_in_process(const fs::path& scenario_file, const RunOutput& output) {
+  const sim::FarmScenario scenario = sim::load_farm_scenario(scenario_file);
+  const fs::path out_dir =
+      output.out_dir.empty() ? fs::path("results") / scenario.name : output.out_dir;
+  ProgressBar bar(!output.quiet);
+  const auto t0 = std::chrono::steady_clock::now();
+  const sim::FarmRunResult result =
+      sim::run_farm_scenario(scenario, [&](long k, long n) { bar.update(k, n); });
+  const double wall_s = seconds_since(t0);
+  sim::write_farm_results(out_dir, scenario, result, {output.plots, "inproc"});
+  if (!output.quiet) print_farm_summary(scenario, result.summary, wall_s);
+  std::printf("results: %s\n", fs::absolute(out_dir).string().c_str());
+  return 0;
+}
+
+int run_single_turbine(const fs::path& scenario_file, const RunOutput& output) {
+  const sim::Scenario scenario = sim::load_scenario(scenario_file);
+  const fs::path out_dir =
+      output.out_dir.empty() ? fs::path("results") / scenario.name : output.out_dir;
+  ProgressBar bar(!output.quiet);
+  const auto t0 = std::chrono::steady_clock::now();
+  const sim::RunResult result =
+      sim::run_scenario(scenario, [&](long k, long n) { bar.update(k, n); });
+  const double wall_s = seconds_since(t0);
+  sim::write_results(out_dir, scenario, result, {output.plots, "inproc"});
+  if (!output.quiet) {
+    const auto& t = result.summary["turbines"][0];
+    std::printf("%s: %.0f s simulated in %.2f s (%.0fx real time)\n", scenario.name.c_str(),
+                scenario.duration_s, wall_s, scenario.duration_s / wall_s);
+    std::printf(
+        "  mean power %.3f MW, energy %.4f MWh, max thrust %.1f kN, tower-base DEL %.0f kNm\n",
+        t["mean_power_MW"].get<double>(), t["energy_MWh"].get<double>(),
+        t["max_thrust_kN"].get<double>(), t["tower_base_DEL_kNm"].get<double>());
+  }
+  std::printf("results: %s\n", fs::absolute(out_dir).string().c_str());
+  return 0;
+}
+
+}  // namespace farm::cli
