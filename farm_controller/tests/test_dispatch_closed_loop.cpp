@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <vector>
 
 #include "core/signals/signal.h"
 #include "farm_controller/dispatch/power_dispatcher.h"
@@ -365,6 +367,100 @@ TEST(DispatchAntiWindup, TracksAgainAfterDemandAboveCapacity) {
     }
   }
   EXPECT_LT(max_abs_integral, 0.5e6);  // no windup (20 MW x 300 s would be there otherwise)
+}
+
+// Conditional integration, every turbine saturated: each gives 4.98 MW of the 5 MW it has
+// (within the 50 kW tolerance: saturated), the demand 14.97 MW is below the farm's 15 MW. The
+// model expects the 4.99 MW shares, so e_I = 3 * 10 kW > 0 at every step; the clip would let
+// u rise to sum c - D = 30 kW, the freeze keeps it where it was (0): asking saturated turbines
+// for more gives nothing.
+TEST(DispatchAntiWindup, NoIntegrationWhileEveryTurbineIsSaturated) {
+  PowerDispatcher::Parameters p;
+  p.rated_power_w = {10.0e6, 10.0e6, 10.0e6};
+  PowerDispatcher d(p);
+  for (long n = 0; n < 200; ++n) {
+    PowerDispatcher::Inputs in;
+    in.step = n * SimFarm::kPeriodSteps;
+    in.demand_w = 14.97e6;
+    for (int i = 0; i < 3; ++i) {
+      in.turbines.push_back({4.98e6, 5.0e6, TurbineMode::kPowerTracking, in.step, true});
+    }
+    const auto out = d.step(in, 1.0);
+    ASSERT_EQ(out.saturated_count, 3) << n;
+    ASSERT_FALSE(out.infeasible) << n;
+    if (n > 0) {
+      ASSERT_TRUE(out.integrator_frozen) << n;
+    }
+    ASSERT_EQ(out.integral_w, 0.0) << "step " << n;
+    ASSERT_NEAR(out.turbines[0].power_reference_w, 4.99e6, 1e-6) << n;
+  }
+}
+
+// Conditional integration, allocation infeasible (R > H), with room under the clip. Three
+// 10 MW turbines, demand 12 MW, shares by P_av = 8, 8, 5 MW (4.57, 4.57, 2.86 MW). From 200 s
+// to 500 s: turbine 0 is under a thrust limit that does not bind (limited: not asked to take
+// over), turbine 1's limit holds it at 1 MW (held, deficit 3.57 MW), and turbine 2, the only
+// giver (headroom 2.14 MW), makes only 4 MW of the 5 MW it reports (its estimate is high in a
+// lull). The model expects 5 MW of it: e_I = 1 MW - u_hat > 0 throughout, and a larger
+// command cannot reach the givers. Frozen, u stays at the 16 kW it gathered before the
+// allocation went infeasible; integrating, it winds up to 1 MW (the clip allows
+// sum c - D = 14 - 12 = 2 MW). When the event ends at 500 s the model still expects the 1 MW
+// turbine 2 did not give, and that decays with tau_m: the integral collects about
+// 1 MW tau_m / T_I = 0.25 MW of it either way. Measured: frozen, u peaks at 0.28 MW and the farm
+// overshoots the demand by 0.53 MW (4.4 %); wound up, u peaks at 1.05 MW and the overshoot is
+// 1.02 MW (8.5 %). Bounds: u < 0.5 MW, overshoot < 6 %.
+TEST(DispatchAntiWindup, NoWindupWhileTheGiversCannotCoverTheDeficit) {
+  const double demand = 12.0e6, from_s = 200.0, until_s = 500.0;
+  const double reported[3] = {8.0e6, 8.0e6, 5.0e6};
+  PowerDispatcher::Parameters p;
+  p.rated_power_w = {10.0e6, 10.0e6, 10.0e6};
+  p.stale_after_steps = 3 * SimFarm::kPeriodSteps;
+  PowerDispatcher d(p);
+  std::vector<double> power = {demand * 8 / 21, demand * 8 / 21, demand * 5 / 21}, ref = power;
+  double frozen_integral_w = std::numeric_limits<double>::quiet_NaN();
+  double max_over_w = -kInf, max_integral_w = 0;
+  for (long period = 0; period <= 800; ++period) {
+    const long k = period * SimFarm::kPeriodSteps;
+    const double t = static_cast<double>(period);
+    const bool event = t >= from_s && t < until_s;
+    const double cap[3] = {kInf, event ? 1.0e6 : kInf, kInf};
+    const double can[3] = {8.0e6, 8.0e6, event ? 4.0e6 : 5.0e6};  // what the wind gives
+    PowerDispatcher::Inputs in;
+    in.step = k;
+    in.demand_w = demand;
+    double farm_w = 0;
+    for (int i = 0; i < 3; ++i) {
+      const bool thrust = std::min(ref[i], reported[i]) > cap[i];
+      in.turbines.push_back({power[i], reported[i],
+                             thrust ? TurbineMode::kThrustTracking : TurbineMode::kPowerTracking, k,
+                             true});
+      in.thrust_limit_n.push_back(event && i < 2 ? 450.0e3 : kInf);
+      farm_w += power[i];
+    }
+    const auto out = d.step(in, 1.0);
+    if (t >= 230.0 && t < until_s) {
+      ASSERT_TRUE(out.infeasible) << "t = " << t;
+      ASSERT_EQ(out.saturated_count, 1) << "t = " << t;  // the held turbine only
+      ASSERT_TRUE(out.integrator_frozen) << "t = " << t;
+      if (std::isnan(frozen_integral_w)) frozen_integral_w = out.integral_w;
+      ASSERT_EQ(out.integral_w, frozen_integral_w) << "t = " << t;
+    }
+    max_integral_w = std::max(max_integral_w, out.integral_w);
+    if (t >= until_s) max_over_w = std::max(max_over_w, farm_w - demand);
+    if (t >= until_s + 60.0) {
+      EXPECT_LT(std::abs(farm_w - demand), 0.01 * demand) << "t = " << t;
+    }
+    for (int i = 0; i < 3; ++i)
+      ref[i] = out.turbines[static_cast<std::size_t>(i)].power_reference_w;
+    for (long s = 0; s < SimFarm::kPeriodSteps; ++s) {
+      for (int i = 0; i < 3; ++i) {
+        const double a = 1.0 - std::exp(-SimFarm::kControlStepS / 5.0);
+        power[i] += a * (std::min({ref[i], can[i], cap[i]}) - power[i]);
+      }
+    }
+  }
+  EXPECT_LT(max_integral_w, 0.5e6);
+  EXPECT_LT(max_over_w, 0.06 * demand) << "overshoot after the event: " << max_over_w << " W";
 }
 
 // A turbine's status stops (the bus keeps its last sample) and the turbine trips: after
