@@ -345,3 +345,33 @@ TEST(SwitchingFeedforward, ThrustMarginTracksBelowTheLimit) {
   EXPECT_THROW(control::SwitchingThrustController({2.0, 0.3, kPmin, kDt, 0.5, 0.2}),
                std::invalid_argument);
 }
+
+// The correction u never goes negative: with the loop closed (u_I > 0) a thrust well below the
+// target makes the P term -K_P e outweigh the integral, u_I - K_P e < 0; u is then 0, not the
+// negative correction that would ask for more than P_ref, and the integral keeps its value
+// (u_I - K_I dt e, still > 0: the loop stays closed). K_P = 0.5 W/N > K_I dt, so an error e
+// with K_I dt e < u_I < K_P e exists; the geometric mean of u_I / K_P and u_I / (K_I dt) is one.
+TEST(SwitchingThrustController, NegativeCorrectionIsRejected) {
+  const double kp = 0.5, ki = paper_ki();
+  ASSERT_GT(kp, ki * kDt);
+  auto c = make(kp);
+  const double excess = 20.0e3;
+  for (int k = 0; k < 200; ++k) c.step(at(kLimit + excess));
+  const double u_i = c.state().integral_w;
+  EXPECT_NEAR(u_i, 200 * ki * kDt * excess, 1e-9 * u_i);
+  const double e = u_i / std::sqrt(kp * ki * kDt);
+  ASSERT_GT(kp * e, u_i);
+  ASSERT_LT(ki * kDt * e, u_i);
+  const auto out = c.step(at(kLimit - e));
+  EXPECT_EQ(out.mode, Mode::kThrustTracking);
+  EXPECT_DOUBLE_EQ(out.error_n, e);
+  EXPECT_EQ(out.u_w, 0.0) << "u_I + K_P e_tilde = " << u_i - ki * kDt * e - kp * e;
+  EXPECT_EQ(out.demanded_power_w, kPref);
+  EXPECT_NEAR(c.state().integral_w, u_i - ki * kDt * e, 1e-9 * u_i);
+  // A larger error takes the integral to its floor, 0, and never below; the loop opens.
+  const auto next = c.step(at(kLimit - 100 * e));
+  EXPECT_EQ(next.u_w, 0.0);
+  EXPECT_EQ(next.demanded_power_w, kPref);
+  EXPECT_EQ(c.state().integral_w, 0.0);
+  EXPECT_EQ(c.step(at(kLimit - e)).mode, Mode::kPowerTracking);
+}
