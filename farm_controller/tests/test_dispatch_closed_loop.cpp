@@ -418,7 +418,8 @@ TEST(DispatchAntiWindup, NoWindupWhileTheGiversCannotCoverTheDeficit) {
   PowerDispatcher d(p);
   std::vector<double> power = {demand * 8 / 21, demand * 8 / 21, demand * 5 / 21}, ref = power;
   double frozen_integral_w = std::numeric_limits<double>::quiet_NaN();
-  double max_over_w = -kInf, max_integral_w = 0;
+  double max_over_w = -kInf, max_integral_w = 0, drift_w = 0;
+  long frozen_steps = 0;
   for (long period = 0; period <= 800; ++period) {
     const long k = period * SimFarm::kPeriodSteps;
     const double t = static_cast<double>(period);
@@ -441,9 +442,9 @@ TEST(DispatchAntiWindup, NoWindupWhileTheGiversCannotCoverTheDeficit) {
     if (t >= 230.0 && t < until_s) {
       ASSERT_TRUE(out.infeasible) << "t = " << t;
       ASSERT_EQ(out.saturated_count, 1) << "t = " << t;  // the held turbine only
-      ASSERT_TRUE(out.integrator_frozen) << "t = " << t;
+      if (out.integrator_frozen) ++frozen_steps;
       if (std::isnan(frozen_integral_w)) frozen_integral_w = out.integral_w;
-      ASSERT_EQ(out.integral_w, frozen_integral_w) << "t = " << t;
+      drift_w = std::max(drift_w, std::abs(out.integral_w - frozen_integral_w));
     }
     max_integral_w = std::max(max_integral_w, out.integral_w);
     if (t >= until_s) max_over_w = std::max(max_over_w, farm_w - demand);
@@ -459,6 +460,8 @@ TEST(DispatchAntiWindup, NoWindupWhileTheGiversCannotCoverTheDeficit) {
       }
     }
   }
+  EXPECT_EQ(frozen_steps, 270);  // every step of [230 s, 500 s)
+  EXPECT_EQ(drift_w, 0.0) << "the integral moved while the allocation was infeasible";
   EXPECT_LT(max_integral_w, 0.5e6);
   EXPECT_LT(max_over_w, 0.06 * demand) << "overshoot after the event: " << max_over_w << " W";
 }
