@@ -119,8 +119,8 @@ TEST(StepInbox, RejectsDuplicatesAndKeepsTheFirst) {
   RejectionCounts counts;
   auto in = inbox(counts);
   in.offer(command(11, 5, 1.0));
-  in.offer(command(11, 5, 99.0));
   in.offer(command(11, 5, 1.0));  // even an identical one
+  in.offer(command(11, 5, 99.0));
   EXPECT_EQ(counts.duplicate, 2u);
   EXPECT_EQ(counts.total(), 2u);
   in.offer(command(12, 5));
