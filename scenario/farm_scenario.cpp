@@ -125,8 +125,13 @@ FarmScenario load_farm_scenario(const std::filesystem::path& file) {
       d->finish();
     }
     if (refs->has("turbines")) {
+      std::vector<bool> seen(n, false);
       for (const auto& m : refs->list_of_maps("turbines")) {
         const int id = m.integer("id", 1, static_cast<int>(n));
+        if (seen[id - 1])
+          m.fail("id", "a turbine listed once, got turbine " + std::to_string(id) +
+                           " a second time (which entry should win?)");
+        seen[id - 1] = true;
         s.references[id - 1] = parse_references(m, s.references[id - 1]);
         m.finish();
       }

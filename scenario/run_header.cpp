@@ -1,19 +1,14 @@
 #include "scenario/run_header.h"
 
 #include <cmath>
-#include <fstream>
-#include <sstream>
+
+#include "core/config/input_file.h"
 
 namespace farm::sim {
 
 RunHeader read_run_header(const core::YamlMap& top, const std::filesystem::path& file) {
   RunHeader h;
-  {
-    std::ifstream in(file, std::ios::binary);
-    std::ostringstream buf;
-    buf << in.rdbuf();
-    h.text = buf.str();
-  }
+  h.text = core::read_input_file(file, "a scenario YAML file");
   h.name = top.string("name");
   top.string_or("description", "");
   h.duration_s = top.number("duration_s", {0.0, 1e7, true, false});

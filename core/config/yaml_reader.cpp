@@ -3,20 +3,64 @@
 #include <cmath>
 #include <sstream>
 
+#include "core/config/input_file.h"
+
 namespace farm::core {
 
-YAML::Node load_yaml_file(const std::filesystem::path& file) {
-  if (!std::filesystem::exists(file)) {
-    throw ConfigError(file.string(), "file", "does not exist");
+namespace {
+
+// Aliases share nodes, so a small file can name an enormous tree ("billion laughs"); the walk
+// that checks a document stops past this many nodes, far above any real config.
+constexpr std::size_t kMaxYamlNodes = 1u << 20;
+constexpr int kMaxYamlDepth = 64;
+
+// yaml-cpp keeps both entries of a repeated key and reads the first: a repeated key, anywhere,
+// is an error, so that the value a user edited is never silently the one ignored.
+void check_yaml_tree(const YAML::Node& node, const std::filesystem::path& file,
+                     const std::string& path, int depth, std::size_t& nodes) {
+  if (++nodes > kMaxYamlNodes)
+    throw ConfigError(file.string(), "top level",
+                      "expected a config of at most " + std::to_string(kMaxYamlNodes) +
+                          " YAML nodes (aliases expand to more)");
+  if (depth > kMaxYamlDepth)
+    throw ConfigError(file.string(), path.empty() ? "top level" : path,
+                      "expected at most " + std::to_string(kMaxYamlDepth) + " levels of nesting");
+  if (node.IsMap()) {
+    std::set<std::string> seen;
+    for (const auto& kv : node) {
+      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string("?");
+      const std::string where = path.empty() ? key : path + "." + key;
+      if (!seen.insert(key).second)
+        throw ConfigError(file.string(), printable_excerpt(where),
+                          "a repeated key (each key may appear once in a mapping)");
+      check_yaml_tree(kv.second, file, where, depth + 1, nodes);
+    }
+  } else if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i)
+      check_yaml_tree(node[i], file, path + "[" + std::to_string(i) + "]", depth + 1, nodes);
   }
+}
+
+}  // namespace
+
+YAML::Node load_yaml_file(const std::filesystem::path& file) {
+  const std::string text = read_input_file(file, "a YAML file");
+  std::vector<YAML::Node> documents;
   try {
-    YAML::Node node = YAML::LoadFile(file.string());
-    if (!node.IsMap()) throw ConfigError(file.string(), "top level", "expected a YAML mapping");
-    return node;
+    documents = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
     throw ConfigError(file.string(), "line " + std::to_string(e.mark.line + 1),
-                      "YAML syntax error: " + e.msg);
+                      "YAML syntax error: " + printable_excerpt(e.msg, 200));
   }
+  if (documents.size() != 1)
+    throw ConfigError(file.string(), "top level",
+                      "expected one YAML document, found " + std::to_string(documents.size()) +
+                          (documents.size() > 1 ? " (a '---' starts a second one)" : ""));
+  YAML::Node node = documents.front();
+  if (!node.IsMap()) throw ConfigError(file.string(), "top level", "expected a YAML mapping");
+  std::size_t nodes = 0;
+  check_yaml_tree(node, file, "", 0, nodes);
+  return node;
 }
 
 bool Range::contains(double v) const {
@@ -48,7 +92,7 @@ std::string YamlMap::key_path(const std::string& key) const {
 }
 
 void YamlMap::fail(const std::string& key, const std::string& expected) const {
-  throw ConfigError(file_.string(), key_path(key), expected);
+  throw ConfigError(file_.string(), printable_excerpt(key_path(key), 120), expected);
 }
 
 bool YamlMap::has(const std::string& key) const {
@@ -69,9 +113,10 @@ double YamlMap::number(const std::string& key, Range range) const {
   try {
     v = n.as<double>();
   } catch (const YAML::Exception&) {
-    fail(key, "expected " + range.describe() + ", got '" + n.Scalar() + "'");
+    fail(key, "expected " + range.describe() + ", got '" + printable_excerpt(n.Scalar()) + "'");
   }
-  if (!range.contains(v)) fail(key, "expected " + range.describe() + ", got " + n.Scalar());
+  if (!range.contains(v))
+    fail(key, "expected " + range.describe() + ", got " + printable_excerpt(n.Scalar()));
   return v;
 }
 
@@ -89,9 +134,9 @@ int YamlMap::integer(const std::string& key, int min, int max) const {
   try {
     v = n.as<long long>();
   } catch (const YAML::Exception&) {
-    fail(key, expected + ", got '" + n.Scalar() + "'");
+    fail(key, expected + ", got '" + printable_excerpt(n.Scalar()) + "'");
   }
-  if (v < min || v > max) fail(key, expected + ", got " + n.Scalar());
+  if (v < min || v > max) fail(key, expected + ", got " + printable_excerpt(n.Scalar()));
   return static_cast<int>(v);
 }
 
@@ -108,7 +153,7 @@ std::uint64_t YamlMap::unsigned_integer(const std::string& key) const {
   try {
     return n.as<std::uint64_t>();
   } catch (const YAML::Exception&) {
-    fail(key, "expected a non-negative integer, got '" + n.Scalar() + "'");
+    fail(key, "expected a non-negative integer, got '" + printable_excerpt(n.Scalar()) + "'");
   }
 }
 
@@ -143,7 +188,7 @@ std::string YamlMap::choice(const std::string& key, const std::vector<std::strin
   std::string v = string(key);
   for (const auto& c : choices)
     if (c == v) return v;
-  fail(key, "expected one of {" + join(choices) + "}, got '" + v + "'");
+  fail(key, "expected one of {" + join(choices) + "}, got '" + printable_excerpt(v) + "'");
 }
 
 std::string YamlMap::choice_or(const std::string& key, const std::vector<std::string>& choices,

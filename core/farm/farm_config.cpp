@@ -22,6 +22,7 @@
 #include <sstream>
 #include <utility>
 
+#include "core/config/input_file.h"
 #include "core/config/yaml_reader.h"
 
 namespace farm::core {
@@ -706,6 +707,12 @@ FarmConfig load_floris_farm(const YAML::Node& root, const fs::path& file) {
                            std::to_string(xs.size()) + "), got " + std::to_string(ys.size()));
   }
   const fs::path here = file.parent_path();
+  // A library the file names must exist: falling back to another folder would load a turbine
+  // of the same name from elsewhere, a different answer without a word.
+  if (f.has("turbine_library_path") && !fs::is_directory(f.path("turbine_library_path")))
+    f.fail("turbine_library_path",
+           "expected an existing folder of turbine YAMLs, got " +
+               printable_excerpt(f.path("turbine_library_path").string(), 200));
   const std::vector<fs::path> search{
       f.has("turbine_library_path") ? f.path("turbine_library_path") : here / "floris_turbines",
       (here / ".." / "turbines").lexically_normal()};

@@ -11,11 +11,13 @@
 #include <numbers>
 #include <optional>
 #include <regex>
+#include <sstream>
 #include <stdexcept>
 #include <string_view>
 #include <system_error>
 
 #include "core/config/config_error.h"
+#include "core/config/input_file.h"
 
 namespace farm::core {
 
@@ -69,15 +71,7 @@ std::string lower_collapsed(std::string_view s) {
 
 // Every line of the file, without line terminators (CRLF files written on Windows read the same).
 std::vector<std::string> read_lines(const std::filesystem::path& file) {
-  std::error_code ec;
-  if (!std::filesystem::exists(file, ec)) {
-    throw ConfigError(file.string(), "file", "does not exist");
-  }
-  if (std::filesystem::is_directory(file, ec)) {
-    throw ConfigError(file.string(), "file", "is a directory, expected a table file");
-  }
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw ConfigError(file.string(), "file", "cannot be opened for reading");
+  std::istringstream in(read_input_file(file, "a table file"));
   std::vector<std::string> lines;
   std::string line;
   while (std::getline(in, line)) {
@@ -95,7 +89,7 @@ double parse_number(std::string_view token, const std::filesystem::path& file, i
   if (body.size() > 1 && body.front() == '+' && body[1] != '-') body.remove_prefix(1);
   double v = 0.0;
   const auto [end, ec] = std::from_chars(body.data(), body.data() + body.size(), v);
-  const std::string quoted = "\"" + std::string(token) + "\"";
+  const std::string quoted = "\"" + printable_excerpt(token) + "\"";
   if (ec == std::errc::result_out_of_range) {
     throw ConfigError(file.string(), line_where(line),
                       "expected a finite number within double range, got " + quoted);
@@ -248,6 +242,27 @@ std::string one_line(const std::string& s) {
   std::replace_if(
       out.begin(), out.end(), [](char c) { return c == '\n' || c == '\r'; }, ' ');
   return out;
+}
+
+// Coefficients a rotor can have: Cp at most the Betz limit 16/27 (momentum theory for an ideal
+// actuator disc), Ct at most 3 (tables reach about 1.7 in the turbulent-wake state). A value
+// past these is a units or column mix-up, reported here rather than as a trim failure later.
+void check_physical_coefficients(const PerformanceTable& t, const std::filesystem::path& file) {
+  constexpr double kBetzCp = 16.0 / 27.0;
+  constexpr double kMaxCt = 3.0;
+  for (Eigen::Index r = 0; r < t.cp.rows(); ++r) {
+    for (Eigen::Index c = 0; c < t.cp.cols(); ++c) {
+      const std::string at = " at TSR " + format_short(t.tsr[r]) + ", pitch " +
+                             format_short(pitch_rad_to_deg(t.pitch_rad[c])) + " deg";
+      if (t.cp(r, c) > kBetzCp)
+        throw ConfigError(
+            file.string(), "power coefficient",
+            "expected Cp <= 16/27 = 0.593 (the Betz limit), got " + format_short(t.cp(r, c)) + at);
+      if (t.ct(r, c) > kMaxCt)
+        throw ConfigError(file.string(), "thrust coefficient",
+                          "expected Ct <= 3, got " + format_short(t.ct(r, c)) + at);
+    }
+  }
 }
 
 }  // namespace
@@ -413,6 +428,7 @@ PerformanceTable read_rosco_performance(const std::filesystem::path& file) {
   t.cp = block_matrix(section(RoscoSection::kPower), info(RoscoSection::kPower), nt, np, file);
   t.ct = block_matrix(section(RoscoSection::kThrust), info(RoscoSection::kThrust), nt, np, file);
   t.cq = block_matrix(section(RoscoSection::kTorque), info(RoscoSection::kTorque), nt, np, file);
+  check_physical_coefficients(t, file);
   return t;
 }
 
@@ -575,6 +591,7 @@ PerformanceTable read_performance_csv(const std::filesystem::path& file) {
   }
   t.pitch_rad.resize(np);
   std::transform(pitch_deg.begin(), pitch_deg.end(), t.pitch_rad.begin(), pitch_deg_to_rad);
+  check_physical_coefficients(t, file);
   return t;
 }
 

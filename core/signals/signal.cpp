@@ -5,9 +5,12 @@
 #include <cmath>
 #include <fstream>
 #include <mutex>
+#include <sstream>
 #include <stdexcept>
 #include <system_error>
 #include <utility>
+
+#include "core/config/input_file.h"
 
 namespace farm::core {
 
@@ -198,8 +201,7 @@ SignalPtr make_scaled(SignalPtr r, double base, double amplitude, double time_sh
 CsvSeries read_csv_series(const std::filesystem::path& file, const std::string& time_column,
                           const std::string& value_column) {
   const std::string name = file.string();
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw ConfigError(name, "file", "does not exist or cannot be read");
+  std::istringstream in(read_input_file(file, "a CSV file"));
 
   std::vector<std::string> header;
   std::size_t time_index = 0, value_index = 0;
@@ -221,7 +223,8 @@ CsvSeries read_csv_series(const std::filesystem::path& file, const std::string& 
         const auto first = std::find(header.begin(), header.end(), column);
         if (first == header.end()) {
           throw ConfigError(name, where + " (header)",
-                            "no column '" + column + "'; the columns are: " + join(header));
+                            "no column '" + column +
+                                "'; the columns are: " + printable_excerpt(join(header), 200));
         }
         if (std::find(first + 1, header.end(), column) != header.end()) {
           throw ConfigError(name, where + " (header)", "column '" + column + "' appears twice");
@@ -245,8 +248,8 @@ CsvSeries read_csv_series(const std::filesystem::path& file, const std::string& 
       const auto res = std::from_chars(f.data(), f.data() + f.size(), v);
       if (f.empty() || res.ec != std::errc() || res.ptr != f.data() + f.size() ||
           !std::isfinite(v)) {
-        throw ConfigError(name, where + ", column '" + header[index] + "'",
-                          "expected a finite number, got '" + f + "'");
+        throw ConfigError(name, where + ", column '" + printable_excerpt(header[index]) + "'",
+                          "expected a finite number, got '" + printable_excerpt(f) + "'");
       }
       return v;
     };

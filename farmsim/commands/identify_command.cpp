@@ -9,7 +9,9 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "core/config/config_error.h"
 #include "farmsim/commands/command.h"
+#include "farmsim/commands/validators.h"
 #include "farmsim/lib/identification.h"
 #include "farmsim/lib/loop_identification.h"
 #include "farmsim/lib/results.h"
@@ -152,22 +154,32 @@ class IdentifyCommand final : public Command {
                                       "margins) at a grid of points")) {
     app_->add_option("--turbine", turbine_file_, "turbine YAML (default DTU 10 MW)");
     app_->add_option("--controller", controller_file_, "controller YAML (default DTU 10 MW)");
-    app_->add_option("--wind-speed", setup_.wind_m_s, "uniform wind, m/s (default 9)");
+    app_->add_option("--wind-speed", setup_.wind_m_s, "uniform wind, m/s (default 9)")
+        ->check(finite_in(0.0, 50.0, "m/s", true));
     app_->add_option("--from-w", setup_.power_from_w,
-                     "demanded power before the step, W (default 3e6)");
-    app_->add_option("--to-w", setup_.power_to_w, "demanded power after the step, W (default 4e6)");
+                     "demanded power before the step, W (default 3e6)")
+        ->check(finite_in(0.0, 1e8, "W", true));
+    app_->add_option("--to-w", setup_.power_to_w, "demanded power after the step, W (default 4e6)")
+        ->check(finite_in(0.0, 1e8, "W", true));
     app_->add_option("--csv", csv_, "write the response and the fitted model to this CSV");
     app_->add_flag("--estimated", setup_.use_estimated_thrust,
                    "fit the estimated thrust F_hat instead of the true thrust");
-    app_->add_option("--from-wind", grid_.from_wind_m_s, "grid: lowest wind, m/s (default 6)");
-    app_->add_option("--to-wind", grid_.to_wind_m_s, "grid: highest wind, m/s (default 13)");
-    app_->add_option("--levels", grid_.levels, "grid: demanded powers per wind (default 4)");
+    app_->add_option("--from-wind", grid_.from_wind_m_s, "grid: lowest wind, m/s (default 6)")
+        ->check(finite_in(0.0, 50.0, "m/s", true));
+    app_->add_option("--to-wind", grid_.to_wind_m_s, "grid: highest wind, m/s (default 13)")
+        ->check(finite_in(0.0, 50.0, "m/s", true));
+    app_->add_option("--levels", grid_.levels, "grid: demanded powers per wind (default 4)")
+        ->check(CLI::Range(1, 20));
     app_->add_option("--frf-csv", grid_.frf_csv, "write every frequency response to this CSV");
     app_->add_flag("--no-chirp", no_chirp_, "skip the chirp cross-check (faster)");
   }
 
   int run() override {
     grid_.chirp = !no_chirp_;
+    if (grid_.from_wind_m_s > grid_.to_wind_m_s)
+      throw core::ConfigError("command line", "--from-wind",
+                              "expected at most --to-wind (" + std::to_string(grid_.to_wind_m_s) +
+                                  " m/s), got " + std::to_string(grid_.from_wind_m_s) + " m/s");
     const auto turbine = core::load_turbine_config(turbine_file_);
     const auto controller = control::load_controller_config(controller_file_, turbine);
     try {

@@ -4,6 +4,7 @@
 
 #include "core/performance/performance_table.h"
 #include "farmsim/commands/command.h"
+#include "farmsim/lib/output_folder.h"
 
 namespace fs = std::filesystem;
 
@@ -20,9 +21,11 @@ class ImportRoscoPerformanceCommand final : public Command {
     app_->add_option("--out", out_, "output CSV (configs/turbines/NAME_performance.csv)")
         ->required();
     app_->add_option("--source", source_note_, "provenance note written into the header");
+    app_->add_flag("--force", force_, "replace an existing output file farmsim did not write");
   }
 
   int run() override {
+    sim::claim_output_file(out_, force_, "import-rosco-performance");
     core::import_rosco_performance(rosco_file_, out_, source_note_);
     std::printf("wrote %s\n", out_.string().c_str());
     return 0;
@@ -31,6 +34,7 @@ class ImportRoscoPerformanceCommand final : public Command {
  private:
   fs::path rosco_file_, out_;
   std::string source_note_;
+  bool force_ = false;
 };
 
 }  // namespace

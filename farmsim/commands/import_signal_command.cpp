@@ -4,6 +4,7 @@
 
 #include "core/signals/signal.h"
 #include "farmsim/commands/command.h"
+#include "farmsim/lib/output_folder.h"
 
 namespace fs = std::filesystem;
 
@@ -20,9 +21,11 @@ class ImportSignalCommand final : public Command {
     app_->add_option("--time-column", time_column_, "time column name (default time_s)");
     app_->add_option("--column", value_column_, "value column name")->required();
     app_->add_option("--source", source_note_, "provenance note written into the header");
+    app_->add_flag("--force", force_, "replace an existing output file farmsim did not write");
   }
 
   int run() override {
+    sim::claim_output_file(out_, force_, "import-signal");
     const auto series = core::read_csv_series(file_, time_column_, value_column_);
     const std::vector<std::string> header = {
         "source: " + (source_note_.empty() ? file_.string() : source_note_),
@@ -35,6 +38,7 @@ class ImportSignalCommand final : public Command {
  private:
   fs::path file_, out_;
   std::string time_column_ = "time_s", value_column_, source_note_;
+  bool force_ = false;
 };
 
 }  // namespace

@@ -24,6 +24,9 @@ class RunCommand final : public Command {
     app_->add_option("--out", output_.out_dir, "results folder (default results/<scenario name>)");
     app_->add_flag("--no-plots", no_plots_, "skip the PNG plots");
     app_->add_flag("--quiet", output_.quiet, "no progress bar and no summary lines");
+    app_->add_flag("--force", output_.force,
+                   "run past the budget of steps, memory and output size "
+                   "(docs/configuration.md)");
     app_->add_option("--transport", transport_,
                      "inproc | dds (default: dds for farm scenarios, inproc for single-turbine "
                      "ones)")
@@ -44,7 +47,9 @@ class RunCommand final : public Command {
       throw core::ConfigError("command line", "--real-time",
                               "--transport dds: real time paces processes that can be lost; an "
                               "in-process run has none");
-    if (!sim::is_farm_scenario(scenario_file_)) {
+    const bool farm = sim::is_farm_scenario(scenario_file_);
+    if (!farm || transport_ == "inproc") refuse_dds_options(farm);
+    if (!farm) {
       if (transport_ == "dds")
         throw core::ConfigError(scenario_file_.string(), "farm",
                                 "a farm scenario for --transport dds (a single-turbine scenario "
@@ -104,6 +109,21 @@ class RunCommand final : public Command {
                    "real-time mode (DDS only): steps paced to the wall clock, late inputs held "
                    "and counted, lost agents and farm controller survived (scenario `real_time:` "
                    "block)");
+  }
+
+  // An option that shapes the run over DDS means nothing to a run in this process: refused, so
+  // that a user who asked for it learns that it did not happen.
+  void refuse_dds_options(bool farm) const {
+    for (const char* option :
+         {"--dds", "--dds-plant", "--dds-agents", "--dds-farm-controller", "--dds-recorder",
+          "--domain", "--run-id", "--network", "--peers", "--observers", "--external",
+          "--inject-agent-crash", "--start-timeout-s", "--step-timeout-s", "--real-time"}) {
+      if (app_->count(option) > 0)
+        throw core::ConfigError("command line", option,
+                                std::string("an option of farm runs over DDS; this run is ") +
+                                    (farm ? "in one process (--transport inproc)"
+                                          : "a single-turbine scenario, run in one process"));
+    }
   }
 
   // The launcher's options from the parsed command line; a bad value is a ConfigError.

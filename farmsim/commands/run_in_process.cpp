@@ -6,7 +6,9 @@
 #include "farmsim/commands/progress_bar.h"
 #include "farmsim/commands/run_modes.h"
 #include "farmsim/lib/farm_simulation.h"
+#include "farmsim/lib/output_folder.h"
 #include "farmsim/lib/results.h"
+#include "farmsim/lib/run_budget.h"
 #include "farmsim/lib/simulation.h"
 
 namespace fs = std::filesystem;
@@ -22,8 +24,11 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 int run_farm_in_process(const fs::path& scenario_file, const RunOutput& output) {
   const sim::FarmScenario scenario = sim::load_farm_scenario(scenario_file);
-  const fs::path out_dir =
-      output.out_dir.empty() ? fs::path("results") / scenario.name : output.out_dir;
+  sim::enforce_run_budget(sim::estimate_run(scenario), scenario_file.string(), output.force);
+  const fs::path out_dir = output.out_dir.empty()
+                               ? fs::path("results") / sim::safe_path_component(scenario.name)
+                               : output.out_dir;
+  sim::check_results_destination(out_dir);
   ProgressBar bar(!output.quiet);
   const auto t0 = std::chrono::steady_clock::now();
   const sim::FarmRunResult result =
@@ -37,8 +42,11 @@ int run_farm_in_process(const fs::path& scenario_file, const RunOutput& output) 
 
 int run_single_turbine(const fs::path& scenario_file, const RunOutput& output) {
   const sim::Scenario scenario = sim::load_scenario(scenario_file);
-  const fs::path out_dir =
-      output.out_dir.empty() ? fs::path("results") / scenario.name : output.out_dir;
+  sim::enforce_run_budget(sim::estimate_run(scenario), scenario_file.string(), output.force);
+  const fs::path out_dir = output.out_dir.empty()
+                               ? fs::path("results") / sim::safe_path_component(scenario.name)
+                               : output.out_dir;
+  sim::check_results_destination(out_dir);
   ProgressBar bar(!output.quiet);
   const auto t0 = std::chrono::steady_clock::now();
   const sim::RunResult result =

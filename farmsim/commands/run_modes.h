@@ -11,6 +11,7 @@ struct RunOutput {
   std::filesystem::path out_dir;  // empty: results/<scenario name>
   bool plots = true;
   bool quiet = false;
+  bool force = false;  // past the run budget (farmsim/lib/run_budget.h)
 };
 
 // A single-turbine scenario, in this process.

@@ -6,15 +6,24 @@
 #include <chrono>
 #include <cstdio>
 
+#include "core/config/config_error.h"
 #include "farmsim/commands/farm_summary.h"
 #include "farmsim/commands/progress_bar.h"
 #include "farmsim/commands/run_modes.h"
+#include "farmsim/lib/output_folder.h"
 #include "farmsim/lib/results.h"
+#include "farmsim/lib/run_budget.h"
 
 namespace fs = std::filesystem;
 
 namespace farm::cli {
 namespace {
+
+bool has_turbine(const sim::FarmScenario& scenario, int id) {
+  for (const auto& t : scenario.farm.turbines)
+    if (t.id == id) return true;
+  return false;
+}
 
 // The DDS participant index (its UDP ports), when farmsim run fixed it; null: automatic.
 nlohmann::json participant_index_json(int i) {
@@ -97,16 +106,33 @@ int run_farm_over_dds(const fs::path& scenario_file, const RunOutput& output,
   // First, before any thread exists, so that every thread inherits the blocked mask.
   transport::lockstep::ShutdownSignals signals;
   const sim::FarmScenario scenario = sim::load_farm_scenario(scenario_file);
+  sim::enforce_run_budget(sim::estimate_run(scenario), scenario_file.string(), output.force);
+  for (const auto& [turbine, step] : options.agent_crash_at_step) {
+    if (!has_turbine(scenario, turbine))
+      throw core::ConfigError("command line", "--inject-agent-crash",
+                              "a turbine of the farm, got turbine " + std::to_string(turbine));
+    if (step < 0 || step > scenario.steps)
+      throw core::ConfigError(
+          "command line", "--inject-agent-crash",
+          "a step in [0, " + std::to_string(scenario.steps) + "], got " + std::to_string(step));
+  }
+  for (const auto turbine : options.agent_abort_when_leaving)
+    if (!has_turbine(scenario, turbine))
+      throw core::ConfigError("command line", "--inject-agent-crash",
+                              "a turbine of the farm, got turbine " + std::to_string(turbine));
   if (options.settings.start_timeout <= std::chrono::nanoseconds::zero())
     options.settings.start_timeout = sim::default_start_timeout(scenario.farm.turbines.size());
-  const fs::path out_dir =
-      output.out_dir.empty() ? fs::path("results") / scenario.name : output.out_dir;
+  const fs::path out_dir = output.out_dir.empty()
+                               ? fs::path("results") / sim::safe_path_component(scenario.name)
+                               : output.out_dir;
   // The children log beside the results folder while the run goes on (results/x.logs for
   // results/x, and for results/x/ too), then the logs move into it: a failure that names a log
   // names it there.
+  sim::check_results_destination(out_dir);
   const fs::path folder_path = sim::results_folder_path(out_dir);
-  const fs::path logs = folder_path.parent_path() / (folder_path.filename().string() + ".logs");
-  fs::remove_all(logs);
+  // A fresh folder of ours, never a user's NAME.logs: it is moved or removed afterwards.
+  const fs::path logs =
+      sim::make_unique_folder(folder_path.parent_path(), folder_path.filename().string() + ".logs");
   options.log_dir = logs;
   options.reported_log_dir = folder_path / "logs";
   if (options.service_dir.empty()) options.service_dir = sim::default_service_dir();
@@ -124,7 +150,6 @@ int run_farm_over_dds(const fs::path& scenario_file, const RunOutput& output,
   w.failure = r.run.failure;
   const fs::path folder = sim::write_farm_results(out_dir, scenario, r.run.result, w);
   std::error_code ec;
-  fs::remove_all(folder / "logs", ec);
   fs::rename(logs, folder / "logs", ec);
   if (ec)
     spdlog::warn("farmsim: the services' logs stay in {} (cannot move them into {}: {})",

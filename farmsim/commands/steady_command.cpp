@@ -45,6 +45,12 @@ class SteadyCommand final : public Command {
     } catch (const std::invalid_argument& e) {
       throw core::ConfigError("command line", "--wind-speed/--direction", e.what());
     }
+    if (static_cast<double>(u.size()) * static_cast<double>(d.size()) >
+        static_cast<double>(sim::kMaxSteadyCases))
+      throw core::ConfigError("command line", "--wind-speed/--direction",
+                              "at most " + std::to_string(sim::kMaxSteadyCases) +
+                                  " speed x direction cases, got " + std::to_string(u.size()) +
+                                  " x " + std::to_string(d.size()));
     if (!(ti_ >= 0 && ti_ <= 0.5))
       throw core::ConfigError("command line", "--ti", "expected a TI in [0, 0.5]");
     const auto rows = sim::evaluate_steady_farm(farm, u, d, ti_, model_, controller_dir_);

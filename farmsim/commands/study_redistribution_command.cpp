@@ -7,6 +7,7 @@
 #include "core/config/config_error.h"
 #include "farmsim/commands/command.h"
 #include "farmsim/lib/farm_simulation.h"
+#include "farmsim/lib/output_folder.h"
 #include "farmsim/lib/results.h"
 
 namespace fs = std::filesystem;
@@ -22,10 +23,13 @@ class StudyRedistributionCommand final : public Command {
     app_->add_option("scenario", scenario_file_, "farm scenario with a farm_controller block")
         ->required();
     app_->add_option("--out", out_dir_, "output folder")->required();
+    app_->add_flag("--force", force_,
+                   "write into an existing folder farmsim did not create (only its own files)");
     app_->add_flag("--no-plots", no_plots_, "skip the PNG plots");
   }
 
   int run() override {
+    sim::claim_output_folder(out_dir_, force_, "study redistribution");
     sim::FarmScenario s = sim::load_farm_scenario(scenario_file_);
     if (!s.farm_controller) {
       throw core::ConfigError(scenario_file_.string(), "farm_controller",
@@ -66,6 +70,7 @@ class StudyRedistributionCommand final : public Command {
  private:
   fs::path scenario_file_, out_dir_;
   bool no_plots_ = false;
+  bool force_ = false;
 };
 
 }  // namespace

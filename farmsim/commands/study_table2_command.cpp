@@ -4,6 +4,7 @@
 #include <cstdio>
 
 #include "farmsim/commands/command.h"
+#include "farmsim/lib/output_folder.h"
 #include "farmsim/lib/results.h"
 #include "farmsim/lib/study_table2.h"
 
@@ -19,10 +20,13 @@ class StudyTable2Command final : public Command {
     app_->add_flag("--turbulent", turbulent_,
                    "use paper_turbulent_9ms (TI 5 %) instead of uniform 9 m/s");
     app_->add_option("--out", out_dir_, "output folder")->required();
+    app_->add_flag("--force", force_,
+                   "write into an existing folder farmsim did not create (only its own files)");
     app_->add_flag("--no-plots", no_plots_, "skip the PNG plots");
   }
 
   int run() override {
+    sim::claim_output_folder(out_dir_, force_, "study table2");
     const fs::path scenario_file =
         sim::data_path("configs/scenarios") /
         (turbulent_ ? "paper_turbulent_9ms.yaml" : "paper_uniform_9ms.yaml");
@@ -56,7 +60,7 @@ class StudyTable2Command final : public Command {
                 p->max_power_loss_MW, p->power_reduction_pct);
   }
 
-  bool turbulent_ = false, no_plots_ = false;
+  bool turbulent_ = false, no_plots_ = false, force_ = false;
   fs::path out_dir_;
 };
 

@@ -5,6 +5,7 @@
 
 #include "core/config/config_error.h"
 #include "farmsim/commands/command.h"
+#include "farmsim/lib/output_folder.h"
 #include "farmsim/lib/study_thrust_margin.h"
 
 namespace fs = std::filesystem;
@@ -19,6 +20,8 @@ class StudyThrustMarginCommand final : public Command {
             "thrust-margin", "a single-turbine scenario for each thrust margin below its limit")) {
     app_->add_option("scenario", scenario_file_, "scenario YAML (with a thrust limit)")->required();
     app_->add_option("--out", out_dir_, "output folder")->required();
+    app_->add_flag("--force", force_,
+                   "write into an existing folder farmsim did not create (only its own files)");
     app_->add_option("--margins", margins_,
                      "fractions of the limit (default 0 0.01 0.02 0.03 0.04 0.05 0.07 0.1)")
         ->delimiter(',');
@@ -26,6 +29,7 @@ class StudyThrustMarginCommand final : public Command {
   }
 
   int run() override {
+    sim::claim_output_folder(out_dir_, force_, "study thrust-margin");
     const sim::Scenario s = sim::load_scenario(scenario_file_);
     std::vector<sim::ThrustMarginRow> rows;
     try {
@@ -50,6 +54,7 @@ class StudyThrustMarginCommand final : public Command {
   fs::path scenario_file_, out_dir_;
   std::vector<double> margins_{0.0, 0.01, 0.02, 0.03, 0.04, 0.05, 0.07, 0.10};
   bool no_plots_ = false;
+  bool force_ = false;
 };
 
 }  // namespace

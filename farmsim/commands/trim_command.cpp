@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "farmsim/commands/command.h"
+#include "farmsim/commands/validators.h"
 #include "farmsim/lib/simulation.h"
 
 namespace fs = std::filesystem;
@@ -18,7 +19,9 @@ class TrimCommand final : public Command {
                                       "print the steady operating points of a scenario's "
                                       "turbine")) {
     app_->add_option("scenario", scenario_file_, "scenario YAML")->required();
-    app_->add_option("--wind-speed", winds_m_s_, "wind speeds, m/s")->required();
+    app_->add_option("--wind-speed", winds_m_s_, "wind speeds, m/s")
+        ->required()
+        ->check(finite_in(0.0, 50.0, "m/s", true));
   }
 
   int run() override {

@@ -7,6 +7,7 @@
 #include <cstdio>
 
 #include "farmsim/commands/command.h"
+#include "farmsim/commands/validators.h"
 #include "farmsim/lib/simulation.h"
 
 namespace fs = std::filesystem;
@@ -20,9 +21,12 @@ class TuneEstimatorCommand final : public Command {
       : Command(parent.add_subcommand("tune-estimator",
                                       "I&I gains for a target error dynamics at a wind speed")) {
     app_->add_option("scenario", scenario_file_, "scenario YAML")->required();
-    app_->add_option("--wind-speed", wind_m_s_, "m/s (default 9)");
-    app_->add_option("--natural-frequency", natural_frequency_rad_s_, "rad/s (default 0.39)");
-    app_->add_option("--damping", damping_ratio_, "(default 0.78)");
+    app_->add_option("--wind-speed", wind_m_s_, "m/s (default 9)")
+        ->check(finite_in(0.0, 50.0, "m/s", true));
+    app_->add_option("--natural-frequency", natural_frequency_rad_s_, "rad/s (default 0.39)")
+        ->check(finite_in(0.0, 10.0, "rad/s", true));
+    app_->add_option("--damping", damping_ratio_, "(default 0.78)")
+        ->check(finite_in(0.0, 5.0, "", true));
   }
 
   int run() override {

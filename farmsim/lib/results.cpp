@@ -11,6 +11,8 @@
 #include <cstdlib>
 #include <fstream>
 
+#include "farmsim/lib/output_folder.h"
+
 #ifndef FARM_VERSION
 #define FARM_VERSION "unknown"
 #endif
@@ -82,39 +84,18 @@ bool make_plots(const fs::path& dir, const fs::path& script = plot_script_path()
   }
   return true;
 }
-// The results folder is written beside its final place as NAME.partial, then swapped in. An
-// existing folder is only replaced if it is a results folder (it has a manifest.json), so a
-// mistyped --out can never delete a user's files.
-class ResultsFolder {
- public:
-  explicit ResultsFolder(const fs::path& out_dir) {
-    final_ = results_folder_path(out_dir);
-    partial_ = final_.parent_path() / (final_.filename().string() + ".partial");
-    if (fs::exists(final_) && !(fs::is_directory(final_) && fs::exists(final_ / "manifest.json"))) {
-      throw std::runtime_error("refusing to replace " + final_.string() +
-                               ": it exists and is not a results folder (no manifest.json)");
-    }
-    fs::remove_all(partial_);
-    fs::create_directories(partial_);
-  }
-  const fs::path& dir() const { return partial_; }
-  fs::path commit() {
-    const fs::path old = final_.parent_path() / (final_.filename().string() + ".old");
-    fs::remove_all(old);
-    if (fs::exists(final_)) fs::rename(final_, old);
-    fs::rename(partial_, final_);
-    fs::remove_all(old);
-    return final_;
-  }
-
- private:
-  fs::path final_, partial_;
-};
+// The run id recorded in the manifest: the DDS run's own, or one for this in-process run.
+std::string run_id_of(const WriteOptions& options, const std::string& scenario_name) {
+  if (options.run.is_object() && options.run.contains("run_id") &&
+      options.run["run_id"].is_string())
+    return options.run["run_id"].get<std::string>();
+  return scenario_name + "-" + options.transport + "-" + std::to_string(::getpid());
+}
 }  // namespace
 
 fs::path write_results(const fs::path& out_dir, const Scenario& s, const RunResult& r,
                        const WriteOptions& options) {
-  ResultsFolder folder(out_dir);
+  ResultsStaging folder(out_dir);
   const fs::path& partial = folder.dir();
 
   r.series.write_csv(partial / "timeseries.csv");
@@ -136,12 +117,12 @@ fs::path write_results(const fs::path& out_dir, const Scenario& s, const RunResu
   m["complete"] = true;
   write_json(partial / "manifest.json", m);
   if (options.plots) make_plots(partial);
-  return folder.commit();
+  return folder.commit(m, run_id_of(options, s.name));
 }
 
 fs::path write_farm_results(const fs::path& out_dir, const FarmScenario& s, const FarmRunResult& r,
                             const WriteOptions& options) {
-  ResultsFolder folder(out_dir);
+  ResultsStaging folder(out_dir);
   const fs::path& partial = folder.dir();
   r.farm.write_csv(partial / "farm.csv");
   for (std::size_t i = 0; i < r.turbines.size(); ++i) {
@@ -186,7 +167,7 @@ fs::path write_farm_results(const fs::path& out_dir, const FarmScenario& s, cons
   if (!options.complete) m["failure"] = options.failure;
   write_json(partial / "manifest.json", m);
   if (options.plots) make_plots(partial, plot_script_path().parent_path() / "plot_farm.py");
-  return folder.commit();
+  return folder.commit(m, run_id_of(options, s.name));
 }
 
 }  // namespace farm::sim

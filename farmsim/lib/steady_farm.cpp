@@ -6,6 +6,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "core/config/input_file.h"
 #include "farmsim/lib/simulation.h"
 #include "plant/trim/steady_state.h"
 #include "plant/wake/wake_model.h"
@@ -124,7 +125,8 @@ std::vector<double> parse_sweep(const std::string& text) {
       pos = 0;
     }
     if (pos != s.size() || !std::isfinite(v)) {
-      throw std::invalid_argument("expected a number or start:stop:step, got '" + text + "'");
+      throw std::invalid_argument("expected a number or start:stop:step, got '" +
+                                  core::printable_excerpt(text) + "'");
     }
     return v;
   };
@@ -132,13 +134,21 @@ std::vector<double> parse_sweep(const std::string& text) {
   if (c1 == std::string::npos) return {number(text)};
   const auto c2 = text.find(':', c1 + 1);
   if (c2 == std::string::npos)
-    throw std::invalid_argument("expected start:stop:step, got '" + text + "'");
+    throw std::invalid_argument("expected start:stop:step, got '" + core::printable_excerpt(text) +
+                                "'");
   const double a = number(text.substr(0, c1)), b = number(text.substr(c1 + 1, c2 - c1 - 1)),
                step = number(text.substr(c2 + 1));
   if (!(step > 0) || b < a)
-    throw std::invalid_argument("expected start <= stop and step > 0 in '" + text + "'");
+    throw std::invalid_argument("expected start <= stop and step > 0 in '" +
+                                core::printable_excerpt(text) + "'");
+  // Counted before anything is allocated: a sweep is at most kMaxSweepPoints values.
+  const double points = std::floor((b - a) / step + 1e-9) + 1;
+  if (!(points <= static_cast<double>(kMaxSweepPoints)))
+    throw std::invalid_argument("'" + core::printable_excerpt(text) + "' is " +
+                                std::to_string(points) + " points, more than the " +
+                                std::to_string(kMaxSweepPoints) + " a sweep may have");
   std::vector<double> v;
-  const long n = static_cast<long>(std::floor((b - a) / step + 1e-9));
+  const long n = static_cast<long>(points) - 1;
   for (long k = 0; k <= n; ++k) {
     const double x = a + static_cast<double>(k) * step;
     v.push_back(x);

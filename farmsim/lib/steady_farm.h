@@ -46,6 +46,9 @@ std::vector<SteadyRow> evaluate_steady_farm(const core::FarmConfig& farm,
 // Parses "U" or "start:stop:step" (stop included when the steps reach it); throws
 // std::invalid_argument with the text on bad input. (`farmsim steady` drops a direction of 360,
 // the same as 0, so 0:360:2 gives 180 directions.)
+// A sweep is at most this many values; `farmsim steady` also bounds speeds x directions.
+inline constexpr long kMaxSweepPoints = 100000;
+inline constexpr long kMaxSteadyCases = 1000000;
 std::vector<double> parse_sweep(const std::string& text);
 
 }  // namespace farm::sim

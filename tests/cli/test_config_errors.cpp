@@ -1,31 +1,18 @@
 // Bad configs: `farmsim run` exits with code 2, names the file and the key, writes no results.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
 #include <cstdio>
 #include <regex>
 
+#include "farmsim_process.h"
 #include "paths.h"
 
 namespace fs = std::filesystem;
 using namespace farm;
 
 namespace {
-struct Outcome {
-  int exit_code = -1;
-  std::string output;
-};
-
-Outcome run_farmsim(const std::string& args) {
-  const std::string cmd = std::string(FARMSIM_EXE) + " " + args + " 2>&1";
-  Outcome o;
-  FILE* p = popen(cmd.c_str(), "r");
-  char buf[512];
-  while (std::fgets(buf, sizeof buf, p)) o.output += buf;
-  const int status = pclose(p);
-  o.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return o;
-}
+using test::Outcome;
+using test::run_farmsim;
 
 class ConfigErrors : public ::testing::Test {
  protected:
@@ -159,6 +146,80 @@ TEST_F(ConfigErrors, NonFinitePowerReferenceInScenario) {
       "scenario.yaml", "wind:",
       "references:\n  power_w: {type: steps, initial: 5.0e6, times_s: [10], values: [nan]}\nwind:");
   expect_error("scenario.yaml", "references.power_w", "finite");
+}
+
+TEST_F(ConfigErrors, RepeatedKeyIsAnError) {
+  // yaml-cpp reads the first of two equal keys: the second, the one a user just added, would be
+  // ignored without a word.
+  edit("scenario.yaml", "seed: .*", "seed: 1\nseed: 2");
+  expect_error("scenario.yaml", "seed", "a repeated key");
+}
+
+TEST_F(ConfigErrors, RepeatedNestedKeyIsAnError) {
+  edit("turbine.yaml", "radius_m: (.*)", "radius_m: $1\n  radius_m: 80.0");
+  expect_error("turbine.yaml", "rotor.radius_m", "a repeated key");
+}
+
+TEST_F(ConfigErrors, SecondYamlDocumentIsAnError) {
+  edit("scenario.yaml", "seed: .*", "seed: 1\n---\nseed: 2");
+  expect_error("scenario.yaml", "top level", "expected one YAML document, found 2");
+}
+
+TEST_F(ConfigErrors, DirectoryGivenAsController) {
+  fs::create_directories(dir_ / "controllers");
+  edit("scenario.yaml", "controller: .*", "controller: controllers");
+  expect_error("controllers", "file", "is a directory, expected a YAML file");
+}
+
+TEST_F(ConfigErrors, DeviceGivenAsPerformanceTable) {
+  edit("turbine.yaml", "performance_table: .*", "performance_table: /dev/zero");
+  expect_error("/dev/zero", "file", "is not a regular file");
+}
+
+TEST_F(ConfigErrors, NegativeWindInASingleTurbineScenario) {
+  edit("scenario.yaml", "values: .*", "values: [-13.0, 10.0]");
+  expect_error("scenario.yaml", "wind", "expected a wind speed in [0, 50] m/s at every time");
+}
+
+TEST_F(ConfigErrors, HugeWindIsRefusedAtLoad) {
+  edit("scenario.yaml", "initial: .*", "initial: 1.0e9");
+  expect_error("scenario.yaml", "wind", "expected a wind speed in [0, 50] m/s");
+}
+
+TEST_F(ConfigErrors, PowerCoefficientAboveBetzIsRefusedAtLoad) {
+  const fs::path table = dir_ / "table.csv";
+  std::string text = test::read_file(test::config("turbines/dtu10mw_performance.csv"));
+  // The first data row after the header: pitch,tsr,cp,... -> cp 5.0.
+  const auto header = text.find("pitch_deg,tsr,cp,ct,cq\n");
+  ASSERT_NE(header, std::string::npos);
+  const auto row = header + std::string("pitch_deg,tsr,cp,ct,cq\n").size();
+  const auto c1 = text.find(',', row), c2 = text.find(',', c1 + 1), c3 = text.find(',', c2 + 1);
+  text.replace(c2 + 1, c3 - c2 - 1, "5.0");
+  test::write_file(table, text);
+  edit("turbine.yaml", "performance_table: .*", "performance_table: " + table.string());
+  expect_error("table.csv", "power coefficient", "the Betz limit), got 5");
+}
+
+TEST_F(ConfigErrors, RunPastTheBudgetIsRefusedWithTheFigures) {
+  edit("scenario.yaml", "duration_s: .*", "duration_s: 9000000");
+  expect_error("scenario.yaml", "duration_s", "past the budget");
+  const Outcome o = run_farmsim("run " + (dir_ / "scenario.yaml").string() +
+                                " --quiet --no-plots --out " + (dir_ / "r").string());
+  EXPECT_NE(o.output.find("1.8e+08 steps"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("--force"), std::string::npos) << o.output;
+}
+
+TEST_F(ConfigErrors, HostileCsvCellIsShortenedAndStripped) {
+  const fs::path csv = dir_ / "wind.csv";
+  test::write_file(csv, "time_s,wind_m_s\n0,9\n10,\x1b[2J" + std::string(5000, 'A') + "\n");
+  edit("scenario.yaml", "wind:\n(  .*\n)+",
+       "wind: {type: csv, file: " + csv.string() + ", column: wind_m_s}\n");
+  const Outcome o = run_farmsim("run " + (dir_ / "scenario.yaml").string() +
+                                " --quiet --no-plots --out " + (dir_ / "r").string());
+  EXPECT_EQ(o.exit_code, 2) << o.output;
+  EXPECT_EQ(o.output.find('\x1b'), std::string::npos) << "an escape sequence reached the terminal";
+  EXPECT_NE(o.output.find("\\x1b[2J"), std::string::npos) << o.output;
+  EXPECT_LT(o.output.size(), 1000u) << "the 5000-character cell was echoed whole";
 }
 
 TEST(StudyRedistribution, WritesBothRunsAndTheComparison) {
