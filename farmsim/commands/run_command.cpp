@@ -42,6 +42,7 @@ class RunCommand final : public Command {
 
   int run() override {
     output_.plots = !no_plots_;
+    output_.run_id = launch_.run_id;
     const sim::LaunchOptions launch = launch_options();
     if (launch.settings.real_time && transport_ == "inproc")
       throw core::ConfigError("command line", "--real-time",
@@ -78,7 +79,8 @@ class RunCommand final : public Command {
     app_->add_option("--domain", domain_id_,
                      "DDS domain id (default: a free one, leased for the run)")
         ->check(CLI::Range(0, transport::kMaxDomainId));
-    app_->add_option("--run-id", launch_.run_id, "run id (default: scenario name and pid)");
+    app_->add_option("--run-id", launch_.run_id,
+                     "run id, recorded in the manifest (default: scenario name and pid)");
     app_->add_option("--network", network_,
                      "DDS discovery of every process: loopback (this host only), peers, "
                      "multicast")
@@ -116,8 +118,8 @@ class RunCommand final : public Command {
   void refuse_dds_options(bool farm) const {
     for (const char* option :
          {"--dds", "--dds-plant", "--dds-agents", "--dds-farm-controller", "--dds-recorder",
-          "--domain", "--run-id", "--network", "--peers", "--observers", "--external",
-          "--inject-agent-crash", "--start-timeout-s", "--step-timeout-s", "--real-time"}) {
+          "--domain", "--network", "--peers", "--observers", "--external", "--inject-agent-crash",
+          "--start-timeout-s", "--step-timeout-s", "--real-time"}) {
       if (app_->count(option) > 0)
         throw core::ConfigError("command line", option,
                                 std::string("an option of farm runs over DDS; this run is ") +

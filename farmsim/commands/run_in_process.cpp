@@ -22,19 +22,28 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 
 }  // namespace
 
-int run_farm_in_process(const fs::path& scenario_file, const RunOutput& output) {
-  const sim::FarmScenario scenario = sim::load_farm_scenario(scenario_file);
-  sim::enforce_run_budget(sim::estimate_run(scenario), scenario_file.string(), output.force);
+fs::path checked_results_folder(const std::string& scenario_name, const fs::path& scenario_file,
+                                const sim::RunEstimate& estimate, const RunOutput& output) {
+  sim::enforce_run_budget(estimate, scenario_file.string(), output.force);
   const fs::path out_dir = output.out_dir.empty()
-                               ? fs::path("results") / sim::safe_path_component(scenario.name)
+                               ? fs::path("results") / sim::safe_path_component(scenario_name)
                                : output.out_dir;
   sim::check_results_destination(out_dir);
+  return out_dir;
+}
+
+int run_farm_in_process(const fs::path& scenario_file, const RunOutput& output) {
+  const sim::FarmScenario scenario = sim::load_farm_scenario(scenario_file);
+  const fs::path out_dir =
+      checked_results_folder(scenario.name, scenario_file, sim::estimate_run(scenario), output);
   ProgressBar bar(!output.quiet);
   const auto t0 = std::chrono::steady_clock::now();
   const sim::FarmRunResult result =
       sim::run_farm_scenario(scenario, [&](long k, long n) { bar.update(k, n); });
   const double wall_s = seconds_since(t0);
-  sim::write_farm_results(out_dir, scenario, result, {output.plots, "inproc"});
+  sim::WriteOptions w{output.plots, "inproc"};
+  w.run_id = output.run_id;
+  sim::write_farm_results(out_dir, scenario, result, w);
   if (!output.quiet) print_farm_summary(scenario, result.summary, wall_s);
   std::printf("results: %s\n", fs::absolute(out_dir).string().c_str());
   return 0;
@@ -42,17 +51,16 @@ int run_farm_in_process(const fs::path& scenario_file, const RunOutput& output) 
 
 int run_single_turbine(const fs::path& scenario_file, const RunOutput& output) {
   const sim::Scenario scenario = sim::load_scenario(scenario_file);
-  sim::enforce_run_budget(sim::estimate_run(scenario), scenario_file.string(), output.force);
-  const fs::path out_dir = output.out_dir.empty()
-                               ? fs::path("results") / sim::safe_path_component(scenario.name)
-                               : output.out_dir;
-  sim::check_results_destination(out_dir);
+  const fs::path out_dir =
+      checked_results_folder(scenario.name, scenario_file, sim::estimate_run(scenario), output);
   ProgressBar bar(!output.quiet);
   const auto t0 = std::chrono::steady_clock::now();
   const sim::RunResult result =
       sim::run_scenario(scenario, [&](long k, long n) { bar.update(k, n); });
   const double wall_s = seconds_since(t0);
-  sim::write_results(out_dir, scenario, result, {output.plots, "inproc"});
+  sim::WriteOptions w{output.plots, "inproc"};
+  w.run_id = output.run_id;
+  sim::write_results(out_dir, scenario, result, w);
   if (!output.quiet) {
     const auto& t = result.summary["turbines"][0];
     std::printf("%s: %.0f s simulated in %.2f s (%.0fx real time)\n", scenario.name.c_str(),

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "farmsim/lib/cosim/launcher.h"
+#include "farmsim/lib/run_budget.h"
 
 namespace farm::cli {
 
@@ -12,7 +13,15 @@ struct RunOutput {
   bool plots = true;
   bool quiet = false;
   bool force = false;  // past the run budget (farmsim/lib/run_budget.h)
+  std::string run_id;  // the manifest's run id (empty: one made for the run)
 };
+
+// The results folder of a run (--out, or results/<scenario name>), checked before the run starts
+// together with the run's budget, so that no run is done for nothing.
+std::filesystem::path checked_results_folder(const std::string& scenario_name,
+                                             const std::filesystem::path& scenario_file,
+                                             const sim::RunEstimate& estimate,
+                                             const RunOutput& output);
 
 // A single-turbine scenario, in this process.
 int run_single_turbine(const std::filesystem::path& scenario_file, const RunOutput& output);

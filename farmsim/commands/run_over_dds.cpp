@@ -106,7 +106,6 @@ int run_farm_over_dds(const fs::path& scenario_file, const RunOutput& output,
   // First, before any thread exists, so that every thread inherits the blocked mask.
   transport::lockstep::ShutdownSignals signals;
   const sim::FarmScenario scenario = sim::load_farm_scenario(scenario_file);
-  sim::enforce_run_budget(sim::estimate_run(scenario), scenario_file.string(), output.force);
   for (const auto& [turbine, step] : options.agent_crash_at_step) {
     if (!has_turbine(scenario, turbine))
       throw core::ConfigError("command line", "--inject-agent-crash",
@@ -122,15 +121,12 @@ int run_farm_over_dds(const fs::path& scenario_file, const RunOutput& output,
                               "a turbine of the farm, got turbine " + std::to_string(turbine));
   if (options.settings.start_timeout <= std::chrono::nanoseconds::zero())
     options.settings.start_timeout = sim::default_start_timeout(scenario.farm.turbines.size());
-  const fs::path out_dir = output.out_dir.empty()
-                               ? fs::path("results") / sim::safe_path_component(scenario.name)
-                               : output.out_dir;
-  // The children log beside the results folder while the run goes on (results/x.logs for
-  // results/x, and for results/x/ too), then the logs move into it: a failure that names a log
-  // names it there.
-  sim::check_results_destination(out_dir);
+  const fs::path out_dir =
+      checked_results_folder(scenario.name, scenario_file, sim::estimate_run(scenario), output);
+  // The children log beside the results folder while the run goes on, in a fresh folder of ours
+  // (never a user's NAME.logs), then the logs move into it: a failure that names a log names it
+  // there.
   const fs::path folder_path = sim::results_folder_path(out_dir);
-  // A fresh folder of ours, never a user's NAME.logs: it is moved or removed afterwards.
   const fs::path logs =
       sim::make_unique_folder(folder_path.parent_path(), folder_path.filename().string() + ".logs");
   options.log_dir = logs;

@@ -89,6 +89,7 @@ std::string run_id_of(const WriteOptions& options, const std::string& scenario_n
   if (options.run.is_object() && options.run.contains("run_id") &&
       options.run["run_id"].is_string())
     return options.run["run_id"].get<std::string>();
+  if (!options.run_id.empty()) return options.run_id;
   return scenario_name + "-" + options.transport + "-" + std::to_string(::getpid());
 }
 }  // namespace

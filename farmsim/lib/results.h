@@ -32,6 +32,9 @@ struct WriteOptions {
   nlohmann::json run;
   bool complete = true;
   std::string failure;
+  // The manifest's run id: run["run_id"] over DDS, else this (--run-id), else
+  // <scenario name>-<transport>-<pid>.
+  std::string run_id;
 };
 
 // The folder write_results and write_farm_results make for out_dir (absolute, normalised).

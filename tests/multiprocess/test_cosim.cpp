@@ -257,6 +257,22 @@ TEST_F(Cosim, ServicesInheritNoSocketOfTheLauncher) {
   EXPECT_EQ(logs, 7u) << "plant, 5 agents, farm controller";
 }
 
+// The services log into a fresh folder of farmsim's while the run goes on, never into a user's
+// folder named like the results folder's logs; the logs end up inside the results.
+TEST_F(Cosim, AUserFolderNamedLikeTheLogFolderIsLeftAlone) {
+  const fs::path mine = dir_ / "out.logs" / "thesis.txt";
+  fs::create_directories(mine.parent_path());
+  farm::test::write_file(mine, "three years of work\n");
+  const RunOutcome r = run_farmsim(short_row(dir_, 60, 30), dir_ / "out", {}, run_id_);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  ASSERT_TRUE(fs::exists(mine)) << "the user's folder was removed";
+  EXPECT_EQ(farm::test::read_file(mine), "three years of work\n");
+  EXPECT_TRUE(fs::is_directory(dir_ / "out" / "logs"));
+  for (const auto& e : fs::directory_iterator(dir_))
+    EXPECT_NE(e.path().filename().string().rfind(".out.logs-", 0), 0u)
+        << "farmsim's own log folder was left behind: " << e.path();
+}
+
 TEST_F(Cosim, AnAgentKilledMidRunFailsTheRunNamingTurbineAndStep) {
   const fs::path scenario = short_row(dir_, 60, 30);
   // --out with a trailing slash: the logs still go beside the results folder while the run
