@@ -13,11 +13,13 @@ add_library(transport STATIC
   inprocess_bus.cpp
   fast_bus.cpp
   cyclone_bus.cpp
+  detail/loopback_bind.cpp
   detail/network.cpp
   detail/queued_bus.cpp
   detail/thread_id_cache.cpp
   lockstep/participant.cpp
   lockstep/plant_records.cpp
+  lockstep/roster.cpp
   lockstep/status_records.cpp
   lockstep/step_inbox.cpp
   service/loop_support.cpp

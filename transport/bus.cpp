@@ -22,6 +22,31 @@ std::string turbine_partition(std::uint16_t turbine_id) {
   return "farm.turbine." + std::to_string(turbine_id);
 }
 
+namespace {
+void append_hex(std::string& out, const std::uint8_t* bytes, std::size_t n) {
+  static constexpr char kDigits[] = "0123456789abcdef";
+  for (std::size_t i = 0; i < n; ++i) {
+    out += kDigits[bytes[i] >> 4];
+    out += kDigits[bytes[i] & 0xf];
+  }
+}
+}  // namespace
+
+std::string to_string(const ParticipantId& participant) {
+  std::string out;
+  for (std::size_t word = 0; word < 3; ++word) {
+    if (word) out += '.';
+    append_hex(out, participant.data() + 4 * word, 4);
+  }
+  return out;
+}
+
+std::string to_string(const WriterId& writer) {
+  std::string out = to_string(writer.participant) + ":";
+  append_hex(out, writer.entity.data(), writer.entity.size());
+  return out;
+}
+
 std::string_view to_string(Vendor vendor) {
   switch (vendor) {
     case Vendor::kInProcess:

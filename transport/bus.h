@@ -61,6 +61,7 @@
 #include <vector>
 
 #include "idl/farm_messages.h"
+#include "transport/writer_id.h"
 
 namespace farm::transport {
 
@@ -78,9 +79,12 @@ template <class T>
 using SamplesPtr = const std::vector<T>*;
 template <class T>
 using SampleOutPtr = std::vector<T>*;
+template <class T>
+using ReceivedOutPtr = std::vector<Received<T>>*;
 using SampleRef = Messages::ApplyEach<std::variant, SamplePtr>;
 using SamplesRef = Messages::ApplyEach<std::variant, SamplesPtr>;
 using SampleOutRef = Messages::ApplyEach<std::variant, SampleOutPtr>;
+using ReceivedOutRef = Messages::ApplyEach<std::variant, ReceivedOutPtr>;
 
 // True for Announce, Start, Stop and ParticipantReport (transient-local: kept for late
 // subscribers).
@@ -217,6 +221,20 @@ class Bus {
     take_into(out);
     return out;
   }
+  // As take_into(), with each sample's writer as the middleware reports it (writer_id.h): what
+  // the roster checks (transport/lockstep/roster.h). take_into() drops the writers.
+  template <class T>
+  requires is_message<T> std::size_t take_received_into(std::vector<Received<T>>& out) {
+    return take_received(ReceivedOutRef{&out});
+  }
+
+  // This bus's own participant: the prefix of every writer it has (its own samples come back
+  // with it).
+  virtual ParticipantId local_participant() const = 0;
+  // Whether discovery still knows participant `id` (this bus's reader of Announce has matched a
+  // writer of it; false while Announce is not subscribed). A participant that ended, was killed
+  // or lost its network stays known until its lease runs out (docs/protocol.md, "QoS").
+  virtual bool participant_alive(const ParticipantId& id) const = 0;
 
   // Blocks until some subscribed topic holds a sample to take (kData, at once if one is already
   // queued), `timeout` has passed (kTimeout; at once for a timeout <= 0), or interrupt() was
@@ -277,6 +295,7 @@ class Bus {
   virtual void publish_sample(SampleRef sample) = 0;
   virtual void publish_samples(SamplesRef samples) = 0;
   virtual std::size_t take_samples(SampleOutRef out) = 0;
+  virtual std::size_t take_received(ReceivedOutRef out) = 0;
 };
 
 // Makes a bus. Throws std::invalid_argument for bad options (domain id out of range, a

@@ -15,10 +15,12 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <unordered_map>
 #include <vector>
 
 #include "cyclone/farm_wire.h"
 #include "transport/detail/adapters.h"
+#include "transport/detail/loopback_bind.h"
 #include "transport/detail/network.h"
 #include "transport/detail/qos.h"
 #include "transport/detail/queued_bus.h"
@@ -133,17 +135,30 @@ class CycloneBus final : public QueuedBus {
              " needs UDP ports " + std::to_string(port) + " and " + std::to_string(port + 1) +
              ", which another process may hold";
     }
-    Domains::acquire(options.domain_id, cyclone_config_xml(options), hint);
-    QosPtr pq(dds_create_qos());
-    dds_qset_entity_name(pq.get(), options.participant_name.c_str());
-    participant_ =
-        dds_create_participant(static_cast<dds_domainid_t>(options.domain_id), pq.get(), nullptr);
+    {
+      // Loopback: the domain's receive sockets on 127.0.0.1, not on every address
+      // (loopback_bind.h).
+      if (options.network == Network::kLoopback && !loopback_bind_in_use()) {
+        throw std::logic_error(
+            "Cyclone DDS: this program does not export the loopback bind() "
+            "(transport/detail/loopback_bind.h), so a loopback bus would listen on every address");
+      }
+      const LoopbackBindScope loopback(options.network == Network::kLoopback);
+      Domains::acquire(options.domain_id, cyclone_config_xml(options), hint);
+      QosPtr pq(dds_create_qos());
+      dds_qset_entity_name(pq.get(), options.participant_name.c_str());
+      participant_ =
+          dds_create_participant(static_cast<dds_domainid_t>(options.domain_id), pq.get(), nullptr);
+    }
     if (participant_ < 0) {
       const auto rc = participant_;
       Domains::release(options.domain_id);
       throw std::runtime_error("Cyclone DDS: cannot create a participant in domain " +
                                std::to_string(options.domain_id) + " (" + rc_text(rc) + ")");
     }
+    dds_guid_t guid{};
+    if (dds_get_guid(participant_, &guid) == DDS_RETCODE_OK)
+      std::copy(guid.v, guid.v + 12, local_.begin());
     try {
       Messages::for_each([this](auto type) { make_topic<typename decltype(type)::type>(); });
       for (Topic t : kAllTopics) {
@@ -178,6 +193,23 @@ class CycloneBus final : public QueuedBus {
     }
     return fewest;
   }
+  ParticipantId local_participant() const override { return local_; }
+  bool participant_alive(const ParticipantId& id) const override {
+    if (!has_reader(Topic::kAnnounce)) return false;
+    const dds_entity_t reader = endpoints_[topic_index(Topic::kAnnounce)].readers.front();
+    std::vector<dds_instance_handle_t> handles(64);
+    dds_return_t n = dds_get_matched_publications(reader, handles.data(), handles.size());
+    if (n > static_cast<dds_return_t>(handles.size())) {
+      handles.resize(static_cast<std::size_t>(n));
+      n = dds_get_matched_publications(reader, handles.data(), handles.size());
+    }
+    for (dds_return_t i = 0; i < n && i < static_cast<dds_return_t>(handles.size()); ++i) {
+      const WriterId w =
+          const_cast<CycloneBus*>(this)->writer_of(reader, handles[static_cast<std::size_t>(i)]);
+      if (w.participant == id) return true;
+    }
+    return false;
+  }
   bool wait_acknowledged(Topic topic, std::chrono::nanoseconds timeout) override {
     if (!has_writer(topic)) return true;
     const auto deadline = std::chrono::steady_clock::now() + timeout;
@@ -198,6 +230,10 @@ class CycloneBus final : public QueuedBus {
       const dds_entity_t parent = per_turbine(topic) ? turbine_subscriber(slot) : participant_;
       dds_listener_t* listener = dds_create_listener(this);
       dds_lset_data_available(listener, e.on_data_available);
+      // A writer's GUID is looked up when the reader matches it, before its first sample, so
+      // that a sample of a writer deleted right after it wrote (a failing participant's Stop)
+      // still has its writer.
+      dds_lset_subscription_matched(listener, &CycloneBus::on_subscription_matched);
       const dds_entity_t reader = dds_create_reader(
           parent, e.topic, endpoint_qos(topic, false, options().real_time).get(), listener);
       dds_delete_listener(listener);  // the reader keeps a copy
@@ -307,6 +343,30 @@ class CycloneBus final : public QueuedBus {
   static void on_data_available(dds_entity_t reader, void* arg) {
     static_cast<CycloneBus*>(arg)->take_all<T>(reader);
   }
+  static void on_subscription_matched(dds_entity_t reader,
+                                      const dds_subscription_matched_status_t st, void* arg) {
+    if (st.current_count_change > 0)
+      static_cast<CycloneBus*>(arg)->writer_of(reader, st.last_publication_handle);
+  }
+
+  // The GUID of the writer behind a publication handle of `reader` (writer_id.h), cached: a
+  // handle names one writer for the life of the process. Unknown (all zero) if the reader has
+  // not matched it, or no longer has.
+  WriterId writer_of(dds_entity_t reader, dds_instance_handle_t handle) {
+    {
+      std::lock_guard lock(writers_mutex_);
+      if (auto it = writer_guids_.find(handle); it != writer_guids_.end()) return it->second;
+    }
+    WriterId id;
+    dds_builtintopic_endpoint_t* ep = dds_get_matched_publication_data(reader, handle);
+    if (ep == nullptr) return id;
+    std::copy(ep->key.v, ep->key.v + 12, id.participant.begin());
+    std::copy(ep->key.v + 12, ep->key.v + 16, id.entity.begin());
+    dds_builtintopic_free_endpoint(ep);
+    std::lock_guard lock(writers_mutex_);
+    writer_guids_.emplace(handle, id);
+    return id;
+  }
 
   // Takes into buffers of this thread's own, not into a loan: dds_return_loan zeroes a loan whole,
   // every sample it can hold (ddsi_sertype_zero_samples over m_loan_size, upstream's dds_read.c),
@@ -333,6 +393,7 @@ class CycloneBus final : public QueuedBus {
         if (!infos[u].valid_data) continue;  // instance-state changes are never a signal
         Stamped<T> s;
         s.source_time_ns = infos[u].source_timestamp;
+        s.writer = writer_of(reader, infos[u].publication_handle);
         from_wire(samples[u], s.sample);
         batch.push_back(std::move(s));
       }
@@ -385,9 +446,12 @@ class CycloneBus final : public QueuedBus {
   }
 
   dds_entity_t participant_ = 0;
-  std::vector<dds_entity_t> turbine_publishers_;   // by slot; 0 until used
-  std::vector<dds_entity_t> turbine_subscribers_;  // by slot; 0 until used
-  dds_entity_t every_turbine_publisher_ = 0;       // 0 until used
+  ParticipantId local_{};
+  mutable std::mutex writers_mutex_;
+  std::unordered_map<dds_instance_handle_t, WriterId> writer_guids_;  // guarded by writers_mutex_
+  std::vector<dds_entity_t> turbine_publishers_;                      // by slot; 0 until used
+  std::vector<dds_entity_t> turbine_subscribers_;                     // by slot; 0 until used
+  dds_entity_t every_turbine_publisher_ = 0;                          // 0 until used
   std::array<Endpoint, kTopicCount> endpoints_;
 };
 

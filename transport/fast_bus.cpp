@@ -122,7 +122,16 @@ dds::DomainParticipantQos participant_qos(const BusOptions& o) {
   pq.name(o.participant_name);
   pq.transport().use_builtin_transports = false;  // no shared memory: UDPv4 only
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-  if (o.network == Network::kLoopback) udp->interfaceWhiteList.emplace_back("127.0.0.1");
+  if (o.network == Network::kLoopback) {
+    udp->interfaceWhiteList.emplace_back("127.0.0.1");
+    // Discovery on 127.0.0.1 only: a unicast metatraffic locator of its own (the port, 0 here,
+    // is the participant index's, as by default) and none for multicast, which lo cannot carry
+    // anyway; by default Fast DDS would also listen on the SPDP multicast group.
+    Locator_t metatraffic;
+    IPLocator::setIPv4(metatraffic, "127.0.0.1");
+    metatraffic.port = 0;
+    pq.wire_protocol().builtin.metatrafficUnicastLocatorList.push_back(metatraffic);
+  }
   if (o.participant_index != kAutoParticipantIndex)
     pq.wire_protocol().participant_id = o.participant_index;
   if (o.network != Network::kMulticast) {
@@ -151,6 +160,14 @@ dds::DomainParticipantQos participant_qos(const BusOptions& o) {
   udp->receiveBufferSize = kSocketReceiveBufferBytes;  // capped by net.core.rmem_max
   pq.transport().user_transports.push_back(udp);
   return pq;
+}
+
+// An RTPS GUID as writer_id.h has it: the prefix, then the entity id (key, then kind).
+WriterId writer_id(const eprosima::fastrtps::rtps::GUID_t& guid) {
+  WriterId id;
+  std::copy(guid.guidPrefix.value, guid.guidPrefix.value + 12, id.participant.begin());
+  std::copy(guid.entityId.value, guid.entityId.value + 4, id.entity.begin());
+  return id;
 }
 
 std::string rc_text(const ReturnCode_t& rc) {
@@ -206,6 +223,17 @@ class FastBus final : public QueuedBus {
       fewest = std::min(fewest, static_cast<std::size_t>(st.current_count));
     }
     return fewest;
+  }
+  ParticipantId local_participant() const override {
+    return writer_id(participant_->guid()).participant;
+  }
+  bool participant_alive(const ParticipantId& id) const override {
+    if (!has_reader(Topic::kAnnounce)) return false;
+    std::vector<dds::InstanceHandle_t> handles;
+    endpoints_[topic_index(Topic::kAnnounce)].readers.front()->get_matched_publications(handles);
+    for (const auto& h : handles)
+      if (writer_id(eprosima::fastrtps::rtps::iHandle2GUID(h)).participant == id) return true;
+    return false;
   }
   bool wait_acknowledged(Topic topic, std::chrono::nanoseconds timeout) override {
     if (!has_writer(topic)) return true;
@@ -274,6 +302,7 @@ class FastBus final : public QueuedBus {
         if (!info.valid_data) continue;  // instance-state changes are never a signal
         Stamped<T> s;
         s.source_time_ns = info.source_timestamp.to_ns();
+        s.writer = writer_id(info.sample_identity.writer_guid());
         from_wire(wire, s.sample);
         batch.push_back(std::move(s));
       }

@@ -4,7 +4,10 @@
 // order; volatile per-step data; the per-turbine partitions of BusOptions::turbines, with the
 // same matching and the same matched counts as the DDS endpoints) without threads or sockets:
 // publish() delivers synchronously.
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
 #include <cstdint>
 #include <limits>
 #include <map>
@@ -95,6 +98,7 @@ class Broker {
     for (auto& kept : kept_) std::erase_if(kept, [bus](const Kept& k) { return k.writer == bus; });
   }
   void publish(Topic topic, InProcessBus* writer, AnySample sample);
+  bool has_writer(Topic topic, const ParticipantId& id);
   // What discovery would report for `bus`'s writer (reader) of `topic`, per-turbine partitions
   // included (bus.h, BusOptions::turbines).
   std::size_t readers(Topic topic, const InProcessBus* writer);
@@ -115,7 +119,17 @@ class Broker {
 class InProcessBus final : public QueuedBus {
  public:
   explicit InProcessBus(const BusOptions& options)
-      : QueuedBus(options), broker_(Broker::for_domain(options.domain_id)) {}
+      : QueuedBus(options), broker_(Broker::for_domain(options.domain_id)) {
+    // A prefix of its own: 0xff (no DDS vendor's), the process id, a counter of buses.
+    static std::atomic<std::uint32_t> buses{0};
+    const std::uint32_t pid = static_cast<std::uint32_t>(::getpid());
+    const std::uint32_t n = ++buses;
+    id_[0] = 0xff;
+    for (int i = 0; i < 4; ++i) {
+      id_[4 + i] = static_cast<std::uint8_t>(pid >> (24 - 8 * i));
+      id_[8 + i] = static_cast<std::uint8_t>(n >> (24 - 8 * i));
+    }
+  }
   ~InProcessBus() override { broker_->remove(this); }
 
   // Partitions of a per-turbine topic: this bus's endpoints are in its turbines' partitions
@@ -136,8 +150,20 @@ class InProcessBus final : public QueuedBus {
     return lists(turbine_id);
   }
 
-  void receive(const AnySample& sample) {
-    std::visit([this](const auto& s) { deliver_one(s); }, sample);
+  void receive(const AnySample& sample, const WriterId& writer) {
+    std::visit([&](const auto& s) { deliver_one(s, writer); }, sample);
+  }
+  // This bus's writer of `topic`: the bus's prefix, the topic's index as the entity.
+  WriterId writer_id(Topic topic) const {
+    WriterId w;
+    w.participant = id_;
+    w.entity[3] = static_cast<std::uint8_t>(topic_index(topic));
+    return w;
+  }
+
+  ParticipantId local_participant() const override { return id_; }
+  bool participant_alive(const ParticipantId& id) const override {
+    return has_reader(Topic::kAnnounce) && broker_->has_writer(Topic::kAnnounce, id);
   }
 
   std::size_t matched_readers(Topic topic) const override {
@@ -168,13 +194,14 @@ class InProcessBus final : public QueuedBus {
 
  private:
   std::shared_ptr<Broker> broker_;
+  ParticipantId id_{};
 };
 
 void Broker::add_reader(Topic topic, InProcessBus* bus) {
   std::lock_guard lock(mutex_);
   const auto i = topic_index(topic);
   readers_[i].push_back(bus);
-  for (const auto& k : kept_[i]) bus->receive(k.sample);  // transient-local replay
+  for (const auto& k : kept_[i]) bus->receive(k.sample, k.writer->writer_id(topic));  // replay
 }
 
 // The turbine of a per-turbine sample (is_per_turbine): its turbine_id; 0 for a type without one.
@@ -226,12 +253,20 @@ std::size_t Broker::writers(Topic topic, const InProcessBus* reader) {
   return fewest;
 }
 
+bool Broker::has_writer(Topic topic, const ParticipantId& id) {
+  std::lock_guard lock(mutex_);
+  for (const auto* w : writers_[topic_index(topic)])
+    if (w->local_participant() == id) return true;
+  return false;
+}
+
 void Broker::publish(Topic topic, InProcessBus* writer, AnySample sample) {
   std::lock_guard lock(mutex_);
   const auto i = topic_index(topic);
   const std::uint16_t turbine = turbine_of(sample);
   for (auto* reader : readers_[i])
-    if (reader->receives(topic, *writer, turbine)) reader->receive(sample);
+    if (reader->receives(topic, *writer, turbine))
+      reader->receive(sample, writer->writer_id(topic));
   if (is_run_control(topic)) {
     const std::uint64_t key = instance_key(sample);
     std::erase_if(kept_[i], [&](const Kept& k) { return k.writer == writer && k.key == key; });

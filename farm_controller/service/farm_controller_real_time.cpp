@@ -23,23 +23,21 @@ void run_farm_controller_real_time(Participant& p, const FarmScenario& s,
   auto& bus = p.bus();
   const auto ids = turbine_ids(s);
   FarmControllerNode fc(s, true);
-  bus.subscribe(Topic::kAnnounce);  // the plant's heartbeat
   const RealTimeClock clock(join_farm_controller(p, s, st, fc));
 
   RejectionCounts counts;
   std::uint32_t late = 0;
   Latest<transport::TurbineStatus> statuses(ids, ids, check_status, counts, late,
                                             "farm controller");
-  std::vector<transport::TurbineStatus> s_scratch;
-  std::vector<transport::Announce> a_scratch;
+  statuses.expect_writers(p.roster().writers_of(transport::Role::kAgent));
+  std::vector<transport::Received<transport::TurbineStatus>> s_scratch;
   std::int64_t plant_step = -1;
   auto plant_seen = Steady::now();
   auto drain = [&] {
     drain_latest(bus, s_scratch, statuses);
-    a_scratch.clear();
-    bus.take_into(a_scratch);
-    for (const auto& a : a_scratch) {
-      if (a.role != transport::Role::kPlant || a.run_id != p.identity().run_id) continue;
+    // The roster's: a plant's heartbeat from the participant that holds the plant's role.
+    for (const auto& a : p.take_announces()) {
+      if (a.role != transport::Role::kPlant) continue;
       if (a.step > plant_step) {
         plant_step = a.step;
         plant_seen = Steady::now();

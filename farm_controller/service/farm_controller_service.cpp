@@ -34,7 +34,9 @@ transport::Start join_farm_controller(Participant& p, const FarmScenario& s,
     bus.advertise(Topic::kFarmStatus);
     needs.push_back({Topic::kFarmStatus, false, 1});
   }
-  p.join(needs, st.start_timeout);
+  std::vector<RoleNeed> roles = agent_roles(turbine_ids(s));
+  if (st.real_time) roles.push_back({transport::Role::kPlant, 0});  // its heartbeat
+  p.join(needs, st.start_timeout, roles);
   const auto start = p.wait_start(st.start_timeout);
   check_start(p, start,
               {s.steps, s.farm.turbines.size(), control_step_ns(s), fc.reference_period_steps(),
@@ -51,7 +53,8 @@ void run_farm_controller_service(Participant& p, const FarmScenario& s, const Se
 
   RejectionCounts counts;
   StepInbox<transport::TurbineStatus> statuses("farm controller", ids, ids, check_status, counts);
-  std::vector<transport::TurbineStatus> scratch;
+  statuses.expect_writers(p.roster().writers_of(transport::Role::kAgent));
+  std::vector<transport::Received<transport::TurbineStatus>> scratch;
   std::vector<transport::StatusRecord> records;
   // Relaying the scenario's references, the farm controller knows them ahead of time: it sends
   // them at least kRelayLeadSteps early, so that no agent waits for them (the round trip agent

@@ -80,7 +80,7 @@ void run_plant_real_time(Participant& p, const FarmScenario& s, const ServiceSet
           {Topic::kTurbineMeasurement, false, routed ? 2 : n + 1},
           {Topic::kPlantTruth, false, 1},
           {Topic::kTurbineTrim, false, routed ? 1 : n}},
-         st.start_timeout);
+         st.start_timeout, agent_roles(ids));
   const auto start = p.wait_start(st.start_timeout);
   check_start(p, start,
               {s.steps, n, control_step_ns(s), reference_period_steps(s), /*real_time=*/true});
@@ -95,11 +95,13 @@ void run_plant_real_time(Participant& p, const FarmScenario& s, const ServiceSet
   std::uint32_t superseded_statuses = 0;  // not inputs of a step: not counted as late
   Latest<transport::TurbineStatus> statuses(ids, ids, check_status, counts, superseded_statuses,
                                             "plant");
-  std::vector<transport::TurbineCommand> c_scratch;
-  std::vector<transport::TurbineStatus> s_scratch;
+  commands.expect_writers(p.roster().writers_of(transport::Role::kAgent));
+  statuses.expect_writers(p.roster().writers_of(transport::Role::kAgent));
+  std::vector<transport::Received<transport::TurbineCommand>> c_scratch;
+  std::vector<transport::Received<transport::TurbineStatus>> s_scratch;
   auto drain = [&] {
     c_scratch.clear();
-    bus.take_into(c_scratch);
+    bus.take_received_into(c_scratch);
     commands.offer_all(c_scratch);
     drain_latest(bus, s_scratch, statuses);
   };

@@ -35,14 +35,15 @@ void run_plant_service(Participant& p, const FarmScenario& s, const ServiceSetti
           {Topic::kTurbineMeasurement, false, routed ? 1 : n},
           {Topic::kPlantRecord, false, 1},
           {Topic::kTurbineTrim, false, routed ? 1 : n}},
-         st.start_timeout);
+         st.start_timeout, agent_roles(ids));
   const auto start = p.wait_start(st.start_timeout);
   check_start(p, start,
               {s.steps, n, control_step_ns(s), reference_period_steps(s), /*real_time=*/false});
 
   RejectionCounts counts;
   StepInbox<transport::TurbineCommand> commands("plant", ids, ids, check_command, counts);
-  std::vector<transport::TurbineCommand> scratch;
+  commands.expect_writers(p.roster().writers_of(transport::Role::kAgent));
+  std::vector<transport::Received<transport::TurbineCommand>> scratch;
   std::vector<transport::TurbineMeasurement> m;
   std::vector<transport::PlantTruth> truth;
   std::vector<transport::PlantRecord> records;

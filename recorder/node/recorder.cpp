@@ -180,32 +180,31 @@ FarmRunResult Recorder::finish(const std::vector<transport::ParticipantReport>& 
 
   // Rejected samples, per participant and in total (lock-step: a rejected sample never takes
   // the place of the one expected, so a run with rejections computes what a clean one does).
-  nlohmann::json rejected = {{"non_finite", 0},
-                             {"out_of_range", 0},
-                             {"unknown_turbine", 0},
-                             {"past_step", 0},
-                             {"duplicate", 0},
-                             {"total", 0},
-                             {"by_participant", nlohmann::json::array()}};
+  nlohmann::json rejected = {{"non_finite", 0},      {"out_of_range", 0},
+                             {"unknown_turbine", 0}, {"past_step", 0},
+                             {"duplicate", 0},       {"foreign_writer", 0},
+                             {"total", 0},           {"by_participant", nlohmann::json::array()}};
   const transport::ParticipantReport* plant_report = nullptr;
   std::vector<const transport::ParticipantReport*> agent_report(n_, nullptr);
   for (const auto& r : reports) {
     const std::uint32_t total = r.rejected_non_finite + r.rejected_out_of_range +
                                 r.rejected_unknown_turbine + r.rejected_past_step +
-                                r.rejected_duplicate;
+                                r.rejected_duplicate + r.rejected_foreign_writer;
     rejected["non_finite"] = rejected["non_finite"].get<long>() + r.rejected_non_finite;
     rejected["out_of_range"] = rejected["out_of_range"].get<long>() + r.rejected_out_of_range;
     rejected["unknown_turbine"] =
         rejected["unknown_turbine"].get<long>() + r.rejected_unknown_turbine;
     rejected["past_step"] = rejected["past_step"].get<long>() + r.rejected_past_step;
     rejected["duplicate"] = rejected["duplicate"].get<long>() + r.rejected_duplicate;
+    rejected["foreign_writer"] = rejected["foreign_writer"].get<long>() + r.rejected_foreign_writer;
     rejected["total"] = rejected["total"].get<long>() + total;
     const char* role = r.role == transport::Role::kPlant            ? "plant"
                        : r.role == transport::Role::kAgent          ? "agent"
                        : r.role == transport::Role::kFarmController ? "farm_controller"
                        : r.role == transport::Role::kRecorder       ? "recorder"
                                                                     : "other";
-    nlohmann::json p = {{"role", role}, {"total", total}};
+    nlohmann::json p = {
+        {"role", role}, {"total", total}, {"foreign_writer", r.rejected_foreign_writer}};
     if (r.role == transport::Role::kAgent) p["turbine"] = r.turbine_id;
     rejected["by_participant"].push_back(p);
     if (r.role == transport::Role::kPlant) plant_report = &r;

@@ -87,7 +87,6 @@ RecorderService::RecorderService(Participant& p, const FarmScenario& s, const Se
 }
 
 void RecorderService::subscribe() {
-  bus_.subscribe(Topic::kAnnounce);
   bus_.subscribe(Topic::kParticipantReport);
   if (st_.real_time) {
     // Real time: every sender's own samples, to see whose were late or missing.
@@ -115,8 +114,8 @@ void RecorderService::subscribe() {
 }
 
 void RecorderService::drain_control() {
-  announces_.clear();
-  bus_.take_into(announces_);
+  // The announcements the roster accepted: of this run, each from its role's holder.
+  announces_ = p_.take_announces();
   for (const auto& a : announces_) {
     if (a.role == Role::kObserver) {
       observers_[a.pid] = a;
@@ -151,9 +150,15 @@ void RecorderService::drain_control() {
     }
   }
   reports_.clear();
-  bus_.take_into(reports_);
-  for (const auto& r : reports_) {
+  bus_.take_received_into(reports_);
+  for (const auto& [writer, r] : reports_) {
     if (r.run_id != p_.identity().run_id) continue;
+    const RoleKey key{r.role, r.role == Role::kAgent ? r.turbine_id : std::uint16_t{0}};
+    if (auto why = p_.roster().check(key, writer)) {
+      counts_.count(Rejection::kForeignWriter);
+      spdlog::warn("recorder: rejected ParticipantReport of {}: {}", role_key_name(key), *why);
+      continue;
+    }
     for (auto& e : roster_)
       if (e.role == r.role && e.turbine_id == r.turbine_id) e.report = r;
   }
@@ -171,8 +176,12 @@ void RecorderService::record_processes() {
 }
 
 template <class R, class Bad, class Inbox, class File>
-void RecorderService::file_whole(const R& r, Bad bad, const Inbox& inbox, std::uint16_t first_id,
-                                 File&& file) {
+void RecorderService::file_whole(const transport::Received<R>& received, Role from, Bad bad,
+                                 const Inbox& inbox, std::uint16_t first_id, File&& file) {
+  const R& r = received.sample;
+  // Its writer first: a record not from the holder of `from` is not looked at further.
+  if (auto why = p_.roster().check({from, 0}, received.writer))
+    bad = std::pair<Rejection, std::string>{Rejection::kForeignWriter, *why};
   if (!bad && r.step < inbox.next_step())
     bad = std::pair<Rejection, std::string>{Rejection::kPastStep, "step already completed"};
   if (!bad && inbox.has(r.step, first_id))
@@ -187,49 +196,59 @@ void RecorderService::file_whole(const R& r, Bad bad, const Inbox& inbox, std::u
   file();
 }
 
-void RecorderService::file_record(const transport::PlantRecord& r) {
-  file_whole(r, check_plant_record(r, ids_), m_in_, r.measurements[0].turbine_id, [&] {
-    for (std::size_t j = 0; j < r.count; ++j) {
-      m_in_.offer(r.measurements[j]);
-      truth_in_.offer(r.truths[j]);
-      cmd_in_.offer(r.commands[j]);
-    }
-  });
+void RecorderService::file_record(const transport::Received<transport::PlantRecord>& received) {
+  const auto& r = received.sample;
+  file_whole(received, Role::kPlant, check_plant_record(r, ids_), m_in_,
+             r.measurements[0].turbine_id, [&] {
+               for (std::size_t j = 0; j < r.count; ++j) {
+                 m_in_.offer(r.measurements[j]);
+                 truth_in_.offer(r.truths[j]);
+                 cmd_in_.offer(r.commands[j]);
+               }
+             });
 }
 
-void RecorderService::file_status_record(const transport::StatusRecord& r) {
-  file_whole(r, check_status_record(r, ids_), st_in_, r.statuses[0].turbine_id, [&] {
-    for (std::size_t j = 0; j < r.count; ++j) st_in_.offer(r.statuses[j]);
-  });
+void RecorderService::file_status_record(
+    const transport::Received<transport::StatusRecord>& received) {
+  const auto& r = received.sample;
+  file_whole(received, Role::kFarmController, check_status_record(r, ids_), st_in_,
+             r.statuses[0].turbine_id, [&] {
+               for (std::size_t j = 0; j < r.count; ++j) st_in_.offer(r.statuses[j]);
+             });
 }
 
 void RecorderService::drain_data() {
   drain_control();
   if (st_.real_time) {
     m_scratch_.clear();
-    bus_.take_into(m_scratch_);
+    bus_.take_received_into(m_scratch_);
     m_in_.offer_all(m_scratch_);
     truth_scratch_.clear();
-    bus_.take_into(truth_scratch_);
+    bus_.take_received_into(truth_scratch_);
     truth_in_.offer_all(truth_scratch_);
     cmd_scratch_.clear();
-    bus_.take_into(cmd_scratch_);
+    bus_.take_received_into(cmd_scratch_);
     cmd_in_.offer_all(cmd_scratch_);
     st_scratch_.clear();
-    bus_.take_into(st_scratch_);
+    bus_.take_received_into(st_scratch_);
     st_in_.offer_all(st_scratch_);
   } else {
     rec_scratch_.clear();
-    bus_.take_into(rec_scratch_);
+    bus_.take_received_into(rec_scratch_);
     for (const auto& r : rec_scratch_) file_record(r);
     st_rec_scratch_.clear();
-    bus_.take_into(st_rec_scratch_);
+    bus_.take_received_into(st_rec_scratch_);
     for (const auto& r : st_rec_scratch_) file_status_record(r);
   }
   if (dispatches_) {
     fs_scratch_.clear();
-    bus_.take_into(fs_scratch_);
-    for (const auto& f : fs_scratch_) {
+    bus_.take_received_into(fs_scratch_);
+    for (const auto& [writer, f] : fs_scratch_) {
+      if (auto why = p_.roster().check({Role::kFarmController, 0}, writer)) {
+        counts_.count(Rejection::kForeignWriter);
+        spdlog::warn("recorder: rejected FarmStatus at step {}: {}", f.step, *why);
+        continue;
+      }
       if (f.step < k_ || farm_status_.count(f.step) || !std::isfinite(f.demand_w)) {
         counts_.count(f.step < k_                 ? Rejection::kPastStep
                       : std::isfinite(f.demand_w) ? Rejection::kDuplicate
@@ -441,6 +460,7 @@ void RecorderService::finish_results() {
   transport::ParticipantReport own;
   own.role = Role::kRecorder;
   counts_.add_to(own);
+  p_.control_rejections().add_to(own);
   collected.push_back(own);
   run_.result = recorder_.finish(collected, run_.complete);
   if (!run_.complete) {
@@ -472,6 +492,13 @@ void RecorderService::finish_results() {
 
 RecordedRun RecorderService::run() {
   subscribe();
+  if (st_.real_time) {
+    // Real time: every sender's own samples, each from its role's holder.
+    m_in_.expect_writers(p_.roster().writers_of(Role::kPlant));
+    truth_in_.expect_writers(p_.roster().writers_of(Role::kPlant));
+    cmd_in_.expect_writers(p_.roster().writers_of(Role::kAgent));
+    st_in_.expect_writers(p_.roster().writers_of(Role::kAgent));
+  }
   if (st_.real_time) {
     cmd_in_.count_past_as_late(&late_);
     st_in_.count_past_as_late(&late_);

@@ -89,10 +89,12 @@ class RecorderService {
   // A record (PlantRecord, StatusRecord) is filed whole or rejected whole, once (not once per
   // entry): `bad` is its own check; its step and duplicates are judged by `inbox`, an inbox its
   // first entry goes to; `file` offers its entries.
+  // A record not written by the holder of role `from` is rejected as a foreign writer's.
   template <class R, class Bad, class Inbox, class File>
-  void file_whole(const R& r, Bad bad, const Inbox& inbox, std::uint16_t first_id, File&& file);
-  void file_record(const transport::PlantRecord& r);
-  void file_status_record(const transport::StatusRecord& r);
+  void file_whole(const transport::Received<R>& r, transport::Role from, Bad bad,
+                  const Inbox& inbox, std::uint16_t first_id, File&& file);
+  void file_record(const transport::Received<transport::PlantRecord>& r);
+  void file_status_record(const transport::Received<transport::StatusRecord>& r);
   void drain_data();
   bool roster_ready() const;
   std::string missing_at_start() const;
@@ -120,7 +122,7 @@ class RecorderService {
   std::map<std::uint32_t, transport::Announce> observers_;  // by pid
   std::vector<transport::lockstep::MatchNeed> needs_;
   std::vector<transport::Announce> announces_;
-  std::vector<transport::ParticipantReport> reports_;
+  std::vector<transport::Received<transport::ParticipantReport>> reports_;
 
   transport::lockstep::RejectionCounts counts_;
   std::uint32_t late_ = 0;  // real time: samples that came after their step was closed
@@ -134,13 +136,13 @@ class RecorderService {
   transport::lockstep::StepInbox<transport::TurbineCommand> cmd_in_;
   transport::lockstep::StepInbox<transport::TurbineStatus> st_in_;
   std::map<std::int64_t, transport::FarmStatus> farm_status_;
-  std::vector<transport::TurbineMeasurement> m_scratch_;
-  std::vector<transport::PlantTruth> truth_scratch_;
-  std::vector<transport::TurbineCommand> cmd_scratch_;
-  std::vector<transport::TurbineStatus> st_scratch_;
-  std::vector<transport::FarmStatus> fs_scratch_;
-  std::vector<transport::PlantRecord> rec_scratch_;
-  std::vector<transport::StatusRecord> st_rec_scratch_;
+  std::vector<transport::Received<transport::TurbineMeasurement>> m_scratch_;
+  std::vector<transport::Received<transport::PlantTruth>> truth_scratch_;
+  std::vector<transport::Received<transport::TurbineCommand>> cmd_scratch_;
+  std::vector<transport::Received<transport::TurbineStatus>> st_scratch_;
+  std::vector<transport::Received<transport::FarmStatus>> fs_scratch_;
+  std::vector<transport::Received<transport::PlantRecord>> rec_scratch_;
+  std::vector<transport::Received<transport::StatusRecord>> st_rec_scratch_;
   long k_ = 0;
   std::chrono::steady_clock::time_point t_begin_, t_start_;
 };

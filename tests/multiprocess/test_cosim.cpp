@@ -483,13 +483,11 @@ TEST_F(Cosim, BadSamplesAreRejectedCountedAndChangeNothing) {
   // Nothing a bad sample carried reached a computation.
   EXPECT_EQ(manifest["output_hash"], clean.manifest["output_hash"]);
   const auto& r = summary["rejected_samples"];
-  // plant: 2 non-finite, 1 unknown, 1 past; agent 3: 2 non-finite, 2 out of range, 1 unknown,
-  // 2 past; agents 1, 2, 4, 5: 1 unknown each; recorder (reads the plant's and the farm
-  // controller's records, each rejected whole, once): 2 non-finite, 2 unknown, 2 past.
-  EXPECT_EQ(r["non_finite"], 6) << r.dump(1);
-  EXPECT_EQ(r["out_of_range"], 2) << r.dump(1);
-  EXPECT_EQ(r["unknown_turbine"], 8) << r.dump(1);
-  EXPECT_EQ(r["past_step"].get<int>() + r["duplicate"].get<int>(), 5) << r.dump(1);
+  // The intruder holds no role of the run, so each of its samples is rejected as a foreign
+  // writer's before its values are looked at (docs/protocol.md, "Who may write what"): plant 4,
+  // agent 3: 7, agents 1, 2, 4, 5: 1 each (turbine 77's reference), recorder 6 (each record
+  // rejected whole, once).
+  EXPECT_EQ(r["foreign_writer"], 21) << r.dump(1);
   EXPECT_EQ(r["total"], 21) << r.dump(1);
   bool recorder_counted = false;
   for (const auto& p : r["by_participant"]) {

@@ -29,10 +29,12 @@ namespace farm::transport::detail {
 // A pointer to one sample of any topic (what an adapter's write() gets).
 using transport::SampleRef;
 
-// A received sample with its writer's source timestamp (ns since the epoch).
+// A received sample with its writer (writer_id.h) and the writer's source timestamp (ns since the
+// epoch).
 template <class T>
 struct Stamped {
   std::int64_t source_time_ns = 0;
+  WriterId writer;
   T sample;
 };
 
@@ -40,16 +42,16 @@ struct Stamped {
 // a stable sort by source timestamp restores each writer's publish order: the DDS adapters stamp
 // every write with a strictly increasing time per writer (monotonic_source_time_ns).
 template <class T>
-std::vector<T> in_source_order(std::vector<Stamped<T>>& batch) {
+std::vector<Received<T>> in_source_order(std::vector<Stamped<T>>& batch) {
   // Most batches are one sample (a listener call per arrival); stable_sort would still allocate.
   if (batch.size() > 1) {
     std::stable_sort(batch.begin(), batch.end(), [](const Stamped<T>& a, const Stamped<T>& b) {
       return a.source_time_ns < b.source_time_ns;
     });
   }
-  std::vector<T> out;
+  std::vector<Received<T>> out;
   out.reserve(batch.size());
-  for (auto& s : batch) out.push_back(std::move(s.sample));
+  for (auto& s : batch) out.push_back({s.writer, std::move(s.sample)});
   return out;
 }
 
@@ -149,6 +151,9 @@ class QueuedBus : public Bus {
   std::size_t take_samples(SampleOutRef out) final {
     return std::visit([this](auto* v) { return take_queue(*v); }, out);
   }
+  std::size_t take_received(ReceivedOutRef out) final {
+    return std::visit([this](auto* v) { return take_queue(*v); }, out);
+  }
 
   // Called once per topic, under the endpoint mutex, before any write() for it. For a
   // per_turbine() topic, the adapter makes one reader (writer) per turbine of the options.
@@ -173,26 +178,29 @@ class QueuedBus : public Bus {
     return !options_.turbines.empty() && is_per_turbine(topic);
   }
 
+  template <class T>
+  using Queue = std::deque<Received<T>>;
+
   bool has_reader(Topic topic) const { return reader_[topic_index(topic)].load(); }
   bool has_writer(Topic topic) const { return writer_[topic_index(topic)].load(); }
 
   // Appends a batch (already in order) to the topic's queue and wakes wait(). Any thread.
   template <class T>
-  void deliver_batch(std::vector<T>&& batch) {
+  void deliver_batch(std::vector<Received<T>>&& batch) {
     if (batch.empty()) return;
     {
       std::lock_guard lock(mutex_);
-      auto& q = std::get<std::deque<T>>(queues_);
+      auto& q = std::get<Queue<T>>(queues_);
       for (auto& s : batch) q.push_back(std::move(s));
       pending_ += batch.size();
     }
     wake_waiter();
   }
   template <class T>
-  void deliver_one(const T& sample) {
+  void deliver_one(const T& sample, const WriterId& writer) {
     {
       std::lock_guard lock(mutex_);
-      std::get<std::deque<T>>(queues_).push_back(sample);
+      std::get<Queue<T>>(queues_).push_back(Received<T>{writer, sample});
       ++pending_;
     }
     wake_waiter();
@@ -246,7 +254,19 @@ class QueuedBus : public Bus {
   std::size_t take_queue(std::vector<T>& out) {
     if (!has_reader(topic_of<T>)) throw_not_subscribed(topic_of<T>);
     std::lock_guard lock(mutex_);
-    auto& q = std::get<std::deque<T>>(queues_);
+    auto& q = std::get<Queue<T>>(queues_);
+    const std::size_t n = q.size();
+    out.reserve(out.size() + n);
+    for (auto& s : q) out.push_back(std::move(s.sample));
+    q.clear();
+    pending_ -= n;
+    return n;
+  }
+  template <class T>
+  std::size_t take_queue(std::vector<Received<T>>& out) {
+    if (!has_reader(topic_of<T>)) throw_not_subscribed(topic_of<T>);
+    std::lock_guard lock(mutex_);
+    auto& q = std::get<Queue<T>>(queues_);
     const std::size_t n = q.size();
     out.reserve(out.size() + n);
     for (auto& s : q) out.push_back(std::move(s));
@@ -293,8 +313,6 @@ class QueuedBus : public Bus {
 
   std::mutex mutex_;  // guards the queues, pending_, interrupted_, waiter_woken_
   std::condition_variable cv_;
-  template <class T>
-  using Queue = std::deque<T>;
   Messages::ApplyEach<std::tuple, Queue> queues_;  // one per topic
   std::size_t pending_ = 0;
   bool interrupted_ = false;

@@ -8,7 +8,10 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <optional>
+#include <type_traits>
+#include <utility>
 
 namespace farm::transport::lockstep {
 
@@ -55,6 +58,7 @@ Participant::Participant(Bus& bus, Identity identity, const std::atomic<bool>* s
     : bus_(bus),
       id_(std::move(identity)),
       stop_requested_(stop_requested),
+      roster_(id_.name, id_.run_id, bus, control_counts_),
       min_drain_interval_(id_.role == Role::kRecorder || id_.role == Role::kObserver
                               ? kOffCriticalPathDrainInterval
                               : std::chrono::nanoseconds::zero()) {
@@ -64,6 +68,7 @@ Participant::Participant(Bus& bus, Identity identity, const std::atomic<bool>* s
   }
   bus_.subscribe(Topic::kStart);
   bus_.subscribe(Topic::kStop);
+  bus_.subscribe(Topic::kAnnounce);
   bus_.advertise(Topic::kAnnounce);
   bus_.advertise(Topic::kStop);
 }
@@ -122,24 +127,69 @@ void Participant::check_stop_and_interrupt(std::int64_t step) {
   stops_.clear();
 }
 
+std::optional<bool> Participant::control_from(const WriterId& writer, bool stop) const {
+  if (writer.known() && writer.participant == bus_.local_participant()) return true;
+  if (!roster_.has_conductor()) return std::nullopt;
+  if (roster_.is_conductor(writer)) return true;
+  // The conductor hears a failing participant's Stop (and publishes its own).
+  return stop && id_.role == Role::kRecorder && roster_.is_member(writer);
+}
+
+template <class T>
+void Participant::file_control(std::vector<Received<T>>& in, std::vector<Received<T>>& waiting,
+                               std::vector<T>& accepted) {
+  bus_.take_received_into(in);
+  in.insert(in.begin(), std::make_move_iterator(waiting.begin()),
+            std::make_move_iterator(waiting.end()));
+  waiting.clear();
+  for (auto& r : in) {
+    if (r.sample.run_id != id_.run_id) continue;
+    const auto ok = control_from(r.writer, std::is_same_v<T, Stop>);
+    if (!ok) {
+      waiting.push_back(std::move(r));
+    } else if (*ok) {
+      accepted.push_back(std::move(r.sample));
+    } else {
+      control_counts_.count(Rejection::kForeignWriter);
+      spdlog::warn("{}: rejected {} (step {}): foreign writer: {}, not the conductor", id_.name,
+                   topic_name(topic_of<T>), r.sample.step, roster_.describe(r.writer));
+    }
+  }
+  in.clear();
+}
+
 void Participant::drain_own_topics() {
-  // Start and Stop are this class's subscriptions, so it empties both before every wait: a
-  // sample left in any queue makes Bus::wait return at once, and a wait loop would spin (the
-  // conductor receives its own Start, which nobody else would take).
-  bus_.take_into(stops_);
-  bus_.take_into(starts_);
-  std::erase_if(starts_, [this](const Start& s) { return s.run_id != id_.run_id; });
+  // Start, Stop and Announce are this class's subscriptions, so it empties them before every
+  // wait: a sample left in any queue makes Bus::wait return at once, and a wait loop would spin
+  // (the conductor receives its own Start, which nobody else would take). The announcements
+  // first: a Start or Stop is judged by the roster they make.
+  bus_.take_received_into(announce_in_);
+  for (const auto& a : announce_in_)
+    if (roster_.offer(a)) accepted_announces_.push_back(a.sample);
+  announce_in_.clear();
+  roster_.refresh();
+  file_control(stop_in_, stops_waiting_, stops_);
+  file_control(start_in_, starts_waiting_, starts_);
   if (starts_.size() > 1) starts_.erase(starts_.begin(), starts_.end() - 1);
 }
 
-void Participant::join(const std::vector<MatchNeed>& needs, std::chrono::nanoseconds timeout) {
+std::vector<Announce> Participant::take_announces() {
+  drain_own_topics();
+  return std::exchange(accepted_announces_, {});
+}
+
+void Participant::join(const std::vector<MatchNeed>& needs, std::chrono::nanoseconds timeout,
+                       const std::vector<RoleNeed>& roles) {
   announce(ParticipantState::kJoining, 0);
-  wait_matched(needs, timeout);
+  wait_matched(needs, timeout, roles);
   announce(ParticipantState::kReady, 0);
 }
 
 void Participant::wait_matched(const std::vector<MatchNeed>& needs,
-                               std::chrono::nanoseconds timeout) {
+                               std::chrono::nanoseconds timeout,
+                               const std::vector<RoleNeed>& roles_needed) {
+  std::vector<RoleNeed> roles = roles_needed;
+  roles.push_back({Role::kRecorder, 0});
   const auto deadline = Clock::now() + timeout;
   std::chrono::nanoseconds poll = kMatchPollFirst;
   for (;;) {
@@ -154,6 +204,14 @@ void Participant::wait_matched(const std::vector<MatchNeed>& needs,
                    std::to_string(n.count) + (n.reader ? " writers" : " readers");
       }
     }
+    std::size_t unknown = 0;
+    for (const auto& r : roles) {
+      if (roster_.holder({r.role, r.turbine_id})) continue;
+      if (++unknown <= 4)
+        missing += (missing.empty() ? "" : ", ") + role_key_name({r.role, r.turbine_id}) +
+                   " not announced";
+    }
+    if (unknown > 4) missing += " and " + std::to_string(unknown - 4) + " more not announced";
     if (missing.empty()) break;
     if (Clock::now() > deadline) {
       const std::string why =
@@ -169,9 +227,8 @@ void Participant::wait_matched(const std::vector<MatchNeed>& needs,
 Start Participant::wait_start(std::chrono::nanoseconds timeout) {
   std::optional<Start> start;
   auto drain = [&] {
-    bus_.take_into(starts_);  // and what check_stop_and_interrupt kept
-    for (const auto& s : starts_)
-      if (s.run_id == id_.run_id) start = s;
+    drain_own_topics();  // the conductor's Starts of this run, and what was kept before
+    for (const auto& s : starts_) start = s;
     starts_.clear();
   };
   wait_impl(
@@ -334,6 +391,8 @@ bool Participant::finish(ParticipantReport report, std::int64_t last_step,
   report.turbine_id = id_.turbine_id;
   report.run_id = id_.run_id;
   report.step = last_step;
+  drain_own_topics();
+  control_counts_.add_to(report);
   bus_.publish(report);
   announce(ParticipantState::kLeaving, last_step);
   const auto deadline = Clock::now() + timeout;

@@ -11,8 +11,16 @@
 //      (it comes once the recorder has everything), delete the endpoints.
 // Every wait has a deadline: a participant missing at start or silent during the run makes the
 // waiting side fail with RunAborted naming who and at which step, and it publishes a Stop so
-// that every other process ends too. A Stop from anyone ends every wait with RunAborted. An
+// that every other process ends too. A Stop of the run ends every wait with RunAborted. An
 // interrupt (SIGINT/SIGTERM, see ShutdownSignals) ends it with reason kInterrupted.
+//
+// Who is heard (roster.h): the participant reads every Announce of the run into its Roster.
+// A Start counts only from the conductor (the holder of the recorder's role); a Stop only from
+// the conductor, and at the conductor from any participant holding a role of the run (a
+// failing participant's Stop, which the conductor then publishes as its own). Any other is
+// rejected (kForeignWriter, logged with its writer; a Start or Stop that comes before the
+// conductor is known waits for it). The role code takes the accepted announcements with
+// take_announces() and checks its inputs' writers with roster().writers_of().
 #include <atomic>
 #include <chrono>
 #include <cstdint>
@@ -24,6 +32,8 @@
 #include <vector>
 
 #include "transport/bus.h"
+#include "transport/lockstep/roster.h"
+#include "transport/lockstep/step_inbox.h"
 
 namespace farm::transport::lockstep {
 
@@ -49,6 +59,12 @@ struct MatchNeed {
   Topic topic;
   bool reader = true;
   std::size_t count = 1;
+};
+
+// One role the join must know the holder of before it announces READY (its inputs' writers).
+struct RoleNeed {
+  Role role = Role::kPlant;
+  std::uint16_t turbine_id = 0;
 };
 
 // One wait_until of a step, for the optional per-step timing (Participant::record_step_times).
@@ -80,11 +96,23 @@ class Participant {
 
   void announce(ParticipantState state, std::int64_t step);
 
-  // Join: subscribes Start and Stop, announces JOINING, waits for the matches, announces READY.
-  void join(const std::vector<MatchNeed>& needs, std::chrono::nanoseconds timeout);
-  // Waits until discovery has matched `needs` (join's middle part), failing with a Stop after
-  // `timeout`.
-  void wait_matched(const std::vector<MatchNeed>& needs, std::chrono::nanoseconds timeout);
+  // Join: announces JOINING, waits for the matches and for the roster to name the holder of
+  // every role in `roles` (the conductor's always), announces READY.
+  void join(const std::vector<MatchNeed>& needs, std::chrono::nanoseconds timeout,
+            const std::vector<RoleNeed>& roles = {});
+  // Waits until discovery has matched `needs` and the roster knows `roles` (join's middle
+  // part), failing with a Stop after `timeout`.
+  void wait_matched(const std::vector<MatchNeed>& needs, std::chrono::nanoseconds timeout,
+                    const std::vector<RoleNeed>& roles = {});
+
+  // The run's roster as this participant has learnt it (roster.h).
+  const Roster& roster() const { return roster_; }
+  // The announcements the roster accepted since the last call (oldest first), for a role that
+  // follows the others' states (the recorder, the real-time farm controller).
+  std::vector<Announce> take_announces();
+  // Run control and announcements this participant rejected (foreign writers); finish() adds
+  // them to the report.
+  const RejectionCounts& control_rejections() const { return control_counts_; }
   // Waits for the conductor's Start of this run.
   Start wait_start(std::chrono::nanoseconds timeout);
 
@@ -154,10 +182,22 @@ class Participant {
                  const std::function<std::string()>& describe_missing, bool timed);
   void write_step_times() const noexcept;
 
+  // Whether a Start (Stop) of `writer` counts; nullopt: not known yet (no conductor yet).
+  std::optional<bool> control_from(const WriterId& writer, bool stop) const;
+  template <class T>
+  void file_control(std::vector<Received<T>>& in, std::vector<Received<T>>& waiting,
+                    std::vector<T>& accepted);
+
   Bus& bus_;
   Identity id_;
   const std::atomic<bool>* stop_requested_;
   std::function<void()> watchdog_;
+  RejectionCounts control_counts_;  // guarded by the roster's protocol: drained on one thread
+  Roster roster_;
+  std::vector<Received<Announce>> announce_in_;
+  std::vector<Announce> accepted_announces_;
+  std::vector<Received<Stop>> stop_in_, stops_waiting_;
+  std::vector<Received<Start>> start_in_, starts_waiting_;
   std::vector<Stop> stops_;
   std::vector<Start> starts_;  // drained while waiting (the latest kept) until wait_start
   std::chrono::nanoseconds min_drain_interval_;

@@ -21,6 +21,9 @@ void RejectionCounts::count(Rejection r) {
     case Rejection::kDuplicate:
       ++duplicate;
       break;
+    case Rejection::kForeignWriter:
+      ++foreign_writer;
+      break;
   }
 }
 
@@ -30,6 +33,7 @@ void RejectionCounts::add_to(ParticipantReport& r) const {
   r.rejected_unknown_turbine += unknown_turbine;
   r.rejected_past_step += past_step;
   r.rejected_duplicate += duplicate;
+  r.rejected_foreign_writer += foreign_writer;
 }
 
 namespace {

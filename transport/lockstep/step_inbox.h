@@ -9,7 +9,10 @@
 //    validator refuses (NaN, infinity, out of range) is rejected: counted, logged, dropped. It
 //    never takes the place of the sample expected, so a run that received bad samples computes
 //    what a clean run computes, and if the valid sample never comes the step times out, naming
-//    the turbine.
+//    the turbine;
+//  * with a writer check (expect_writers), a sample is first checked against its writer: one
+//    not written by the participant that holds the sample's role in the roster (roster.h) is
+//    rejected as kForeignWriter, logged with its writer, and never looked at further.
 // Samples for other turbines that the run does have are not for this participant (every agent
 // reads every turbine's topic) and are ignored without counting when `ignore_others` is set.
 #include <spdlog/spdlog.h>
@@ -31,7 +34,8 @@ enum class Rejection : std::uint8_t {
   kOutOfRange,
   kUnknownTurbine,
   kPastStep,
-  kDuplicate
+  kDuplicate,
+  kForeignWriter  // not written by the participant the roster says owns it (roster.h)
 };
 
 struct RejectionCounts {
@@ -40,9 +44,10 @@ struct RejectionCounts {
   std::uint32_t unknown_turbine = 0;
   std::uint32_t past_step = 0;
   std::uint32_t duplicate = 0;
+  std::uint32_t foreign_writer = 0;
   void count(Rejection r);
   std::uint32_t total() const {
-    return non_finite + out_of_range + unknown_turbine + past_step + duplicate;
+    return non_finite + out_of_range + unknown_turbine + past_step + duplicate + foreign_writer;
   }
   void add_to(ParticipantReport& report) const;
 };
@@ -50,6 +55,11 @@ struct RejectionCounts {
 // A validator returns nothing for a good sample, or the rejection and a description.
 template <class T>
 using Validator = std::function<std::optional<std::pair<Rejection, std::string>>(const T&)>;
+
+// Whether turbine `turbine_id`'s sample may come from `writer`: nothing if so, else why not
+// (Roster::writers_of: the writer, the role it announced, the one expected).
+using WriterCheck =
+    std::function<std::optional<std::string>(std::uint16_t turbine_id, const WriterId& writer)>;
 
 // The step a sample belongs to (FarmReference: the step it takes effect from).
 template <class T>
@@ -73,7 +83,30 @@ class StepInbox {
         validator_(std::move(validator)),
         counts_(counts) {}
 
-  // Files or rejects one sample. `next_step`: the first step not yet handed out.
+  // From now on a sample offered with its writer (offer(const Received<T>&)) must pass `check`,
+  // else it is rejected as kForeignWriter, before anything else is looked at.
+  void expect_writers(WriterCheck check) { writer_check_ = std::move(check); }
+
+  // Files or rejects one sample and its writer: a sample of another participant's turbine is
+  // ignored; one whose writer fails the writer check (expect_writers) is rejected
+  // (kForeignWriter), whatever it holds, and never takes the place of the owner's; the rest as
+  // offer(const T&).
+  void offer(const Received<T>& r) {
+    if (writer_check_) {
+      bool is_known = false;
+      for (auto k : known_) is_known = is_known || k == r.sample.turbine_id;
+      if (is_known && !slot_of(r.sample.turbine_id)) return;  // another participant's turbine
+      if (auto why = writer_check_(r.sample.turbine_id, r.writer))
+        return reject(r.sample, Rejection::kForeignWriter, *why);
+    }
+    offer(r.sample);
+  }
+  void offer_all(const std::vector<Received<T>>& samples) {
+    for (const auto& s : samples) offer(s);
+  }
+
+  // Files or rejects one sample, whoever wrote it. `next_step`: the first step not yet handed
+  // out.
   void offer(const T& s) {
     const auto id = s.turbine_id;
     bool is_known = false;
@@ -177,6 +210,7 @@ class StepInbox {
   std::vector<std::uint16_t> expected_;
   std::vector<std::uint16_t> known_;
   Validator<T> validator_;
+  WriterCheck writer_check_;
   RejectionCounts& counts_;
   std::int64_t next_step_ = 0;
   std::uint32_t* late_ = nullptr;

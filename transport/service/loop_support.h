@@ -30,6 +30,14 @@ std::string id_list(const std::vector<std::uint16_t>& ids);
 // "1.500000 s": a duration in a message.
 std::string seconds(std::chrono::nanoseconds d);
 
+// The agents' roles of turbines `ids` (what the plant and the farm controller read from).
+inline std::vector<RoleNeed> agent_roles(const std::vector<std::uint16_t>& ids) {
+  std::vector<RoleNeed> out;
+  out.reserve(ids.size());
+  for (auto id : ids) out.push_back({transport::Role::kAgent, id});
+  return out;
+}
+
 // The run a process loaded, as the conductor's Start must describe it.
 struct ExpectedRun {
   long steps = 0;
@@ -42,11 +50,29 @@ struct ExpectedRun {
 // The Start must describe `expected`; otherwise this publishes a Stop and throws RunAborted.
 void check_start(Participant& p, const transport::Start& start, const ExpectedRun& expected);
 
+// Takes every sample of T into the inbox, with its writer (StepInbox::expect_writers).
 template <class T>
-void drain_into(transport::Bus& bus, std::vector<T>& scratch, StepInbox<T>& inbox) {
+void drain_into(transport::Bus& bus, std::vector<transport::Received<T>>& scratch,
+                StepInbox<T>& inbox) {
   scratch.clear();
-  bus.take_into(scratch);
+  bus.take_received_into(scratch);
   inbox.offer_all(scratch);
+}
+
+// Whether `writer` may write turbine `turbine_id`'s sample of T by `check` (nullptr: anyone);
+// if not, counts and logs the rejection (kForeignWriter) and returns false.
+template <class T>
+bool writer_allowed(const WriterCheck& check, const T& sample, const WriterId& writer,
+                    RejectionCounts& counts, const std::string& owner) {
+  if (!check) return true;
+  std::uint16_t turbine_id = 0;
+  if constexpr (requires { sample.turbine_id; }) turbine_id = sample.turbine_id;
+  const auto why = check(turbine_id, writer);
+  if (!why) return true;
+  counts.count(Rejection::kForeignWriter);
+  spdlog::warn("{}: rejected {} for turbine {} at step {}: {}", owner,
+               transport::topic_name(transport::topic_of<T>), turbine_id, sample.step, *why);
+  return false;
 }
 
 // Waits for t through the bus, taking what arrives (a bus with samples pending does not block),
@@ -72,6 +98,19 @@ class Latest {
         late_(late),
         owner_(std::move(owner)),
         latest_(ids_.size()) {}
+  // Samples offered with their writer must pass `check` (the roster's writers_of), else they
+  // are rejected as kForeignWriter.
+  void expect_writers(WriterCheck check) { writer_check_ = std::move(check); }
+  void offer_all(const std::vector<transport::Received<T>>& samples) {
+    for (const auto& s : samples) offer(s);
+  }
+  void offer(const transport::Received<T>& r) {
+    if (writer_check_ && std::find(ids_.begin(), ids_.end(), r.sample.turbine_id) == ids_.end() &&
+        std::find(known_.begin(), known_.end(), r.sample.turbine_id) != known_.end())
+      return;  // another participant's turbine
+    if (!writer_allowed(writer_check_, r.sample, r.writer, counts_, owner_)) return;
+    offer(r.sample);
+  }
   void offer_all(const std::vector<T>& samples) {
     for (const auto& s : samples) offer(s);
   }
@@ -107,6 +146,7 @@ class Latest {
   std::vector<std::uint16_t> ids_;
   std::vector<std::uint16_t> known_;
   Validator<T> validator_;
+  WriterCheck writer_check_;
   RejectionCounts& counts_;
   std::uint32_t& late_;
   std::string owner_;
@@ -114,9 +154,10 @@ class Latest {
 };
 
 template <class T>
-void drain_latest(transport::Bus& bus, std::vector<T>& scratch, Latest<T>& latest) {
+void drain_latest(transport::Bus& bus, std::vector<transport::Received<T>>& scratch,
+                  Latest<T>& latest) {
   scratch.clear();
-  bus.take_into(scratch);
+  bus.take_received_into(scratch);
   latest.offer_all(scratch);
 }
 

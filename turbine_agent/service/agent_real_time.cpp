@@ -34,21 +34,26 @@ void run_agent_real_time(Participant& p, const FarmScenario& s, const ServiceSet
   std::uint32_t late = 0, mode_switches = 0, controller_rejections = 0;
   Latest<transport::TurbineMeasurement> measurement({id}, ids, check_measurement, counts, late,
                                                     owner);
-  std::vector<transport::TurbineMeasurement> m_scratch;
-  std::vector<transport::TurbineTrim> t_scratch;
-  std::vector<transport::FarmReference> r_scratch;
+  const WriterCheck from_plant = p.roster().writers_of(transport::Role::kPlant);
+  const WriterCheck from_farm_controller = p.roster().writers_of(transport::Role::kFarmController);
+  measurement.expect_writers(from_plant);
+  std::vector<transport::Received<transport::TurbineMeasurement>> m_scratch;
+  std::vector<transport::Received<transport::TurbineTrim>> t_scratch;
+  std::vector<transport::Received<transport::FarmReference>> r_scratch;
   std::map<std::int64_t, transport::TurbineTrim> trims;         // by step, own turbine
   std::map<std::int64_t, transport::FarmReference> references;  // by effective step
   auto drain = [&] {
     drain_latest(bus, m_scratch, measurement);
     t_scratch.clear();
-    bus.take_into(t_scratch);
-    for (const auto& t : t_scratch)
-      if (t.turbine_id == id) trims[t.step] = t;
+    bus.take_received_into(t_scratch);
+    for (const auto& [writer, t] : t_scratch)
+      if (t.turbine_id == id && writer_allowed(from_plant, t, writer, counts, owner))
+        trims[t.step] = t;
     r_scratch.clear();
-    bus.take_into(r_scratch);
-    for (const auto& r : r_scratch) {
+    bus.take_received_into(r_scratch);
+    for (const auto& [writer, r] : r_scratch) {
       if (r.turbine_id != id) continue;
+      if (!writer_allowed(from_farm_controller, r, writer, counts, owner)) continue;
       if (auto bad = check_reference(r)) {
         counts.count(bad->first);
         spdlog::warn("{}: rejected FarmReference at step {}: {}", owner, r.step, bad->second);

@@ -34,7 +34,9 @@ transport::Start join_agent(Participant& p, const FarmScenario& s, const Service
           // gets the statuses from the farm controller, in StatusRecords)
           {Topic::kTurbineStatus, false,
            (st.real_time ? 2u : 1u) + static_cast<std::size_t>(st.observers)}},
-         st.start_timeout);
+         st.start_timeout,
+         // the writers of its inputs: measurements and trims, references
+         {{transport::Role::kPlant, 0}, {transport::Role::kFarmController, 0}});
   const auto start = p.wait_start(st.start_timeout);
   check_start(p, start,
               {s.steps, s.farm.turbines.size(), control_step_ns(s), reference_period_steps(s),
@@ -57,9 +59,12 @@ void run_agent_service(Participant& p, const FarmScenario& s, const ServiceSetti
                                                         counts);
   StepInbox<transport::TurbineTrim> trims(owner, {id}, ids, {}, counts);
   StepInbox<transport::FarmReference> references(owner, {id}, ids, check_reference, counts);
-  std::vector<transport::TurbineMeasurement> m_scratch;
-  std::vector<transport::TurbineTrim> t_scratch;
-  std::vector<transport::FarmReference> r_scratch;
+  measurements.expect_writers(p.roster().writers_of(transport::Role::kPlant));
+  trims.expect_writers(p.roster().writers_of(transport::Role::kPlant));
+  references.expect_writers(p.roster().writers_of(transport::Role::kFarmController));
+  std::vector<transport::Received<transport::TurbineMeasurement>> m_scratch;
+  std::vector<transport::Received<transport::TurbineTrim>> t_scratch;
+  std::vector<transport::Received<transport::FarmReference>> r_scratch;
   auto drain = [&] {
     drain_into(bus, m_scratch, measurements);
     drain_into(bus, t_scratch, trims);
