@@ -26,6 +26,7 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -122,16 +123,7 @@ dds::DomainParticipantQos participant_qos(const BusOptions& o) {
   pq.name(o.participant_name);
   pq.transport().use_builtin_transports = false;  // no shared memory: UDPv4 only
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-  if (o.network == Network::kLoopback) {
-    udp->interfaceWhiteList.emplace_back("127.0.0.1");
-    // Discovery on 127.0.0.1 only: a unicast metatraffic locator of its own (the port, 0 here,
-    // is the participant index's, as by default) and none for multicast, which lo cannot carry
-    // anyway; by default Fast DDS would also listen on the SPDP multicast group.
-    Locator_t metatraffic;
-    IPLocator::setIPv4(metatraffic, "127.0.0.1");
-    metatraffic.port = 0;
-    pq.wire_protocol().builtin.metatrafficUnicastLocatorList.push_back(metatraffic);
-  }
+  if (o.network == Network::kLoopback) udp->interfaceWhiteList.emplace_back("127.0.0.1");
   if (o.participant_index != kAutoParticipantIndex)
     pq.wire_protocol().participant_id = o.participant_index;
   if (o.network != Network::kMulticast) {
@@ -227,13 +219,11 @@ class FastBus final : public QueuedBus {
   ParticipantId local_participant() const override {
     return writer_id(participant_->guid()).participant;
   }
+  // The participants whose Announce writers the Announce reader has matched (counted in its
+  // listener: Fast DDS 2.9's DataReader::get_matched_publications does not list them).
   bool participant_alive(const ParticipantId& id) const override {
-    if (!has_reader(Topic::kAnnounce)) return false;
-    std::vector<dds::InstanceHandle_t> handles;
-    endpoints_[topic_index(Topic::kAnnounce)].readers.front()->get_matched_publications(handles);
-    for (const auto& h : handles)
-      if (writer_id(eprosima::fastrtps::rtps::iHandle2GUID(h)).participant == id) return true;
-    return false;
+    std::lock_guard lock(announcers_mutex_);
+    return announcers_.count(id) > 0;
   }
   bool wait_acknowledged(Topic topic, std::chrono::nanoseconds timeout) override {
     if (!has_writer(topic)) return true;
@@ -254,8 +244,12 @@ class FastBus final : public QueuedBus {
     const std::size_t n = per_turbine(topic) ? options().turbines.size() : 1;
     for (std::size_t slot = 0; slot < n; ++slot) {
       dds::Subscriber* sub = per_turbine(topic) ? turbine_subscriber(slot) : subscriber_;
+      const dds::StatusMask mask = topic == Topic::kAnnounce
+                                       ? dds::StatusMask::data_available()
+                                             << dds::StatusMask::subscription_matched()
+                                       : dds::StatusMask::data_available();
       auto* reader = sub->create_datareader(e.topic, reader_qos(topic, options().real_time),
-                                            e.listener.get(), dds::StatusMask::data_available());
+                                            e.listener.get(), mask);
       if (reader == nullptr) {
         throw std::runtime_error("Fast DDS: cannot create the reader of " +
                                  std::string(topic_name(topic)));
@@ -294,6 +288,20 @@ class FastBus final : public QueuedBus {
   class Listener final : public dds::DataReaderListener {
    public:
     explicit Listener(FastBus& bus) : bus_(bus) {}
+    void on_subscription_matched(dds::DataReader* /*reader*/,
+                                 const dds::SubscriptionMatchedStatus& info) override {
+      if constexpr (std::is_same_v<T, Announce>) {
+        const auto id =
+            writer_id(eprosima::fastrtps::rtps::iHandle2GUID(info.last_publication_handle));
+        std::lock_guard lock(bus_.announcers_mutex_);
+        if (info.current_count_change > 0) {
+          bus_.announcers_.insert(id.participant);
+        } else if (info.current_count_change < 0) {
+          if (auto it = bus_.announcers_.find(id.participant); it != bus_.announcers_.end())
+            bus_.announcers_.erase(it);
+        }
+      }
+    }
     void on_data_available(dds::DataReader* reader) override {
       typename Wire<T>::Type wire;
       dds::SampleInfo info;
@@ -414,6 +422,8 @@ class FastBus final : public QueuedBus {
   }
 
   const bool large_receive_buffers_ = receive_buffer_granted(kSocketReceiveBufferBytes);
+  mutable std::mutex announcers_mutex_;
+  std::multiset<ParticipantId> announcers_;  // guarded by announcers_mutex_
   dds::DomainParticipant* participant_ = nullptr;
   dds::Publisher* publisher_ = nullptr;
   dds::Subscriber* subscriber_ = nullptr;

@@ -31,6 +31,10 @@ BindFunction libc_bind() {
   return f;
 }
 
+// Resolved at start-up, before any thread may hold the dynamic linker's lock (dlsym takes it):
+// a child forked from a threaded process that binds a socket must not call dlsym first.
+const bool initialised = libc_bind() != nullptr;
+
 }  // namespace
 
 // Exported whatever the visibility the program is built with: the dynamic linker must find it
@@ -60,7 +64,7 @@ LoopbackBindScope::~LoopbackBindScope() {
 }
 
 bool loopback_bind_in_use() {
-  return ::dlsym(RTLD_DEFAULT, "bind") == reinterpret_cast<void*>(&::bind);
+  return initialised && ::dlsym(RTLD_DEFAULT, "bind") == reinterpret_cast<void*>(&::bind);
 }
 
 }  // namespace farm::transport::detail

@@ -24,6 +24,8 @@ class FullOnDemandBus final : public detail::QueuedBus {
   std::size_t matched_readers(Topic) const override { return 1; }
   std::size_t matched_writers(Topic) const override { return 1; }
   bool wait_acknowledged(Topic, std::chrono::nanoseconds) override { return true; }
+  ParticipantId local_participant() const override { return {1}; }
+  bool participant_alive(const ParticipantId&) const override { return true; }
 
   // The next `n` writes find the history full.
   void fill(int n) { full_writes_ = n; }
@@ -38,7 +40,7 @@ class FullOnDemandBus final : public detail::QueuedBus {
     return written_;
   }
   // What the middleware's receive thread does with an arriving sample (here: the caller's).
-  void arrive(const TurbineMeasurement& m) { deliver_one(m); }
+  void arrive(const TurbineMeasurement& m) { deliver_one(m, WriterId{{1}}); }
 
  protected:
   void create_reader(Topic) override {}
