@@ -123,7 +123,16 @@ dds::DomainParticipantQos participant_qos(const BusOptions& o) {
   pq.name(o.participant_name);
   pq.transport().use_builtin_transports = false;  // no shared memory: UDPv4 only
   auto udp = std::make_shared<eprosima::fastdds::rtps::UDPv4TransportDescriptor>();
-  if (o.network == Network::kLoopback) udp->interfaceWhiteList.emplace_back("127.0.0.1");
+  if (o.network == Network::kLoopback) {
+    udp->interfaceWhiteList.emplace_back("127.0.0.1");
+    // Discovery on 127.0.0.1 only: a unicast metatraffic locator of its own (port 0: the
+    // participant index's, as by default) and none for multicast, which lo cannot carry; by
+    // default Fast DDS also listens on the SPDP multicast group.
+    Locator_t metatraffic;
+    IPLocator::setIPv4(metatraffic, "127.0.0.1");
+    metatraffic.port = 0;
+    pq.wire_protocol().builtin.metatrafficUnicastLocatorList.push_back(metatraffic);
+  }
   if (o.participant_index != kAutoParticipantIndex)
     pq.wire_protocol().participant_id = o.participant_index;
   if (o.network != Network::kMulticast) {

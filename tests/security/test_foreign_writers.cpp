@@ -312,9 +312,9 @@ class LoopbackExposure : public ForeignWriters,
 
 }  // namespace
 
-// A service started with --network loopback (the default) binds no UDP socket to 0.0.0.0: each
-// is on 127.0.0.1 (Fast DDS's SPDP multicast listener on its group address), so no other host
-// reaches it. Cyclone DDS 0.10 alone would bind its receive sockets to 0.0.0.0.
+// A service started with --network loopback (the default) binds every UDP socket to 127.0.0.1,
+// none to 0.0.0.0 or a multicast group, so no other host reaches it. (Cyclone DDS 0.10 alone
+// binds its receive sockets to 0.0.0.0; Fast DDS alone listens on the SPDP multicast group.)
 TEST_P(LoopbackExposure, AServiceListensOnLoopbackOnly) {
   const auto scenario = farm::test::config("scenarios/farm_row3_quick.yaml");
   ChildRun agent({bin("turbine_agent"), "--scenario", scenario.string(), "--turbine-id", "1",
@@ -331,12 +331,7 @@ TEST_P(LoopbackExposure, AServiceListensOnLoopbackOnly) {
   std::this_thread::sleep_for(std::chrono::milliseconds(500));  // every socket of the domain
   sockets = udp_sockets_of(agent.pid());
   ASSERT_GE(sockets.size(), 2u) << agent.output();
-  // 127.0.0.1, or (Fast DDS's SPDP listener) the multicast group itself, which receives only
-  // what is sent to the group on an interface that joined it: lo alone (interfaceWhiteList).
-  for (const auto& s : sockets) {
-    EXPECT_NE(s.rfind("0.0.0.0:", 0), 0u) << s;
-    EXPECT_TRUE(s.rfind("127.0.0.1:", 0) == 0 || s.rfind("239.255.0.1:", 0) == 0) << s;
-  }
+  for (const auto& s : sockets) EXPECT_EQ(s.rfind("127.0.0.1:", 0), 0u) << s;
   agent.signal(SIGTERM);
   EXPECT_EQ(agent.wait(std::chrono::seconds(30)), 130) << agent.output();
 }
