@@ -10,3 +10,13 @@ target_compile_definitions(security_tests PRIVATE FARM_SOURCE_DIR="${CMAKE_SOURC
 add_dependencies(security_tests farmsim farm_plant turbine_agent farm_controller)
 gtest_discover_tests(security_tests DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 900 RESOURCE_LOCK farm_cosim_runs LABELS "security;dds")
+
+# Every service and farmsim export bind(), the loopback rebinding of
+# transport/detail/loopback_bind.h: without the export Cyclone DDS's receive sockets of a loopback
+# run listen on 0.0.0.0 (the Cyclone adapter then refuses to make a loopback bus).
+foreach(_target farm_plant turbine_agent farm_controller farmsim)
+  add_test(NAME security.exports_bind.${_target}
+           COMMAND ${CMAKE_COMMAND} -DBINARY=$<TARGET_FILE:${_target}> -DSYMBOL=bind
+                   -P ${CMAKE_SOURCE_DIR}/tests/check_exported_symbol.cmake)
+  set_tests_properties(security.exports_bind.${_target} PROPERTIES TIMEOUT 60 LABELS "security")
+endforeach()
