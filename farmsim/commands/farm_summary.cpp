@@ -23,9 +23,10 @@ void print_farm_summary(const sim::FarmScenario& scenario, const nlohmann::json&
   if (const auto& r = summary["rejected_samples"]; r["total"].get<long>() > 0) {
     std::printf(
         "  rejected samples: %ld (non-finite %ld, out of range %ld, unknown turbine %ld, "
-        "past step %ld, duplicate %ld)\n",
+        "past step %ld, duplicate %ld, foreign writer %ld)\n",
         r["total"].get<long>(), r["non_finite"].get<long>(), r["out_of_range"].get<long>(),
-        r["unknown_turbine"].get<long>(), r["past_step"].get<long>(), r["duplicate"].get<long>());
+        r["unknown_turbine"].get<long>(), r["past_step"].get<long>(), r["duplicate"].get<long>(),
+        r["foreign_writer"].get<long>());
   }
 }
 
