@@ -51,10 +51,22 @@ thrust_control:
   min_demanded_power_w: 0.5e6  # P_dem floor (anti-windup bound of the thrust loop)
   thrust_margin: 0.03         # fraction of the limit tracked below it
   feedforward: true           # P_dem for the limit at the estimated wind (steady thrust map)
-  # PI on top of the feed-forward, one point (the same gains at every wind). On the identified
-  # loop (farmsim identify --turbine configs/turbines/nrel5mw.yaml --controller this file):
-  # GM >= 12 dB, PM >= 89 deg at 23 of the 24 grid points; at 13 m/s and 4.75 MW GM is 0.4 dB.
+  # PI on top of the feed-forward, scheduled on the estimated wind. Designed by
+  # `farmsim identify --turbine nrel5mw.yaml --controller nrel5mw.yaml
+  #  --from-wind 6 --to-wind 13 --levels 3 --write-schedule FILE`: at each wind
+  # the highest crossover with GM >= 9.0 dB, PM >= 50.0 deg, Ms <= 1.70 and
+  # no crossover above the down-regulated pitch loop's w_n at its 3 powers.
+  # Smallest margins over the grid with this schedule: GM 10.8 dB, PM 50.9 deg,
+  # Ms 1.87. Per wind (GM dB, PM deg, crossover rad/s):
+  #    6.0 m/s:  36.3,  50.9, 0.432
+  #    7.0 m/s:  12.4,  77.6, 0.045
+  #    8.0 m/s:  13.3,  91.6, 0.037
+  #    9.0 m/s:  37.0,  53.3, 0.032
+  #   10.0 m/s:  14.3,  94.3, 0.021
+  #   11.0 m/s:  14.2,  89.4, 0.006
+  #   12.0 m/s:  10.8,  92.0, 0.013
+  #   13.0 m/s:  20.9,   inf, 0.000
   schedule:
-    wind_m_s: [9.0]
-    kp_w_per_n: [0.1]
-    ki_w_per_n_s: [0.05]
+    wind_m_s: [6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0, 13.0]
+    kp_w_per_n: [1.762, 0.6283, 0.8131, 0.8131, 0.29, 0.1339, 0.1339, 0]
+    ki_w_per_n_s: [0.04217, 0.2371, 0.2371, 0.2371, 0.1778, 0.05623, 0.1334, 0.004217]

@@ -3,11 +3,14 @@
 // speeds and demanded powers, the frequency response P_dem -> F_hat with the down-regulator closed
 // and the thrust loop open, its fits, and the thrust loop's margins with the controller's gains and
 // with the paper's design. Exit 3 when the smallest margins are short of GM 6 dB or PM 45 deg.
+#include <algorithm>
 #include <complex>
 #include <cstdio>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "core/config/config_error.h"
 #include "farmsim/commands/command.h"
@@ -15,6 +18,7 @@
 #include "farmsim/lib/identification.h"
 #include "farmsim/lib/loop_identification.h"
 #include "farmsim/lib/results.h"
+#include "turbine_agent/control/turbine_controller.h"
 
 namespace fs = std::filesystem;
 
@@ -27,12 +31,28 @@ struct LoopGridOptions {
   int levels = 4;
   bool chirp = true;
   fs::path frf_csv;
+  bool design = false;
+  fs::path schedule_yaml;
+  sim::ThrustGainDesignTargets targets;
 };
 
 struct GridMargins {
   control::SampledLoopMargins shipped;  // the smallest with the controller's gains
   control::SampledLoopMargins paper;    // the smallest with the paper's design
+  std::vector<sim::LoopResponse> responses;
 };
+
+void keep_smallest(control::SampledLoopMargins& w, const control::SampledLoopMargins& m) {
+  w.gain_margin_db = std::min(w.gain_margin_db, m.gain_margin_db);
+  w.phase_margin_deg = std::min(w.phase_margin_deg, m.phase_margin_deg);
+  w.sensitivity_peak = std::max(w.sensitivity_peak, m.sensitivity_peak);
+}
+
+control::SampledLoopMargins no_margins_yet() {
+  control::SampledLoopMargins w;
+  w.gain_margin_db = w.phase_margin_deg = std::numeric_limits<double>::infinity();
+  return w;
+}
 
 // The identified loop at every operating point of the grid, its fits and the thrust loop's
 // margins with the controller's gains; the paper's design (K_P = 0, K_I from its first-order
@@ -65,17 +85,10 @@ GridMargins print_loop_grid(const core::TurbineConfig& turbine,
   const auto paper_k =
       control::design_thrust_loop(controller.thrust.paper, controller.thrust.damping_ratio);
   GridMargins worst;
-  for (auto* w : {&worst.shipped, &worst.paper}) {
-    w->gain_margin_db = w->phase_margin_deg = std::numeric_limits<double>::infinity();
-  }
-  const auto keep_smallest = [](control::SampledLoopMargins& w,
-                                const control::SampledLoopMargins& m) {
-    w.gain_margin_db = std::min(w.gain_margin_db, m.gain_margin_db);
-    w.phase_margin_deg = std::min(w.phase_margin_deg, m.phase_margin_deg);
-    w.sensitivity_peak = std::max(w.sensitivity_peak, m.sensitivity_peak);
-  };
+  worst.shipped = worst.paper = no_margins_yet();
   for (const auto& point : grid) {
-    const auto r = sim::identify_loop(turbine, controller, point, setup, o.chirp);
+    worst.responses.push_back(sim::identify_loop(turbine, controller, point, setup, o.chirp));
+    const auto& r = worst.responses.back();
     const auto [kp, ki] = c.thrust_gains(r.wind_estimate_m_s);
     const auto m = sim::thrust_loop_margins(turbine, controller, r, kp, ki, setup.dt_s);
     keep_smallest(worst.shipped, m);
@@ -117,6 +130,92 @@ GridMargins print_loop_grid(const core::TurbineConfig& turbine,
       "GM %.1f dB, PM %.1f deg\n",
       paper_k.ki_w_per_n_s, worst.paper.gain_margin_db, worst.paper.phase_margin_deg);
   return worst;
+}
+
+// The schedule designed on the grid's responses (sim::design_thrust_schedule), the margins it
+// gives at every point beside those of the controller's gains, and, with --write-schedule, the
+// `thrust_control.schedule` block for the controller YAML with the margins as comments. Returns
+// the smallest margins of the designed schedule over the grid.
+control::SampledLoopMargins design_schedule(const core::TurbineConfig& turbine,
+                                            const control::ControllerConfig& controller,
+                                            const LoopGridOptions& o, const GridMargins& grid) {
+  const sim::LoopIdentificationSetup setup;
+  const auto& t = o.targets;
+  const auto design =
+      sim::design_thrust_schedule(turbine, controller, grid.responses, setup.dt_s, t);
+  control::ControllerConfig designed = controller;
+  designed.thrust.schedule_wind_m_s.clear();
+  designed.thrust.schedule_kp_w_per_n.clear();
+  designed.thrust.schedule_ki_w_per_n_s.clear();
+  for (const auto& d : design) {
+    designed.thrust.schedule_wind_m_s.push_back(d.wind_m_s);
+    designed.thrust.schedule_kp_w_per_n.push_back(d.kp_w_per_n);
+    designed.thrust.schedule_ki_w_per_n_s.push_back(d.ki_w_per_n_s);
+  }
+  const control::TurbineController before(controller, turbine, setup.dt_s);
+  const control::TurbineController after(designed, turbine, setup.dt_s);
+  std::printf(
+      "\ndesigned schedule (at each wind the highest crossover with GM >= %.1f dB, PM >= %.1f "
+      "deg, Ms <= %.2f, wc <= the pitch loop's w_n at its points):\n",
+      t.gm_min_db + t.allowance_db, t.pm_min_deg + t.allowance_deg, t.max_sensitivity);
+  std::printf("%6s %8s | %8s %8s %7s %7s | %8s %8s %7s %7s %8s\n", "v m/s", "P_dem MW", "K_P",
+              "K_I", "GM dB", "PM deg", "K_P new", "K_I new", "GM dB", "PM deg", "wc rad/s");
+  std::vector<control::SampledLoopMargins> per_wind(design.size(), no_margins_yet());
+  control::SampledLoopMargins overall = no_margins_yet();
+  for (const auto& r : grid.responses) {
+    const auto [kp0, ki0] = before.thrust_gains(r.wind_estimate_m_s);
+    const auto [kp1, ki1] = after.thrust_gains(r.wind_estimate_m_s);
+    const auto m0 = sim::thrust_loop_margins(turbine, controller, r, kp0, ki0, setup.dt_s);
+    const auto m1 = sim::thrust_loop_margins(turbine, designed, r, kp1, ki1, setup.dt_s);
+    keep_smallest(overall, m1);
+    for (std::size_t i = 0; i < design.size(); ++i) {
+      if (design[i].wind_m_s == r.point.wind_m_s) keep_smallest(per_wind[i], m1);
+    }
+    std::printf("%6.1f %8.2f | %8.4g %8.4g %7.1f %7.1f | %8.4g %8.4g %7.1f %7.1f %8.3f\n",
+                r.point.wind_m_s, r.point.demanded_power_w / 1e6, kp0, ki0, m0.gain_margin_db,
+                m0.phase_margin_deg, kp1, ki1, m1.gain_margin_db, m1.phase_margin_deg,
+                m1.crossover_rad_s);
+  }
+  std::printf("  smallest margins with the designed schedule: GM %.1f dB, PM %.1f deg, Ms %.2f\n",
+              overall.gain_margin_db, overall.phase_margin_deg, overall.sensitivity_peak);
+  if (!o.schedule_yaml.empty()) {
+    std::FILE* f = std::fopen(o.schedule_yaml.c_str(), "w");
+    if (!f) throw std::runtime_error("cannot write " + o.schedule_yaml.string());
+    const auto list = [&](auto member, const char* fmt) {
+      std::string s = "[";
+      for (std::size_t i = 0; i < design.size(); ++i) {
+        char b[32];
+        std::snprintf(b, sizeof b, fmt, design[i].*member);
+        s += (i ? ", " : "") + std::string(b);
+      }
+      return s + "]";
+    };
+    std::fprintf(
+        f,
+        "  # PI on top of the feed-forward, scheduled on the estimated wind. Designed by\n"
+        "  # `farmsim identify --turbine %s --controller %s\n"
+        "  #  --from-wind %g --to-wind %g --levels %d --write-schedule FILE`: at each wind\n"
+        "  # the highest crossover with GM >= %.1f dB, PM >= %.1f deg, Ms <= %.2f and\n"
+        "  # no crossover above the down-regulated pitch loop's w_n at its %d powers.\n"
+        "  # Smallest margins over the grid with this schedule: GM %.1f dB, PM %.1f deg,\n"
+        "  # Ms %.2f. Per wind (GM dB, PM deg, crossover rad/s):\n",
+        turbine.file.filename().string().c_str(), controller.file.filename().string().c_str(),
+        o.from_wind_m_s, o.to_wind_m_s, o.levels, t.gm_min_db + t.allowance_db,
+        t.pm_min_deg + t.allowance_deg, t.max_sensitivity, o.levels, overall.gain_margin_db,
+        overall.phase_margin_deg, overall.sensitivity_peak);
+    for (std::size_t i = 0; i < design.size(); ++i) {
+      std::fprintf(f, "  #   %4.1f m/s: %5.1f, %5.1f, %.3f\n", design[i].wind_m_s,
+                   per_wind[i].gain_margin_db, per_wind[i].phase_margin_deg,
+                   design[i].worst.crossover_rad_s);
+    }
+    std::fprintf(f, "  schedule:\n    wind_m_s: %s\n    kp_w_per_n: %s\n    ki_w_per_n_s: %s\n",
+                 list(&sim::ThrustGainDesignPoint::wind_m_s, "%.1f").c_str(),
+                 list(&sim::ThrustGainDesignPoint::kp_w_per_n, "%.4g").c_str(),
+                 list(&sim::ThrustGainDesignPoint::ki_w_per_n_s, "%.4g").c_str());
+    std::fclose(f);
+    std::printf("  schedule written to %s\n", o.schedule_yaml.string().c_str());
+  }
+  return overall;
 }
 
 // The paper's identification: a first-order G(s) = A/(s+B) fitted to one P_dem step.
@@ -172,6 +271,24 @@ class IdentifyCommand final : public Command {
         ->check(CLI::Range(1, 20));
     app_->add_option("--frf-csv", grid_.frf_csv, "write every frequency response to this CSV");
     app_->add_flag("--no-chirp", no_chirp_, "skip the chirp cross-check (faster)");
+    app_->add_flag("--design", grid_.design,
+                   "design the thrust loop's gain schedule on the grid's responses; the exit "
+                   "status then judges the designed schedule");
+    app_->add_option("--write-schedule", grid_.schedule_yaml,
+                     "with the design: write its thrust_control.schedule block (YAML) here");
+    app_->add_option("--allowance-db", grid_.targets.allowance_db,
+                     "design: gain margin beyond 6 dB at the design points (default 3)")
+        ->check(finite_in(0.0, 40.0, "dB", false));
+    app_->add_option("--allowance-deg", grid_.targets.allowance_deg,
+                     "design: phase margin beyond 45 deg at the design points (default 5)")
+        ->check(finite_in(0.0, 40.0, "deg", false));
+    app_->add_option("--max-crossover", grid_.targets.max_crossover_rad_s,
+                     "design: highest gain crossover, rad/s (default: the down-regulated pitch "
+                     "loop's natural frequency)")
+        ->check(finite_in(0.0, 100.0, "rad/s", true));
+    app_->add_option("--max-sensitivity", grid_.targets.max_sensitivity,
+                     "design: largest M_s at the design points (default 1.7)")
+        ->check(finite_in(1.0, 10.0, "", true));
   }
 
   int run() override {
@@ -189,7 +306,12 @@ class IdentifyCommand final : public Command {
       // gives; a smaller turbine has the grid below all the same.
       std::printf("first-order step identification skipped: %s\n", e.what());
     }
+    if (!grid_.schedule_yaml.empty()) grid_.design = true;
     const auto worst = print_loop_grid(turbine, controller, grid_);
+    if (grid_.design) {
+      const auto d = design_schedule(turbine, controller, grid_, worst);
+      return d.gain_margin_db >= 6.0 && d.phase_margin_deg >= 45.0 ? 0 : 3;
+    }
     return worst.shipped.gain_margin_db >= 6.0 && worst.shipped.phase_margin_deg >= 45.0 ? 0 : 3;
   }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <limits>
 #include <numbers>
@@ -334,10 +335,9 @@ std::vector<LoopOperatingPoint> loop_operating_grid(const core::TurbineConfig& t
   return grid;
 }
 
-control::SampledLoopMargins thrust_loop_margins(const core::TurbineConfig& turbine,
-                                                const control::ControllerConfig& cfg,
-                                                const LoopResponse& r, double kp, double ki,
-                                                double dt) {
+control::ThrustLoopGains thrust_loop_gains(const core::TurbineConfig& turbine,
+                                           const control::ControllerConfig& cfg,
+                                           const LoopResponse& r, double kp, double ki, double dt) {
   control::ThrustLoopGains k;
   k.kp_w_per_n = kp;
   k.ki_w_per_n_s = ki;
@@ -356,8 +356,107 @@ control::SampledLoopMargins thrust_loop_margins(const core::TurbineConfig& turbi
     const double wf = cfg.thrust.feedforward_corner_frequency_rad_s;
     k.feedforward_alpha = wf > 0 ? 1.0 - std::exp(-wf * dt) : 1.0;
   }
+  return k;
+}
+
+control::SampledLoopMargins thrust_loop_margins(const core::TurbineConfig& turbine,
+                                                const control::ControllerConfig& cfg,
+                                                const LoopResponse& r, double kp, double ki,
+                                                double dt) {
+  const auto k = thrust_loop_gains(turbine, cfg, r, kp, ki, dt);
   return control::sampled_loop_margins(
       r.w_rad_s, control::thrust_loop_response(r.w_rad_s, r.thrust_estimate, r.wind_estimate, k));
+}
+
+std::vector<ThrustGainDesignPoint> design_thrust_schedule(
+    const core::TurbineConfig& turbine, const control::ControllerConfig& cfg,
+    const std::vector<LoopResponse>& responses, double dt, const ThrustGainDesignTargets& t) {
+  std::vector<double> winds;
+  for (const auto& r : responses) {
+    if (std::find(winds.begin(), winds.end(), r.point.wind_m_s) == winds.end()) {
+      winds.push_back(r.point.wind_m_s);
+    }
+  }
+  std::sort(winds.begin(), winds.end());
+  const auto log_grid = [&](double from, double to) {
+    std::vector<double> g(static_cast<std::size_t>(t.grid_points));
+    for (int i = 0; i < t.grid_points; ++i) {
+      g[i] = from * std::pow(to / from, static_cast<double>(i) / (t.grid_points - 1));
+    }
+    return g;
+  };
+  std::vector<double> kps = log_grid(t.kp_from_w_per_n, t.kp_to_w_per_n);
+  kps.insert(kps.begin(), 0.0);
+  const std::vector<double> kis = log_grid(t.ki_from_w_per_n_s, t.ki_to_w_per_n_s);
+  const double gm_need = t.gm_min_db + t.allowance_db, pm_need = t.pm_min_deg + t.allowance_deg;
+  const double wc_max = t.max_crossover_rad_s > 0 ? t.max_crossover_rad_s
+                        : cfg.down_regulator.operating_point_gains
+                            ? cfg.down_regulator.pitch_natural_frequency_rad_s
+                            : std::numeric_limits<double>::infinity();
+  std::vector<ThrustGainDesignPoint> design;
+  for (const double v : winds) {
+    // The feed-forward's part of each point's loop does not depend on K_P, K_I: the point's
+    // gains (slope, filter) are taken once and only K_P, K_I varied.
+    std::vector<const LoopResponse*> rs;
+    std::vector<control::ThrustLoopGains> ks;
+    std::vector<double> ms_ceiling;
+    for (const auto& r : responses) {
+      if (r.point.wind_m_s != v) continue;
+      rs.push_back(&r);
+      ks.push_back(thrust_loop_gains(turbine, cfg, r, 0.0, 0.0, dt));
+      // M_s with the feed-forward alone: the ceiling never asks the PI to do better than that.
+      ms_ceiling.push_back(
+          std::max(t.max_sensitivity,
+                   1.05 * control::sampled_loop_margins(
+                              r.w_rad_s, control::thrust_loop_response(r.w_rad_s, r.thrust_estimate,
+                                                                       r.wind_estimate, ks.back()))
+                              .sensitivity_peak));
+    }
+    ThrustGainDesignPoint best;
+    best.wind_m_s = v;
+    best.points = rs.size();
+    double best_crossover = -1.0;
+    for (const double ki : kis) {
+      for (const double kp : kps) {
+        control::SampledLoopMargins worst;
+        worst.gain_margin_db = worst.phase_margin_deg = worst.crossover_rad_s = kInf;
+        bool ok = true;
+        for (std::size_t j = 0; j < rs.size() && ok; ++j) {
+          auto k = ks[j];
+          k.kp_w_per_n = kp;
+          k.ki_w_per_n_s = ki;
+          const auto loop = control::thrust_loop_response(rs[j]->w_rad_s, rs[j]->thrust_estimate,
+                                                          rs[j]->wind_estimate, k);
+          auto m = control::sampled_loop_margins(rs[j]->w_rad_s, loop);
+          if (m.crossover_rad_s == 0 && std::abs(loop.front()) < 1) {
+            m.crossover_rad_s = rs[j]->w_rad_s.front() * std::abs(loop.front());
+          }
+          ok = m.gain_margin_db >= gm_need && m.phase_margin_deg >= pm_need &&
+               m.sensitivity_peak <= ms_ceiling[j] && m.crossover_rad_s <= wc_max;
+          worst.gain_margin_db = std::min(worst.gain_margin_db, m.gain_margin_db);
+          worst.phase_margin_deg = std::min(worst.phase_margin_deg, m.phase_margin_deg);
+          worst.crossover_rad_s = std::min(worst.crossover_rad_s, m.crossover_rad_s);
+          worst.sensitivity_peak = std::max(worst.sensitivity_peak, m.sensitivity_peak);
+        }
+        if (ok && worst.crossover_rad_s > best_crossover) {
+          best_crossover = worst.crossover_rad_s;
+          best.kp_w_per_n = kp;
+          best.ki_w_per_n_s = ki;
+          best.worst = worst;
+        }
+      }
+    }
+    if (best_crossover < 0) {
+      char what[200];
+      std::snprintf(what, sizeof what,
+                    "identify: no thrust-loop gains of the design grid give GM >= %.1f dB, PM >= "
+                    "%.1f deg and M_s <= %.2f at %.1f m/s",
+                    gm_need, pm_need, t.max_sensitivity, v);
+      throw std::runtime_error(what);
+    }
+    design.push_back(best);
+  }
+  return design;
 }
 
 }  // namespace farm::sim

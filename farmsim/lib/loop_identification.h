@@ -86,10 +86,53 @@ std::vector<LoopOperatingPoint> loop_operating_grid(const core::TurbineConfig& t
                                                     double from_wind_m_s, double to_wind_m_s,
                                                     int levels);
 
+// The thrust loop's gains at this point: K_P, K_I as given, the feed-forward's slope c_v and its
+// filter from the controller (c_v = 0 without a feed-forward).
+control::ThrustLoopGains thrust_loop_gains(const core::TurbineConfig& turbine,
+                                           const control::ControllerConfig& controller,
+                                           const LoopResponse& r, double kp_w_per_n,
+                                           double ki_w_per_n_s, double dt_s);
+
 // Margins of the thrust loop with the controller's gains and feed-forward at this point.
 control::SampledLoopMargins thrust_loop_margins(const core::TurbineConfig& turbine,
                                                 const control::ControllerConfig& controller,
                                                 const LoopResponse& r, double kp_w_per_n,
                                                 double ki_w_per_n_s, double dt_s);
+
+// Design of the thrust loop's gain schedule on identified responses. At each wind of the
+// responses, over a logarithmic grid of K_P (and K_P = 0) and K_I, the pair whose smallest gain
+// crossover over that wind's points is the highest, subject to
+//   GM >= gm_min_db + allowance_db,  PM >= pm_min_deg + allowance_deg,  M_s <= max_sensitivity,
+//   w_c <= max_crossover_rad_s (0: the natural frequency the pitch loop is placed at while
+//   down-regulated: the thrust loop is no faster than the speed loop it drives)
+// at every point, the margins computed on the sampled responses (loop_margins.h, with the
+// feed-forward). A point whose |L| stays below 1 over the whole band (an integral crossover
+// below it) counts with w_min |L(w_min)|, the crossover of the integrator it then is. Where the
+// feed-forward alone (K_P = K_I = 0) already has M_s above the ceiling, the ceiling there is that
+// M_s: the PI may raise it by at most 5 %. The
+// allowance covers the interpolation of the schedule between winds and the estimator's offset
+// from the true wind. Throws std::runtime_error naming the wind when no pair of the grid holds.
+struct ThrustGainDesignTargets {
+  double gm_min_db = 6.0;
+  double pm_min_deg = 45.0;
+  double allowance_db = 3.0;
+  double allowance_deg = 5.0;
+  double max_sensitivity = 1.7;  // M_s ceiling: keeps the crossover where the loop is robust
+  double max_crossover_rad_s = 0;
+  double kp_from_w_per_n = 1e-3, kp_to_w_per_n = 30.0;
+  double ki_from_w_per_n_s = 1e-4, ki_to_w_per_n_s = 10.0;
+  int grid_points = 41;  // per decade range of each gain, log-spaced (plus K_P = 0)
+};
+struct ThrustGainDesignPoint {
+  double wind_m_s = 0;
+  double kp_w_per_n = 0;
+  double ki_w_per_n_s = 0;
+  // Smallest GM, PM, crossover (with the estimate above); largest M_s over the points.
+  control::SampledLoopMargins worst;
+  std::size_t points = 0;
+};
+std::vector<ThrustGainDesignPoint> design_thrust_schedule(
+    const core::TurbineConfig& turbine, const control::ControllerConfig& controller,
+    const std::vector<LoopResponse>& responses, double dt_s, const ThrustGainDesignTargets& t);
 
 }  // namespace farm::sim

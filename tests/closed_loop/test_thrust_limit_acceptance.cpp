@@ -7,6 +7,7 @@
 //    These run with no margin (the loop tracks the limit itself), the strictest case.
 //  * Wind rising 7 -> 13 m/s in 1 m/s gusts of 10 s rise under a limit, with the shipped margin:
 //    peak at most 1.05 F_ref and at most 5 s above 1.02 F_ref in each.
+//  * The same winds in true 1 m/s steps, held: the same bounds.
 //  * Model mismatch (the controller's own turbine description): a bias b of the thrust estimate
 //    leaves the true thrust at F_t / b in steady state (the paper's robustness result: integral
 //    action, e_ss = -T(0) x bias), which the margin covers.
@@ -153,6 +154,21 @@ TEST(WindGusts, RisingSevenToThirteenUnderALimitPeakAtMostFivePercent) {
     ASSERT_GE(w.band_s, 0.0) << k;
     EXPECT_LE(w.peak_ratio, 1.05) << "gust " << k;
     EXPECT_LE(w.above_s, 5.0) << "gust " << k;
+  }
+}
+
+TEST(WindSteps, TrueStepsSevenToThirteenUnderALimitPeakAtMostFivePercent) {
+  // A true step of 1 m/s every 60 s, held, from 7 to 13 m/s: the thrust rises with the wind at
+  // once (F ~ v^2), before the estimator or the loop can see it.
+  const auto r = run(
+      "{type: steps, initial: 7, times_s: [60, 120, 180, 240, 300, 360], values: [8, 9, 10, 11, "
+      "12, 13]}",
+      "450.0e3", "", 420, -1.0);
+  for (int k = 1; k < 7; ++k) {
+    const Window w = window(r, 60.0 * k - 10.0, 60.0 * k + 50.0);
+    ASSERT_GE(w.band_s, 0.0) << k;
+    EXPECT_LE(w.peak_ratio, 1.05) << "step " << k;
+    EXPECT_LE(w.above_s, 5.0) << "step " << k;
   }
 }
 

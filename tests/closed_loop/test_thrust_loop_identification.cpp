@@ -1,8 +1,13 @@
-// The identified thrust loop of the DTU 10 MW (regression pins), and the margins of the shipped
-// design measured on it at every point of the grid; the paper's gain on the same loop.
+// The identified thrust loop of the DTU 10 MW (regression pins); the margins of every shipped
+// turbine's schedule at every point of its grid; the schedule's design; the paper's gain on the
+// same loop.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "farmsim/lib/loop_identification.h"
 #include "paths.h"
@@ -37,17 +42,81 @@ TEST(ThrustLoopIdentification, DtuAtNineMetresPerSecondThreeMegawatts) {
   EXPECT_LT(r.chirp_difference, 0.25);
 }
 
-TEST(ThrustLoopIdentification, ShippedDesignKeepsTheMarginsAtEveryPoint) {
-  const Dtu d;
-  const control::TurbineController c(d.cfg, d.turbine, 0.05);
+// Every shipped turbine's schedule keeps GM >= 6 dB and PM >= 45 deg at every point of the
+// grid it was designed on (winds 6 to 13 m/s, `levels` powers from the floor to 95 % of the
+// available power), with the gains the controller schedules at the point's wind estimate.
+struct ShippedTurbine {
+  const char* name;
+  int levels;
+};
+class ShippedDesign : public ::testing::TestWithParam<ShippedTurbine> {};
+
+TEST_P(ShippedDesign, KeepsTheMarginsAtEveryPoint) {
+  const std::string name = GetParam().name;
+  const auto turbine = core::load_turbine_config(test::config("turbines/" + name + ".yaml"));
+  const auto cfg =
+      control::load_controller_config(test::config("controllers/" + name + ".yaml"), turbine);
+  const control::TurbineController c(cfg, turbine, 0.05);
   const sim::LoopIdentificationSetup setup;
-  for (const auto& p : sim::loop_operating_grid(d.turbine, d.cfg, 6.0, 13.0, 4)) {
-    const auto r = sim::identify_loop(d.turbine, d.cfg, p, setup, false);
+  const auto grid = sim::loop_operating_grid(turbine, cfg, 6.0, 13.0, GetParam().levels);
+  EXPECT_GE(grid.size(), 8u * GetParam().levels - GetParam().levels);
+  for (const auto& p : grid) {
+    const auto r = sim::identify_loop(turbine, cfg, p, setup, false);
     const auto [kp, ki] = c.thrust_gains(r.wind_estimate_m_s);
-    const auto m = sim::thrust_loop_margins(d.turbine, d.cfg, r, kp, ki, setup.dt_s);
+    const auto m = sim::thrust_loop_margins(turbine, cfg, r, kp, ki, setup.dt_s);
     EXPECT_GE(m.gain_margin_db, 6.0) << p.wind_m_s << " m/s, " << p.demanded_power_w / 1e6 << " MW";
     EXPECT_GE(m.phase_margin_deg, 45.0)
         << p.wind_m_s << " m/s, " << p.demanded_power_w / 1e6 << " MW";
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(ThrustLoopIdentification, ShippedDesign,
+                         ::testing::Values(ShippedTurbine{"dtu10mw", 4},
+                                           ShippedTurbine{"nrel5mw", 3},
+                                           ShippedTurbine{"iea15mw", 3}),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+// The design on identified responses: at 13 m/s on the NREL 5 MW, where its former single
+// point (K_P 0.1, K_I 0.05) left GM 0.4 dB near rated power, the designed gains hold the
+// targets plus the allowance at every power; asking for more than any PI of the grid gives is
+// an error naming the wind.
+TEST(ThrustLoopIdentification, DesignHoldsTheTargetsOrSaysWhereItCannot) {
+  const auto turbine = core::load_turbine_config(test::config("turbines/nrel5mw.yaml"));
+  const auto cfg =
+      control::load_controller_config(test::config("controllers/nrel5mw.yaml"), turbine);
+  const sim::LoopIdentificationSetup setup;
+  std::vector<sim::LoopResponse> rs;
+  for (const auto& p : sim::loop_operating_grid(turbine, cfg, 13.0, 13.0, 3)) {
+    rs.push_back(sim::identify_loop(turbine, cfg, p, setup, false));
+  }
+  ASSERT_EQ(rs.size(), 3u);
+  const sim::ThrustGainDesignTargets t;
+  const auto d = sim::design_thrust_schedule(turbine, cfg, rs, setup.dt_s, t);
+  ASSERT_EQ(d.size(), 1u);
+  EXPECT_EQ(d[0].wind_m_s, 13.0);
+  EXPECT_GE(d[0].worst.gain_margin_db, t.gm_min_db + t.allowance_db);
+  EXPECT_GE(d[0].worst.phase_margin_deg, t.pm_min_deg + t.allowance_deg);
+  EXPECT_GT(d[0].worst.crossover_rad_s, 0.0);
+  for (const auto& r : rs) {
+    const auto m =
+        sim::thrust_loop_margins(turbine, cfg, r, d[0].kp_w_per_n, d[0].ki_w_per_n_s, setup.dt_s);
+    EXPECT_GE(m.gain_margin_db, t.gm_min_db + t.allowance_db);
+  }
+  // The old single point fails here, the reason for the schedule.
+  double worst_old = 1e9;
+  for (const auto& r : rs) {
+    worst_old = std::min(
+        worst_old, sim::thrust_loop_margins(turbine, cfg, r, 0.1, 0.05, setup.dt_s).gain_margin_db);
+  }
+  EXPECT_LT(worst_old, 6.0);
+  sim::ThrustGainDesignTargets impossible;
+  impossible.allowance_db = 40.0;  // GM >= 46 dB with K_I >= 1 W/(N s): 20 times the old K_I
+  impossible.ki_from_w_per_n_s = 1.0;
+  try {
+    sim::design_thrust_schedule(turbine, cfg, rs, setup.dt_s, impossible);
+    ADD_FAILURE() << "expected no design";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("13.0"), std::string::npos) << e.what();
   }
 }
 
