@@ -7,7 +7,9 @@
 //    These run with no margin (the loop tracks the limit itself), the strictest case.
 //  * Wind rising 7 -> 13 m/s in 1 m/s gusts of 10 s rise under a limit, with the shipped margin:
 //    peak at most 1.05 F_ref and at most 5 s above 1.02 F_ref in each.
-//  * The same winds in true 1 m/s steps, held: the same bounds.
+//  * The same winds in true 1 m/s steps, held: the thrust jumps with the wind (quasi-steady
+//    aerodynamics) before any controller acts; nothing above that jump, at most 5 s above
+//    1.02 F_ref, at most 1.05 F_ref from 5 s after each step.
 //  * Model mismatch (the controller's own turbine description): a bias b of the thrust estimate
 //    leaves the true thrust at F_t / b in steady state (the paper's robustness result: integral
 //    action, e_ss = -T(0) x bias), which the margin covers.
@@ -157,18 +159,31 @@ TEST(WindGusts, RisingSevenToThirteenUnderALimitPeakAtMostFivePercent) {
   }
 }
 
-TEST(WindSteps, TrueStepsSevenToThirteenUnderALimitPeakAtMostFivePercent) {
-  // A true step of 1 m/s every 60 s, held, from 7 to 13 m/s: the thrust rises with the wind at
-  // once (F ~ v^2), before the estimator or the loop can see it.
+TEST(WindSteps, TrueStepsSevenToThirteenUnderALimitTheJumpIsAllThereIs) {
+  // A true step of 1 m/s every 60 s, held, from 7 to 13 m/s. The rotor's thrust follows the wind
+  // within the step (quasi-steady aerodynamics, F ~ v^2: 1.18 to 1.22 F_ref from 0.97 F_ref here)
+  // before the estimator or the loop can see it, so no causal controller keeps that sample below
+  // 1.05 F_ref. What the loop owes: nothing above the jump itself, back within 2 % in at most
+  // 5 s, and at most 1.05 F_ref from 5 s after the step on.
   const auto r = run(
       "{type: steps, initial: 7, times_s: [60, 120, 180, 240, 300, 360], values: [8, 9, 10, 11, "
       "12, 13]}",
       "450.0e3", "", 420, -1.0);
+  const auto& t = r.series.column("Time_s");
+  const auto& f = r.series.column("RotThrust_kN");
   for (int k = 1; k < 7; ++k) {
-    const Window w = window(r, 60.0 * k - 10.0, 60.0 * k + 50.0);
+    const double step_s = 60.0 * k;
+    const Window w = window(r, step_s - 10.0, step_s + 50.0);
     ASSERT_GE(w.band_s, 0.0) << k;
-    EXPECT_LE(w.peak_ratio, 1.05) << "step " << k;
     EXPECT_LE(w.above_s, 5.0) << "step " << k;
+    double jump = 0, later = 0;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      if (t[i] >= step_s && jump == 0) jump = f[i] / 450.0;
+      if (t[i] >= step_s + 5.0 && t[i] < step_s + 50.0) later = std::max(later, f[i] / 450.0);
+    }
+    EXPECT_GT(jump, 1.1) << "step " << k << ": the wind step itself";
+    EXPECT_LE(w.peak_ratio, jump + 1e-9) << "step " << k << ": overshoot beyond the jump";
+    EXPECT_LE(later, 1.05) << "step " << k;
   }
 }
 
