@@ -2,7 +2,10 @@
 // first-order G(s) = A/(s+B) fitted to one P_dem step; then, at every point of a grid of wind
 // speeds and demanded powers, the frequency response P_dem -> F_hat with the down-regulator closed
 // and the thrust loop open, its fits, and the thrust loop's margins with the controller's gains and
-// with the paper's design. Exit 3 when the smallest margins are short of GM 6 dB or PM 45 deg.
+// with the paper's design. With --design (or --write-schedule FILE) the gain schedule designed
+// on those responses (sim::design_thrust_schedule), its margins at every point beside those of
+// the configured gains, and the YAML block of the schedule. Exit 3 when the smallest margins (of
+// the designed schedule with --design) are short of GM 6 dB or PM 45 deg.
 #include <algorithm>
 #include <complex>
 #include <cstdio>
@@ -292,6 +295,16 @@ class IdentifyCommand final : public Command {
   }
 
   int run() override {
+    if (!grid_.schedule_yaml.empty()) {
+      grid_.design = true;
+      // Before the identification, which takes minutes: the file must be writable.
+      std::FILE* f = std::fopen(grid_.schedule_yaml.c_str(), "w");
+      if (!f) {
+        throw core::ConfigError("command line", "--write-schedule",
+                                "expected a writable file, got " + grid_.schedule_yaml.string());
+      }
+      std::fclose(f);
+    }
     grid_.chirp = !no_chirp_;
     if (grid_.from_wind_m_s > grid_.to_wind_m_s)
       throw core::ConfigError("command line", "--from-wind",
@@ -306,7 +319,6 @@ class IdentifyCommand final : public Command {
       // gives; a smaller turbine has the grid below all the same.
       std::printf("first-order step identification skipped: %s\n", e.what());
     }
-    if (!grid_.schedule_yaml.empty()) grid_.design = true;
     const auto worst = print_loop_grid(turbine, controller, grid_);
     if (grid_.design) {
       const auto d = design_schedule(turbine, controller, grid_, worst);
