@@ -66,7 +66,8 @@ struct ThrustControlConfig {
   double thrust_margin = 0;          // fraction of F_ref the loop tracks below the limit
   bool feedforward = true;           // P_ff from the steady thrust map (identified design only)
   double feedforward_corner_frequency_rad_s = 0.20944;  // its low-pass filter
-  // Gains of the identified design, scheduled on the estimated wind (farmsim identify --write):
+  // Gains of the identified design, scheduled on the estimated wind (farmsim identify
+  // --write-schedule designs them):
   // linear between the points, held flat outside.
   std::vector<double> schedule_wind_m_s;
   std::vector<double> schedule_kp_w_per_n;
