@@ -11,6 +11,25 @@ endif()
 
 option(FARM_BUILD_TESTS "Build the test suite" ON)
 option(FARM_BUILD_BENCH "Build the benchmarks" ON)
+# Sanitizers for every target of the tree, e.g. -DFARM_SANITIZE=address,undefined or
+# -DFARM_SANITIZE=thread (clang or gcc). Every report is fatal (-fno-sanitize-recover=all), so a
+# test that trips one fails. scripts/ci-sanitizers builds and runs the suites under them.
+set(FARM_SANITIZE "" CACHE STRING "Sanitizers to build with: address,undefined | thread | empty")
+# libFuzzer targets of fuzz/ (clang only): -DFARM_FUZZ=ON; scripts/ci-fuzz runs them.
+option(FARM_FUZZ "Build the libFuzzer targets of fuzz/ (clang)" OFF)
+if(FARM_SANITIZE)
+  add_compile_options(-fsanitize=${FARM_SANITIZE} -fno-sanitize-recover=all
+                      -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=${FARM_SANITIZE})
+endif()
+if(FARM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "FARM_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  # Coverage for libFuzzer in every library the targets link; the tests of the same build tree
+  # link it too (the sanitizer runtime has the hooks), so one instrumented build serves both.
+  add_compile_options(-fsanitize=fuzzer-no-link)
+endif()
 
 # Warnings are errors of design: the tree builds clean with -Wall -Wextra.
 add_compile_options(-Wall -Wextra -Wpedantic)
@@ -77,4 +96,7 @@ if(FARM_BUILD_TESTS)
 endif()
 if(FARM_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(FARM_FUZZ)
+  add_subdirectory(fuzz)
 endif()
