@@ -15,7 +15,9 @@ std::optional<T> fast_deserialize(const std::uint8_t* data, std::size_t size) {
   if (size > 0) std::memcpy(payload.data, data, size);
   payload.length = static_cast<std::uint32_t>(size);
   typename W::Type wire;
-  if (!support.deserialize(&payload, &wire)) return std::nullopt;
+  // The DataReader hands the sample out whatever deserialize() returns (ReadTakeCommand ignores
+  // it; Guarded leaves a refused sample default-constructed): so does this.
+  (void)support.deserialize(&payload, &wire);
   T out;
   transport::fast_wire::from_wire(wire, out);
   return out;

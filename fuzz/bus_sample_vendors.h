@@ -4,9 +4,11 @@
 // break Fast DDS's ParameterId enumeration), which is also why transport/ keeps them apart.
 //
 // *_deserialize(bytes, size): the payload as it travels, its 4-byte encapsulation header first,
-// through the vendor's receive-side code; nullopt if the vendor refuses it, else the plain struct
-// (from_wire, as the adapters do).
-//  * Fast DDS: the generated <Type>PubSubType::deserialize (fastddsgen).
+// through the vendor's receive-side code; nullopt if the vendor drops it, else the plain struct
+// (from_wire, as the adapters do) that a reader takes.
+//  * Fast DDS: Wire<T>::Support::deserialize, the generated PubSubType (fastddsgen) behind
+//    fast_wire's Guarded. The DataReader hands a sample out whatever deserialize returns, so
+//    this never returns nullopt: a refused payload is the default sample Guarded leaves.
 //  * Cyclone DDS: the encapsulation header (CDR or CDR2, either byte order; Cyclone drops any
 //    other), then dds_stream_normalize_data with the ops of the generated topic descriptor
 //    (idlc): the check Cyclone runs on every received payload before a reader can take it (it

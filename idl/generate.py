@@ -933,6 +933,8 @@ def emit_wire(spec, idl_name, namespace, vendor):
     out += ["#include <cstddef>", "#include <cstdint>"]
     if vendor == "cyclone":
         out += ["#include <cstring>"]
+    if vendor == "fast":
+        out += ["#include <fastcdr/exceptions/Exception.h>", ""]
     out += ["#include <string>", "#include <type_traits>", "", f"#include {include}",
             f'#include "idl/{base}_messages.h"', "",
             f"namespace {namespace}::{vendor}_wire {{", ""]
@@ -951,15 +953,39 @@ def emit_wire(spec, idl_name, namespace, vendor):
             "}",
             "",
         ]
+    if vendor == "fast":
+        out += [
+            "// fastddsgen 2.x's deserialize() catches only NotEnoughMemoryException: a payload with an",
+            "// unknown encapsulation or a boolean other than 0 or 1 throws BadParamException out of",
+            "// DataReader::take_next_sample, on Fast DDS's receive thread, and ends the process. Guarded",
+            "// refuses any payload the CDR reader throws on, and leaves the sample default-constructed",
+            "// whenever it returns false: the DataReader ignores the result and hands the sample out, and a",
+            "// default one (turbine_id 0, empty strings) is what the participants' checks reject, where a",
+            "// half-read one could pass them.",
+            "template <class PubSubType, class Type>",
+            "class Guarded final : public PubSubType {",
+            " public:",
+            "  bool deserialize(eprosima::fastrtps::rtps::SerializedPayload_t* payload, void* data) override {",
+            "    try {",
+            "      if (PubSubType::deserialize(payload, data)) return true;",
+            "    } catch (const eprosima::fastcdr::exception::Exception&) {",
+            "    }",
+            "    *static_cast<Type*>(data) = Type();",
+            "    return false;",
+            "  }",
+            "};",
+            "",
+        ]
     out += ["// Wire<T>::Type: the generated type of the plain struct T" +
-            ("; Support: its PubSubType." if vendor == "fast" else "; desc(): its topic descriptor."),
+            ("; Support: its PubSubType, Guarded." if vendor == "fast" else "; desc(): its topic descriptor."),
             "template <class T>", "struct Wire;"]
     structs = [i for i in spec.items if isinstance(i, Struct)]
     for s in structs:
         out += ["template <>", f"struct Wire<{s.name}> {{",
                 f"  using Type = {style.struct_type(spec, s.name)};"]
         if vendor == "fast":
-            out.append(f"  using Support = ::{spec.module}::{s.name}PubSubType;")
+            out.append(f"  using Support = Guarded<::{spec.module}::{s.name}PubSubType, "
+                       f"{style.struct_type(spec, s.name)}>;")
         else:
             out.append(f"  static const dds_topic_descriptor_t* desc() {{ return &{spec.module}_{s.name}_desc; }}")
         out.append("};")
