@@ -68,7 +68,7 @@ class DeployCli {
                                 {"--dds-farm-controller", &options_.farm_controller_vendor},
                                 {"--dds-recorder", &options_.recorder_vendor}}) {
       s->add_option_function<std::string>(
-           flag, [target](const std::string& v) { *target = v; },
+           flag, [target = target](const std::string& v) { *target = v; },
            "vendor of this role's processes (overrides --dds): cyclone | fast")
           ->check(CLI::IsMember({"cyclone", "fast"}));
     }
