@@ -82,8 +82,8 @@ void expect_accepted(const TurbineStatus& s) {
 }
 
 // A per-turbine sample: its check, then the inboxes of a participant that expects every turbine
-// (the recorder, the plant) and of one that expects one (an agent), each handing out the steps
-// that complete.
+// (the recorder, the plant) and of one that expects one (an agent), each handing out its next
+// step when that completes, as a participant does.
 template <class T>
 void offer(const T& s, ls::Validator<T> check) {
   if (!check(s)) expect_accepted(s);
@@ -93,9 +93,11 @@ void offer(const T& s, ls::Validator<T> check) {
   for (auto* inbox : {&all, &one}) {
     inbox->offer(s);
     inbox->offer(s);  // the same sample again: a duplicate unless it was refused
-    const std::int64_t step = ls::step_of(s);
-    if (inbox->complete(step)) (void)inbox->take(step);
-    (void)inbox->missing(step);
+    // A participant takes the step it waits for (the run's next), never a sample's own step.
+    const std::int64_t next = inbox->next_step();
+    (void)inbox->missing(next);
+    if (inbox->complete(next)) (void)inbox->take(next);
+    (void)inbox->has(ls::step_of(s), s.turbine_id);
   }
 }
 
