@@ -72,7 +72,7 @@ class RunCommand final : public Command {
                                 {"--dds-farm-controller", &launch_.farm_controller_vendor},
                                 {"--dds-recorder", &launch_.recorder_vendor}}) {
       app_->add_option_function<std::string>(
-              flag, [target](const std::string& v) { *target = v; },
+              flag, [target = target](const std::string& v) { *target = v; },
               "vendor of this role's processes (overrides --dds): cyclone | fast")
           ->check(CLI::IsMember({"cyclone", "fast"}));
     }
