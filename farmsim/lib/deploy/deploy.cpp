@@ -226,6 +226,7 @@ std::string command_line(const std::string& kind, const fs::path& scenario,
     opt("--namespace", o.k8s_namespace, d.k8s_namespace);
     opt("--cluster-domain", o.cluster_domain, d.cluster_domain);
     opt("--results-storage", o.results_storage, d.results_storage);
+    if (o.pods) a.push_back("--pods");
   }
   opt("--configs", o.configs.string(), d.configs.string());
   opt("--start-timeout-s", number_text(o.start_timeout_s), number_text(d.start_timeout_s));
@@ -318,6 +319,21 @@ DeployPlan plan_deployment(const std::string& kind, const fs::path& scenario_fil
                                 " (and every file it names), got " + p.configs_root.string());
   p.scenario_in_configs = p.scenario_file.lexically_relative(p.configs_root);
   p.scenario_in_container = std::string(kImageConfigs) + "/" + p.scenario_in_configs.string();
+  const bool pods = kind == "k8s" && o.pods;
+  if (pods) {
+    // The ConfigMap as a folder at the depth of the scenario's own folder, so that its relative
+    // paths (../farms/...) resolve as they do beside it.
+    const fs::path folder = p.scenario_in_configs.parent_path();
+    if (folder.empty())
+      bad_option("--pods",
+                 "a scenario in a subfolder of the configs folder (its relative paths "
+                 "resolve from the ConfigMap's folder beside it), got " +
+                     p.scenario_in_configs.string() + " in " + p.configs_root.string());
+    p.scenario_mount_dir =
+        std::string(kImageConfigs) + "/" + (folder.parent_path() / (o.name + "-scenario")).string();
+    p.scenario_in_container =
+        p.scenario_mount_dir + "/" + p.scenario_in_configs.filename().string();
+  }
   std::set<fs::path> visited;
   check_references(p.scenario_file, p.configs_root, visited);
 
@@ -330,6 +346,7 @@ DeployPlan plan_deployment(const std::string& kind, const fs::path& scenario_fil
   const bool k8s = kind == "k8s";
   const std::string domain = "." + o.name + "-dds." + o.k8s_namespace + ".svc." + o.cluster_domain;
   auto host = [&](const std::string& compose_name, const std::string& pod) {
+    if (pods) return o.name + "-" + compose_name;
     return k8s ? o.name + "-" + pod + domain : compose_name;
   };
   std::vector<DeployedProcess> procs;
@@ -395,7 +412,7 @@ DeployPlan plan_deployment(const std::string& kind, const fs::path& scenario_fil
     }
     q.command = {q.role};
     if (q.role == "agent") {
-      if (k8s) {
+      if (k8s && !pods) {
         q.command.push_back("--turbine-id-from-ordinal");
       } else {
         q.command.push_back("--turbine-id");
@@ -539,8 +556,12 @@ YamlValue pod_spec(const DeployPlan& p, const DeployOptions& o, const DeployedPr
   YamlValue& mounts = c["volumeMounts"];
   YamlValue scenario;
   scenario["name"] = "scenario";
-  scenario["mountPath"] = p.scenario_in_container;
-  scenario["subPath"] = p.scenario_in_configs.filename().string();
+  if (p.scenario_mount_dir.empty()) {
+    scenario["mountPath"] = p.scenario_in_container;
+    scenario["subPath"] = p.scenario_in_configs.filename().string();
+  } else {
+    scenario["mountPath"] = p.scenario_mount_dir;
+  }
   scenario["readOnly"] = YamlValue::boolean(true);
   mounts.push_back(scenario);
   YamlValue tmp;
@@ -615,7 +636,7 @@ std::string kubernetes_yaml(const DeployPlan& p, const DeployOptions& o) {
     cm["data"][p.scenario_in_configs.filename().string()] = YamlValue::literal(p.scenario_text);
     docs.push_back(cm);
   }
-  {
+  if (!o.pods) {
     // The DDS peers: every pod's DNS name <pod>.<name>-dds.<namespace>.svc.<cluster domain>,
     // there from the pod's start (publishNotReadyAddresses), as the processes resolve their
     // peers when they start. The ports are the RTPS unicast ports of the participant indices
@@ -650,6 +671,30 @@ std::string kubernetes_yaml(const DeployPlan& p, const DeployOptions& o) {
     pvc["spec"]["accessModes"] = YamlValue::sequence({"ReadWriteOnce"});
     pvc["spec"]["resources"]["requests"]["storage"] = o.results_storage;
     docs.push_back(pvc);
+  }
+  if (o.pods) {
+    // One Pod per process, its name its DNS name (the peers); nothing restarts them.
+    for (const auto& q : p.processes) {
+      const Resources& r = q.role == "plant"             ? p.plant
+                           : q.role == "agent"           ? p.agent
+                           : q.role == "farm-controller" ? p.farm_controller
+                                                         : p.recorder;
+      YamlValue pod;
+      pod["apiVersion"] = "v1";
+      pod["kind"] = "Pod";
+      pod["metadata"] = metadata(p, o, q.host, q.role);
+      if (q.role == "agent")
+        pod["metadata"]["labels"]["farmsim/turbine"] = std::to_string(q.turbine_id);
+      YamlValue spec = pod_spec(p, o, q, r, q.role == "recorder", false);
+      YamlValue full;
+      full["hostname"] = q.host;
+      full["restartPolicy"] = "Never";
+      for (std::size_t i = 0; i < spec.keys().size(); ++i) full[spec.keys()[i]] = spec.items()[i];
+      pod["spec"] = full;
+      docs.push_back(pod);
+    }
+    return header(p, "Kubernetes Pods of a farm co-simulation (podman kube play)") +
+           emit_yaml_documents(docs);
   }
   docs.push_back(stateful_set(p, o, "plant", process(p, "plant"), p.plant, 1));
   docs.push_back(
@@ -722,6 +767,26 @@ std::string readme(const DeployPlan& p, const DeployOptions& o) {
          p.configs_root.string() +
          "` is mounted read-only in every container; on another host set FARM_CONFIGS to "
          "where it is there (and FARM_RESULTS for the results).\n";
+  } else if (o.pods) {
+    r += "## Run with podman kube play\n\n"
+         "One Pod per process; the pods find each other by name on a podman network with DNS:\n\n"
+         "    podman network create " +
+         o.name +
+         "-net\n"
+         "    podman kube play --network " +
+         o.name +
+         "-net farm.yaml\n"
+         "    podman wait " +
+         o.name + "-recorder-recorder    # 0: the run is complete\n" +
+         "    ls $(podman volume inspect --format '{{.Mountpoint}}' " + o.name + "-results)/" +
+         p.run_id +
+         "\n"
+         "    podman kube down farm.yaml && podman volume rm " +
+         o.name +
+         "-results\n\n"
+         "The scenario comes from the ConfigMap `" +
+         o.name + "-scenario`, mounted at `" + p.scenario_mount_dir +
+         "`; the files it names from the image's `" + kImageConfigs + "`.\n";
   } else {
     r += "## Run on Kubernetes\n\n"
          "Push the image where the cluster pulls from (or load it into the nodes), then:\n\n"

@@ -14,6 +14,9 @@
 //            StatefulSets <name>-plant and <name>-farm-controller (1 replica each) and
 //            <name>-agent (one replica per turbine; ordinal k runs turbine k + 1); a Job
 //            <name>-recorder and a PersistentVolumeClaim for its results; resource requests.
+//            With --pods: the ConfigMap, the claim and one Pod per process, named
+//            <name>-plant, <name>-agent-<id>, <name>-farm-controller, <name>-recorder, which are
+//            also the DDS peers: what `podman kube play --network NET` runs.
 // Both write DIR/README.md, how to run them. Every file starts with a header naming the scenario
 // and the XXH3-64 of its text (the scenario hash every process announces), so a deployment and
 // a results folder can be matched. The output depends only on the scenario and the options (no
@@ -68,6 +71,11 @@ struct DeployOptions {
   double start_timeout_s = 600;  // containers start in any order, images may need pulling
   double step_timeout_s = 30;
   bool real_time = false;  // --real-time on every process (the mode that survives a lost pod)
+  // Kubernetes: one Pod per process instead of StatefulSets, a Job and a Service, for
+  // `podman kube play` (which plays Pods, ConfigMaps and PersistentVolumeClaims, not the others).
+  // The peers are the pods' names (podman's DNS on the play's network); the ConfigMap is mounted
+  // as a folder (podman has no subPath for ConfigMap volumes) beside the scenario's own folder.
+  bool pods = false;
   std::string results_storage = "1Gi";  // Kubernetes: the recorder's PersistentVolumeClaim
 };
 
@@ -89,6 +97,8 @@ struct DeployPlan {
   std::filesystem::path configs_root;         // absolute, on this host
   std::filesystem::path scenario_in_configs;  // the scenario's path relative to configs_root
   std::string scenario_in_container;          // /opt/farmsim/configs/<scenario_in_configs>
+  // Where the ConfigMap is mounted as a folder (DeployOptions::pods), else empty (subPath).
+  std::string scenario_mount_dir;
   std::string scenario_text;
   std::size_t turbines = 0;
   std::string run_id;

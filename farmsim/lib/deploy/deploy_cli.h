@@ -43,6 +43,9 @@ class DeployCli {
                      "Always | IfNotPresent | Never")
         ->check(CLI::IsMember({"Always", "IfNotPresent", "Never"}))
         ->capture_default_str();
+    k8s_->add_flag("--pods", options_.pods,
+                   "one Pod per process (peers by pod name) instead of StatefulSets, a Service and "
+                   "a Job: what `podman kube play` runs (docs/deployment.md)");
   }
   DeployCli(const DeployCli&) = delete;
   DeployCli& operator=(const DeployCli&) = delete;
