@@ -74,7 +74,7 @@ def main():
     if info is None or info.returncode != 0 or not info.stdout.strip():
         why = "timed out" if info is None else (info.stdout.strip().splitlines() or ["?"])[-1]
         print(f"SKIPPED: no Docker engine answers here (`docker info`: {why}); "
-              "the image was not built", flush=True)
+              "the image was not built (with podman: ctest -L containers)", flush=True)
         return SKIP
     print(f"Docker engine {info.stdout.strip()}", flush=True)
 
