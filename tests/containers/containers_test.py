@@ -10,8 +10,9 @@
                                          compose tool: 6 containers on the compose network, DDS
                                          peers by name; output_hash equal to the in-process run's
     containers_test.py kill --role agent|farm-controller ...
-                                         the real-time deployment; one container killed at 20 s
-                                         and started again; safe mode / resume as in-process
+                                         the real-time deployment; the agent's container killed
+                                         (the farm controller's stopped) at 20 s and started
+                                         again; safe mode / resume as in tests/faults
     containers_test.py kube ...          `podman kube play` of `farmsim deploy k8s --pods`
 
 The image is built once (the `image` case, a CTest fixture) under the tag --image and kept, so
@@ -288,7 +289,12 @@ def case_kill(args):
         kill_at, restart_at = (20.0, 35.0) if args.role == "agent" else (20.0, 30.0)
         time.sleep(max(0.0, t_start + 2.0 + kill_at - time.time()))
         victim = run.container(service)
-        sh([ENGINE, "kill", victim])
+        # The agent's container is killed (SIGKILL), the farm controller's stopped (SIGTERM: in
+        # real time it announces that it leaves and stops nobody).
+        if args.role == "agent":
+            sh([ENGINE, "kill", victim])
+        else:
+            sh([ENGINE, "stop", "-t", "10", victim])
         killed_wall = time.time()
         time.sleep(max(0.0, t_start + 2.0 + restart_at - time.time()))
         restarted_wall = time.time()
@@ -335,12 +341,13 @@ def case_kill(args):
                   f"{100 * err:.2f} %; 601 rows per turbine", flush=True)
         else:
             assert "resuming" in victim_log, victim_log[-3000:]
+            assert "interrupted (signal 15), leaving" in victim_log, victim_log[-3000:]
             gaps = [g for g in rt["gaps"] if g["topic"] == "FarmStatus"]
             assert gaps, rt
             for g in gaps:
                 assert g["from_s"] >= t_kill - 1.0 and g["to_s"] <= t_restart + 5.0, (g, t_kill)
             assert rt["safe_mode_entries"] == 0, rt
-            print(f"[figures] farm controller container killed at {t_kill:.2f} s, started "
+            print(f"[figures] farm controller container stopped at {t_kill:.2f} s, started "
                   f"again at {t_restart:.2f} s; FarmStatus gaps {gaps}; no safe mode; farm "
                   f"error max {100 * err:.2f} %; 601 rows per turbine", flush=True)
         return 0
