@@ -291,11 +291,11 @@ def case_kill(args):
         victim = run.container(service)
         # The agent's container is killed (SIGKILL), the farm controller's stopped (SIGTERM: in
         # real time it announces that it leaves and stops nobody).
+        killed_wall = time.time()  # the signal is sent after this (podman stop returns later)
         if args.role == "agent":
             sh([ENGINE, "kill", victim])
         else:
             sh([ENGINE, "stop", "-t", "10", victim])
-        killed_wall = time.time()
         time.sleep(max(0.0, t_start + 2.0 + restart_at - time.time()))
         restarted_wall = time.time()
         sh([ENGINE, "start", victim])
@@ -348,8 +348,10 @@ def case_kill(args):
                 assert g["from_s"] >= t_kill - 1.0 and g["to_s"] <= t_restart + 5.0, (g, t_kill)
             assert rt["safe_mode_entries"] == 0, rt
             print(f"[figures] farm controller container stopped at {t_kill:.2f} s, started "
-                  f"again at {t_restart:.2f} s; FarmStatus gaps {gaps}; no safe mode; farm "
-                  f"error max {100 * err:.2f} %; 601 rows per turbine", flush=True)
+                  f"again at {t_restart:.2f} s; {len(gaps)} FarmStatus gaps from "
+                  f"{min(g['from_s'] for g in gaps):.2f} s to {max(g['to_s'] for g in gaps):.2f} "
+                  f"s; no safe mode; farm error max {100 * err:.2f} %; 601 rows per turbine",
+                  flush=True)
         return 0
     finally:
         run.down()
