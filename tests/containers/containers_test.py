@@ -133,18 +133,20 @@ def case_image(args):
         cmd += ["--base", base]
     r = sh(cmd, timeout=3300)
     print(r.stdout[-1500:], flush=True)
-    cfg = json.loads(sh([ENGINE, "image", "inspect", args.image, "--format",
-                         "{{json .Config}}"]).stdout)
+    info = json.loads(sh([ENGINE, "image", "inspect", args.image]).stdout)[0]
+    cfg = info["Config"]
     assert cfg["User"] == "10001:10001", cfg["User"]
     assert cfg["Entrypoint"] == ["farm-role"], cfg["Entrypoint"]
-    hc = json.dumps(cfg.get("Healthcheck"))
-    assert "farm-healthcheck" in hc, f"no HEALTHCHECK in the image (built without --format " \
-                                     f"docker?): {cfg.get('Healthcheck')}"
+    # podman shows the HEALTHCHECK beside the OCI config (which has no field for it).
+    hc = info.get("Healthcheck") or cfg.get("Healthcheck")
+    assert "farm-healthcheck" in json.dumps(hc), \
+        f"no HEALTHCHECK in the image (built without --format docker?): {hc}"
     assert "farm-role" in sh([ENGINE, "run", "--rm", args.image, "help"]).stdout
     assert "uid=10001" in sh([ENGINE, "run", "--rm", "--entrypoint", "id", args.image]).stdout
-    # The runtime stage holds what the executables load, no toolchain and no Python.
+    # The runtime stage holds what the executables load, no toolchain and no Python (perl-base,
+    # an essential package of every Debian image, stays).
     r = sh([ENGINE, "run", "--rm", "--entrypoint", "sh", args.image, "-c",
-            "for x in gcc g++ cc c++ cmake python3 perl apt-get; do command -v $x; done; true"])
+            "for x in gcc g++ cc c++ cmake ninja python3 apt-get; do command -v $x; done; true"])
     found = [line for line in r.stdout.splitlines() if line.startswith("/") and
              not line.endswith("/apt-get")]
     assert not found, f"the runtime image holds build tools: {found}"
