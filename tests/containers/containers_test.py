@@ -424,7 +424,8 @@ def case_kube(args):
         return 0
     finally:
         sh([ENGINE, "kube", "down", manifest], check=False, timeout=300)
-        sh([ENGINE, "volume", "rm", "-f", f"{name}-results"], check=False)
+        # kube down leaves the volumes of the claim and of the ConfigMap.
+        sh([ENGINE, "volume", "rm", "-f", f"{name}-results", f"{name}-scenario"], check=False)
         sh([ENGINE, "network", "rm", "-f", net], check=False)
 
 
