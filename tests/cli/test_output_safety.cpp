@@ -205,3 +205,41 @@ TEST_F(OutputSafety, AMissingFlorisTurbineLibraryIsAnError) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST_F(OutputSafety, DeployDoesNotOverwriteAUsersReadme) {
+  const fs::path readme = user_file(dir_ / "deployment", "README.md");
+  const std::string args = "deploy compose " +
+                           test::config("scenarios/farm_row3_quick.yaml").string() + " --out " +
+                           (dir_ / "deployment").string();
+  const Outcome o = run_farmsim(args);
+  EXPECT_EQ(o.exit_code, 2) << o.output;
+  EXPECT_NE(o.output.find("--force"), std::string::npos) << o.output;
+  expect_intact(readme);
+  EXPECT_FALSE(fs::exists(dir_ / "deployment" / "compose.yaml"));
+  // A folder farmsim made is its own to rewrite.
+  ASSERT_EQ(run_farmsim(args + "2").exit_code, 0);
+  EXPECT_EQ(run_farmsim(args + "2").exit_code, 0);
+}
+
+TEST_F(OutputSafety, AScenarioFileNamedWithSpacesGivesAValidConfigMapKey) {
+  // Kubernetes keys allow letters, digits, '-', '_' and '.': no space, no other letter.
+  fs::create_directories(dir_ / "configs" / "scenarios");
+  fs::copy(test::config("farms"), dir_ / "configs" / "farms", fs::copy_options::recursive);
+  fs::copy(test::config("controllers"), dir_ / "configs" / "controllers",
+           fs::copy_options::recursive);
+  fs::copy(test::config("turbines"), dir_ / "configs" / "turbines", fs::copy_options::recursive);
+  const fs::path s = dir_ / "configs" / "scenarios" / "my farm \xc3\xa9t\xc3\xa9.yaml";
+  fs::copy_file(test::config("scenarios/farm_row3_quick.yaml"), s);
+  const Outcome o = run_farmsim("deploy k8s '" + s.string() + "' --out " + (dir_ / "k8s").string());
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  const std::string manifests = test::read_file(dir_ / "k8s" / "farm.yaml");
+  std::smatch key;
+  ASSERT_TRUE(std::regex_search(manifests, key, std::regex("\n  ([^ \n:]*\\.yaml): \\|")))
+      << manifests.substr(0, 2000);
+  EXPECT_TRUE(std::regex_match(key[1].str(), std::regex("[-._a-zA-Z0-9]+"))) << key[1];
+  EXPECT_NE(manifests.find("subPath: " + key[1].str()), std::string::npos);
+}
+
+}  // namespace

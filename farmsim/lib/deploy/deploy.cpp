@@ -14,6 +14,7 @@
 
 #include "core/config/config_error.h"
 #include "core/config/yaml_reader.h"
+#include "farmsim/lib/output_folder.h"
 #include "farmsim/lib/results.h"
 #include "recorder/results/time_series.h"
 
@@ -27,6 +28,12 @@ namespace fs = std::filesystem;
 using core::ConfigError;
 
 namespace {
+
+// The scenario's key in the ConfigMap: Kubernetes allows only letters, digits, '-', '_' and
+// '.' in a key, so a file named with spaces or other letters gets a valid key.
+std::string config_map_key(const DeployPlan& p) {
+  return safe_path_component(p.scenario_in_configs.filename().string());
+}
 
 // The DDS limits of transport/bus.h (kMaxDomainId, kMaxParticipantsPerHost) and the RTPS port
 // formula of transport/detail/network.cpp, repeated here so that the generator checks what the
@@ -331,8 +338,7 @@ DeployPlan plan_deployment(const std::string& kind, const fs::path& scenario_fil
                      p.scenario_in_configs.string() + " in " + p.configs_root.string());
     p.scenario_mount_dir =
         std::string(kImageConfigs) + "/" + (folder.parent_path() / (o.name + "-scenario")).string();
-    p.scenario_in_container =
-        p.scenario_mount_dir + "/" + p.scenario_in_configs.filename().string();
+    p.scenario_in_container = p.scenario_mount_dir + "/" + config_map_key(p);
   }
   std::set<fs::path> visited;
   check_references(p.scenario_file, p.configs_root, visited);
@@ -558,7 +564,7 @@ YamlValue pod_spec(const DeployPlan& p, const DeployOptions& o, const DeployedPr
   scenario["name"] = "scenario";
   if (p.scenario_mount_dir.empty()) {
     scenario["mountPath"] = p.scenario_in_container;
-    scenario["subPath"] = p.scenario_in_configs.filename().string();
+    scenario["subPath"] = config_map_key(p);
   } else {
     scenario["mountPath"] = p.scenario_mount_dir;
   }
@@ -633,7 +639,7 @@ std::string kubernetes_yaml(const DeployPlan& p, const DeployOptions& o) {
     cm["apiVersion"] = "v1";
     cm["kind"] = "ConfigMap";
     cm["metadata"] = metadata(p, o, o.name + "-scenario", "scenario");
-    cm["data"][p.scenario_in_configs.filename().string()] = YamlValue::literal(p.scenario_text);
+    cm["data"][config_map_key(p)] = YamlValue::literal(p.scenario_text);
     docs.push_back(cm);
   }
   if (!o.pods) {
@@ -856,6 +862,7 @@ std::vector<fs::path> write_deployment(const DeployPlan& p, const DeployOptions&
 int deploy_command(const std::string& kind, const fs::path& scenario, const fs::path& out,
                    const DeployOptions& options) {
   const DeployPlan plan = plan_deployment(kind, scenario, options);
+  claim_output_folder(out, options.force, "deploy " + kind);
   const auto files = write_deployment(plan, options, out);
   std::printf("%s: %zu turbines, %zu containers, scenario xxh3_64 %s, run id %s\n",
               plan.scenario_name.c_str(), plan.turbines, plan.processes.size(),

@@ -49,6 +49,7 @@ struct Resources {
 };
 
 struct DeployOptions {
+  bool force = false;  // write into an --out folder farmsim did not create (only its own files)
   std::string image = "farmsim:latest";
   std::string image_pull_policy = "IfNotPresent";  // Kubernetes: Always | IfNotPresent | Never
   // DDS vendor of every process (fast | cyclone), and per role (overrides `vendor`).

@@ -1,11 +1,7 @@
 #pragma once
 // The `farmsim deploy compose|k8s SCENARIO --out DIR [options]` command line (CLI11), header
-// only so that the farm_sim library does not depend on CLI11. In farmsim/main.cpp:
-//
-//   farm::sim::deploy::DeployCli deploy_cli(app);        // with the other subcommands
-//   ...
-//   if (deploy_cli.parsed()) return deploy_cli.run();    // in the try block after the parse
-//
+// only so that the farm_sim library does not depend on CLI11; farmsim/commands/deploy_command.cpp
+// makes it one of farmsim's commands.
 // Errors are core::ConfigError (exit code 2 where main catches them).
 #include <CLI/CLI.hpp>
 #include <filesystem>
@@ -61,6 +57,8 @@ class DeployCli {
     s->add_option("scenario", scenario_, "farm scenario YAML")->required();
     s->add_option("--out", out_, "output folder (created; files of the same names replaced)")
         ->required();
+    s->add_flag("--force", options_.force,
+                "write into an existing folder farmsim did not create (only its own files)");
     s->add_option("--image", options_.image, "container image (deploy/docker/Dockerfile)")
         ->capture_default_str();
     s->add_option("--dds", options_.vendor, "DDS vendor of every process: cyclone | fast")
