@@ -1,7 +1,8 @@
 # farmsim_lib: the in-process runner, the launcher, results writing, studies, deploy generators.
 # farmsim: the command line, one file per subcommand in commands/.
 file(GLOB FARMSIM_LIB_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/lib/*.cpp
-     ${CMAKE_CURRENT_SOURCE_DIR}/lib/cosim/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/lib/deploy/*.cpp)
+     ${CMAKE_CURRENT_SOURCE_DIR}/lib/cosim/*.cpp ${CMAKE_CURRENT_SOURCE_DIR}/lib/deploy/*.cpp
+     ${CMAKE_CURRENT_SOURCE_DIR}/lib/security/*.cpp)
 add_library(farmsim_lib STATIC ${FARMSIM_LIB_SOURCES})
 target_link_libraries(farmsim_lib PUBLIC recorder plant_node turbine_agent_node farm_controller_node
                                          scenario transport CLI11::CLI11 spdlog::spdlog

@@ -6,6 +6,12 @@ find_package(fastrtps REQUIRED)
 find_package(CycloneDDS REQUIRED)
 find_package(Threads REQUIRED)
 find_package(spdlog REQUIRED)
+find_package(OpenSSL REQUIRED)
+# Cyclone's DDS Security plugins (Debian: a private folder of libddsc's package).
+find_library(FARM_CYCLONE_SECURITY_AUTH dds_security_auth
+  PATHS ${CMAKE_LIBRARY_ARCHITECTURE} PATH_SUFFIXES libddsc0debian ${CMAKE_LIBRARY_ARCHITECTURE}/libddsc0debian
+  REQUIRED)
+get_filename_component(FARM_CYCLONE_SECURITY_DIR ${FARM_CYCLONE_SECURITY_AUTH} DIRECTORY)
 
 add_library(transport STATIC
   bus.cpp
@@ -16,6 +22,8 @@ add_library(transport STATIC
   detail/network.cpp
   detail/queued_bus.cpp
   detail/thread_id_cache.cpp
+  security/security_options.cpp
+  security/vendor_security.cpp
   lockstep/participant.cpp
   lockstep/plant_records.cpp
   lockstep/status_records.cpp
@@ -25,7 +33,9 @@ add_library(transport STATIC
 target_include_directories(transport PUBLIC ${CMAKE_SOURCE_DIR})
 target_link_libraries(transport
   PUBLIC farm_schema Threads::Threads spdlog::spdlog CLI11::CLI11 core ${CMAKE_DL_LIBS}
-  PRIVATE farm_idl_fast farm_idl_cyclone)
+  PRIVATE farm_idl_fast farm_idl_cyclone OpenSSL::Crypto)
+target_compile_definitions(transport PRIVATE
+  FARM_CYCLONE_SECURITY_DIR="${FARM_CYCLONE_SECURITY_DIR}")
 
 if(FARM_BUILD_TESTS)
   add_subdirectory(tests)

@@ -18,6 +18,10 @@ bool is_per_turbine(Topic topic) {
          topic == Topic::kFarmReference;
 }
 
+bool is_turbine_output(Topic topic) {
+  return topic == Topic::kTurbineCommand || topic == Topic::kTurbineStatus;
+}
+
 std::string turbine_partition(std::uint16_t turbine_id) {
   return "farm.turbine." + std::to_string(turbine_id);
 }
@@ -64,6 +68,8 @@ Network parse_network(std::string_view text) {
 
 std::unique_ptr<Bus> make_bus(const BusOptions& options) {
   detail::validate_options(options);
+  if (options.security && options.vendor != Vendor::kInProcess)
+    check_security_files(*options.security);
   switch (options.vendor) {
     case Vendor::kInProcess:
       return detail::make_inprocess_bus(options);

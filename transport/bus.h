@@ -55,12 +55,14 @@
 #include <cstdint>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <variant>
 #include <vector>
 
 #include "idl/farm_messages.h"
+#include "transport/security/security_options.h"
 
 namespace farm::transport {
 
@@ -88,6 +90,9 @@ bool is_run_control(Topic topic);
 // True for TurbineMeasurement, TurbineTrim and FarmReference: what one agent reads of one turbine
 // (routed per turbine when BusOptions::turbines is set).
 bool is_per_turbine(Topic topic);
+// True for TurbineCommand and TurbineStatus: what one agent writes of one turbine (routed per
+// turbine too on a secured bus with turbines: BusOptions::security).
+bool is_turbine_output(Topic topic);
 // The DDS partition of a turbine's per-turbine samples: "farm.turbine.<id>".
 std::string turbine_partition(std::uint16_t turbine_id);
 // The partition (a wildcard) that a bus without turbines writes per-turbine samples in, besides "".
@@ -158,6 +163,15 @@ struct BusOptions {
   // blocks them; FarmReference transient-local for agents that join mid-run. Every participant
   // of a run uses the same mode (Start.real_time), else the durabilities do not match.
   bool real_time = false;
+  // DDS Security (transport/security/security_options.h): the participant authenticates with
+  // these files, encrypts or signs as the governance says, and may only publish and subscribe
+  // what its permissions allow. TurbineCommand and TurbineStatus are then routed per turbine as
+  // well, and per-turbine endpoints are in their turbine's partition only. make_bus checks the
+  // files first (check_security_files: core::ConfigError). In-process buses ignore it.
+  // matched_writers() of TurbineCommand and TurbineStatus is then the sum over the turbines'
+  // readers (each matches its own agent), the count a plain bus's one reader gives; a secured
+  // bus without turbines reads the per-turbine topics in farm.turbine.*.
+  std::optional<SecurityOptions> security;
 };
 
 // ---- the bus --------------------------------------------------------------------------------

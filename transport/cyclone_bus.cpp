@@ -22,6 +22,7 @@
 #include "transport/detail/network.h"
 #include "transport/detail/qos.h"
 #include "transport/detail/queued_bus.h"
+#include "transport/security/vendor_security.h"
 
 namespace farm::transport::detail {
 namespace {
@@ -136,18 +137,31 @@ class CycloneBus final : public QueuedBus {
     Domains::acquire(options.domain_id, cyclone_config_xml(options), hint);
     QosPtr pq(dds_create_qos());
     dds_qset_entity_name(pq.get(), options.participant_name.c_str());
+    if (options.security) {
+      for (const auto& [name, value] : cyclone_security_properties(*options.security))
+        dds_qset_prop(pq.get(), name.c_str(), value.c_str());
+    }
     participant_ =
         dds_create_participant(static_cast<dds_domainid_t>(options.domain_id), pq.get(), nullptr);
     if (participant_ < 0) {
       const auto rc = participant_;
       Domains::release(options.domain_id);
-      throw std::runtime_error("Cyclone DDS: cannot create a participant in domain " +
-                               std::to_string(options.domain_id) + " (" + rc_text(rc) + ")");
+      throw std::runtime_error(
+          "Cyclone DDS: cannot create a participant in domain " +
+          std::to_string(options.domain_id) + " (" + rc_text(rc) + ")" +
+          (options.security ? " with the security files of '" + options.security->participant + "'"
+                            : std::string()));
     }
     try {
-      Messages::for_each([this](auto type) { make_topic<typename decltype(type)::type>(); });
+      // Secured, a topic is made with its first reader or writer: access control refuses to make
+      // a topic that the participant's permissions neither publish nor subscribe.
+      Messages::for_each([this, &options](auto type) {
+        using T = typename decltype(type)::type;
+        endpoints_[topic_index(topic_of<T>)].make_topic = &CycloneBus::make_topic<T>;
+        if (!options.security) make_topic<T>();
+      });
       for (Topic t : kAllTopics) {
-        if (endpoints_[topic_index(t)].topic == 0) {
+        if (endpoints_[topic_index(t)].make_topic == nullptr) {
           throw std::logic_error("Cyclone DDS: no topic made for " + std::string(topic_name(t)));
         }
       }
@@ -171,12 +185,14 @@ class CycloneBus final : public QueuedBus {
   std::size_t matched_writers(Topic topic) const override {
     if (!has_reader(topic)) return 0;
     std::size_t fewest = std::numeric_limits<std::size_t>::max();
+    std::size_t sum = 0;
     for (const dds_entity_t r : endpoints_[topic_index(topic)].readers) {
       dds_subscription_matched_status_t st{};
       if (dds_get_subscription_matched_status(r, &st) < 0) return 0;
       fewest = std::min<std::size_t>(fewest, st.current_count);
+      sum += st.current_count;
     }
-    return fewest;
+    return sums_matched_writers(topic) ? sum : fewest;
   }
   bool wait_acknowledged(Topic topic, std::chrono::nanoseconds timeout) override {
     if (!has_writer(topic)) return true;
@@ -193,9 +209,12 @@ class CycloneBus final : public QueuedBus {
  protected:
   void create_reader(Topic topic) override {
     auto& e = endpoints_[topic_index(topic)];
+    if (e.topic == 0) (this->*e.make_topic)();
     const std::size_t n = per_turbine(topic) ? options().turbines.size() : 1;
     for (std::size_t slot = 0; slot < n; ++slot) {
-      const dds_entity_t parent = per_turbine(topic) ? turbine_subscriber(slot) : participant_;
+      const dds_entity_t parent = per_turbine(topic)           ? turbine_subscriber(slot)
+                                  : reads_every_turbine(topic) ? every_turbine_subscriber()
+                                                               : participant_;
       dds_listener_t* listener = dds_create_listener(this);
       dds_lset_data_available(listener, e.on_data_available);
       const dds_entity_t reader = dds_create_reader(
@@ -210,6 +229,7 @@ class CycloneBus final : public QueuedBus {
   }
   void create_writer(Topic topic) override {
     auto& e = endpoints_[topic_index(topic)];
+    if (e.topic == 0) (this->*e.make_topic)();
     const std::size_t n = per_turbine(topic) ? options().turbines.size() : 1;
     for (std::size_t slot = 0; slot < n; ++slot) {
       const dds_entity_t parent = per_turbine(topic)      ? turbine_publisher(slot)
@@ -246,6 +266,8 @@ class CycloneBus final : public QueuedBus {
     std::vector<dds_entity_t> readers;
     std::vector<std::unique_ptr<Writer>> writers;
     dds_on_data_available_fn on_data_available = nullptr;
+    void (CycloneBus::*make_topic)() = nullptr;  // makes `topic` (at construction, or secured:
+                                                 // with the first reader or writer)
   };
 
   // A turbine's publisher (subscriber): partitions {"", farm.turbine.<id>} ({farm.turbine.<id>}),
@@ -254,10 +276,12 @@ class CycloneBus final : public QueuedBus {
     if (turbine_publishers_.empty()) turbine_publishers_.resize(options().turbines.size(), 0);
     auto& pub = turbine_publishers_[slot];
     if (pub == 0) {
-      const std::string name = turbine_partition(options().turbines[slot]);
-      const char* partitions[] = {"", name.c_str()};
+      const auto names =
+          turbine_writer_partitions(options().security.has_value(), options().turbines[slot]);
+      std::vector<const char*> partitions;
+      for (const auto& n : names) partitions.push_back(n.c_str());
       QosPtr q(dds_create_qos());
-      dds_qset_partition(q.get(), 2, partitions);
+      dds_qset_partition(q.get(), static_cast<uint32_t>(partitions.size()), partitions.data());
       pub = dds_create_publisher(participant_, q.get(), nullptr);
       if (pub < 0) {
         const auto rc = pub;
@@ -283,6 +307,21 @@ class CycloneBus final : public QueuedBus {
       every_turbine_publisher_ = pub;
     }
     return every_turbine_publisher_;
+  }
+  // A secured bus's subscriber of every turbine's partition (reads_every_turbine), made on first
+  // use.
+  dds_entity_t every_turbine_subscriber() {
+    if (every_turbine_subscriber_ == 0) {
+      QosPtr q(dds_create_qos());
+      dds_qset_partition1(q.get(), kEveryTurbinePartition);
+      const dds_entity_t sub = dds_create_subscriber(participant_, q.get(), nullptr);
+      if (sub < 0) {
+        throw std::runtime_error("Cyclone DDS: cannot create the every-turbine subscriber (" +
+                                 rc_text(sub) + ")");
+      }
+      every_turbine_subscriber_ = sub;
+    }
+    return every_turbine_subscriber_;
   }
   dds_entity_t turbine_subscriber(std::size_t slot) {
     if (turbine_subscribers_.empty()) turbine_subscribers_.resize(options().turbines.size(), 0);
@@ -338,7 +377,13 @@ class CycloneBus final : public QueuedBus {
       }
       if (n < kChunk) break;
     }
+    if (per_turbine(topic_of<T>)) keep_own_turbine(batch, reader_slot(topic_of<T>, reader));
     deliver_batch(in_source_order(batch));
+  }
+  std::size_t reader_slot(Topic topic, dds_entity_t reader) const {
+    const auto& readers = endpoints_[topic_index(topic)].readers;
+    return static_cast<std::size_t>(std::find(readers.begin(), readers.end(), reader) -
+                                    readers.begin());
   }
 
   template <class T>
@@ -388,6 +433,7 @@ class CycloneBus final : public QueuedBus {
   std::vector<dds_entity_t> turbine_publishers_;   // by slot; 0 until used
   std::vector<dds_entity_t> turbine_subscribers_;  // by slot; 0 until used
   dds_entity_t every_turbine_publisher_ = 0;       // 0 until used
+  dds_entity_t every_turbine_subscriber_ = 0;      // 0 until used
   std::array<Endpoint, kTopicCount> endpoints_;
 };
 

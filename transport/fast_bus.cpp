@@ -37,6 +37,7 @@
 #include "transport/detail/qos.h"
 #include "transport/detail/queued_bus.h"
 #include "transport/detail/thread_id_cache.h"
+#include "transport/security/vendor_security.h"
 
 namespace farm::transport::detail {
 namespace {
@@ -150,6 +151,10 @@ dds::DomainParticipantQos participant_qos(const BusOptions& o) {
   udp->maxMessageSize = kFastHeartbeatBytes;
   udp->receiveBufferSize = kSocketReceiveBufferBytes;  // capped by net.core.rmem_max
   pq.transport().user_transports.push_back(udp);
+  if (o.security) {
+    for (const auto& [name, value] : fast_security_properties(*o.security))
+      pq.properties().properties().emplace_back(name, value);
+  }
   return pq;
 }
 
@@ -165,8 +170,10 @@ class FastBus final : public QueuedBus {
     auto* factory = dds::DomainParticipantFactory::get_instance();
     participant_ = factory->create_participant(options.domain_id, participant_qos(options));
     if (participant_ == nullptr) {
-      throw std::runtime_error("Fast DDS: cannot create a participant in domain " +
-                               std::to_string(options.domain_id));
+      throw std::runtime_error(
+          "Fast DDS: cannot create a participant in domain " + std::to_string(options.domain_id) +
+          (options.security ? " with the security files of '" + options.security->participant + "'"
+                            : std::string()));
     }
     try {
       publisher_ = participant_->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
@@ -200,12 +207,14 @@ class FastBus final : public QueuedBus {
   std::size_t matched_writers(Topic topic) const override {
     if (!has_reader(topic)) return 0;
     std::size_t fewest = std::numeric_limits<std::size_t>::max();
+    std::size_t sum = 0;
     for (const auto* r : endpoints_[topic_index(topic)].readers) {
       dds::SubscriptionMatchedStatus st;
       r->get_subscription_matched_status(st);
       fewest = std::min(fewest, static_cast<std::size_t>(st.current_count));
+      sum += static_cast<std::size_t>(st.current_count);
     }
-    return fewest;
+    return sums_matched_writers(topic) ? sum : fewest;
   }
   bool wait_acknowledged(Topic topic, std::chrono::nanoseconds timeout) override {
     if (!has_writer(topic)) return true;
@@ -225,7 +234,9 @@ class FastBus final : public QueuedBus {
     auto& e = endpoints_[topic_index(topic)];
     const std::size_t n = per_turbine(topic) ? options().turbines.size() : 1;
     for (std::size_t slot = 0; slot < n; ++slot) {
-      dds::Subscriber* sub = per_turbine(topic) ? turbine_subscriber(slot) : subscriber_;
+      dds::Subscriber* sub = per_turbine(topic)           ? turbine_subscriber(slot)
+                             : reads_every_turbine(topic) ? every_turbine_subscriber()
+                                                          : subscriber_;
       auto* reader = sub->create_datareader(e.topic, reader_qos(topic, options().real_time),
                                             e.listener.get(), dds::StatusMask::data_available());
       if (reader == nullptr) {
@@ -277,12 +288,20 @@ class FastBus final : public QueuedBus {
         from_wire(wire, s.sample);
         batch.push_back(std::move(s));
       }
+      if (bus_.per_turbine(topic_of<T>))
+        bus_.keep_own_turbine(batch, bus_.reader_slot(topic_of<T>, reader));
       bus_.deliver_batch(in_source_order(batch));
     }
 
    private:
     FastBus& bus_;
   };
+
+  std::size_t reader_slot(Topic topic, const dds::DataReader* reader) const {
+    const auto& readers = endpoints_[topic_index(topic)].readers;
+    return static_cast<std::size_t>(std::find(readers.begin(), readers.end(), reader) -
+                                    readers.begin());
+  }
 
   struct Writer {
     dds::DataWriter* writer = nullptr;
@@ -306,8 +325,9 @@ class FastBus final : public QueuedBus {
     auto& pub = turbine_publishers_[slot];
     if (pub == nullptr) {
       dds::PublisherQos q = dds::PUBLISHER_QOS_DEFAULT;
-      q.partition().push_back("");
-      q.partition().push_back(turbine_partition(options().turbines[slot]).c_str());
+      for (const auto& name :
+           turbine_writer_partitions(options().security.has_value(), options().turbines[slot]))
+        q.partition().push_back(name.c_str());
       pub = participant_->create_publisher(q);
       if (pub == nullptr) throw std::runtime_error("Fast DDS: cannot create a turbine's publisher");
     }
@@ -325,6 +345,18 @@ class FastBus final : public QueuedBus {
         throw std::runtime_error("Fast DDS: cannot create the every-turbine publisher");
     }
     return every_turbine_publisher_;
+  }
+  // A secured bus's subscriber of every turbine's partition (reads_every_turbine), made on first
+  // use.
+  dds::Subscriber* every_turbine_subscriber() {
+    if (every_turbine_subscriber_ == nullptr) {
+      dds::SubscriberQos q = dds::SUBSCRIBER_QOS_DEFAULT;
+      q.partition().push_back(kEveryTurbinePartition);
+      every_turbine_subscriber_ = participant_->create_subscriber(q);
+      if (every_turbine_subscriber_ == nullptr)
+        throw std::runtime_error("Fast DDS: cannot create the every-turbine subscriber");
+    }
+    return every_turbine_subscriber_;
   }
   dds::Subscriber* turbine_subscriber(std::size_t slot) {
     if (turbine_subscribers_.empty()) turbine_subscribers_.resize(options().turbines.size());
@@ -388,9 +420,10 @@ class FastBus final : public QueuedBus {
   dds::DomainParticipant* participant_ = nullptr;
   dds::Publisher* publisher_ = nullptr;
   dds::Subscriber* subscriber_ = nullptr;
-  std::vector<dds::Publisher*> turbine_publishers_;    // by slot; null until used
-  std::vector<dds::Subscriber*> turbine_subscribers_;  // by slot; null until used
-  dds::Publisher* every_turbine_publisher_ = nullptr;  // null until used
+  std::vector<dds::Publisher*> turbine_publishers_;      // by slot; null until used
+  std::vector<dds::Subscriber*> turbine_subscribers_;    // by slot; null until used
+  dds::Publisher* every_turbine_publisher_ = nullptr;    // null until used
+  dds::Subscriber* every_turbine_subscriber_ = nullptr;  // null until used
   std::array<Endpoint, kTopicCount> endpoints_;
 };
 

@@ -19,6 +19,7 @@ Commands add_all_commands(CLI::App& app) {
   c.push_back(add_steady_command(app));
   c.push_back(add_study_redistribution_command(*study));
   c.push_back(add_deploy_command(app));
+  c.push_back(add_security_command(app));
   return c;
 }
 

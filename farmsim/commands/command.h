@@ -34,6 +34,7 @@ std::unique_ptr<Command> add_identify_command(CLI::App& app);
 std::unique_ptr<Command> add_tune_estimator_command(CLI::App& app);
 std::unique_ptr<Command> add_steady_command(CLI::App& app);
 std::unique_ptr<Command> add_deploy_command(CLI::App& app);
+std::unique_ptr<Command> add_security_command(CLI::App& app);
 // `study` is a parent: these add to its subcommand.
 std::unique_ptr<Command> add_study_table2_command(CLI::App& study);
 std::unique_ptr<Command> add_study_thrust_margin_command(CLI::App& study);

@@ -1,11 +1,14 @@
 // `farmsim run SCENARIO`: a farm scenario runs over DDS by default, a single-turbine one in this
 // process; the options below shape the multi-process run.
+#include <stdlib.h>
+
 #include <chrono>
 
 #include "core/config/config_error.h"
 #include "farmsim/commands/command.h"
 #include "farmsim/commands/run_modes.h"
 #include "farmsim/lib/scenario.h"
+#include "farmsim/lib/security/security_init.h"
 
 namespace fs = std::filesystem;
 
@@ -42,7 +45,7 @@ class RunCommand final : public Command {
 
   int run() override {
     output_.plots = !no_plots_;
-    const sim::LaunchOptions launch = launch_options();
+    sim::LaunchOptions launch = launch_options();
     if (launch.settings.real_time && transport_ == "inproc")
       throw core::ConfigError("command line", "--real-time",
                               "--transport dds: real time paces processes that can be lost; an "
@@ -57,10 +60,37 @@ class RunCommand final : public Command {
       return run_single_turbine(scenario_file_, output_);
     }
     if (transport_ == "inproc") return run_farm_in_process(scenario_file_, output_);
+    if (!secure_ && !security_dir_.empty())
+      throw core::ConfigError("command line", "--security", "--secure with it");
+    if (secure_ && security_dir_.empty()) return run_with_fresh_security(launch);
+    if (secure_) launch.security_dir = security_dir_;
     return run_farm_over_dds(scenario_file_, output_, launch);
   }
 
  private:
+  // --secure without --security: a set made for this run only (its CA keys included), in a
+  // private temporary folder removed when the run ends.
+  int run_with_fresh_security(sim::LaunchOptions launch) const {
+    std::string pattern = (fs::temp_directory_path() / "farmsim-security-XXXXXX").string();
+    if (::mkdtemp(pattern.data()) == nullptr)
+      throw std::runtime_error("cannot make a temporary folder for the run's security files");
+    const fs::path dir = pattern;
+    struct Remove {
+      fs::path dir;
+      ~Remove() {
+        std::error_code ec;
+        fs::remove_all(dir, ec);
+      }
+    } remove{dir};
+    sim::SecurityInitOptions init;
+    init.dir = dir / "files";
+    init.valid_days = 1;
+    init.observers = launch.settings.observers;
+    sim::init_security(sim::load_farm_scenario(scenario_file_), init);
+    launch.security_dir = init.dir;
+    return run_farm_over_dds(scenario_file_, output_, launch);
+  }
+
   void add_dds_options() {
     app_->add_option("--dds", launch_.vendor,
                      "DDS vendor of every process: cyclone | fast | mixed (alternating)")
@@ -90,6 +120,12 @@ class RunCommand final : public Command {
     app_->add_option("--observers", launch_.settings.observers,
                      "extra TurbineStatus subscribers to wait for before the start")
         ->check(CLI::Range(0, 64));
+    app_->add_flag("--secure", secure_,
+                   "DDS Security: every process authenticates, is access-controlled and encrypts "
+                   "or signs (docs/security.md); with the files of --security DIR, or a fresh set "
+                   "made for this run and removed after it");
+    app_->add_option("--security", security_dir_,
+                     "the folder of `farmsim security init DIR SCENARIO` (with --secure)");
     app_->add_option("--external", external_,
                      "participants not started here (started elsewhere): plant, "
                      "farm_controller, agents, agent:N")
@@ -117,7 +153,8 @@ class RunCommand final : public Command {
     for (const char* option :
          {"--dds", "--dds-plant", "--dds-agents", "--dds-farm-controller", "--dds-recorder",
           "--domain", "--run-id", "--network", "--peers", "--observers", "--external",
-          "--inject-agent-crash", "--start-timeout-s", "--step-timeout-s", "--real-time"}) {
+          "--inject-agent-crash", "--start-timeout-s", "--step-timeout-s", "--real-time",
+          "--secure", "--security"}) {
       if (app_->count(option) > 0)
         throw core::ConfigError("command line", option,
                                 std::string("an option of farm runs over DDS; this run is ") +
@@ -174,6 +211,8 @@ class RunCommand final : public Command {
   std::string network_ = "loopback";
   std::vector<std::string> external_;
   std::vector<std::string> crash_agents_;
+  bool secure_ = false;
+  fs::path security_dir_;
 };
 
 }  // namespace

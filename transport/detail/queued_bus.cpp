@@ -2,6 +2,8 @@
 
 #include "transport/detail/qos.h"
 
+#include <spdlog/spdlog.h>
+
 #include <exception>
 #include <stdexcept>
 #include <string>
@@ -238,6 +240,11 @@ void QueuedBus::interrupt() {
     interrupted_ = true;
   }
   cv_.notify_all();
+}
+
+void QueuedBus::warn_foreign_turbine(Topic topic, std::uint16_t turbine_id) const {
+  spdlog::warn("{}: dropped {} samples for another turbine than {}, written in its partition",
+               options_.participant_name, topic_name(topic), turbine_id);
 }
 
 void QueuedBus::throw_not_subscribed(Topic topic) {

@@ -169,8 +169,37 @@ class QueuedBus : public Bus {
 
   // Whether `topic` is routed per turbine on this bus: a per-turbine topic (is_per_turbine) and
   // BusOptions::turbines set.
+  // Secured (BusOptions::security), also TurbineCommand and TurbineStatus (is_turbine_output).
   bool per_turbine(Topic topic) const {
-    return !options_.turbines.empty() && is_per_turbine(topic);
+    return !options_.turbines.empty() &&
+           (is_per_turbine(topic) || (options_.security && is_turbine_output(topic)));
+  }
+  // Secured without turbines (an observer, a monitor): the reader of a per-turbine topic is in
+  // farm.turbine.* (a secured bus writes those only in their turbine's partition).
+  bool reads_every_turbine(Topic topic) const {
+    return options_.security && options_.turbines.empty() &&
+           (is_per_turbine(topic) || is_turbine_output(topic));
+  }
+  // Whether matched_writers() of `topic` sums its per-turbine readers' matches instead of taking
+  // the fewest: TurbineCommand and TurbineStatus, routed per turbine only on a secured bus, where
+  // each turbine's reader matches its agent alone; the sum keeps the plain bus's count (every
+  // agent's writer once), which the services wait for.
+  bool sums_matched_writers(Topic topic) const {
+    return options_.security && !options_.turbines.empty() && is_turbine_output(topic);
+  }
+  // Secured: drops what a per-turbine reader of `slot` got for another turbine. Permissions let
+  // a participant write only in its own turbines' partitions, but the turbine_id is its to choose.
+  template <class T>
+  void keep_own_turbine(std::vector<Stamped<T>>& batch, std::size_t slot) const {
+    if constexpr (kRoutable<T>) {
+      if (!options_.security || slot >= options_.turbines.size()) return;
+      const std::uint16_t id = options_.turbines[slot];
+      const auto foreign = [id](const Stamped<T>& s) { return s.sample.turbine_id != id; };
+      if (std::any_of(batch.begin(), batch.end(), foreign)) {
+        warn_foreign_turbine(topic_of<T>, id);
+        batch.erase(std::remove_if(batch.begin(), batch.end(), foreign), batch.end());
+      }
+    }
   }
 
   bool has_reader(Topic topic) const { return reader_[topic_index(topic)].load(); }
@@ -199,11 +228,13 @@ class QueuedBus : public Bus {
   }
 
  private:
-  // The sample types whose topic can be routed per turbine (is_per_turbine).
+  // The sample types whose topic can be routed per turbine (is_per_turbine, is_turbine_output).
   template <class T>
   static constexpr bool kRoutable =
       std::is_same_v<T, TurbineMeasurement> || std::is_same_v<T, TurbineTrim> ||
-      std::is_same_v<T, FarmReference>;
+      std::is_same_v<T, FarmReference> || std::is_same_v<T, TurbineCommand> ||
+      std::is_same_v<T, TurbineStatus>;
+  void warn_foreign_turbine(Topic topic, std::uint16_t turbine_id) const;
   template <class T>
   void publish_ref(const T& sample, bool send_now = true) {
     std::size_t slot = 0;

@@ -78,6 +78,11 @@ ServiceRuntime::ServiceRuntime(Role role, std::string description)
   app.add_flag("--real-time", settings_.real_time,
                "real-time mode: steps paced to the wall clock, late inputs held and counted, lost "
                "agents and farm controller survived (every process of the run, or none)");
+  app.add_flag("--secure", secure_,
+               "DDS Security: authenticate, sign or encrypt and check permissions with the files "
+               "of this participant in --security DIR (farmsim security init)");
+  app.add_option("--security", security_dir_,
+                 "the folder made by `farmsim security init` (with --secure)");
   if (role == Role::kAgent)
     app.add_option("--crash-at-step", settings_.crash_at_step,
                    "fault injection: kill this process (SIGKILL) at this step")
@@ -97,6 +102,10 @@ std::optional<int> ServiceRuntime::parse(int argc, char** argv) {
     return rc == 0 ? 0 : core::kConfigErrorExitCode;
   }
   spdlog::set_level(spdlog::level::from_str(log_level_));
+  if (secure_ != !security_dir_.empty()) {
+    spdlog::error("command line: --secure and --security DIR go together");
+    return core::kConfigErrorExitCode;
+  }
   settings_.start_timeout =
       std::chrono::nanoseconds(static_cast<long long>(start_timeout_s_ * 1e9));
   settings_.step_timeout = std::chrono::nanoseconds(static_cast<long long>(step_timeout_s_ * 1e9));
@@ -124,6 +133,9 @@ int ServiceRuntime::run(const std::function<ServicePlan()>& prepare) {
     options.participant_name = identity.name;
     options.turbines = plan.turbines;
     options.real_time = settings_.real_time;
+    if (secure_)
+      options.security =
+          security_files(security_dir_, security_participant_name(role_, turbine_id()));
     auto bus = make_bus(options);
     const lockstep::AttachedBus attached(&signals_, bus.get());
     lockstep::Participant participant(*bus, identity, &signals_.requested());

@@ -66,6 +66,8 @@ class ServiceRuntime {
   double start_timeout_s_ = 120, step_timeout_s_ = 30;
   ServiceSettings settings_;
   std::string log_level_ = "info";
+  bool secure_ = false;       // --secure: DDS Security with the files in security_dir_
+  std::string security_dir_;  // --security DIR (farmsim security init)
 };
 
 }  // namespace farm::transport::service

@@ -123,6 +123,7 @@ class Launcher {
 
   LaunchResult run() {
     check_options();
+    check_security();
     slots_ = participant_slots(ids_.size(), o_.settings.observers);
     lease_domain();
     plan_children();
@@ -143,6 +144,16 @@ class Launcher {
         throw std::invalid_argument("a per-role vendor is fast or cyclone, not mixed");
       else if (*v)
         check_vendor(**v, "per-role vendor");
+  }
+
+  // Every participant's security files, before anything starts (a child refused by its own
+  // check would fail the run only once the others are up).
+  void check_security() const {
+    if (!o_.security_dir) return;
+    std::vector<std::string> names = {"recorder", "plant", "farm_controller"};
+    for (const auto id : ids_) names.push_back("agent_" + std::to_string(id));
+    for (const auto& n : names)
+      transport::check_security_files(transport::security_files(*o_.security_dir, n));
   }
 
   // The domain given, or one leased for the run; the run id; the recorder's vendor; the logs.
@@ -186,6 +197,11 @@ class Launcher {
       a.push_back(list);
     }
     if (o_.settings.real_time) a.push_back("--real-time");
+    if (o_.security_dir) {
+      a.push_back("--secure");
+      a.push_back("--security");
+      a.push_back(fs::absolute(*o_.security_dir).string());
+    }
     return a;
   }
 
@@ -238,6 +254,7 @@ class Launcher {
     bo.network = o_.network;
     bo.peers = o_.peers;
     bo.real_time = o_.settings.real_time;
+    if (o_.security_dir) bo.security = transport::security_files(*o_.security_dir, "recorder");
     bus_ = transport::make_bus(bo);
     attached_.emplace(signals_, bus_.get());
   }

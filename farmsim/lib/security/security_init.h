@@ -1,0 +1,63 @@
+#pragma once
+// `farmsim security init DIR SCENARIO`: the certificates, keys and signed documents of a secured
+// run (OMG DDS Security builtin plugins), laid out as transport/security/security_options.h says.
+//
+//  * Two CAs, EC prime256v1 keys, self-signed: the identity CA signs each participant's identity
+//    certificate (subject CN=<participant>,O=farmsim), the permissions CA signs the governance
+//    and every permissions document (S/MIME, `openssl smime -sign -text`). Their private keys
+//    are in DIR/ca-private/ (mode 0700, with a README: keep them offline); DIR/ca/ holds only the
+//    CA certificates.
+//  * One folder per participant, DIR/<participant>/ (mode 0700): cert.pem, key.pem (0600),
+//    permissions.xml and permissions.p7s. Participants: plant, farm_controller, recorder (the
+//    conductor), agent_<id> for every turbine of the scenario, observer_<k> for k = 1..observers.
+//  * Governance (DIR/governance.xml, .p7s): unauthenticated participants refused, join access
+//    control on, discovery and liveliness protected (ENCRYPT), payload protection SIGN or ENCRYPT.
+//  * Permissions by role (topics farm/<Type>; P = partition farm.turbine.* , N =
+//  farm.turbine.<id>):
+//      plant           writes TurbineMeasurement, TurbineTrim (P), PlantTruth, PlantRecord; reads
+//                      TurbineCommand, TurbineStatus (P)
+//      agent_<id>      writes TurbineCommand, TurbineStatus (N); reads TurbineMeasurement,
+//                      TurbineTrim, FarmReference (N)
+//      farm_controller writes FarmReference (P), FarmStatus, StatusRecord; reads TurbineStatus (P)
+//      recorder        writes Start; reads everything
+//      observer_<k>    reads everything
+//    and every participant but an observer writes Announce, ParticipantReport and Stop (a
+//    participant that fails ends the run with a Stop naming why: docs/protocol.md, "Timeouts");
+//    an observer writes Announce only (the conductor waits for its READY). Everyone reads Announce,
+//    Start and Stop. Anything else is denied (<default>DENY</default>).
+// Validity: every certificate and permissions grant from now for valid_days days.
+//
+// Errors: core::ConfigError (the scenario, an existing non-empty DIR, bad options, a failing
+// openssl command with its output).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "scenario/farm_scenario.h"
+
+namespace farm::sim {
+
+enum class PayloadProtection { kSign, kEncrypt };
+
+struct SecurityInitOptions {
+  std::filesystem::path dir;
+  int observers = 0;     // 0..64
+  int valid_days = 365;  // >= 1
+  PayloadProtection protection = PayloadProtection::kEncrypt;
+};
+
+// The participants of a scenario's run, in the order their files are made.
+std::vector<std::string> security_participants(const FarmScenario& scenario, int observers);
+
+// Makes DIR and everything in it; returns the participants made.
+std::vector<std::string> init_security(const FarmScenario& scenario,
+                                       const SecurityInitOptions& options);
+
+// The permissions document (XML) of one participant (exposed for tests that make a forged one).
+std::string permissions_xml(const std::string& participant, const std::string& not_before,
+                            const std::string& not_after);
+
+// Runs `openssl ARGS...`; throws core::ConfigError with its output if it fails.
+void run_openssl(const std::vector<std::string>& args);
+
+}  // namespace farm::sim

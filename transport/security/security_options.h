@@ -1,0 +1,54 @@
+#pragma once
+// SecurityOptions: the files of one participant of a secured run (OMG DDS Security 1.1, the
+// builtin plugins: PKI-DH authentication, Access-Permissions access control, AES-GCM-GMAC
+// cryptography), as `farmsim security init DIR` lays them out:
+//   DIR/ca/identity_ca.pem       the CA that signs every identity certificate
+//   DIR/ca/permissions_ca.pem    the CA that signs the governance and every permissions document
+//   DIR/governance.p7s           the domain's governance (S/MIME, signed by the permissions CA)
+//   DIR/<participant>/cert.pem   this participant's identity certificate (subject
+//                                CN=<participant>,O=farmsim)
+//   DIR/<participant>/key.pem    its private key (EC prime256v1, mode 0600)
+//   DIR/<participant>/permissions.p7s  what it may publish and subscribe (signed)
+// Participants: plant, farm_controller, recorder (the conductor), agent_<turbine id>,
+// observer_<k>.
+//
+// A secured bus (BusOptions::security set) hands these files to its vendor's plugins
+// (transport/security/vendor_security.h) and routes TurbineCommand and TurbineStatus per turbine
+// as well (is_turbine_output), so that a participant's permissions can name the turbines it may
+// write for (partition farm.turbine.<id>): per-turbine endpoints of a secured bus are in their
+// turbine's partition only, never in the default one.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "idl/farm_messages.h"
+
+namespace farm::transport {
+
+struct SecurityOptions {
+  std::string participant;  // the name of its folder: "plant", "agent_3", ... (for messages)
+  std::filesystem::path identity_ca;
+  std::filesystem::path identity_certificate;
+  std::filesystem::path private_key;
+  std::filesystem::path permissions_ca;
+  std::filesystem::path governance;
+  std::filesystem::path permissions;
+};
+
+// The files of `participant` in a folder laid out as above (nothing is checked here).
+SecurityOptions security_files(const std::filesystem::path& dir, const std::string& participant);
+
+// The participant name of a role's process: "plant", "farm_controller", "recorder",
+// "agent_<turbine_id>", "observer_<turbine_id>".
+std::string security_participant_name(Role role, std::uint16_t turbine_id);
+
+// Checks the files before a participant is made, so that a bad file fails at start with its
+// name instead of as a refused DDS participant: every file exists and is readable; the identity
+// certificate is signed by the identity CA and valid now; the private key is the certificate's
+// and is not readable by group or others; the governance and the permissions are S/MIME
+// documents signed by the permissions CA. Throws core::ConfigError (file, the participant, what
+// is wrong).
+void check_security_files(const SecurityOptions& security);
+
+}  // namespace farm::transport

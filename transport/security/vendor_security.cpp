@@ -1,0 +1,57 @@
+#include "transport/security/vendor_security.h"
+
+#include "transport/bus.h"
+
+namespace farm::transport::detail {
+namespace {
+
+std::string uri(const std::filesystem::path& file) {
+  return "file:" + std::filesystem::absolute(file).string();
+}
+
+std::string cyclone_plugin(const char* name) {
+  return std::string(FARM_CYCLONE_SECURITY_DIR) + "/lib" + name + ".so";
+}
+
+}  // namespace
+
+Properties cyclone_security_properties(const SecurityOptions& s) {
+  return {
+      {"dds.sec.auth.library.path", cyclone_plugin("dds_security_auth")},
+      {"dds.sec.auth.library.init", "init_authentication"},
+      {"dds.sec.auth.library.finalize", "finalize_authentication"},
+      {"dds.sec.auth.identity_ca", uri(s.identity_ca)},
+      {"dds.sec.auth.identity_certificate", uri(s.identity_certificate)},
+      {"dds.sec.auth.private_key", uri(s.private_key)},
+      {"dds.sec.access.library.path", cyclone_plugin("dds_security_ac")},
+      {"dds.sec.access.library.init", "init_access_control"},
+      {"dds.sec.access.library.finalize", "finalize_access_control"},
+      {"dds.sec.access.permissions_ca", uri(s.permissions_ca)},
+      {"dds.sec.access.governance", uri(s.governance)},
+      {"dds.sec.access.permissions", uri(s.permissions)},
+      {"dds.sec.crypto.library.path", cyclone_plugin("dds_security_crypto")},
+      {"dds.sec.crypto.library.init", "init_crypto"},
+      {"dds.sec.crypto.library.finalize", "finalize_crypto"},
+  };
+}
+
+Properties fast_security_properties(const SecurityOptions& s) {
+  return {
+      {"dds.sec.auth.plugin", "builtin.PKI-DH"},
+      {"dds.sec.auth.builtin.PKI-DH.identity_ca", uri(s.identity_ca)},
+      {"dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(s.identity_certificate)},
+      {"dds.sec.auth.builtin.PKI-DH.private_key", uri(s.private_key)},
+      {"dds.sec.access.plugin", "builtin.Access-Permissions"},
+      {"dds.sec.access.builtin.Access-Permissions.permissions_ca", uri(s.permissions_ca)},
+      {"dds.sec.access.builtin.Access-Permissions.governance", uri(s.governance)},
+      {"dds.sec.access.builtin.Access-Permissions.permissions", uri(s.permissions)},
+      {"dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC"},
+  };
+}
+
+std::vector<std::string> turbine_writer_partitions(bool secured, std::uint16_t turbine_id) {
+  if (secured) return {turbine_partition(turbine_id)};
+  return {"", turbine_partition(turbine_id)};
+}
+
+}  // namespace farm::transport::detail
