@@ -48,6 +48,7 @@ add_dependencies(fault_tests farmsim farm_plant turbine_agent farm_controller)
 gtest_discover_tests(fault_tests DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 600 RESOURCE_LOCK farm_cosim_runs LABELS "faults;dds")
 add_subdirectory(multihost)
+add_subdirectory(security)
 
 # The benchmark's plot (scripts/plot_cosim_scaling.py) on a small JSON file, and its errors.
 # Debian's python3 first (it has matplotlib, from scripts/setup), as tests/multihost does.

@@ -5,8 +5,12 @@
 namespace farm::transport::detail {
 namespace {
 
+// Cyclone takes "file:" + path; Fast DDS only "file://" + path.
 std::string uri(const std::filesystem::path& file) {
   return "file:" + std::filesystem::absolute(file).string();
+}
+std::string fast_uri(const std::filesystem::path& file) {
+  return "file://" + std::filesystem::absolute(file).string();
 }
 
 std::string cyclone_plugin(const char* name) {
@@ -38,13 +42,13 @@ Properties cyclone_security_properties(const SecurityOptions& s) {
 Properties fast_security_properties(const SecurityOptions& s) {
   return {
       {"dds.sec.auth.plugin", "builtin.PKI-DH"},
-      {"dds.sec.auth.builtin.PKI-DH.identity_ca", uri(s.identity_ca)},
-      {"dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(s.identity_certificate)},
-      {"dds.sec.auth.builtin.PKI-DH.private_key", uri(s.private_key)},
+      {"dds.sec.auth.builtin.PKI-DH.identity_ca", fast_uri(s.identity_ca)},
+      {"dds.sec.auth.builtin.PKI-DH.identity_certificate", fast_uri(s.identity_certificate)},
+      {"dds.sec.auth.builtin.PKI-DH.private_key", fast_uri(s.private_key)},
       {"dds.sec.access.plugin", "builtin.Access-Permissions"},
-      {"dds.sec.access.builtin.Access-Permissions.permissions_ca", uri(s.permissions_ca)},
-      {"dds.sec.access.builtin.Access-Permissions.governance", uri(s.governance)},
-      {"dds.sec.access.builtin.Access-Permissions.permissions", uri(s.permissions)},
+      {"dds.sec.access.builtin.Access-Permissions.permissions_ca", fast_uri(s.permissions_ca)},
+      {"dds.sec.access.builtin.Access-Permissions.governance", fast_uri(s.governance)},
+      {"dds.sec.access.builtin.Access-Permissions.permissions", fast_uri(s.permissions)},
       {"dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC"},
   };
 }

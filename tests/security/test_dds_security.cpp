@@ -1,0 +1,325 @@
+// DDS Security on both vendors (docs/security.md, "DDS Security"): a secured run computes the
+// same output bit for bit as a plain one (Cyclone, Fast DDS; mixed is refused); a participant
+// without a
+// certificate gets no data; an agent's certificate cannot make a writer for another turbine, an
+// observer's none at all; bad security files (permissions signed by another CA, an expired
+// certificate, a certificate of another CA) fail the run at start, exit 2, naming the
+// participant, with nothing left running.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <functional>
+#include <thread>
+
+#include "farmsim/lib/security/security_init.h"
+#include "process_harness.h"
+#include "scenario/farm_scenario.h"
+#include "transport/bus.h"
+#include "transport/domain_lease.h"
+
+namespace fs = std::filesystem;
+using farm::test::ChildRun;
+using farm::transport::Bus;
+using farm::transport::BusOptions;
+using farm::transport::Topic;
+using farm::transport::TurbineMeasurement;
+using farm::transport::Vendor;
+
+namespace {
+
+fs::path scenario() {
+  return farm::test::config("scenarios/farm_row3_quick.yaml");
+}
+
+fs::path work_dir() {
+  static const fs::path dir = [] {
+    const fs::path d = fs::temp_directory_path() / ("farm_security_" + std::to_string(::getpid()));
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
+
+// One security folder for the whole suite (plant, farm_controller, recorder, agent_1..3,
+// observer_1), and one of another CA.
+fs::path make_security(const std::string& name) {
+  const fs::path dir = work_dir() / name;
+  if (fs::exists(dir / "governance.p7s")) return dir;
+  farm::sim::SecurityInitOptions o;
+  o.dir = dir;
+  o.observers = 1;
+  farm::sim::init_security(farm::sim::load_farm_scenario(scenario()), o);
+  return dir;
+}
+fs::path security() {
+  return make_security("security");
+}
+fs::path other_ca_security() {
+  return make_security("other_ca");
+}
+
+// A copy of the suite's folder to spoil.
+fs::path copy_of_security(const std::string& name) {
+  const fs::path dir = work_dir() / name;
+  fs::remove_all(dir);
+  fs::copy(security(), dir, fs::copy_options::recursive);
+  return dir;
+}
+
+struct RunOutcome {
+  int exit_code = -1;
+  std::string output;
+  std::string hash;
+};
+
+RunOutcome run_farmsim(const std::string& name, std::vector<std::string> extra) {
+  const fs::path out = work_dir() / ("run_" + name);
+  std::vector<std::string> argv = {
+      FARMSIM_EXE, "run",        scenario().string(),
+      "--out",     out.string(), "--no-plots",
+      "--quiet",   "--run-id",   "sec-" + name + "-" + std::to_string(::getpid())};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  ChildRun child(argv, out.string() + ".out");
+  RunOutcome r;
+  r.exit_code = child.wait();
+  r.output = child.output();
+  if (fs::exists(out / "manifest.json"))
+    r.hash = farm::test::read_json(out / "manifest.json")["output_hash"].get<std::string>();
+  return r;
+}
+
+std::string plain_hash() {
+  static const std::string hash = [] {
+    const RunOutcome r = run_farmsim("plain", {"--dds", "cyclone"});
+    EXPECT_EQ(r.exit_code, 0) << r.output;
+    return r.hash;
+  }();
+  return hash;
+}
+
+BusOptions secured(Vendor vendor, int domain, const std::string& participant,
+                   std::vector<std::uint16_t> turbines) {
+  BusOptions o;
+  o.vendor = vendor;
+  o.domain_id = domain;
+  o.participant_name = participant;
+  o.turbines = std::move(turbines);
+  if (!participant.empty()) o.security = farm::transport::security_files(security(), participant);
+  return o;
+}
+
+// Runs `body` in a child process (its own DDS domain state); returns its pid.
+int in_child(const std::function<int()>& body) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    int rc = 3;
+    try {
+      rc = body();
+    } catch (...) {
+      rc = 4;
+    }
+    ::_exit(rc);
+  }
+  return pid;
+}
+
+int wait_child(int pid) {
+  int st = 0;
+  ::waitpid(pid, &st, 0);
+  return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+}
+
+class SecuredBus : public ::testing::TestWithParam<Vendor> {};
+
+// The plant publishes turbine 1's measurement; a reader without a certificate never matches it
+// nor gets a sample, while agent 1's reader gets it (so the test can fail).
+TEST_P(SecuredBus, UnauthenticatedReaderGetsNothing) {
+  security();
+  auto lease = farm::transport::DomainLease::acquire(farm::transport::kTestDomainFirst,
+                                                     farm::transport::kTestDomainLast, ::getpid());
+  const int domain = lease.id();
+  const Vendor vendor = GetParam();
+  const auto reader = [=](const std::string& participant, bool expect_data) {
+    return [=] {
+      auto bus = farm::transport::make_bus(secured(vendor, domain, participant, {1}));
+      bus->subscribe(Topic::kTurbineMeasurement);
+      const auto end =
+          std::chrono::steady_clock::now() + std::chrono::seconds(expect_data ? 60 : 10);
+      std::size_t got = 0;
+      while (std::chrono::steady_clock::now() < end && got == 0) {
+        bus->wait(std::chrono::milliseconds(200));
+        got += bus->take<TurbineMeasurement>().size();
+      }
+      const bool matched = bus->matched_writers(Topic::kTurbineMeasurement) > 0;
+      if (expect_data) return got > 0 ? 0 : 1;
+      return got == 0 && !matched ? 0 : 2;
+    };
+  };
+  const int outsider = in_child(reader("", false));
+  const int agent = in_child(reader("agent_1", true));
+  int outsider_rc = -1, agent_rc = -1;
+  {
+    auto plant = farm::transport::make_bus(secured(vendor, domain, "plant", {1, 2, 3}));
+    plant->advertise(Topic::kTurbineMeasurement);
+    std::thread publisher;
+    std::atomic<bool> stop{false};
+    publisher = std::thread([&] {
+      for (std::int64_t k = 0; !stop; ++k) {
+        TurbineMeasurement m;
+        m.turbine_id = 1;
+        m.step = k;
+        plant->publish(m);
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+      }
+    });
+    outsider_rc = wait_child(outsider);
+    agent_rc = wait_child(agent);
+    stop = true;
+    publisher.join();
+  }
+  EXPECT_EQ(outsider_rc, 0) << "the reader without a certificate matched or got a sample";
+  EXPECT_EQ(agent_rc, 0) << "agent 1's secured reader got no measurement";
+}
+
+// Agent 2's permissions name partition farm.turbine.2 only: a writer of turbine 1's command (or
+// status) is refused by access control, its own is not; an observer may write no data at all.
+TEST_P(SecuredBus, AccessControlRefusesAnotherTurbinesWriter) {
+  auto lease = farm::transport::DomainLease::acquire(farm::transport::kTestDomainFirst,
+                                                     farm::transport::kTestDomainLast, ::getpid());
+  const Vendor vendor = GetParam();
+  {
+    auto own = farm::transport::make_bus(secured(vendor, lease.id(), "agent_2", {2}));
+    EXPECT_NO_THROW(own->advertise(Topic::kTurbineCommand));
+    EXPECT_NO_THROW(own->advertise(Topic::kTurbineStatus));
+    EXPECT_NO_THROW(own->subscribe(Topic::kTurbineMeasurement));
+  }
+  {
+    auto other = farm::transport::make_bus(secured(vendor, lease.id(), "agent_2", {1}));
+    EXPECT_THROW(other->advertise(Topic::kTurbineCommand), std::runtime_error);
+    EXPECT_THROW(other->advertise(Topic::kTurbineStatus), std::runtime_error);
+    EXPECT_THROW(other->subscribe(Topic::kTurbineMeasurement), std::runtime_error);
+  }
+  {
+    auto observer = farm::transport::make_bus(secured(vendor, lease.id(), "observer_1", {}));
+    EXPECT_NO_THROW(observer->subscribe(Topic::kPlantRecord));
+    EXPECT_THROW(observer->advertise(Topic::kTurbineCommand), std::runtime_error);
+    EXPECT_THROW(observer->advertise(Topic::kStart), std::runtime_error);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Vendors, SecuredBus, ::testing::Values(Vendor::kCyclone, Vendor::kFast),
+                         [](const auto& info) {
+                           return std::string(farm::transport::to_string(info.param));
+                         });
+
+class SecuredRun : public ::testing::TestWithParam<std::string> {};
+
+// The same output_hash as the plain run: security changes what is on the wire, never the results.
+TEST_P(SecuredRun, BitIdenticalToPlain) {
+  const std::string plain = plain_hash();
+  ASSERT_FALSE(plain.empty());
+  const RunOutcome r = run_farmsim("secured_" + GetParam(), {"--dds", GetParam(), "--secure",
+                                                             "--security", security().string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.hash, plain);
+}
+
+INSTANTIATE_TEST_SUITE_P(Vendors, SecuredRun, ::testing::Values("cyclone", "fast"),
+                         [](const auto& info) { return info.param; });
+
+// Fast DDS 2.9.1 and Cyclone DDS 0.10 do not complete the security handshake with each other
+// (docs/security.md, "Vendors"): a secured mixed run is refused at once, exit 2, nothing started.
+TEST(SecuredRunVendors, MixedIsRefusedAtStart) {
+  const std::string run_id = "sec-mixed-" + std::to_string(::getpid());
+  const RunOutcome r =
+      run_farmsim("mixed", {"--dds", "mixed", "--secure", "--security", security().string()});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("one DDS vendor for every process of a secured run"), std::string::npos)
+      << r.output;
+  EXPECT_TRUE(farm::test::processes_with(run_id).empty());
+}
+
+// A bad file fails the run before anything starts: exit 2, the participant and the file named,
+// no process of the run left.
+void expect_refused(const std::string& name, const fs::path& dir, const std::string& what) {
+  const std::string run_id = "sec-" + name + "-" + std::to_string(::getpid());
+  const RunOutcome r =
+      run_farmsim(name, {"--dds", "cyclone", "--secure", "--security", dir.string()});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("security participant 'agent_2'"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(what), std::string::npos) << r.output;
+  EXPECT_TRUE(farm::test::processes_with(run_id).empty());
+  // The service's own check says the same (an agent started by hand).
+  ChildRun agent({std::string(SERVICE_DIR) + "/turbine_agent", "--scenario", scenario().string(),
+                  "--turbine-id", "2", "--secure", "--security", dir.string(), "--domain", "1"},
+                 work_dir() / (name + ".agent.out"));
+  EXPECT_EQ(agent.wait(std::chrono::seconds(60)), 2) << agent.output();
+  EXPECT_NE(agent.output().find("security participant 'agent_2'"), std::string::npos)
+      << agent.output();
+}
+
+TEST(SecurityFiles, PermissionsSignedByAnotherCaAreRefused) {
+  const fs::path dir = copy_of_security("forged_permissions");
+  fs::copy_file(other_ca_security() / "agent_2" / "permissions.p7s",
+                dir / "agent_2" / "permissions.p7s", fs::copy_options::overwrite_existing);
+  expect_refused("forged_permissions", dir, "is not signed by the permissions CA");
+}
+
+TEST(SecurityFiles, ExpiredCertificateIsRefused) {
+  const fs::path dir = copy_of_security("expired");
+  const fs::path a = dir / "agent_2";
+  farm::sim::run_openssl(
+      {"req", "-new", "-key", (a / "key.pem").string(), "-subj", "/O=farmsim/CN=agent_2", "-config",
+       (dir / "ca-private" / "openssl.cnf").string(), "-out", (a / "cert.csr").string()});
+  farm::sim::run_openssl({"x509", "-req", "-in", (a / "cert.csr").string(), "-CA",
+                          (dir / "ca" / "identity_ca.pem").string(), "-CAkey",
+                          (dir / "ca-private" / "identity_ca.key").string(), "-set_serial", "7",
+                          "-days", "0", "-out", (a / "cert.pem").string()});
+  std::this_thread::sleep_for(std::chrono::seconds(2));  // -days 0: expired a second later
+  expect_refused("expired", dir, "certificate has expired");
+}
+
+TEST(SecurityFiles, CertificateOfAnotherCaIsRefused) {
+  const fs::path dir = copy_of_security("other_ca_cert");
+  for (const char* f : {"cert.pem", "key.pem"})
+    fs::copy_file(other_ca_security() / "agent_2" / f, dir / "agent_2" / f,
+                  fs::copy_options::overwrite_existing);
+  expect_refused("other_ca_cert", dir, "does not verify against the identity CA");
+}
+
+TEST(SecurityFiles, InitLaysOutPrivateKeysPrivately) {
+  const fs::path dir = security();
+  EXPECT_TRUE(fs::exists(dir / "ca" / "identity_ca.pem"));
+  EXPECT_TRUE(fs::exists(dir / "ca" / "permissions_ca.pem"));
+  for (const auto& e : fs::directory_iterator(dir / "ca"))
+    EXPECT_EQ(e.path().extension(), ".pem") << e.path();  // no key in the CA certs' folder
+  EXPECT_EQ(fs::status(dir / "ca-private").permissions() & fs::perms::all, fs::perms::owner_all);
+  for (const char* p : {"plant", "farm_controller", "recorder", "agent_1", "agent_3", "observer_1"})
+    EXPECT_EQ(fs::status(dir / p / "key.pem").permissions() & fs::perms::all,
+              fs::perms::owner_read | fs::perms::owner_write)
+        << p;
+  EXPECT_NE(farm::test::read_file(dir / "ca-private" / "README").find("OFFLINE"),
+            std::string::npos);
+  // The plant's grant names its subject and the partitions of every turbine.
+  const std::string plant = farm::test::read_file(dir / "plant" / "permissions.xml");
+  EXPECT_NE(plant.find("<subject_name>CN=plant,O=farmsim</subject_name>"), std::string::npos);
+  const std::string agent = farm::test::read_file(dir / "agent_3" / "permissions.xml");
+  EXPECT_NE(agent.find("<partition>farm.turbine.3</partition>"), std::string::npos);
+  EXPECT_EQ(agent.find("farm.turbine.*"), std::string::npos);
+}
+
+// The suite's folder goes when the suite ends.
+class RemoveWorkDir : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    std::error_code ec;
+    fs::remove_all(work_dir(), ec);
+  }
+};
+const auto* const kRemoveWorkDir = ::testing::AddGlobalTestEnvironment(new RemoveWorkDir);
+
+}  // namespace
