@@ -112,8 +112,15 @@ std::string criterion(const char* kind, const std::vector<std::string>& types,
   return s + "</" + kind + ">";
 }
 
+// Encrypt: the payload (data_protection_kind) and the submessage around it (metadata) are
+// encrypted. Sign: the submessage is signed (GMAC over the whole submessage, the serialized
+// payload included) and the payload left as it is: Fast DDS 2.9.1 cannot decode a payload of
+// data_protection_kind SIGN ("Error decoding encoded payload" in decode_serialized_payload, no
+// sample delivered), while submessage signing works on both vendors.
 std::string governance_xml(PayloadProtection protection) {
-  const char* data = protection == PayloadProtection::kEncrypt ? "ENCRYPT" : "SIGN";
+  const bool encrypt = protection == PayloadProtection::kEncrypt;
+  const char* metadata = encrypt ? "ENCRYPT" : "SIGN";
+  const char* data = encrypt ? "ENCRYPT" : "NONE";
   return std::string(R"(<?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
   <domain_access_rules>
@@ -133,7 +140,7 @@ std::string governance_xml(PayloadProtection protection) {
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
           <metadata_protection_kind>)" +
-         data + R"(</metadata_protection_kind>
+         metadata + R"(</metadata_protection_kind>
           <data_protection_kind>)" +
          data + R"(</data_protection_kind>
         </topic_rule>

@@ -11,7 +11,9 @@
 //    permissions.xml and permissions.p7s. Participants: plant, farm_controller, recorder (the
 //    conductor), agent_<id> for every turbine of the scenario, observer_<k> for k = 1..observers.
 //  * Governance (DIR/governance.xml, .p7s): unauthenticated participants refused, join access
-//    control on, discovery and liveliness protected (ENCRYPT), payload protection SIGN or ENCRYPT.
+//    control on, discovery and liveliness protected (ENCRYPT); data ENCRYPT (payload and
+//    submessage encrypted) or SIGN (the submessage, payload included, signed with GMAC; the
+//    payload itself not transformed, which Fast DDS 2.9.1 cannot decode).
 //  * Permissions by role (topics farm/<Type>; P = partition farm.turbine.* , N =
 //  farm.turbine.<id>):
 //      plant           writes TurbineMeasurement, TurbineTrim (P), PlantTruth, PlantRecord; reads
