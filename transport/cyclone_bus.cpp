@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <array>
+#include <deque>
 #include <limits>
 #include <map>
 #include <memory>
@@ -215,7 +216,8 @@ class CycloneBus final : public QueuedBus {
       const dds_entity_t parent = per_turbine(topic)           ? turbine_subscriber(slot)
                                   : reads_every_turbine(topic) ? every_turbine_subscriber()
                                                                : participant_;
-      dds_listener_t* listener = dds_create_listener(this);
+      reader_contexts_.push_back({this, slot});
+      dds_listener_t* listener = dds_create_listener(&reader_contexts_.back());
       dds_lset_data_available(listener, e.on_data_available);
       const dds_entity_t reader = dds_create_reader(
           parent, e.topic, endpoint_qos(topic, false, options().real_time).get(), listener);
@@ -258,6 +260,12 @@ class CycloneBus final : public QueuedBus {
     dds_entity_t writer = 0;
     std::mutex mutex;  // one write at a time per writer: source times follow the order
     std::int64_t last_source_time_ns = 0;
+  };
+
+  // A reader's listener argument: its bus and its slot (the turbine of a per-turbine reader).
+  struct ReaderContext {
+    CycloneBus* bus = nullptr;
+    std::size_t slot = 0;
   };
 
   struct Endpoint {
@@ -344,7 +352,8 @@ class CycloneBus final : public QueuedBus {
   // Runs on Cyclone's delivery thread (or the writer's, for a local writer).
   template <class T>
   static void on_data_available(dds_entity_t reader, void* arg) {
-    static_cast<CycloneBus*>(arg)->take_all<T>(reader);
+    const auto* context = static_cast<const ReaderContext*>(arg);
+    context->bus->take_all<T>(reader, context->slot);
   }
 
   // Takes into buffers of this thread's own, not into a loan: dds_return_loan zeroes a loan whole,
@@ -354,7 +363,7 @@ class CycloneBus final : public QueuedBus {
   // (bounded strings are inline arrays: nothing to free), so a buffer is reused as it is. A
   // listener nested in this thread's publish (local delivery) runs after the copy out.
   template <class T>
-  void take_all(dds_entity_t reader) {
+  void take_all(dds_entity_t reader, std::size_t slot) {
     using W = typename Wire<T>::Type;
     static_assert(std::is_trivially_copyable_v<W>, "a wire type with pointers needs a loan");
     constexpr int kChunk = 16;
@@ -377,13 +386,8 @@ class CycloneBus final : public QueuedBus {
       }
       if (n < kChunk) break;
     }
-    if (per_turbine(topic_of<T>)) keep_own_turbine(batch, reader_slot(topic_of<T>, reader));
+    if (per_turbine(topic_of<T>)) keep_own_turbine(batch, slot);
     deliver_batch(in_source_order(batch));
-  }
-  std::size_t reader_slot(Topic topic, dds_entity_t reader) const {
-    const auto& readers = endpoints_[topic_index(topic)].readers;
-    return static_cast<std::size_t>(std::find(readers.begin(), readers.end(), reader) -
-                                    readers.begin());
   }
 
   template <class T>
@@ -434,6 +438,7 @@ class CycloneBus final : public QueuedBus {
   std::vector<dds_entity_t> turbine_subscribers_;  // by slot; 0 until used
   dds_entity_t every_turbine_publisher_ = 0;       // 0 until used
   dds_entity_t every_turbine_subscriber_ = 0;      // 0 until used
+  std::deque<ReaderContext> reader_contexts_;      // one per reader; never move
   std::array<Endpoint, kTopicCount> endpoints_;
 };
 

@@ -237,8 +237,10 @@ class FastBus final : public QueuedBus {
       dds::Subscriber* sub = per_turbine(topic)           ? turbine_subscriber(slot)
                              : reads_every_turbine(topic) ? every_turbine_subscriber()
                                                           : subscriber_;
-      auto* reader = sub->create_datareader(e.topic, reader_qos(topic, options().real_time),
-                                            e.listener.get(), dds::StatusMask::data_available());
+      e.listeners.push_back(e.make_listener(*this, slot));
+      auto* reader =
+          sub->create_datareader(e.topic, reader_qos(topic, options().real_time),
+                                 e.listeners.back().get(), dds::StatusMask::data_available());
       if (reader == nullptr) {
         throw std::runtime_error("Fast DDS: cannot create the reader of " +
                                  std::string(topic_name(topic)));
@@ -276,7 +278,7 @@ class FastBus final : public QueuedBus {
   template <class T>
   class Listener final : public dds::DataReaderListener {
    public:
-    explicit Listener(FastBus& bus) : bus_(bus) {}
+    Listener(FastBus& bus, std::size_t slot) : bus_(bus), slot_(slot) {}
     void on_data_available(dds::DataReader* reader) override {
       typename Wire<T>::Type wire;
       dds::SampleInfo info;
@@ -288,20 +290,14 @@ class FastBus final : public QueuedBus {
         from_wire(wire, s.sample);
         batch.push_back(std::move(s));
       }
-      if (bus_.per_turbine(topic_of<T>))
-        bus_.keep_own_turbine(batch, bus_.reader_slot(topic_of<T>, reader));
+      if (bus_.per_turbine(topic_of<T>)) bus_.keep_own_turbine(batch, slot_);
       bus_.deliver_batch(in_source_order(batch));
     }
 
    private:
     FastBus& bus_;
+    const std::size_t slot_;  // the reader's (per-turbine readers: its turbine's index)
   };
-
-  std::size_t reader_slot(Topic topic, const dds::DataReader* reader) const {
-    const auto& readers = endpoints_[topic_index(topic)].readers;
-    return static_cast<std::size_t>(std::find(readers.begin(), readers.end(), reader) -
-                                    readers.begin());
-  }
 
   struct Writer {
     dds::DataWriter* writer = nullptr;
@@ -315,7 +311,9 @@ class FastBus final : public QueuedBus {
     // One, or one per turbine (slot order) for a per_turbine() topic.
     std::vector<dds::DataReader*> readers;
     std::vector<std::unique_ptr<Writer>> writers;
-    std::unique_ptr<dds::DataReaderListener> listener;
+    // One listener per reader (slot order), made by make_listener(slot).
+    std::unique_ptr<dds::DataReaderListener> (*make_listener)(FastBus&, std::size_t) = nullptr;
+    std::vector<std::unique_ptr<dds::DataReaderListener>> listeners;
   };
 
   // A turbine's publisher (subscriber): partitions {"", farm.turbine.<id>} ({farm.turbine.<id>}),
@@ -385,7 +383,10 @@ class FastBus final : public QueuedBus {
       throw std::runtime_error("Fast DDS: cannot create topic " +
                                std::string(topic_name(topic_of<T>)));
     }
-    e.listener = std::make_unique<Listener<T>>(*this);
+    e.make_listener = [](FastBus& bus,
+                         std::size_t slot) -> std::unique_ptr<dds::DataReaderListener> {
+      return std::make_unique<Listener<T>>(bus, slot);
+    };
   }
 
   template <class T>
