@@ -393,8 +393,9 @@ class CycloneBus final : public QueuedBus {
   }
   static void on_subscription_matched(dds_entity_t reader,
                                       const dds_subscription_matched_status_t st, void* arg) {
+    // The listener's argument is the reader's context (one per reader), as for data_available.
     if (st.current_count_change > 0)
-      static_cast<CycloneBus*>(arg)->writer_of(reader, st.last_publication_handle);
+      static_cast<const ReaderContext*>(arg)->bus->writer_of(reader, st.last_publication_handle);
   }
 
   // The GUID of the writer behind a publication handle of `reader` (writer_id.h), cached: a

@@ -16,8 +16,20 @@ namespace fs = std::filesystem;
 namespace farm::cli {
 namespace {
 
-double seconds_since(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+// Runs `run(progress)` with a progress bar on a terminal; `wall_s` is its wall time.
+template <class Run>
+auto timed_run(bool quiet, double& wall_s, Run run) {
+  ProgressBar bar(!quiet);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto result = run([&](long k, long n) { bar.update(k, n); });
+  wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+sim::WriteOptions in_process_write_options(const RunOutput& output) {
+  sim::WriteOptions w{output.plots, "inproc"};
+  w.run_id = output.run_id;
+  return w;
 }
 
 }  // namespace
@@ -36,14 +48,11 @@ int run_farm_in_process(const fs::path& scenario_file, const RunOutput& output) 
   const sim::FarmScenario scenario = sim::load_farm_scenario(scenario_file);
   const fs::path out_dir =
       checked_results_folder(scenario.name, scenario_file, sim::estimate_run(scenario), output);
-  ProgressBar bar(!output.quiet);
-  const auto t0 = std::chrono::steady_clock::now();
-  const sim::FarmRunResult result =
-      sim::run_farm_scenario(scenario, [&](long k, long n) { bar.update(k, n); });
-  const double wall_s = seconds_since(t0);
-  sim::WriteOptions w{output.plots, "inproc"};
-  w.run_id = output.run_id;
-  sim::write_farm_results(out_dir, scenario, result, w);
+  double wall_s = 0;
+  const sim::FarmRunResult result = timed_run(output.quiet, wall_s, [&](auto progress) {
+    return sim::run_farm_scenario(scenario, progress);
+  });
+  sim::write_farm_results(out_dir, scenario, result, in_process_write_options(output));
   if (!output.quiet) print_farm_summary(scenario, result.summary, wall_s);
   std::printf("results: %s\n", fs::absolute(out_dir).string().c_str());
   return 0;
@@ -53,14 +62,10 @@ int run_single_turbine(const fs::path& scenario_file, const RunOutput& output) {
   const sim::Scenario scenario = sim::load_scenario(scenario_file);
   const fs::path out_dir =
       checked_results_folder(scenario.name, scenario_file, sim::estimate_run(scenario), output);
-  ProgressBar bar(!output.quiet);
-  const auto t0 = std::chrono::steady_clock::now();
-  const sim::RunResult result =
-      sim::run_scenario(scenario, [&](long k, long n) { bar.update(k, n); });
-  const double wall_s = seconds_since(t0);
-  sim::WriteOptions w{output.plots, "inproc"};
-  w.run_id = output.run_id;
-  sim::write_results(out_dir, scenario, result, w);
+  double wall_s = 0;
+  const sim::RunResult result = timed_run(
+      output.quiet, wall_s, [&](auto progress) { return sim::run_scenario(scenario, progress); });
+  sim::write_results(out_dir, scenario, result, in_process_write_options(output));
   if (!output.quiet) {
     const auto& t = result.summary["turbines"][0];
     std::printf("%s: %.0f s simulated in %.2f s (%.0fx real time)\n", scenario.name.c_str(),
