@@ -25,8 +25,10 @@ Roster::Roster(std::string owner, std::string run_id, const Bus& bus, RejectionC
 
 bool Roster::offer(const Received<Announce>& r) {
   const Announce& a = r.sample;
-  if (a.run_id != run_id_) return false;
+  // Observers hold no role and may not know the run id (a third-party client from the IDL
+  // alone): every one is passed on, as the recorder counted them before the roster.
   if (a.role == Role::kObserver) return true;
+  if (a.run_id != run_id_) return false;
   const RoleKey key{a.role, a.role == Role::kAgent ? a.turbine_id : std::uint16_t{0}};
   std::lock_guard lock(mutex_);
   announced_[r.writer.participant] = key;
