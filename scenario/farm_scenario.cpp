@@ -27,14 +27,7 @@ FarmScenario load_farm_scenario(const std::filesystem::path& file) {
   core::YamlMap top(core::load_yaml_file(file), file);
   FarmScenario s;
   s.file = file;
-  const RunHeader h = read_run_header(top, file);
-  s.name = h.name;
-  s.text = h.text;
-  s.duration_s = h.duration_s;
-  s.control_step_s = h.control_step_s;
-  s.steps = h.steps;
-  s.output_every = h.output_every;
-  s.seed = h.seed;
+  apply_run_header(read_run_header(top, file), s);
   s.farm = core::load_farm_config(top.path("farm"));
 
   // Controllers: one file for all, or one per turbine type.

@@ -22,4 +22,17 @@ struct RunHeader {
 
 RunHeader read_run_header(const core::YamlMap& top, const std::filesystem::path& file);
 
+// Copies the header's fields into a scenario (single-turbine or farm): both keep them under the
+// same names.
+template <class ScenarioT>
+void apply_run_header(const RunHeader& h, ScenarioT& s) {
+  s.name = h.name;
+  s.text = h.text;
+  s.duration_s = h.duration_s;
+  s.control_step_s = h.control_step_s;
+  s.steps = h.steps;
+  s.output_every = h.output_every;
+  s.seed = h.seed;
+}
+
 }  // namespace farm::sim

@@ -12,14 +12,7 @@ Scenario load_scenario(const std::filesystem::path& file) {
   core::YamlMap top(core::load_yaml_file(file), file);
   Scenario s;
   s.file = file;
-  const RunHeader h = read_run_header(top, file);
-  s.name = h.name;
-  s.text = h.text;
-  s.duration_s = h.duration_s;
-  s.control_step_s = h.control_step_s;
-  s.steps = h.steps;
-  s.output_every = h.output_every;
-  s.seed = h.seed;
+  apply_run_header(read_run_header(top, file), s);
   s.turbine = core::load_turbine_config(top.path("turbine"));
   s.controller_turbine = s.turbine;
   double thrust_bias = 1.0;
