@@ -164,17 +164,12 @@ class ForeignWriters : public ::testing::Test {
   }
   std::unique_ptr<ChildRun> farmsim(const fs::path& scenario, const fs::path& out,
                                     std::vector<std::string> extra) {
-    std::vector<std::string> argv = {FARMSIM_EXE,
-                                     "run",
-                                     scenario.string(),
-                                     "--out",
-                                     out.string(),
-                                     "--no-plots",
-                                     "--quiet",
-                                     "--run-id",
-                                     run_id_,
-                                     "--domain",
-                                     std::to_string(lease_->id())};
+    std::vector<std::string> argv = {FARMSIM_EXE, "run",        scenario.string(),
+                                     "--out",     out.string(), "--no-plots",
+                                     "--quiet",   "--run-id",   run_id_};
+    // --domain is an option of runs over DDS only; the in-process reference is refused it.
+    const bool in_process = std::find(extra.begin(), extra.end(), "inproc") != extra.end();
+    if (!in_process) argv.insert(argv.end(), {"--domain", std::to_string(lease_->id())});
     argv.insert(argv.end(), extra.begin(), extra.end());
     return std::make_unique<ChildRun>(argv, out.string() + ".out");
   }
