@@ -518,3 +518,231 @@ TEST_F(DeployTest, RejectsWhatContainersCannotRun) {
   EXPECT_THROW(sim::deploy::plan_deployment("compose", configs_ / "scenarios" / "bad.yaml", {}),
                core::ConfigError);
 }
+
+// --secure: the security folder made into OUT/security (keys 0600 in 0700 folders); each
+// compose service and each Kubernetes pod gets exactly its own participant's files and the
+// shared CA certificates and governance; no key in a ConfigMap; the Secrets hold the files'
+// bytes.
+namespace {
+
+std::string base64_decode(const std::string& text) {
+  static const std::string alphabet =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  std::uint32_t v = 0;
+  int bits = 0;
+  for (char c : text) {
+    if (c == '=') break;
+    const auto k = alphabet.find(c);
+    if (k == std::string::npos) continue;
+    v = (v << 6) | static_cast<std::uint32_t>(k);
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      out += static_cast<char>((v >> bits) & 0xff);
+    }
+  }
+  return out;
+}
+
+std::string participant_of(const YAML::Node& command) {
+  const auto cmd = strings(command);
+  if (cmd[0] == "recorder") return "recorder";
+  if (cmd[0] == "plant") return "plant";
+  if (cmd[0] == "farm-controller") return "farm_controller";
+  return "agent_" + arg(cmd, "--turbine-id");
+}
+
+}  // namespace
+
+TEST_F(DeployTest, SecuredComposeGivesEachServiceOnlyItsOwnFiles) {
+  const auto s = scenario(3);
+  DeployOptions o;
+  o.secure = true;
+  const fs::path out = dir_ / "secure";
+  sim::deploy::write_deployment(sim::deploy::plan_deployment("compose", s, o), o, out);
+  const fs::path sec = fs::weakly_canonical(out / "security");
+  for (const std::string p :
+       {"plant", "farm_controller", "recorder", "agent_1", "agent_2", "agent_3"}) {
+    const auto key = fs::status(sec / p / "key.pem").permissions();
+    EXPECT_EQ(key & fs::perms::all, fs::perms::owner_read | fs::perms::owner_write) << p;
+    EXPECT_EQ(fs::status(sec / p).permissions() & fs::perms::all, fs::perms::owner_all) << p;
+  }
+  const YAML::Node doc = YAML::LoadFile((out / "compose.yaml").string());
+  const YAML::Node secrets = doc["secrets"];
+  ASSERT_TRUE(secrets.IsMap());
+  EXPECT_EQ(secrets.size(), 8u);  // ca, governance and one per participant
+  EXPECT_EQ(secrets["ca"]["file"].as<std::string>(), "${FARM_SECURITY:-" + sec.string() + "}/ca");
+  EXPECT_EQ(secrets["governance"]["file"].as<std::string>(),
+            "${FARM_SECURITY:-" + sec.string() + "}/governance.p7s");
+  std::set<std::string> seen;
+  for (const auto& kv : doc["services"]) {
+    const std::string name = kv.first.as<std::string>();
+    const YAML::Node svc = kv.second;
+    const auto cmd = strings(svc["command"]);
+    const std::string participant = participant_of(svc["command"]);
+    seen.insert(participant);
+    EXPECT_TRUE(has(cmd, "--secure")) << name;
+    EXPECT_EQ(arg(cmd, "--security"), sim::deploy::kSecurityMount) << name;
+    EXPECT_EQ(svc["user"].as<std::string>(), "${FARM_UID:-10001}:${FARM_GID:-10001}") << name;
+    std::map<std::string, std::string> mounted;
+    for (const auto& e : svc["secrets"])
+      mounted[e["source"].as<std::string>()] = e["target"].as<std::string>();
+    const std::string m = sim::deploy::kSecurityMount;
+    const std::map<std::string, std::string> expected = {{"ca", m + "/ca"},
+                                                         {"governance", m + "/governance.p7s"},
+                                                         {participant, m + "/" + participant}};
+    EXPECT_EQ(mounted, expected) << name;
+    EXPECT_EQ(secrets[participant]["file"].as<std::string>(),
+              "${FARM_SECURITY:-" + sec.string() + "}/" + participant);
+  }
+  EXPECT_EQ(seen.size(), 6u);
+  // The CAs' private keys are never a secret.
+  EXPECT_EQ(test::read_file(out / "compose.yaml").find("ca-private"), std::string::npos);
+  // Regenerating reuses the folder and gives the same file.
+  const std::string first = test::read_file(out / "compose.yaml");
+  const std::string cert = test::read_file(sec / "plant" / "cert.pem");
+  sim::deploy::write_deployment(sim::deploy::plan_deployment("compose", s, o), o, out);
+  EXPECT_EQ(test::read_file(out / "compose.yaml"), first);
+  EXPECT_EQ(test::read_file(sec / "plant" / "cert.pem"), cert);
+}
+
+TEST_F(DeployTest, SecuredKubernetesMountsOneSecretPerPod) {
+  const auto s = scenario(3);
+  DeployOptions o;
+  o.secure = true;
+  const fs::path out = dir_ / "k8s";
+  sim::deploy::write_deployment(sim::deploy::plan_deployment("k8s", s, o), o, out);
+  const fs::path sec = out / "security";
+  const auto docs = YAML::LoadAllFromFile((out / "farm.yaml").string());
+  std::map<std::string, YAML::Node> secrets;  // by participant
+  std::set<std::string> pods_of;              // participants of the pod templates
+  std::vector<std::string> agent_hosts;
+  for (const auto& d : docs) {
+    const std::string kind = d["kind"].as<std::string>();
+    if (kind == "ConfigMap") {
+      for (const auto& kv : d["data"]) {
+        const std::string text = kv.second.as<std::string>();
+        EXPECT_EQ(text.find("PRIVATE KEY"), std::string::npos);
+        EXPECT_EQ(text.find("BEGIN CERTIFICATE"), std::string::npos);
+      }
+      continue;
+    }
+    if (kind == "Secret") {
+      const std::string participant =
+          d["metadata"]["labels"]["farmsim/participant"].as<std::string>();
+      EXPECT_EQ(d["metadata"]["name"].as<std::string>(), "farm-security-" + participant);
+      secrets[participant] = d;
+      continue;
+    }
+    YAML::Node spec;
+    if (kind == "StatefulSet") {
+      EXPECT_EQ(d["spec"]["replicas"].as<int>(), 1) << d["metadata"]["name"];
+      spec = d["spec"]["template"]["spec"];
+    } else if (kind == "Job") {
+      spec = d["spec"]["template"]["spec"];
+    } else {
+      continue;
+    }
+    const YAML::Node c = spec["containers"][0];
+    const auto cmd = strings(c["args"]);
+    const std::string participant = participant_of(c["args"]);
+    pods_of.insert(participant);
+    EXPECT_TRUE(has(cmd, "--secure"));
+    EXPECT_EQ(arg(cmd, "--security"), sim::deploy::kSecurityMount);
+    EXPECT_FALSE(has(cmd, "--turbine-id-from-ordinal"));
+    if (cmd[0] == "agent") {
+      EXPECT_EQ(d["metadata"]["name"].as<std::string>(), "farm-agent-" + arg(cmd, "--turbine-id"));
+    }
+    // Exactly one Secret volume: its own, read-only 0440 (root's files, read through fsGroup).
+    std::vector<std::string> secret_volumes;
+    for (const auto& v : spec["volumes"]) {
+      EXPECT_FALSE(v["configMap"] && v["name"].as<std::string>() != "scenario");
+      if (!v["secret"]) continue;
+      secret_volumes.push_back(v["secret"]["secretName"].as<std::string>());
+      EXPECT_EQ(v["secret"]["defaultMode"].as<int>(), 0440);
+      std::set<std::string> paths;
+      for (const auto& item : v["secret"]["items"]) paths.insert(item["path"].as<std::string>());
+      const std::set<std::string> expected = {
+          "ca/identity_ca.pem",      "ca/permissions_ca.pem",  "governance.p7s",
+          participant + "/cert.pem", participant + "/key.pem", participant + "/permissions.p7s"};
+      EXPECT_EQ(paths, expected);
+    }
+    std::string label = participant;
+    std::replace(label.begin(), label.end(), '_', '-');
+    EXPECT_EQ(secret_volumes, std::vector<std::string>{"farm-security-" + label});
+    EXPECT_EQ(spec["securityContext"]["fsGroup"].as<int>(), 10001);
+    // The main container mounts the copy read-only; the init container reads the Secret.
+    bool mounted = false;
+    for (const auto& m : c["volumeMounts"]) {
+      if (m["name"].as<std::string>() == "security") {
+        mounted = true;
+        EXPECT_EQ(m["mountPath"].as<std::string>(), sim::deploy::kSecurityMount);
+        EXPECT_TRUE(m["readOnly"].as<bool>());
+      }
+      EXPECT_NE(m["name"].as<std::string>(), "security-secret");
+    }
+    EXPECT_TRUE(mounted);
+    ASSERT_EQ(spec["initContainers"].size(), 1u);
+    const std::string copy = spec["initContainers"][0]["command"][2].as<std::string>();
+    EXPECT_NE(copy.find("umask 077"), std::string::npos);
+    EXPECT_NE(copy.find(participant + "/key.pem"), std::string::npos);
+    const auto peers = split(arg(cmd, "--peers"));
+    if (agent_hosts.empty())
+      for (const auto& h : peers)
+        if (h.rfind("farm-agent-", 0) == 0) agent_hosts.push_back(h);
+  }
+  EXPECT_EQ(pods_of.size(), 6u);
+  EXPECT_EQ(agent_hosts,
+            (std::vector<std::string>{"farm-agent-1-0.farm-dds.default.svc.cluster.local",
+                                      "farm-agent-2-0.farm-dds.default.svc.cluster.local",
+                                      "farm-agent-3-0.farm-dds.default.svc.cluster.local"}));
+  // One Secret per participant, whose data decode to the files' bytes.
+  ASSERT_EQ(secrets.size(), 6u);
+  for (const auto& [label, secret] : secrets) {
+    const std::string participant = label == "farm-controller"      ? "farm_controller"
+                                    : label.rfind("agent-", 0) == 0 ? "agent_" + label.substr(6)
+                                                                    : label;
+    const std::map<std::string, fs::path> files = {
+        {"identity_ca.pem", sec / "ca" / "identity_ca.pem"},
+        {"permissions_ca.pem", sec / "ca" / "permissions_ca.pem"},
+        {"governance.p7s", sec / "governance.p7s"},
+        {"cert.pem", sec / participant / "cert.pem"},
+        {"key.pem", sec / participant / "key.pem"},
+        {"permissions.p7s", sec / participant / "permissions.p7s"}};
+    ASSERT_EQ(secret["data"].size(), files.size()) << label;
+    for (const auto& [key, file] : files)
+      EXPECT_EQ(base64_decode(secret["data"][key].as<std::string>()), test::read_file(file))
+          << label << " " << key;
+  }
+}
+
+TEST_F(DeployTest, SecuredRejectsMixedVendorsAndSecurityWithoutSecure) {
+  const auto s = scenario(3);
+  DeployOptions mixed;
+  mixed.secure = true;
+  mixed.plant_vendor = "fast";
+  try {
+    sim::deploy::plan_deployment("compose", s, mixed);
+    ADD_FAILURE() << "a mixed-vendor secured deployment was planned";
+  } catch (const core::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("one DDS vendor"), std::string::npos) << e.what();
+  }
+  DeployOptions loose;
+  loose.security = dir_;
+  try {
+    sim::deploy::plan_deployment("compose", s, loose);
+    ADD_FAILURE() << "--security without --secure was accepted";
+  } catch (const core::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("--security"), std::string::npos) << e.what();
+  }
+  DeployOptions empty;
+  empty.secure = true;
+  empty.security = dir_ / "configs";  // no security files in it
+  try {
+    sim::deploy::plan_deployment("compose", s, empty);
+    ADD_FAILURE() << "a folder without security files was accepted";
+  } catch (const core::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("identity_ca.pem"), std::string::npos) << e.what();
+  }
+}

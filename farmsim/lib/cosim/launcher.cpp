@@ -172,8 +172,14 @@ class Launcher {
                 "): Fast DDS 2.9.1 and Cyclone DDS 0.10 do not complete the DDS Security "
                 "handshake with each other (docs/security.md, \"Vendors\")");
     }
-    std::vector<std::string> names = {"recorder", "plant", "farm_controller"};
-    for (const auto id : ids_) names.push_back("agent_" + std::to_string(id));
+    // Only the participants started here: an external one (--external) runs elsewhere with its
+    // own files and checks them itself; this host may hold no others' keys.
+    std::vector<std::string> names = {"recorder"};
+    if (o_.external.count("plant") == 0) names.push_back("plant");
+    if (o_.external.count("farm_controller") == 0) names.push_back("farm_controller");
+    for (const auto id : ids_)
+      if (o_.external.count("agents") == 0 && o_.external.count("agent:" + std::to_string(id)) == 0)
+        names.push_back("agent_" + std::to_string(id));
     for (const auto& n : names)
       transport::check_security_files(transport::security_files(*o_.security_dir, n));
   }

@@ -16,7 +16,9 @@
 #include "core/config/yaml_reader.h"
 #include "farmsim/lib/output_folder.h"
 #include "farmsim/lib/results.h"
+#include "farmsim/lib/security/security_init.h"
 #include "recorder/results/time_series.h"
+#include "transport/security/security_options.h"
 
 #ifndef FARM_VERSION
 #define FARM_VERSION "unknown"
@@ -239,7 +241,56 @@ std::string command_line(const std::string& kind, const fs::path& scenario,
   opt("--start-timeout-s", number_text(o.start_timeout_s), number_text(d.start_timeout_s));
   opt("--step-timeout-s", number_text(o.step_timeout_s), number_text(d.step_timeout_s));
   if (o.real_time) a.push_back("--real-time");
+  if (o.secure) a.push_back("--secure");
+  opt("--security", o.security.string(), "");
   return join(a, " ");
+}
+
+// The files of one participant in a `farmsim security init` folder: where each is in that folder
+// (and in kSecurityMount), and the key it has in the participant's Kubernetes Secret.
+struct SecurityFile {
+  std::string path;        // relative to the folder
+  std::string secret_key;  // its key in the Secret (letters, digits, '-', '_', '.')
+};
+
+std::vector<SecurityFile> security_files_of(const std::string& participant) {
+  return {{"ca/identity_ca.pem", "identity_ca.pem"},
+          {"ca/permissions_ca.pem", "permissions_ca.pem"},
+          {"governance.p7s", "governance.p7s"},
+          {participant + "/cert.pem", "cert.pem"},
+          {participant + "/key.pem", "key.pem"},
+          {participant + "/permissions.p7s", "permissions.p7s"}};
+}
+
+std::string file_bytes(const fs::path& file) {
+  std::ifstream f(file, std::ios::binary);
+  if (!f) throw ConfigError(file.string(), "security", "a readable file of the security folder");
+  return std::string(std::istreambuf_iterator<char>(f), std::istreambuf_iterator<char>());
+}
+
+std::string base64(const std::string& bytes) {
+  static const char* const kAlphabet =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  out.reserve((bytes.size() + 2) / 3 * 4);
+  for (std::size_t i = 0; i < bytes.size(); i += 3) {
+    const std::size_t n = std::min<std::size_t>(3, bytes.size() - i);
+    std::uint32_t v = 0;
+    for (std::size_t k = 0; k < 3; ++k)
+      v = (v << 8) | (k < n ? static_cast<unsigned char>(bytes[i + k]) : 0u);
+    for (std::size_t k = 0; k < 4; ++k) out += k <= n ? kAlphabet[(v >> (18 - 6 * k)) & 0x3f] : '=';
+  }
+  return out;
+}
+
+// The Kubernetes Secret of a participant: <name>-security-<participant as a DNS label>.
+std::string secret_name(const DeployOptions& o, const std::string& participant) {
+  return o.name + "-security-" + dns_safe(participant);
+}
+
+void require_security_dir(const DeployPlan& p) {
+  if (p.secure && p.security_dir.empty())
+    throw std::logic_error("a secured deployment plan without its security folder");
 }
 
 std::string mebibytes(double bytes) {
@@ -355,22 +406,31 @@ DeployPlan plan_deployment(const std::string& kind, const fs::path& scenario_fil
     if (pods) return o.name + "-" + compose_name;
     return k8s ? o.name + "-" + pod + domain : compose_name;
   };
+  if (!o.security.empty() && !o.secure)
+    bad_option("--security", "--secure with it (the folder of a secured deployment)");
+  // Secured on Kubernetes: one StatefulSet per agent (pod <name>-agent-<id>-0), so that each
+  // agent pod mounts its own Secret (a StatefulSet's pods share one template).
+  const bool agent_sets = k8s && !pods && o.secure;
   std::vector<DeployedProcess> procs;
   procs.push_back(
-      {"recorder", 0, vendor_of(o, o.recorder_vendor), host("recorder", "recorder"), {}});
-  procs.push_back({"plant", 0, vendor_of(o, o.plant_vendor), host("plant", "plant-0"), {}});
+      {"recorder", 0, vendor_of(o, o.recorder_vendor), host("recorder", "recorder"), {}, {}});
+  procs.push_back({"plant", 0, vendor_of(o, o.plant_vendor), host("plant", "plant-0"), {}, {}});
   for (std::size_t i = 0; i < p.turbines; ++i) {
     const auto id = static_cast<std::uint16_t>(i + 1);
-    procs.push_back({"agent",
-                     id,
-                     vendor_of(o, o.agents_vendor),
-                     host("agent-" + std::to_string(id), "agent-" + std::to_string(i)),
-                     {}});
+    procs.push_back(
+        {"agent",
+         id,
+         vendor_of(o, o.agents_vendor),
+         host("agent-" + std::to_string(id),
+              agent_sets ? "agent-" + std::to_string(id) + "-0" : "agent-" + std::to_string(i)),
+         {},
+         {}});
   }
   procs.push_back({"farm-controller",
                    0,
                    vendor_of(o, o.farm_controller_vendor),
                    host("farm-controller", "farm-controller-0"),
+                   {},
                    {}});
   for (const auto& q : procs) p.peers.push_back(q.host);
   const std::string peers = join(p.peers, ",");
@@ -418,7 +478,7 @@ DeployPlan plan_deployment(const std::string& kind, const fs::path& scenario_fil
     }
     q.command = {q.role};
     if (q.role == "agent") {
-      if (k8s && !pods) {
+      if (k8s && !pods && !agent_sets) {
         q.command.push_back("--turbine-id-from-ordinal");
       } else {
         q.command.push_back("--turbine-id");
@@ -426,6 +486,38 @@ DeployPlan plan_deployment(const std::string& kind, const fs::path& scenario_fil
       }
     }
     q.command.insert(q.command.end(), service_args.begin(), service_args.end());
+  }
+  for (auto& q : procs) {
+    q.participant = q.role == "agent"             ? "agent_" + std::to_string(q.turbine_id)
+                    : q.role == "farm-controller" ? std::string("farm_controller")
+                                                  : q.role;
+  }
+  if (o.secure) {
+    // Fast DDS 2.9 and Cyclone DDS 0.10 do not complete the handshake with each other
+    // (docs/security.md, "Vendors"), as farmsim run --secure refuses too.
+    for (const auto& q : procs)
+      if (q.vendor != procs.front().vendor)
+        bad_option("--secure", "one DDS vendor for every process of a secured deployment (got " +
+                                   procs.front().vendor + " and " + q.vendor +
+                                   "): Fast DDS 2.9 and Cyclone DDS 0.10 do not complete the DDS "
+                                   "Security handshake with each other");
+    p.secure = true;
+    if (o.security.empty()) {
+      p.generate_security = true;
+    } else {
+      p.security_dir = fs::weakly_canonical(fs::absolute(o.security));
+      if (!fs::is_directory(p.security_dir))
+        bad_option("--security",
+                   "a folder made by `farmsim security init` for this scenario, got " +
+                       p.security_dir.string());
+      for (const auto& q : procs)
+        transport::check_security_files(transport::security_files(p.security_dir, q.participant));
+    }
+    for (auto& q : procs) {
+      q.command.push_back("--secure");
+      q.command.push_back("--security");
+      q.command.push_back(kSecurityMount);
+    }
   }
   p.processes = std::move(procs);
 
@@ -466,11 +558,25 @@ std::string compose_yaml(const DeployPlan& p, const DeployOptions& o) {
     s["command"] = YamlValue::sequence(q.command);
     YamlValue& env = s["environment"];
     for (const auto& [k, v] : dds_env(p, q, o)) env[k] = v;
-    if (q.role == "recorder") {
+    if (q.role == "recorder" || p.secure) {
       // The results folder is written by the user who runs compose (FARM_UID/FARM_GID), so it
-      // is theirs on the host.
+      // is theirs on the host. Secured, every service runs as that user: compose bind-mounts a
+      // file secret with its host owner and mode, and the key is its owner's only (0600).
       s["user"] = "${FARM_UID:-" + std::to_string(kImageUid) + "}:${FARM_GID:-" +
                   std::to_string(kImageUid) + "}";
+    }
+    if (p.secure) {
+      // Its own participant's folder and the shared CA certificates and governance, nothing
+      // of another participant's.
+      YamlValue& secrets = s["secrets"];
+      for (const auto& [source, target] : {std::pair<std::string, std::string>{"ca", "ca"},
+                                           {"governance", "governance.p7s"},
+                                           {q.participant, q.participant}}) {
+        YamlValue e;
+        e["source"] = source;
+        e["target"] = std::string(kSecurityMount) + "/" + target;
+        secrets.push_back(e);
+      }
     }
     YamlValue& volumes = s["volumes"];
     YamlValue cfg;
@@ -496,6 +602,15 @@ std::string compose_yaml(const DeployPlan& p, const DeployOptions& o) {
   }
   YamlValue& net = doc["networks"]["farm"];
   net["driver"] = "bridge";
+  if (p.secure) {
+    require_security_dir(p);
+    // File sources, overridable on another host (FARM_SECURITY) like the configs.
+    const std::string dir = "${FARM_SECURITY:-" + p.security_dir.string() + "}";
+    YamlValue& secrets = doc["secrets"];
+    secrets["ca"]["file"] = dir + "/ca";
+    secrets["governance"]["file"] = dir + "/governance.p7s";
+    for (const auto& q : p.processes) secrets[q.participant]["file"] = dir + "/" + q.participant;
+  }
   return header(p, "Docker Compose file of a farm co-simulation") + emit_yaml(doc);
 }
 
@@ -602,6 +717,58 @@ YamlValue pod_spec(const DeployPlan& p, const DeployOptions& o, const DeployedPr
     rv["persistentVolumeClaim"]["claimName"] = o.name + "-results";
     volumes.push_back(rv);
   }
+  if (p.secure) {
+    // Its own Secret only. Secret files are root's; with fsGroup 10001 they are readable by
+    // the group (0440), which the services refuse for a private key: an init container copies
+    // them into an in-memory emptyDir, owned by uid 10001, the key 0600, mounted read-only.
+    const std::string secret_mount = "/run/farmsim/secret";
+    YamlValue security;
+    security["name"] = "security";
+    security["mountPath"] = kSecurityMount;
+    security["readOnly"] = YamlValue::boolean(true);
+    c["volumeMounts"].push_back(security);  // `mounts` moved when c got its probe
+    std::string copy = "umask 077; mkdir -p " + std::string(kSecurityMount) + "/ca " +
+                       kSecurityMount + "/" + q.participant + "; for f in";
+    for (const auto& f : security_files_of(q.participant)) copy += " " + f.path;
+    copy += "; do cat \"" + secret_mount + "/$f\" > \"" + kSecurityMount + "/$f\"; done";
+    YamlValue init;  // added to spec last: adding a key to spec moves its values
+    init["name"] = "security-files";
+    init["image"] = o.image;
+    init["imagePullPolicy"] = o.image_pull_policy;
+    init["command"] = YamlValue::sequence({"/bin/sh", "-ec", copy});
+    init["resources"] = resources({"10m", "16Mi", "64Mi"});
+    YamlValue& isc = init["securityContext"];
+    isc["allowPrivilegeEscalation"] = YamlValue::boolean(false);
+    isc["readOnlyRootFilesystem"] = YamlValue::boolean(true);
+    isc["capabilities"]["drop"] = YamlValue::sequence({"ALL"});
+    YamlValue sm;
+    sm["name"] = "security-secret";
+    sm["mountPath"] = secret_mount;
+    sm["readOnly"] = YamlValue::boolean(true);
+    init["volumeMounts"].push_back(sm);
+    YamlValue dm;
+    dm["name"] = "security";
+    dm["mountPath"] = kSecurityMount;
+    init["volumeMounts"].push_back(dm);
+    YamlValue sv;
+    sv["name"] = "security-secret";
+    sv["secret"]["secretName"] = secret_name(o, q.participant);
+    sv["secret"]["defaultMode"] = YamlValue::integer(0440);
+    YamlValue& items = sv["secret"]["items"];
+    for (const auto& f : security_files_of(q.participant)) {
+      YamlValue item;
+      item["key"] = f.secret_key;
+      item["path"] = f.path;
+      items.push_back(item);
+    }
+    volumes.push_back(sv);
+    YamlValue ev;
+    ev["name"] = "security";
+    ev["emptyDir"]["medium"] = "Memory";
+    ev["emptyDir"]["sizeLimit"] = "1Mi";
+    volumes.push_back(ev);
+    spec["initContainers"].push_back(init);
+  }
   return spec;
 }
 
@@ -641,6 +808,22 @@ std::string kubernetes_yaml(const DeployPlan& p, const DeployOptions& o) {
     cm["metadata"] = metadata(p, o, o.name + "-scenario", "scenario");
     cm["data"][config_map_key(p)] = YamlValue::literal(p.scenario_text);
     docs.push_back(cm);
+  }
+  if (p.secure) {
+    // One Secret per participant: the CA certificates, the governance and its own identity and
+    // permissions, byte for byte (base64). Key material is never in a ConfigMap.
+    require_security_dir(p);
+    for (const auto& q : p.processes) {
+      YamlValue secret;
+      secret["apiVersion"] = "v1";
+      secret["kind"] = "Secret";
+      secret["metadata"] = metadata(p, o, secret_name(o, q.participant), "security");
+      secret["metadata"]["labels"]["farmsim/participant"] = dns_safe(q.participant);
+      secret["type"] = "Opaque";
+      for (const auto& f : security_files_of(q.participant))
+        secret["data"][f.secret_key] = base64(file_bytes(p.security_dir / f.path));
+      docs.push_back(secret);
+    }
   }
   if (!o.pods) {
     // The DDS peers: every pod's DNS name <pod>.<name>-dds.<namespace>.svc.<cluster domain>,
@@ -705,7 +888,13 @@ std::string kubernetes_yaml(const DeployPlan& p, const DeployOptions& o) {
   docs.push_back(stateful_set(p, o, "plant", process(p, "plant"), p.plant, 1));
   docs.push_back(
       stateful_set(p, o, "farm-controller", process(p, "farm-controller"), p.farm_controller, 1));
-  {
+  if (p.secure) {
+    for (const auto& q : p.processes) {
+      if (q.role != "agent") continue;
+      YamlValue agent = stateful_set(p, o, "agent-" + std::to_string(q.turbine_id), q, p.agent, 1);
+      docs.push_back(agent);
+    }
+  } else {
     YamlValue agents = stateful_set(p, o, "agent", process(p, "agent"), p.agent, p.turbines);
     docs.push_back(agents);
   }
@@ -744,6 +933,20 @@ std::string readme(const DeployPlan& p, const DeployOptions& o) {
   for (const auto& q : p.processes) {
     const std::string name = q.role == "agent" ? "agent " + std::to_string(q.turbine_id) : q.role;
     r += "| " + name + " | " + q.role + " | " + q.vendor + " | `" + q.host + "` |\n";
+  }
+  if (p.secure) {
+    r += "\nDDS Security (docs/security.md): every process runs with `--secure --security " +
+         std::string(kSecurityMount) +
+         "` and gets only its own participant's files (identity "
+         "certificate, private key, permissions) and the shared CA certificates and governance, "
+         "from `" +
+         p.security_dir.string() + "`" +
+         (p.kind == "compose"
+              ? " (compose secrets, read-only; FARM_SECURITY overrides the folder on another "
+                "host; the services run as FARM_UID:FARM_GID, the owner of the keys)"
+              : " (one Secret per participant, `" + o.name +
+                    "-security-<participant>`, each pod mounting only its own)") +
+         ". The CAs' private keys (`ca-private/`) are never deployed: keep them offline.\n";
   }
   r += "\nThe image is built once, from the project's source tree:\n\n"
        "    docker build -f deploy/docker/Dockerfile -t " +
@@ -827,9 +1030,24 @@ std::string readme(const DeployPlan& p, const DeployOptions& o) {
   return r;
 }
 
-std::vector<fs::path> write_deployment(const DeployPlan& p, const DeployOptions& o,
+std::vector<fs::path> write_deployment(const DeployPlan& plan, const DeployOptions& o,
                                        const fs::path& out) {
   fs::create_directories(out);
+  DeployPlan p = plan;
+  if (p.secure && p.generate_security) {
+    p.security_dir = fs::weakly_canonical(fs::absolute(out)) / "security";
+    std::error_code ec;
+    if (fs::is_directory(p.security_dir, ec) && !fs::is_empty(p.security_dir, ec)) {
+      // Regenerating: the folder made the first time, if it still holds every participant's
+      // valid files (else the error names the file and what is wrong).
+      for (const auto& q : p.processes)
+        transport::check_security_files(transport::security_files(p.security_dir, q.participant));
+    } else {
+      SecurityInitOptions init;
+      init.dir = p.security_dir;
+      init_security(load_farm_scenario(p.scenario_file), init);
+    }
+  }
   std::vector<std::pair<fs::path, std::string>> files;
   if (p.kind == "compose") {
     files.emplace_back(out / "compose.yaml", compose_yaml(p, o));

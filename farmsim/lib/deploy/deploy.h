@@ -41,6 +41,10 @@ namespace farm::sim::deploy {
 inline constexpr const char* kImageConfigs = "/opt/farmsim/configs";
 inline constexpr const char* kImageResults = "/results";
 inline constexpr int kImageUid = 10001;
+// Where a secured process finds its security files (the layout of `farmsim security init`, its
+// own participant's folder only): compose mounts its secrets there; Kubernetes copies its Secret
+// there (an in-memory emptyDir, the key 0600 and owned by the process's uid) before it starts.
+inline constexpr const char* kSecurityMount = "/run/farmsim/security";
 
 struct Resources {
   std::string cpu_request;     // e.g. "100m"
@@ -78,6 +82,12 @@ struct DeployOptions {
   // as a folder (podman has no subPath for ConfigMap volumes) beside the scenario's own folder.
   bool pods = false;
   std::string results_storage = "1Gi";  // Kubernetes: the recorder's PersistentVolumeClaim
+  // DDS Security (docs/security.md): every process runs with --secure --security
+  // kSecurityMount, holding only its own participant's files. `security`: a folder made by
+  // `farmsim security init` for this scenario; empty: made into OUT/security when written (or
+  // reused if that folder already holds every participant's files).
+  bool secure = false;
+  std::filesystem::path security;
 };
 
 // One process (container) of the deployment.
@@ -87,6 +97,7 @@ struct DeployedProcess {
   std::string vendor;
   std::string host;                  // its DNS name: a peer of every process
   std::vector<std::string> command;  // the arguments of the image's entrypoint (farm-role)
+  std::string participant;           // its security participant: plant, agent_<id>, ...
 };
 
 // What both generators write, worked out once: the processes, their peers and commands.
@@ -108,6 +119,11 @@ struct DeployPlan {
   Resources plant, agent, farm_controller, recorder;
   std::vector<std::string> notes;  // said to the user (e.g. what the image must hold)
   std::string regenerate;          // the farmsim command line that gives these files
+  // Secured (DeployOptions::secure): the security folder on this host (absolute; empty until
+  // write_deployment when it is to be made into OUT/security).
+  bool secure = false;
+  bool generate_security = false;
+  std::filesystem::path security_dir;
 };
 
 // Checks the options and the scenario (it must load, and every file it names must be in the
@@ -122,7 +138,21 @@ std::string kubernetes_yaml(const DeployPlan& plan, const DeployOptions& options
 std::string readme(const DeployPlan& plan, const DeployOptions& options);
 
 // Writes the deployment into `out` (created if needed; files of the same names are replaced,
-// nothing else is touched) and returns the files written.
+// nothing else is touched) and returns the files written. A secured plan without a security
+// folder gets one: OUT/security, made as `farmsim security init` does (private keys 0600 in
+// 0700 folders), or reused when it already holds every participant's valid files.
+//
+// Secured compose: one secret per participant (its folder: cert.pem, key.pem, permissions),
+// plus the shared `ca` (the CA certificates) and `governance`, file sources
+// ${FARM_SECURITY:-<folder>}/..., each service given only its own, mounted read-only under
+// kSecurityMount; the services run as FARM_UID:FARM_GID (.env: the owner of the keys, which
+// compose bind-mounts with their host modes). Secured Kubernetes: one Secret per participant
+// (<name>-security-<participant>, the six files, base64 of their bytes); each pod mounts only
+// its own (read-only, defaultMode 0440: root-owned, readable through fsGroup 10001) in an init
+// container that copies it into an in-memory emptyDir with the key 0600 owned by uid 10001
+// (the services refuse a key readable by group), mounted read-only at kSecurityMount. One
+// StatefulSet per agent (<name>-agent-<id>, pod <name>-agent-<id>-0) so that each agent pod
+// mounts its own Secret.
 std::vector<std::filesystem::path> write_deployment(const DeployPlan& plan,
                                                     const DeployOptions& options,
                                                     const std::filesystem::path& out);

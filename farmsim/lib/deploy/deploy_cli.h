@@ -90,6 +90,12 @@ class DeployCli {
     s->add_option("--step-timeout-s", options_.step_timeout_s,
                   "how long a step may wait for its inputs")
         ->capture_default_str();
+    s->add_flag("--secure", options_.secure,
+                "DDS Security on every process, each with only its own participant's files "
+                "(docs/security.md)");
+    s->add_option("--security", options_.security,
+                  "the folder of `farmsim security init` to deploy (with --secure; default: "
+                  "made into OUT/security)");
     s->add_flag("--real-time", options_.real_time,
                 "real-time mode on every process: a lost agent or farm controller is survived "
                 "(docs/deployment.md)");
