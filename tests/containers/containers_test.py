@@ -233,8 +233,12 @@ def case_farm(args):
     vendors = {"cyclone": ["--dds", "cyclone"], "fast": ["--dds", "fast"],
                "mixed": ["--dds", "cyclone", "--dds-plant", "fast", "--dds-farm-controller",
                          "fast"]}[args.dds]
-    run = ComposeRun(args, scenario, f"ct{args.dds}{os.getpid()}", vendors)
+    secure = ["--secure"] if args.secure else []
+    tag = f"ct{args.dds}{'sec' if args.secure else ''}{os.getpid()}"
+    run = ComposeRun(args, scenario, tag, vendors + secure)
     try:
+        if args.secure:
+            check_secured_compose(run)
         t0 = time.monotonic()
         run.compose("up", timeout=1200)
         wall = time.monotonic() - t0
@@ -259,11 +263,48 @@ def case_farm(args):
             assert q["pid"] == 1, f"{q['role']} is not pid 1 of a container: {q}"
             assert q["vendor"] == want_vendor.get(q["role"], "cyclone"), q
         assert got == want, f"containers {got}, in-process {want}"
-        print(f"compose ({args.dds}): 6 containers, {wall:.1f} s from up to down, output_hash "
-              f"{got} as in-process", flush=True)
+        if args.secure:
+            # Every container ran its process with --secure, with exactly its own participant's
+            # folder, the CA certificates and the governance mounted read-only (podman's view).
+            for service in ["plant", "agent-1", "agent-2", "agent-3", "farm-controller",
+                            "recorder"]:
+                info = json.loads(sh([ENGINE, "inspect", run.container(service)],
+                                     quiet=True).stdout)[0]
+                assert "--secure" in info["Config"]["Cmd"], (service, info["Config"]["Cmd"])
+                mounts = {m["Destination"]: m for m in info["Mounts"]
+                          if m["Destination"].startswith("/run/farmsim/security")}
+                participant = {"plant": "plant", "recorder": "recorder",
+                               "farm-controller": "farm_controller"}.get(
+                                   service, service.replace("agent-", "agent_"))
+                want_mounts = sorted("/run/farmsim/security/" + t
+                                     for t in ["ca", "governance.p7s", participant])
+                assert sorted(mounts) == want_mounts, (service, sorted(mounts))
+                assert all(not m["RW"] for m in mounts.values()), (service, mounts)
+        print(f"compose ({args.dds}{', secured' if args.secure else ''}): 6 containers, "
+              f"{wall:.1f} s from up to down, output_hash {got} as in-process", flush=True)
         return 0
     finally:
         run.down()
+
+
+def check_secured_compose(run):
+    """Each service mounts its own participant's folder, the CA certificates and the
+    governance, nothing of another participant's; the keys are 0600 in 0700 folders."""
+    import yaml  # python3-yaml, as the multihost tests
+    with open(run.file) as f:
+        doc = yaml.safe_load(f)
+    sec = os.path.join(run.dir, "security")
+    for service, spec in doc["services"].items():
+        participant = {"plant": "plant", "recorder": "recorder",
+                       "farm-controller": "farm_controller"}.get(
+                           service, service.replace("agent-", "agent_"))
+        sources = sorted(e["source"] for e in spec["secrets"])
+        assert sources == sorted(["ca", "governance", participant]), (service, sources)
+        assert "--secure" in spec["command"], (service, spec["command"])
+        mode = os.stat(os.path.join(sec, participant, "key.pem")).st_mode & 0o777
+        assert mode == 0o600, (participant, oct(mode))
+        mode = os.stat(os.path.join(sec, participant)).st_mode & 0o777
+        assert mode == 0o700, (participant, oct(mode))
 
 
 def case_kill(args):
@@ -369,6 +410,9 @@ def main():
     ap.add_argument("--base", default="localhost/farm-debian:bookworm")
     ap.add_argument("--dds", default="cyclone", choices=["cyclone", "fast", "mixed"])
     ap.add_argument("--role", default="agent", choices=["agent", "farm-controller"])
+    ap.add_argument("--secure", action="store_true",
+                    help="farm: `deploy compose --secure` (DDS Security, one secret per "
+                         "participant)")
     args = ap.parse_args()
     args.farmsim = os.path.abspath(args.farmsim)
     why = skip_reason()
