@@ -218,6 +218,71 @@ TEST_F(RealTimeFaults, AgentKilledAndRestartedTheTurbineStaysUnderItsLimitAndIsT
       spell->second - t_restart, max_thrust_n / 1e3, after_n / 1e3, 100 * error);
 }
 
+// Under DDS Security (every process --secure, the files of `farmsim security init`): kill -9
+// turbine 1's agent at 20 s and start it again at 35 s with the same identity (its certificate,
+// key and permissions): the restarted participant authenticates again, its statuses are
+// recorded again, and it takes the turbine back from the plant's safe mode.
+TEST_F(RealTimeFaults, SecuredAgentRestartedWithItsIdentityRejoinsAndTakesTheTurbineBack) {
+  const fs::path sec = dir_ / "security";
+  {
+    ChildRun init({FARMSIM_EXE, "security", "init", sec.string(), scenario_.string()},
+                  dir_ / "security_init.txt");
+    ASSERT_EQ(init.wait(std::chrono::seconds(120)), 0) << init.output();
+  }
+  const std::vector<std::string> secure = {"--secure", "--security", sec.string()};
+  auto farmsim = start_farmsim("agent:1", secure);
+  std::vector<std::string> agent_args = {"--turbine-id", "1"};
+  agent_args.insert(agent_args.end(), secure.begin(), secure.end());
+  auto agent = start_service("turbine_agent", agent_args, "agent1_first.log");
+  wait_started(*farmsim);
+  const auto started = Clock::now();
+  sleep_until_sim(started, 20.0);
+  agent->signal(SIGKILL);
+  const auto killed_at = Clock::now();
+  EXPECT_EQ(agent->wait(std::chrono::seconds(30)), 128 + SIGKILL);
+  sleep_until_sim(started, 35.0);
+  const auto restarted_at = Clock::now();
+  auto again = start_service("turbine_agent", agent_args, "agent1_again.log");
+  ASSERT_EQ(farmsim->wait(std::chrono::seconds(300)), 0) << farmsim->output();
+  EXPECT_EQ(again->wait(std::chrono::seconds(60)), 0) << again->output();
+  EXPECT_NE(again->output().find("taking the turbine back"), std::string::npos) << again->output();
+
+  const double t_kill = sim_time_of(killed_at), t_restart = sim_time_of(restarted_at);
+  const auto rt = summary()["real_time"];
+  // One local spell of turbine 1: after the kill, ended (taken back) after the restart.
+  std::optional<std::pair<double, double>> spell;
+  for (const auto& s : rt["local_control"]) {
+    if (s["turbine"] != 1) continue;
+    EXPECT_FALSE(spell) << rt.dump();
+    spell = {s["from_s"].get<double>(), s["to_s"].get<double>()};
+  }
+  ASSERT_TRUE(spell) << rt.dump();
+  EXPECT_GT(spell->first, t_kill);
+  EXPECT_GT(spell->second, t_restart);
+  EXPECT_LT(spell->second, 59.0) << "the restarted agent never took the turbine back";
+  EXPECT_GE(rt["retakes"].get<int>(), 1);
+  // Turbine 1's statuses: missing from the kill until the restarted agent's first (the longest
+  // gap after the kill), recorded again after it.
+  std::optional<std::pair<double, double>> absence;
+  for (const auto& g : rt["gaps"]) {
+    if (g["turbine"] != 1 || g["topic"] != "TurbineStatus") continue;
+    const double from = g["from_s"].get<double>(), to = g["to_s"].get<double>();
+    if (from >= t_kill - 1.0 && (!absence || to - from > absence->second - absence->first))
+      absence = {from, to};
+  }
+  ASSERT_TRUE(absence) << "no TurbineStatus gap of turbine 1 after its kill: " << rt.dump();
+  EXPECT_GT(absence->second, t_restart) << rt.dump();
+  EXPECT_LT(absence->second, 59.0) << "turbine 1's statuses were not recorded again: " << rt.dump();
+  const auto t1 = read_series(out() / "turbine_01.csv");
+  EXPECT_EQ(t1.rows.size(), 601u);
+  const double error = farm_error(10.0, 60.0);
+  EXPECT_LE(error, 0.05);
+  std::printf(
+      "[figures] secured: agent lost at %.2f s, statuses missing %.2f s .. %.2f s, restarted "
+      "at %.2f s, taken back at %.2f s; farm power error max %.2f %% of demand from 10 s\n",
+      t_kill, absence->first, absence->second, t_restart, spell->second, 100 * error);
+}
+
 // Kill -9 the farm controller at 20 s and start it again at 30 s: the agents keep their last
 // references, the farm keeps its demand, and the restarted farm controller resumes its dispatch
 // from the agents' statuses (FarmStatus again to the end).
