@@ -100,7 +100,8 @@ foreach(_case IN LISTS INTEROP_CASES)
 endforeach()
 
 # --- the client against a real multi-process run (farmsim run --observers 1), one test per
-# vendor setup: in the project build with its farmsim target, standalone with
+# vendor setup, and two secured (farmsim_secure: with observer certificates;
+# farmsim_secure_uncertified: without, it reads nothing): in the project build with its farmsim target, standalone with
 # -DINTEROP_FARMSIM=/path/to/farmsim.
 set(INTEROP_FARMSIM "" CACHE FILEPATH "farmsim executable for the interop.farmsim_* tests")
 if(TARGET farmsim)
@@ -109,7 +110,7 @@ elseif(INTEROP_FARMSIM)
   set(_farmsim ${INTEROP_FARMSIM})
 endif()
 if(DEFINED _farmsim)
-  foreach(_vendor cyclone fast mixed)
+  foreach(_vendor cyclone fast mixed secure secure_uncertified)
     add_test(
       NAME interop.farmsim_${_vendor}
       COMMAND

@@ -1,7 +1,7 @@
 // farm_status_client: an independent observer of a wind-farm co-simulation run.
 //
 //   farm_status_client --domain D --turbines N --out FILE.csv [--timeout-s 300] [--drain-s 10]
-//                      [--participants-per-host 32]
+//                      [--participants-per-host 32] [--security DIR --participant NAME]
 //
 // It proves that idl/farm.idl is the whole wire contract: it is built from that file alone (its
 // own fastddsgen run, see CMakeLists.txt) with the Fast DDS 2.9 C++ API, and uses no header and no
@@ -15,7 +15,12 @@
 //     locator), unicast discovery to the initial peer 127.0.0.1 probing participant indices
 //     0..31 (maxInitialPeersRange 32; --participants-per-host changes it, as the project's
 //     BusOptions::participants_per_host does).
-//  2. Reads farm/TurbineStatus (RELIABLE, VOLATILE, KEEP_ALL, XCDR1), farm/Start and farm/Stop
+//     With --security DIR --participant NAME (a secured run, farm.idl "Secured runs"): DDS
+//     Security's builtin plugins with the files of `farmsim security init DIR ...
+//     --observers K`: DIR/ca/identity_ca.pem, DIR/ca/permissions_ca.pem, DIR/governance.p7s,
+//     DIR/NAME/cert.pem, key.pem, permissions.p7s (NAME: observer_<k>).
+//  2. Reads farm/TurbineStatus (RELIABLE, VOLATILE, KEEP_ALL, XCDR1; secured: in the partition
+//     farm.turbine.*, where a secured run's agents write it), farm/Start and farm/Stop
 //     (RELIABLE, TRANSIENT_LOCAL, KEEP_ALL).
 //  3. Once its TurbineStatus reader has matched N writers (the N turbine agents), publishes one
 //     Announce on farm/Announce (RELIABLE, TRANSIENT_LOCAL, KEEP_LAST 1): role ROLE_OBSERVER,
@@ -108,12 +113,15 @@ struct Options {
   double timeout_s = 300;
   double drain_s = 10;
   int participants_per_host = 32;
+  std::string security_dir;  // secured: the folder of `farmsim security init`
+  std::string participant;   // secured: its participant (observer_<k>)
 };
 
 [[noreturn]] void usage(const std::string& problem) {
   std::fprintf(stderr,
                "%s: %s\nusage: %s --domain D --turbines N --out FILE.csv [--timeout-s S] "
-               "[--drain-s S] [--participants-per-host P]\n",
+               "[--drain-s S] [--participants-per-host P] [--security DIR --participant "
+               "NAME]\n",
                kProgram, problem.c_str(), kProgram);
   std::exit(2);
 }
@@ -158,6 +166,10 @@ Options parse_options(int argc, char** argv) {
       o.drain_s = parse_seconds(flag, value);
     } else if (flag == "--participants-per-host") {
       o.participants_per_host = static_cast<int>(parse_long(flag, value, 1, 120));
+    } else if (flag == "--security") {
+      o.security_dir = value;
+    } else if (flag == "--participant") {
+      o.participant = value;
     } else {
       usage("unknown option '" + flag + "'");
     }
@@ -165,6 +177,8 @@ Options parse_options(int argc, char** argv) {
   if (o.domain < 0) usage("--domain is required");
   if (o.turbines < 1) usage("--turbines is required");
   if (o.out.empty()) usage("--out is required");
+  if (o.security_dir.empty() != o.participant.empty())
+    usage("--security DIR and --participant NAME go together");
   // RTPS ports (7400 + 250 d + 11 + 2 i) must fit for every participant index i probed.
   if (7400L + 250L * o.domain + 11 + 2L * (o.participants_per_host - 1) > 65535) {
     usage("domain " + std::to_string(o.domain) + " cannot hold " +
@@ -256,9 +270,15 @@ dds::DataWriterQos announce_writer_qos() {
   return q;
 }
 
+std::string cwd() {
+  char buf[4096];
+  return ::getcwd(buf, sizeof buf) != nullptr ? std::string(buf) : std::string(".");
+}
+
 // The project's "loopback" network, built in code (a copy of the constant, not the default QoS,
 // so no XML profile found in the environment changes it).
-dds::DomainParticipantQos participant_qos(int participants_per_host) {
+dds::DomainParticipantQos participant_qos(const Options& o) {
+  const int participants_per_host = o.participants_per_host;
   dds::DomainParticipantQos q = dds::PARTICIPANT_QOS_DEFAULT;
   q.name(kProgram);
   q.transport().use_builtin_transports = false;  // no shared memory
@@ -270,6 +290,27 @@ dds::DomainParticipantQos participant_qos(int participants_per_host) {
   IPLocator::setIPv4(loopback, "127.0.0.1");
   q.wire_protocol().builtin.initialPeersList.push_back(loopback);
   q.wire_protocol().builtin.metatrafficUnicastLocatorList.push_back(loopback);
+  if (!o.security_dir.empty()) {
+    // The OMG builtin plugins, every file as a file:// URI (Fast DDS 2.9 takes no other form).
+    const std::string dir =
+        o.security_dir[0] == '/' ? o.security_dir : cwd() + "/" + o.security_dir;
+    const std::string own = dir + "/" + o.participant;
+    const std::pair<const char*, std::string> properties[] = {
+        {"dds.sec.auth.plugin", "builtin.PKI-DH"},
+        {"dds.sec.auth.builtin.PKI-DH.identity_ca", "file://" + dir + "/ca/identity_ca.pem"},
+        {"dds.sec.auth.builtin.PKI-DH.identity_certificate", "file://" + own + "/cert.pem"},
+        {"dds.sec.auth.builtin.PKI-DH.private_key", "file://" + own + "/key.pem"},
+        {"dds.sec.access.plugin", "builtin.Access-Permissions"},
+        {"dds.sec.access.builtin.Access-Permissions.permissions_ca",
+         "file://" + dir + "/ca/permissions_ca.pem"},
+        {"dds.sec.access.builtin.Access-Permissions.governance",
+         "file://" + dir + "/governance.p7s"},
+        {"dds.sec.access.builtin.Access-Permissions.permissions",
+         "file://" + own + "/permissions.p7s"},
+        {"dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC"}};
+    for (const auto& [name, value] : properties)
+      q.properties().properties().emplace_back(name, value);
+  }
   return q;
 }
 
@@ -284,7 +325,7 @@ class Client {
         start_listener_(inbox, &Inbox::starts),
         stop_listener_(inbox, &Inbox::stops) {
     auto* factory = dds::DomainParticipantFactory::get_instance();
-    participant_ = factory->create_participant(o.domain, participant_qos(o.participants_per_host));
+    participant_ = factory->create_participant(o.domain, participant_qos(o));
     if (participant_ == nullptr) {
       throw dds_error("cannot create a participant in domain " + std::to_string(o.domain));
     }
@@ -297,8 +338,16 @@ class Client {
       const dds::StatusMask data = dds::StatusMask::data_available();
       make_reader<farm::StartPubSubType>(subscriber, "farm/Start", true, start_listener_, data);
       make_reader<farm::StopPubSubType>(subscriber, "farm/Stop", true, stop_listener_, data);
+      // Secured, the agents write TurbineStatus in their turbine's partition only.
+      dds::Subscriber* status_subscriber = subscriber;
+      if (!o.security_dir.empty()) {
+        dds::SubscriberQos sq = dds::SUBSCRIBER_QOS_DEFAULT;
+        sq.partition().push_back("farm.turbine.*");
+        status_subscriber = participant_->create_subscriber(sq);
+        if (status_subscriber == nullptr) throw dds_error("cannot create the subscriber");
+      }
       make_reader<farm::TurbineStatusPubSubType>(
-          subscriber, "farm/TurbineStatus", false, status_listener_,
+          status_subscriber, "farm/TurbineStatus", false, status_listener_,
           dds::StatusMask::data_available() << dds::StatusMask::subscription_matched());
       dds::Topic* topic = make_topic<farm::AnnouncePubSubType>("farm/Announce");
       announce_writer_ = publisher->create_datawriter(topic, announce_writer_qos());

@@ -19,6 +19,13 @@ publisher) in a DDS domain of its own and checks their exit status and messages:
                    `farmsim run SCENARIO --domain D --observers 1 --dds VENDOR` with the client
                    observing; both must pass and compare_status.py must find the client's CSV
                    equal to the run's results folder.
+  farmsim_secure   the same under DDS Security (`farmsim run --secure --dds fast`: one vendor per
+                   secured run, the client's), the client with the observer_1 files of
+                   `farmsim security init DIR SCENARIO --observers 1`: it joins and reads every
+                   status; compare_status.py finds its CSV equal to the run's results.
+  farmsim_secure_uncertified  a secured run (no observer waited for) with the client joining
+                   without certificates: it matches no writer and reads nothing (times out), and
+                   the run's output_hash equals the in-process run's.
 The domain is leased from 70..100 (the project's test range) with an exclusive flock on
 $TMPDIR/farm-dds-domain-<id>.lock, the protocol of transport/domain_lease.h, so concurrent tests
 never share a domain; only domains whose ports lie outside the ephemeral port range (all of
@@ -157,10 +164,25 @@ class Case:
         self.client_csv = os.path.join(self.work, "client.csv")
         self.results = os.path.join(self.work, "results")
 
-    def client(self, turbines, timeout_s=60, name="client"):
+    def client(self, turbines, timeout_s=60, name="client", extra=()):
         return Child(name, [self.args.client, "--domain", str(self.domain), "--turbines",
                             str(turbines), "--out", self.client_csv, "--timeout-s",
-                            str(timeout_s)], self.work)
+                            str(timeout_s), *extra], self.work)
+
+    def security_init(self, observers):
+        sec = os.path.join(self.work, "security")
+        p = subprocess.run([self.args.farmsim, "security", "init", sec, self.args.scenario,
+                            "--observers", str(observers)], capture_output=True, text=True,
+                           timeout=120)
+        expect(p.returncode == 0, f"farmsim security init failed:\n{p.stdout}{p.stderr}")
+        return sec
+
+    def output_hash(self, results):
+        import json
+        with open(os.path.join(results, "manifest.json")) as f:
+            m = json.load(f)
+        expect(m.get("complete"), f"{results}: the run is not complete")
+        return m["output_hash"]
 
     def publisher(self, turbines, steps, *extra):
         return Child("publisher", [self.args.publisher, "--domain", str(self.domain),
@@ -232,13 +254,14 @@ class Case:
             expect(rc == 1, f"compare_status accepted a missing step ({rc}):\n{text}")
             expect_in(needle, text, "compare_status")
 
-    def farmsim(self, vendor):
+    def farmsim(self, vendor, client_extra=(), run_extra=()):
         expect(self.args.farmsim and self.args.scenario, "this case needs --farmsim and --scenario")
         turbines = 5  # interop_row5.yaml
-        cli = self.client(turbines, timeout_s=240)
+        cli = self.client(turbines, timeout_s=240, extra=client_extra)
         run = Child("farmsim", [self.args.farmsim, "run", self.args.scenario, "--out",
                                 self.results, "--no-plots", "--quiet", "--domain",
-                                str(self.domain), "--observers", "1", "--dds", vendor], self.work)
+                                str(self.domain), "--observers", "1", "--dds", vendor,
+                                *run_extra], self.work)
         rc_run = run.wait(300)
         rc_cli = cli.wait(300)
         expect(rc_run == 0, f"farmsim run exited {rc_run}")
@@ -255,6 +278,40 @@ class Case:
 
     def farmsim_mixed(self):
         self.farmsim("mixed")
+
+    def farmsim_secure(self):
+        expect(self.args.farmsim and self.args.scenario, "this case needs --farmsim and --scenario")
+        sec = self.security_init(1)
+        self.farmsim("fast", client_extra=("--security", sec, "--participant", "observer_1"),
+                     run_extra=("--secure", "--security", sec))
+
+    def farmsim_secure_uncertified(self):
+        expect(self.args.farmsim and self.args.scenario, "this case needs --farmsim and --scenario")
+        turbines = 5  # interop_row5.yaml
+        sec = self.security_init(0)
+        ref = os.path.join(self.work, "inproc")
+        p = subprocess.run([self.args.farmsim, "run", self.args.scenario, "--transport", "inproc",
+                            "--out", ref, "--no-plots", "--quiet"], capture_output=True,
+                           text=True, timeout=300)
+        expect(p.returncode == 0, f"the in-process run failed:\n{p.stdout}{p.stderr}")
+        want = self.output_hash(ref)
+        cli = self.client(turbines, timeout_s=30)
+        run = Child("farmsim", [self.args.farmsim, "run", self.args.scenario, "--out",
+                                self.results, "--no-plots", "--quiet", "--domain",
+                                str(self.domain), "--dds", "fast", "--secure", "--security",
+                                sec], self.work)
+        rc_run = run.wait(300)
+        rc_cli = cli.wait(300)
+        expect(rc_run == 0, f"farmsim run exited {rc_run}")
+        expect(rc_cli == 1, f"the client without certificates exited {rc_cli}, expected 1")
+        expect_in(f"timeout: matched only 0 of {turbines} TurbineStatus writers", cli.stderr(),
+                  "client")
+        with open(self.client_csv) as f:
+            lines = f.read().splitlines()
+        expect(len(lines) == 1, f"the client without certificates read {len(lines) - 1} samples")
+        got = self.output_hash(self.results)
+        expect(got == want, f"secured run output_hash {got}, in-process {want}")
+        print(f"uncertified client: 0 writers matched, 0 samples; output_hash {got} as in-process")
 
     def missing_step(self):
         self.faulty_run("turbine 2: step 57 missing (step 58 followed step 56)", "--skip", "2:57",
@@ -308,7 +365,7 @@ class Case:
 
 CASES = ["roundtrip", "missing_step", "duplicate", "out_of_order", "non_finite",
          "unknown_turbine", "stop_failed", "timeout", "sigterm", "farmsim_cyclone", "farmsim_fast",
-         "farmsim_mixed"]
+         "farmsim_mixed", "farmsim_secure", "farmsim_secure_uncertified"]
 
 
 def main():
