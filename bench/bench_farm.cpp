@@ -31,6 +31,7 @@ sim::FarmScenario bench::grid_scenario(int n, double duration_s) {
     s.farm.turbines.push_back({i + 1, 5 * type->rotor_diameter_m * (i % columns),
                                5 * type->rotor_diameter_m * (i / columns), type});
     s.controllers.push_back(controller);
+    s.controller_turbines.push_back(*type->dynamics);
     s.references.push_back({core::make_constant(10e6), nullptr, 0.0});
   }
   s.farm.ambient.wind_speed_m_s = 9.0;

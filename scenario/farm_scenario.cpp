@@ -1,5 +1,8 @@
 #include "scenario/farm_scenario.h"
 
+#include "scenario/controller_model.h"
+
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -40,6 +43,16 @@ FarmScenario load_farm_scenario(const std::filesystem::path& file) {
   std::map<std::string, std::filesystem::path> by_type;
   std::optional<core::YamlMap> per_type;
   if (top.has("controllers")) per_type = top.map("controllers");
+  ControllerModel model;
+  if (const auto block = top.optional_map("controller_model")) {
+    model = read_controller_model(*block, true);
+    for (const int id : model.turbine_ids) {
+      const bool known = std::any_of(s.farm.turbines.begin(), s.farm.turbines.end(),
+                                     [id](const auto& t) { return t.id == id; });
+      if (!known)
+        block->fail("turbines", "expected ids of the farm's turbines, got " + std::to_string(id));
+    }
+  }
   for (const auto& t : s.farm.turbines) {
     if (!t.type->dynamics) {
       top.fail("farm", "turbine " + std::to_string(t.id) + " has type '" + t.type->name +
@@ -55,7 +68,12 @@ FarmScenario load_farm_scenario(const std::filesystem::path& file) {
     } else {
       controller_file = top.path("controller");
     }
-    s.controllers.push_back(control::load_controller_config(controller_file, *t.type->dynamics));
+    const bool mismatched = model.applies_to(t.id);
+    s.controller_turbines.push_back(mismatched ? model.controller_turbine(*t.type->dynamics)
+                                               : *t.type->dynamics);
+    s.controllers.push_back(
+        control::load_controller_config(controller_file, s.controller_turbines.back()));
+    if (mismatched) s.controllers.back().thrust.calibration *= model.thrust_bias;
   }
   if (per_type) per_type->finish();
 

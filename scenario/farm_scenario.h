@@ -18,6 +18,8 @@
 //     turbines:
 //       - {id: 1, power_w: <signal>, thrust_limit_n: <signal>, thrust_limit_from_s: 600}
 //   farm_controller: {...}               # optional; farm_controller/dispatch/dispatch_config.h
+//   controller_model: {...}              # optional; the controllers' own turbine description
+//                                        # (scenario/controller_model.h), for `turbines: [ids]`
 //   real_time:                           # optional; the fault model of `farmsim run --real-time`
 //     agent_hold_time_s: 1.0             # plant: commands missing this long -> local safe mode
 //     safe_power_fraction: 0.5           # safe mode P_ref = min(last P_dem, fraction * rated)
@@ -63,6 +65,9 @@ struct FarmScenario {
   std::string text;
   core::FarmConfig farm;
   std::vector<control::ControllerConfig> controllers;  // one per turbine
+  // The controllers' own description of each turbine (default: the plant's, its type's dynamics;
+  // `controller_model:` makes them differ: model mismatch). One per turbine.
+  std::vector<core::TurbineConfig> controller_turbines;
   double duration_s = 0;
   double control_step_s = 0;
   long steps = 0;

@@ -50,8 +50,10 @@ thrust_control:
     b_per_s: 0.625
   damping_ratio: 0.7          # zeta; K_P = 0, w_n = B/(2 zeta), K_I = w_n^2/A
   min_demanded_power_w: 1.0e6  # P_dem floor (anti-windup bound of the thrust loop)
-  thrust_margin: 0.03         # fraction of the limit tracked below it: covers turbulence (TI 10 %
-                              # at 11 m/s: peak 1.04 F_ref, 3.8 % of the time above 1.02 F_ref)
+  thrust_margin: 0.05         # fraction of the limit tracked below it: covers turbulence. TI 10 %,
+                              # 450 kN, 600 s, 5 seeds (farmsim study thrust-margin): at 13 m/s
+                              # peak <= 1.076 F_ref, 1.4-4.2 % of the time above 1.02 F_ref (0.03:
+                              # up to 10.3 %); at 9-12 m/s <= 1.5 %
   feedforward: true           # P_dem for the limit at the estimated wind (steady thrust map)
   feedforward_corner_frequency_rad_s: 0.20944  # as the speed reference's filter
   # PI on top of the feed-forward, on the estimated wind. One point: the same gains at every wind

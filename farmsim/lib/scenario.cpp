@@ -4,6 +4,7 @@
 
 #include "core/config/yaml_reader.h"
 #include "plant/inflow/wind_factory.h"
+#include "scenario/controller_model.h"
 #include "scenario/run_header.h"
 
 namespace farm::sim {
@@ -14,18 +15,12 @@ Scenario load_scenario(const std::filesystem::path& file) {
   s.file = file;
   apply_run_header(read_run_header(top, file), s);
   s.turbine = core::load_turbine_config(top.path("turbine"));
-  s.controller_turbine = s.turbine;
-  double thrust_bias = 1.0;
-  if (const auto model = top.optional_map("controller_model")) {
-    if (model->has("turbine"))
-      s.controller_turbine = core::load_turbine_config(model->path("turbine"));
-    s.controller_turbine.air_density_kg_m3 =
-        model->number_or("air_density_kg_m3", s.controller_turbine.air_density_kg_m3, {0.5, 2.0});
-    thrust_bias = model->number_or("thrust_bias", 1.0, {0.5, 1.5});
-    model->finish();
-  }
+  ControllerModel model;
+  if (const auto block = top.optional_map("controller_model"))
+    model = read_controller_model(*block, false);
+  s.controller_turbine = model.controller_turbine(s.turbine);
   s.controller = control::load_controller_config(top.path("controller"), s.controller_turbine);
-  s.controller.thrust.calibration *= thrust_bias;
+  s.controller.thrust.calibration *= model.thrust_bias;
   // The scenario may ask the thrust loop for its own margin below the limit (the paper's case
   // tracks the limit itself: 0).
   s.controller.thrust.thrust_margin =

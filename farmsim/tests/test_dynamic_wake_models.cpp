@@ -43,6 +43,7 @@ sim::FarmScenario two_turbines(const core::WakeSettings& wake) {
   for (int i = 0; i < 2; ++i) {
     s.farm.turbines.push_back({i + 1, 7 * type->rotor_diameter_m * i, 0.0, type});
     s.controllers.push_back(controller);
+    s.controller_turbines.push_back(*type->dynamics);
   }
   s.references.push_back({core::make_steps(10e6, {20.0}, {5e6}), nullptr, 0.0});
   s.references.push_back({core::make_constant(10e6), nullptr, 0.0});

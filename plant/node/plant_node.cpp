@@ -34,8 +34,8 @@ PlantNode::PlantNode(const FarmScenario& s) : s_(std::make_unique<State>(s)) {
     const auto& t = s.farm.turbines[i];
     placements.push_back({t.x_m, t.y_m, t.type->rotor_diameter_m, t.type->hub_height_m});
     s_->dynamics.emplace_back(*t.type->dynamics);
-    controllers.push_back(
-        std::make_unique<control::TurbineController>(s.controllers[i], *t.type->dynamics, dt));
+    controllers.push_back(std::make_unique<control::TurbineController>(
+        s.controllers.at(i), s.controller_turbines.at(i), dt));
   }
   s_->coupling.emplace(plant::WakeModel(placements, s.farm.wake), s.wake_dynamics);
   auto& coupling = *s_->coupling;

@@ -60,8 +60,9 @@ SteadyState trim(const TurbineDynamics& turbine, const OperatingLaw& law, double
   const auto pitch_bracket =
       scan_for_descending_root(pitch_residual, law.fine_pitch_rad, pitch_hi, kScanPoints);
   if (!pitch_bracket) {
-    throw std::runtime_error("trim: no steady operating point of " + c.name + " at " +
-                             std::to_string(wind_m_s) + " m/s (wind outside the operating range)");
+    throw NoOperatingPoint("trim: no steady operating point of " + c.name + " at " +
+                           std::to_string(wind_m_s) +
+                           " m/s (below cut-in, or more power than the pitch range can shed)");
   }
   const double pitch = refine_root(pitch_residual, *pitch_bracket, torque_scale);
   return make_state(turbine, omega_set_r, pitch, torque, wind_m_s, true);

@@ -12,6 +12,7 @@
 // zero to solver precision, so a run starts without a start-up transient.
 #include <array>
 #include <functional>
+#include <stdexcept>
 
 #include "plant/turbine/turbine_dynamics.h"
 
@@ -31,7 +32,14 @@ struct SteadyState {
   TurbineOutputs outputs;
 };
 
-// Throws std::runtime_error when no steady state exists (e.g. wind below cut-in).
+// No steady state exists under the law at that wind: below cut-in, or more power to shed than the
+// pitch range (of the turbine and of its performance table) can shed.
+class NoOperatingPoint : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Throws NoOperatingPoint when no steady state exists, std::runtime_error if the solver fails.
 SteadyState trim(const TurbineDynamics& turbine, const OperatingLaw& law, double wind_m_s);
 
 }  // namespace farm::plant

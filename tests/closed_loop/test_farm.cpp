@@ -143,3 +143,36 @@ TEST(FarmControllerInProcess, RowTracksTheFarmDemand) {
   // The demand is a share of what the farm could give: no turbine ends greedy.
   for (const auto& t : r.turbines) EXPECT_EQ(t.column("Greedy").back(), 0.0);
 }
+
+TEST(FarmModelMismatch, OneAgentsThrustBiasLeavesItsTurbineAtTheLimitOverTheBias) {
+  // Both turbines of a row are held at 450 kN; T1's controller reads its thrust 3 % low
+  // (controller_model, turbines: [1]). The paper's robustness result, in the farm: integral
+  // action holds F_hat on the target, so T1's true thrust settles at target / 0.97, while T2,
+  // whose controller shares the plant's description, settles on the target itself.
+  const auto dir = test::temp_dir("farm_mismatch");
+  const auto file = row_scenario(dir, 2, 200.0,
+                                 "controller_model: {thrust_bias: 0.97, turbines: [1]}\n"
+                                 "references:\n  default: {thrust_limit_n: 450.0e3}\n");
+  const auto s = sim::load_farm_scenario(file);
+  ASSERT_EQ(s.controllers.size(), 2u);
+  EXPECT_DOUBLE_EQ(s.controllers[0].thrust.calibration, 0.97 * s.controllers[1].thrust.calibration);
+  const auto r = sim::run_farm_scenario(s);
+  const double target_kn = 450.0 * (1.0 - shipped_thrust_margin());
+  EXPECT_NEAR(mean_over(r.turbines[0], "RotThrust_kN", 150, 200) / (target_kn / 0.97), 1.0, 0.003);
+  EXPECT_NEAR(mean_over(r.turbines[1], "RotThrust_kN", 150, 200) / target_kn, 1.0, 0.003);
+}
+
+TEST(FarmModelMismatch, AnUnknownTurbineIdIsRefusedNamingTheKey) {
+  const auto dir = test::temp_dir("farm_mismatch_bad");
+  const auto file =
+      row_scenario(dir, 2, 10.0, "controller_model: {air_density_kg_m3: 1.18, turbines: [3]}\n");
+  try {
+    sim::load_farm_scenario(file);
+    FAIL() << "turbine 3 of a 2-turbine farm was accepted";
+  } catch (const std::exception& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("scenario.yaml"), std::string::npos) << what;
+    EXPECT_NE(what.find("controller_model.turbines"), std::string::npos) << what;
+    EXPECT_NE(what.find("got 3"), std::string::npos) << what;
+  }
+}

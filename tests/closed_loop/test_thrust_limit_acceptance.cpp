@@ -207,7 +207,7 @@ TEST_P(Turbulence, TenPercentWithTheShippedMargin) {
   EXPECT_LE(static_cast<double>(above) / static_cast<double>(n), 0.05);
 }
 
-INSTANTIATE_TEST_SUITE_P(MeanWinds, Turbulence, ::testing::Values(9.0, 11.0));
+INSTANTIATE_TEST_SUITE_P(MeanWinds, Turbulence, ::testing::Values(9.0, 11.0, 12.0, 13.0));
 
 namespace {
 double mean_thrust_over(const sim::RunResult& r, double from_s) {

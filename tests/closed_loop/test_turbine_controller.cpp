@@ -193,6 +193,22 @@ TEST(TurbineController, ConstrainedTrimHoldsTheThrustOnTheLimit) {
   EXPECT_EQ(c.mode_switches(), 0);
 }
 
+TEST(TurbineController, ConstrainedTrimInStrongWindStartsItsSearchWhereTheFloorIsNotTrimmable) {
+  // At 13.24 m/s the DTU 10 MW cannot hold its speed set-point at the 1 MW P_dem floor (the
+  // pitch range cannot shed that much), yet 450 kN is met at a higher P_dem: the trim finds it.
+  const Dtu d;
+  const double v = 13.236287, limit = 450.0e3;
+  control::TurbineController c(d.cfg, d.turbine, kDt);
+  const double p_ref = d.turbine.generator.rated_power_w;
+  const auto floor_law = sim::operating_law(c.regulator(), c.minimum_demanded_power_w());
+  EXPECT_THROW(plant::trim(d.dynamics, floor_law, v), plant::NoOperatingPoint);
+  const auto ct = sim::trim_closed_loop(d.dynamics, c, v, p_ref, limit);
+  ASSERT_GT(ct.u_w, 0.0);
+  EXPECT_GT(ct.demanded_power_w, c.minimum_demanded_power_w());
+  const double target = c.thrust_controller().thrust_target_n(limit);
+  EXPECT_NEAR(ct.state.outputs.aero.thrust_n / target, 1.0, 1e-3);
+}
+
 // Which measurement channel gets one NaN sample.
 enum class Channel { kRotorSpeed, kGeneratorSpeed, kGeneratorTorque, kPitch };
 

@@ -27,7 +27,7 @@ control::TurbineMeasurement measurement(const transport::TurbineMeasurement& m) 
 AgentNode::AgentNode(const FarmScenario& s, std::uint16_t turbine_id) : id_(turbine_id) {
   const std::size_t i = index_of(s, turbine_id);
   controller_ = std::make_unique<control::TurbineController>(
-      s.controllers[i], *s.farm.turbines[i].type->dynamics, s.control_step_s);
+      s.controllers.at(i), s.controller_turbines.at(i), s.control_step_s);
 }
 
 AgentNode::~AgentNode() = default;
