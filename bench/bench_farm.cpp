@@ -49,7 +49,8 @@ sim::FarmScenario bench::grid_scenario(int n, double duration_s) {
 static void BM_FarmRealTime(benchmark::State& state) {
   const int n = static_cast<int>(state.range(0));
   const sim::FarmScenario s = bench::grid_scenario(n, 60.0);
-  for (auto _ : state) benchmark::DoNotOptimize(sim::run_farm_scenario(s));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(sim::run_farm_scenario(s, sim::SeriesOutput::in_memory()));
   state.counters["turbines"] = n;
   state.counters["real_time_factor"] = benchmark::Counter(
       s.duration_s * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);

@@ -106,7 +106,8 @@ BENCHMARK(BM_PlantControlStep);
 // The shipped turbulent scenario (600 s, 0.05 s step) end to end, without writing files.
 static void BM_TurbulentScenario(benchmark::State& state) {
   const auto s = sim::load_scenario(config("scenarios/dtu10mw_turbulent.yaml"));
-  for (auto _ : state) benchmark::DoNotOptimize(sim::run_scenario(s));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(sim::run_scenario(s, sim::SeriesOutput::in_memory()));
   state.counters["real_time_factor"] = benchmark::Counter(
       s.duration_s * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }

@@ -107,7 +107,8 @@ void dynamic_farm(benchmark::State& state, const std::string& velocity_model,
   w.rotor_points = points;
   const int n = static_cast<int>(state.range(0));
   const sim::FarmScenario s = dynamic_scenario(n, w);
-  for (auto _ : state) benchmark::DoNotOptimize(sim::run_farm_scenario(s));
+  for (auto _ : state)
+    benchmark::DoNotOptimize(sim::run_farm_scenario(s, sim::SeriesOutput::in_memory()));
   state.counters["real_time_factor"] = benchmark::Counter(
       s.duration_s * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }

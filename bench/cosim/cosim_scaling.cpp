@@ -330,7 +330,8 @@ RunRecord run_inproc(const sim::FarmScenario& s) {
   r.mode = "inproc";
   StepClock clock;
   clock.reserve(s.steps);
-  const auto result = sim::run_farm_scenario(s, [&](long, long) { clock.mark(); });
+  const auto result =
+      sim::run_farm_scenario(s, sim::SeriesOutput::in_memory(), [&](long, long) { clock.mark(); });
   fill_timing(r, clock);
   r.hash = result.hash();
   r.ok = true;

@@ -28,7 +28,7 @@ class RunCommand final : public Command {
     app_->add_flag("--no-plots", no_plots_, "skip the PNG plots");
     app_->add_flag("--quiet", output_.quiet, "no progress bar and no summary lines");
     app_->add_flag("--force", output_.force,
-                   "run past the budget of steps, memory and output size "
+                   "run past the budget of steps and output size "
                    "(docs/configuration.md)");
     app_->add_option("--transport", transport_,
                      "inproc | dds (default: dds for farm scenarios, inproc for single-turbine "

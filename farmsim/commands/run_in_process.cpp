@@ -1,4 +1,5 @@
-// `farmsim run` in one process: a single-turbine scenario, or a farm with every role here.
+// `farmsim run` in one process: a single-turbine scenario, or a farm with every role here. The
+// results' staging folder is made before the run and the series are written into it row by row.
 #include <chrono>
 #include <cstdio>
 
@@ -48,11 +49,12 @@ int run_farm_in_process(const fs::path& scenario_file, const RunOutput& output) 
   const sim::FarmScenario scenario = sim::load_farm_scenario(scenario_file);
   const fs::path out_dir =
       checked_results_folder(scenario.name, scenario_file, sim::estimate_run(scenario), output);
+  sim::ResultsStaging folder(out_dir);
   double wall_s = 0;
   const sim::FarmRunResult result = timed_run(output.quiet, wall_s, [&](auto progress) {
-    return sim::run_farm_scenario(scenario, progress);
+    return sim::run_farm_scenario(scenario, sim::SeriesOutput::to_folder(folder.dir()), progress);
   });
-  sim::write_farm_results(out_dir, scenario, result, in_process_write_options(output));
+  sim::write_farm_results(folder, scenario, result, in_process_write_options(output));
   if (!output.quiet) print_farm_summary(scenario, result.summary, wall_s);
   std::printf("results: %s\n", fs::absolute(out_dir).string().c_str());
   return 0;
@@ -62,10 +64,12 @@ int run_single_turbine(const fs::path& scenario_file, const RunOutput& output) {
   const sim::Scenario scenario = sim::load_scenario(scenario_file);
   const fs::path out_dir =
       checked_results_folder(scenario.name, scenario_file, sim::estimate_run(scenario), output);
+  sim::ResultsStaging folder(out_dir);
   double wall_s = 0;
-  const sim::RunResult result = timed_run(
-      output.quiet, wall_s, [&](auto progress) { return sim::run_scenario(scenario, progress); });
-  sim::write_results(out_dir, scenario, result, in_process_write_options(output));
+  const sim::RunResult result = timed_run(output.quiet, wall_s, [&](auto progress) {
+    return sim::run_scenario(scenario, sim::SeriesOutput::to_folder(folder.dir()), progress);
+  });
+  sim::write_results(folder, scenario, result, in_process_write_options(output));
   if (!output.quiet) {
     const auto& t = result.summary["turbines"][0];
     std::printf("%s: %.0f s simulated in %.2f s (%.0fx real time)\n", scenario.name.c_str(),

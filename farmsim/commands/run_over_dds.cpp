@@ -1,5 +1,6 @@
 // `farmsim run` over DDS (farmsim/lib/cosim/launcher.h): the services as child processes, the
-// recorder in this process; then the results folder with the process table and the run's facts.
+// recorder in this process, writing the series row by row into the results' staging folder; then
+// the rest of the results folder with the process table and the run's facts.
 #include <spdlog/spdlog.h>
 #include <unistd.h>
 
@@ -132,6 +133,8 @@ int run_farm_over_dds(const fs::path& scenario_file, const RunOutput& output,
   options.log_dir = logs;
   options.reported_log_dir = folder_path / "logs";
   if (options.service_dir.empty()) options.service_dir = sim::default_service_dir();
+  sim::ResultsStaging staging(out_dir);
+  options.series = sim::SeriesOutput::to_folder(staging.dir());
   ProgressBar bar(!output.quiet);
   const auto t0 = std::chrono::steady_clock::now();
   const sim::LaunchResult r = sim::launch_and_record(
@@ -144,7 +147,7 @@ int run_farm_over_dds(const fs::path& scenario_file, const RunOutput& output,
   w.run = run_facts(scenario, options, r, wall_s);
   w.complete = r.run.complete;
   w.failure = r.run.failure;
-  const fs::path folder = sim::write_farm_results(out_dir, scenario, r.run.result, w);
+  const fs::path folder = sim::write_farm_results(staging, scenario, r.run.result, w);
   std::error_code ec;
   fs::rename(logs, folder / "logs", ec);
   if (ec)

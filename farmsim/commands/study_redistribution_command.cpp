@@ -46,7 +46,7 @@ class StudyRedistributionCommand final : public Command {
                 "RMSE MW", "max err MW", "redistrib. MWh", "PJM");
     for (bool redistribute : {true, false}) {
       s.farm_controller->dispatch.redistribution = redistribute;
-      const auto r = sim::run_farm_scenario(s);
+      const auto r = sim::run_farm_scenario(s, sim::SeriesOutput::in_memory());
       const std::string name = redistribute ? "with_redistribution" : "without_redistribution";
       sim::write_farm_results(out_dir_ / name, s, r, {!no_plots_, "inproc"});
       const auto& fm = r.summary["farm"];

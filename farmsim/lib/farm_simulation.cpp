@@ -16,7 +16,7 @@
 
 namespace farm::sim {
 
-FarmRunResult run_farm_scenario(const FarmScenario& s,
+FarmRunResult run_farm_scenario(const FarmScenario& s, const SeriesOutput& output,
                                 const std::function<void(long, long)>& progress) {
   // The four blocks of the lock-step co-simulation, called in the order the protocol's data
   // flow imposes (plant(k) -> agents(k) -> farm controller(k) -> plant advances to k + 1), so
@@ -27,7 +27,7 @@ FarmRunResult run_farm_scenario(const FarmScenario& s,
   for (const auto& t : s.farm.turbines)
     agents.push_back(std::make_unique<AgentNode>(s, static_cast<std::uint16_t>(t.id)));
   FarmControllerNode farm_controller(s);
-  Recorder recorder(s);
+  Recorder recorder(s, output);
 
   std::vector<transport::TurbineMeasurement> m;
   std::vector<transport::PlantTruth> truth;

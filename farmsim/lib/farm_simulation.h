@@ -6,7 +6,8 @@
 // filtered Cts and the wind ratios updated; then each turbine is measured, its controller steps
 // with its references at t_k, its live Ct feeds the wake filter; then the plant integrates to
 // t_{k+1}. The start is the steady state of the whole farm: the wake model's sequential solution
-// with each turbine on its closed-loop trim at its own waked wind.
+// with each turbine on its closed-loop trim at its own waked wind. The Recorder takes every
+// step's samples; `output` says where its series go (recorder/results/time_series.h).
 #include <functional>
 
 #include "recorder/results/farm_run_result.h"
@@ -14,7 +15,7 @@
 
 namespace farm::sim {
 
-FarmRunResult run_farm_scenario(const FarmScenario& scenario,
+FarmRunResult run_farm_scenario(const FarmScenario& scenario, const SeriesOutput& output,
                                 const std::function<void(long, long)>& progress = {});
 
 }  // namespace farm::sim

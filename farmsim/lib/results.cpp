@@ -84,6 +84,11 @@ bool make_plots(const fs::path& dir, const fs::path& script = plot_script_path()
   }
   return true;
 }
+// `series` as `file`: already there when the run streamed it into the staging folder.
+void place_csv(const TimeSeries& series, const fs::path& file) {
+  if (!series.csv_file().empty() && fs::equivalent(series.csv_file(), file)) return;
+  series.write_csv(file);
+}
 // The run id recorded in the manifest: the DDS run's own, or one for this in-process run.
 std::string run_id_of(const WriteOptions& options, const std::string& scenario_name) {
   if (options.run.is_object() && options.run.contains("run_id") &&
@@ -97,9 +102,14 @@ std::string run_id_of(const WriteOptions& options, const std::string& scenario_n
 fs::path write_results(const fs::path& out_dir, const Scenario& s, const RunResult& r,
                        const WriteOptions& options) {
   ResultsStaging folder(out_dir);
+  return write_results(folder, s, r, options);
+}
+
+fs::path write_results(ResultsStaging& folder, const Scenario& s, const RunResult& r,
+                       const WriteOptions& options) {
   const fs::path& partial = folder.dir();
 
-  r.series.write_csv(partial / "timeseries.csv");
+  place_csv(r.series, partial / kSingleTurbineCsvName);
   write_json(partial / "summary.json", r.summary);
   nlohmann::json m;
   m["scenario"] = {{"name", s.name},
@@ -124,13 +134,15 @@ fs::path write_results(const fs::path& out_dir, const Scenario& s, const RunResu
 fs::path write_farm_results(const fs::path& out_dir, const FarmScenario& s, const FarmRunResult& r,
                             const WriteOptions& options) {
   ResultsStaging folder(out_dir);
+  return write_farm_results(folder, s, r, options);
+}
+
+fs::path write_farm_results(ResultsStaging& folder, const FarmScenario& s, const FarmRunResult& r,
+                            const WriteOptions& options) {
   const fs::path& partial = folder.dir();
-  r.farm.write_csv(partial / "farm.csv");
-  for (std::size_t i = 0; i < r.turbines.size(); ++i) {
-    char name[32];
-    std::snprintf(name, sizeof name, "turbine_%02d.csv", s.farm.turbines[i].id);
-    r.turbines[i].write_csv(partial / name);
-  }
+  place_csv(r.farm, partial / kFarmCsvName);
+  for (std::size_t i = 0; i < r.turbines.size(); ++i)
+    place_csv(r.turbines[i], partial / turbine_csv_name(s.farm.turbines[i].id));
   {
     std::ofstream layout(partial / "layout.csv");
     layout << "id,type,x_m,y_m,rotor_diameter_m,hub_height_m\n";

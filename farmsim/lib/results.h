@@ -8,11 +8,14 @@
 // The folder is written as DIR.partial and renamed to DIR only when everything is in it, so a
 // folder named DIR always holds a whole results folder; a run that failed before recording
 // leaves no DIR behind, and one that failed during a multi-process run says so in its manifest.
+// `farmsim run` creates the staging folder before the run and streams the CSV files into it as
+// the rows come (SeriesOutput::to_folder); the rest is written after the run.
 #include <filesystem>
 #include <string>
 #include <vector>
 
 #include "farmsim/lib/farm_simulation.h"
+#include "farmsim/lib/output_folder.h"
 #include "farmsim/lib/scenario.h"
 #include "farmsim/lib/simulation.h"
 #include "scenario/farm_scenario.h"
@@ -40,8 +43,13 @@ struct WriteOptions {
 // The folder write_results and write_farm_results make for out_dir (absolute, normalised).
 std::filesystem::path results_folder_path(const std::filesystem::path& out_dir);
 
-// Returns the final folder.
+// Returns the final folder. A series whose CSV file is already the folder's (streamed there
+// during the run) is left as it is; any other is written from its kept columns (std::logic_error
+// if it kept none).
 std::filesystem::path write_results(const std::filesystem::path& out_dir, const Scenario& scenario,
+                                    const RunResult& result, const WriteOptions& options);
+// The same into `folder`, the staging folder the run streamed its series into; commits it.
+std::filesystem::path write_results(ResultsStaging& folder, const Scenario& scenario,
                                     const RunResult& result, const WriteOptions& options);
 
 // A farm run's folder: manifest.json, farm.csv, turbine_NN.csv (the single-turbine channels),
@@ -49,6 +57,8 @@ std::filesystem::path write_results(const std::filesystem::path& out_dir, const 
 std::filesystem::path write_farm_results(const std::filesystem::path& out_dir,
                                          const FarmScenario& scenario, const FarmRunResult& result,
                                          const WriteOptions& options);
+std::filesystem::path write_farm_results(ResultsStaging& folder, const FarmScenario& scenario,
+                                         const FarmRunResult& result, const WriteOptions& options);
 
 // Path of the plotting script (FARM_PLOT_SCRIPT overrides the one in the source tree).
 std::filesystem::path plot_script_path();

@@ -16,7 +16,6 @@ RunEstimate estimate(double steps, int output_every, double channels) {
   e.steps = steps;
   e.rows = steps / output_every + 1;
   e.channels = channels;
-  e.memory_bytes = e.rows * channels * 8;
   e.output_bytes = e.rows * channels * 16;
   return e;
 }
@@ -45,17 +44,14 @@ RunEstimate estimate_run(const FarmScenario& s) {
 
 void enforce_run_budget(const RunEstimate& e, const std::string& scenario_file, bool force) {
   if (force) return;
-  if (e.steps <= kMaxRunSteps && e.memory_bytes <= kMaxSeriesMemoryBytes &&
-      e.output_bytes <= kMaxOutputBytes)
-    return;
+  if (e.steps <= kMaxRunSteps && e.output_bytes <= kMaxOutputBytes) return;
   char text[512];
   std::snprintf(text, sizeof text,
-                "the run is %.3g steps and %.3g output rows x %.0f channels: about %s of time "
-                "series in memory and %s of CSV, past the budget of %.3g steps, %s in memory "
-                "and %s on disk; shorten duration_s, raise output_every, or pass --force",
-                e.steps, e.rows, e.channels, bytes_text(e.memory_bytes).c_str(),
-                bytes_text(e.output_bytes).c_str(), kMaxRunSteps,
-                bytes_text(kMaxSeriesMemoryBytes).c_str(), bytes_text(kMaxOutputBytes).c_str());
+                "the run is %.3g steps and %.3g output rows x %.0f channels: about %s of CSV, "
+                "past the budget of %.3g steps and %s on disk; shorten duration_s, raise "
+                "output_every, or pass --force",
+                e.steps, e.rows, e.channels, bytes_text(e.output_bytes).c_str(), kMaxRunSteps,
+                bytes_text(kMaxOutputBytes).c_str());
   throw core::ConfigError(scenario_file, "duration_s", text);
 }
 

@@ -3,10 +3,11 @@
 // to start it without --force.
 //
 //   rows     = steps / output_every + 1
-//   memory   = rows * channels * 8 B       (the time series, held until the run ends)
 //   output   = rows * channels * 16 B      (CSV text, about 16 characters a value)
-// The budget (docs/configuration.md): at most kMaxRunSteps steps, kMaxSeriesMemoryBytes of time
-// series in memory and kMaxOutputBytes of CSV. A shipped scenario uses well under a hundredth.
+// The budget (docs/configuration.md): at most kMaxRunSteps steps and kMaxOutputBytes of CSV. A
+// shipped scenario uses well under a hundredth. Memory is not budgeted: `farmsim run` writes the
+// rows to disk as they come and accumulates the metrics step by step, so what it holds does not
+// grow with the duration.
 #include <cstdint>
 #include <string>
 
@@ -16,14 +17,12 @@
 namespace farm::sim {
 
 inline constexpr double kMaxRunSteps = 1e8;
-inline constexpr double kMaxSeriesMemoryBytes = 2.0 * (1u << 30);
 inline constexpr double kMaxOutputBytes = 4.0 * (1u << 30);
 
 struct RunEstimate {
   double steps = 0;
   double rows = 0;
   double channels = 0;
-  double memory_bytes = 0;
   double output_bytes = 0;
 };
 

@@ -41,7 +41,8 @@ void warn_paper_design(const Scenario& s) {
 }
 }  // namespace
 
-RunResult run_scenario(const Scenario& s, const ProgressCallback& progress) {
+RunResult run_scenario(const Scenario& s, const SeriesOutput& output,
+                       const ProgressCallback& progress) {
   const double dt = s.control_step_s;
   if (s.controller.thrust.model == "paper" && s.thrust_limit_n) warn_paper_design(s);
   control::TurbineController controller(s.controller, s.controller_turbine, dt);
@@ -63,7 +64,7 @@ RunResult run_scenario(const Scenario& s, const ProgressCallback& progress) {
   };
   controller.initialise(measure().second, wind0, start.u_w);
 
-  TimeSeries series(turbine_channel_names(with_limit));
+  TimeSeries series(turbine_channel_names(with_limit), output.storage(kSingleTurbineCsvName));
   TurbineMetrics metrics(dt);
   std::vector<double> row;
   for (long k = 0; k <= s.steps; ++k) {
@@ -89,6 +90,7 @@ RunResult run_scenario(const Scenario& s, const ProgressCallback& progress) {
     if (progress) progress(k, s.steps);
   }
 
+  series.close_csv();
   RunResult r{std::move(series), {}, trim};
   nlohmann::json t = metrics.json(s.duration_s);
   t["id"] = 1;

@@ -4,7 +4,9 @@
 // Step k (t_k = k dt, computed from the integer k so time never accumulates rounding):
 //   measure the plant at t_k -> controller step with the references at t_k -> hold the
 //   commands -> integrate to t_{k+1}.
-// Row k of the time series is the plant at t_k with the commands computed from it.
+// Row k of the time series is the plant at t_k with the commands computed from it. Rows go to
+// the series as they are made (`output`: timeseries.csv in output.dir, written row by row, and/or
+// the columns kept in memory); the summary's metrics are accumulated step by step.
 #include <functional>
 
 #include <nlohmann/json.hpp>
@@ -26,6 +28,12 @@ struct RunResult {
 
 using ProgressCallback = std::function<void(long step, long total_steps)>;
 
-RunResult run_scenario(const Scenario& scenario, const ProgressCallback& progress = {});
+// The results folder's file name of a single-turbine run's series.
+inline constexpr const char* kSingleTurbineCsvName = "timeseries.csv";
+
+// The CSV file is closed (complete) when it returns; std::runtime_error naming it if it cannot be
+// written.
+RunResult run_scenario(const Scenario& scenario, const SeriesOutput& output,
+                       const ProgressCallback& progress = {});
 
 }  // namespace farm::sim

@@ -34,7 +34,7 @@ std::vector<Table2Row> run_table2(const Scenario& base, const std::vector<double
 
   Scenario unconstrained = base;
   unconstrained.thrust_limit_n = nullptr;
-  const RunResult ref = run_scenario(unconstrained);
+  const RunResult ref = run_scenario(unconstrained, SeriesOutput::in_memory());
   write_results(out_dir / "runs" / "unconstrained", unconstrained, ref, {plots, "inproc"});
   const auto& p_ref_kw = ref.series.column("GenPwr_kW");
   const double f_max_ref = max_of(ref.series.column("RotThrust_kN"));
@@ -45,7 +45,7 @@ std::vector<Table2Row> run_table2(const Scenario& base, const std::vector<double
   for (double limit : limits_n) {
     Scenario s = base;
     s.thrust_limit_n = core::make_constant(limit);
-    const RunResult r = run_scenario(s);
+    const RunResult r = run_scenario(s, SeriesOutput::in_memory());
     char name[64];
     std::snprintf(name, sizeof name, "limit_%.0fkN", limit / 1e3);
     write_results(out_dir / "runs" / name, s, r, {plots, "inproc"});

@@ -13,7 +13,7 @@ namespace {
 ThrustMarginRow measure(const Scenario& s, double margin) {
   Scenario run = s;
   run.controller.thrust.thrust_margin = margin;
-  const RunResult r = run_scenario(run);
+  const RunResult r = run_scenario(run, SeriesOutput::in_memory());
   const auto& t = r.series.column("Time_s");
   const auto& f = r.series.column("RotThrust_kN");
   const auto& lim = r.series.column("ThrustLim_kN");

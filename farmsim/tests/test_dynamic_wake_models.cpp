@@ -67,7 +67,7 @@ TEST(DynamicWakeModels, EmpiricalGaussOnCubatureCarriesADerateDownstreamAfterThe
   w.rotor_grid = "turbine_cubature_grid";
   w.rotor_points = 4;
   const auto s = two_turbines(w);
-  const auto r = sim::run_farm_scenario(s);
+  const auto r = sim::run_farm_scenario(s, sim::SeriesOutput::in_memory());
   // 7 D = 1248 m at 9 m/s: about 139 s from turbine 1 to turbine 2.
   const double before = mean_over(r.turbines[1], "Wind_m_s", 10, 19);
   const double still = mean_over(r.turbines[1], "Wind_m_s", 100, 140);

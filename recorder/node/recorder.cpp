@@ -20,11 +20,12 @@ constexpr double kRadToDeg = 180.0 / std::numbers::pi;
 constexpr double kMetricsFromS = 60.0;
 }  // namespace
 
-Recorder::Recorder(const FarmScenario& s)
+Recorder::Recorder(const FarmScenario& s, const SeriesOutput& output)
     : s_(s),
       n_(s.farm.turbines.size()),
       result_{TimeSeries({"Time_s", "FarmPwr_kW", "FarmPwrRef_kW", "FarmPwrAvail_kW",
-                          "FarmDemand_kW", "AmbWind_m_s", "WindDir_deg"}),
+                          "FarmDemand_kW", "AmbWind_m_s", "WindDir_deg"},
+                         output.storage(kFarmCsvName)),
               {},
               {},
               {}},
@@ -33,7 +34,8 @@ Recorder::Recorder(const FarmScenario& s)
       final_ct_(n_, 0.0) {
   for (std::size_t i = 0; i < n_; ++i) {
     with_limit_[i] = static_cast<bool>(s.references[i].thrust_limit_n);
-    result_.turbines.emplace_back(turbine_channel_names(with_limit_[i]));
+    result_.turbines.emplace_back(turbine_channel_names(with_limit_[i]),
+                                  output.storage(turbine_csv_name(s.farm.turbines[i].id)));
   }
 }
 
@@ -114,6 +116,8 @@ void Recorder::add(long k, const std::vector<transport::TurbineMeasurement>& m,
 
 FarmRunResult Recorder::finish(const std::vector<transport::ParticipantReport>& reports,
                                bool complete) {
+  result_.farm.close_csv();
+  for (auto& t : result_.turbines) t.close_csv();
   const double dt = s_.control_step_s;
   const double duration_s = static_cast<double>(std::max(0L, next_step_ - 1)) * dt;
   std::vector<plant::TurbinePlacement> placements;

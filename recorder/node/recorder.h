@@ -3,6 +3,9 @@
 // farm controller's farm status — into the results (farm.csv and turbine_NN.csv series, the
 // summary with per-turbine metrics and the farm's tracking metrics). The in-process runner and
 // the DDS recorder feed it the same samples in the same order, so their results are identical.
+// Rows go to the series as they are recorded (SeriesOutput: CSV files written row by row in the
+// run's staging folder, and/or columns kept in memory); the metrics are accumulated step by step,
+// so with CSV files alone the memory does not grow with the run's duration.
 #include <vector>
 
 #include "recorder/results/farm_run_result.h"
@@ -14,7 +17,8 @@ namespace farm::sim {
 
 class Recorder {
  public:
-  explicit Recorder(const FarmScenario& scenario);
+  // Throws std::runtime_error naming a CSV file that cannot be created.
+  Recorder(const FarmScenario& scenario, const SeriesOutput& output);
 
   // True if step k has a FarmStatus (a dispatch step of a dispatching farm controller).
   bool expects_farm_status(long k) const;
@@ -27,7 +31,8 @@ class Recorder {
   long steps_recorded() const { return next_step_; }
 
   // The results after the last step; `reports` (any order) give the solver and rejection
-  // counters. A run that ended early (complete = false) still gets its series and metrics.
+  // counters. A run that ended early (complete = false) still gets its series and metrics. The
+  // CSV files are closed (complete) when it returns.
   FarmRunResult finish(const std::vector<transport::ParticipantReport>& reports, bool complete);
 
  private:

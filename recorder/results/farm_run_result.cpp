@@ -2,6 +2,8 @@
 
 #include <xxhash.h>
 
+#include <cstdio>
+
 namespace farm::sim {
 
 std::uint64_t FarmRunResult::hash() const {
@@ -17,6 +19,12 @@ std::uint64_t FarmRunResult::hash() const {
   const std::uint64_t out = XXH3_64bits_digest(st);
   XXH3_freeState(st);
   return out;
+}
+
+std::string turbine_csv_name(int turbine_id) {
+  char name[32];
+  std::snprintf(name, sizeof name, "turbine_%02d.csv", turbine_id);
+  return name;
 }
 
 }  // namespace farm::sim

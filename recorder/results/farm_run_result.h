@@ -1,8 +1,11 @@
 #pragma once
 // FarmRunResult: what a farm run gives, however it ran (in-process or over DDS): the farm's and
-// every turbine's series, the summary, and the wake field for the layout plot.
+// every turbine's series, the summary, and the wake field for the layout plot. The series are
+// wherever the run's SeriesOutput put them (CSV files in the staging folder, columns in memory);
+// their hashes and statistics are there either way.
 #include <array>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
@@ -20,5 +23,9 @@ struct FarmRunResult {
   std::vector<std::array<double, 3>> wake_field;
   std::uint64_t hash() const;  // over every series, in order
 };
+
+// The results folder's file names of a farm run's series.
+inline constexpr const char* kFarmCsvName = "farm.csv";
+std::string turbine_csv_name(int turbine_id);  // turbine_NN.csv
 
 }  // namespace farm::sim

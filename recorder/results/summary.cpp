@@ -47,19 +47,7 @@ double damage_equivalent_load(const std::vector<double>& signal, double m, doubl
 }
 
 namespace {
-nlohmann::json stats(const std::vector<double>& v) {
-  double sum = 0, lo = v.empty() ? 0 : v[0], hi = lo;
-  for (double x : v) {
-    sum += x;
-    lo = std::min(lo, x);
-    hi = std::max(hi, x);
-  }
-  const double mean = v.empty() ? 0 : sum / static_cast<double>(v.size());
-  double var = 0;
-  for (double x : v) var += (x - mean) * (x - mean);
-  const double sd = v.size() > 1 ? std::sqrt(var / static_cast<double>(v.size() - 1)) : 0.0;
-  return {{"min", lo}, {"max", hi}, {"mean", mean}, {"std", sd}};
-}
+constexpr double kTowerWohlerExponent = 4.0;
 }  // namespace
 
 void TurbineMetrics::add(double power_w, double thrust_n, double thrust_est_n, double moment_n_m,
@@ -90,7 +78,9 @@ void TurbineMetrics::add(double power_w, double thrust_n, double thrust_est_n, d
   power_sum_w_ += power_w;
   wind_sum_ += wind;
   wind_error_sq_ += (wind_est - wind) * (wind_est - wind);
-  moment_n_m_.push_back(moment_n_m);
+  moment_cycles_.add(moment_n_m, [this](const RainflowCycle& c) {
+    moment_damage_ += c.count * std::pow(c.range, kTowerWohlerExponent);
+  });
   last_power_w_ = power_w;
   last_pitch_rad_ = pitch_rad;
   ++n_;
@@ -106,8 +96,14 @@ nlohmann::json TurbineMetrics::json(double duration_s) const {
   t["max_true_thrust_kN"] = max_thrust_n_ * 1e-3;
   t["max_est_thrust_kN"] = max_est_thrust_n_ * 1e-3;
   t["max_tower_base_moment_kNm"] = max_moment_n_m_ * 1e-3;
-  t["tower_base_DEL_kNm"] = damage_equivalent_load(moment_n_m_, 4.0, duration_s) * 1e-3;
-  t["tower_base_DEL_wohler_exponent"] = 4.0;
+  double damage = moment_damage_;
+  moment_cycles_.finish([&damage](const RainflowCycle& c) {
+    damage += c.count * std::pow(c.range, kTowerWohlerExponent);
+  });
+  const double del_n_m =
+      duration_s > 0 ? std::pow(damage / duration_s, 1.0 / kTowerWohlerExponent) : 0.0;
+  t["tower_base_DEL_kNm"] = del_n_m * 1e-3;
+  t["tower_base_DEL_wohler_exponent"] = kTowerWohlerExponent;
   t["max_pitch_rate_deg_s"] = max_pitch_rate_rad_s_ * 180.0 / 3.14159265358979323846;
   t["wind_estimate_rmse_m_s"] = std::sqrt(wind_error_sq_ / n);
   t["mean_wind_m_s"] = wind_sum_ / n;
@@ -129,7 +125,9 @@ nlohmann::json TurbineMetrics::json(double duration_s) const {
 nlohmann::json channel_statistics(const TimeSeries& ts) {
   nlohmann::json ch;
   for (std::size_t i = 0; i < ts.names().size(); ++i) {
-    if (ts.names()[i] != "Time_s") ch[ts.names()[i]] = stats(ts.columns()[i]);
+    if (ts.names()[i] == "Time_s") continue;
+    const ChannelStats& c = ts.statistics()[i];
+    ch[ts.names()[i]] = {{"min", c.min}, {"max", c.max}, {"mean", c.mean()}, {"std", c.std_dev()}};
   }
   return ch;
 }

@@ -57,12 +57,14 @@ nlohmann::json StepRanges::to_json(const char* what_key, double dt_s) const {
 }
 
 RecordedRun run_recorder_service(Participant& p, const FarmScenario& s, const ServiceSettings& st,
-                                 const std::function<void(long, long)>& progress) {
-  return RecorderService(p, s, st, progress).run();
+                                 const std::function<void(long, long)>& progress,
+                                 const SeriesOutput& series) {
+  return RecorderService(p, s, st, progress, series).run();
 }
 
 RecorderService::RecorderService(Participant& p, const FarmScenario& s, const ServiceSettings& st,
-                                 std::function<void(long, long)> progress)
+                                 std::function<void(long, long)> progress,
+                                 const SeriesOutput& series)
     : p_(p),
       bus_(p.bus()),
       s_(s),
@@ -72,7 +74,7 @@ RecorderService::RecorderService(Participant& p, const FarmScenario& s, const Se
       n_(ids_.size()),
       hash_(scenario_hash(s)),
       dispatches_(s.farm_controller.has_value()),
-      recorder_(s),
+      recorder_(s, series),
       grace_(std::llround(s.real_time.recorder_grace_s * 1e9)),
       last_cmd_(n_),
       last_st_(n_),

@@ -47,10 +47,13 @@ struct RecordedRun {
 };
 
 // Never throws for a failed run: the RecordedRun says what happened, with the series recorded
-// so far. `progress(k, steps)` after every recorded step.
+// so far. `progress(k, steps)` after every recorded step. `series`: where the rows go as they
+// are recorded (farmsim run: CSV files in the run's staging folder; in memory by default, for
+// callers that read the columns).
 RecordedRun run_recorder_service(transport::lockstep::Participant& p, const FarmScenario& s,
                                  const ServiceSettings& settings,
-                                 const std::function<void(long, long)>& progress = {});
+                                 const std::function<void(long, long)>& progress = {},
+                                 const SeriesOutput& series = SeriesOutput::in_memory());
 
 // Runs of consecutive steps, per (topic, turbine): the real-time gaps and local-control spells.
 class StepRanges {
@@ -69,7 +72,8 @@ class StepRanges {
 class RecorderService {
  public:
   RecorderService(transport::lockstep::Participant& p, const FarmScenario& s,
-                  const ServiceSettings& settings, std::function<void(long, long)> progress);
+                  const ServiceSettings& settings, std::function<void(long, long)> progress,
+                  const SeriesOutput& series);
   RecordedRun run();
 
  private:

@@ -11,7 +11,8 @@ using namespace farm;
 namespace {
 const sim::RunResult& step_run() {
   static const sim::RunResult r =
-      sim::run_scenario(sim::load_scenario(test::config("scenarios/dtu10mw_step.yaml")));
+      sim::run_scenario(sim::load_scenario(test::config("scenarios/dtu10mw_step.yaml")),
+                        sim::SeriesOutput::in_memory());
   return r;
 }
 }  // namespace

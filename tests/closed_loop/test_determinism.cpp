@@ -11,7 +11,8 @@ using namespace farm;
 
 namespace {
 std::uint64_t run_hash(const std::filesystem::path& scenario) {
-  return sim::run_scenario(sim::load_scenario(scenario)).series.hash();
+  return sim::run_scenario(sim::load_scenario(scenario), sim::SeriesOutput::in_memory())
+      .series.hash();
 }
 
 // The turbulent scenario shortened to 120 s, with a given seed, in `dir`.
@@ -44,7 +45,8 @@ TEST(Determinism, AnotherSeedGivesAnotherOutputHash) {
 
 TEST(Determinism, TurbulentRunIsTurbulent) {
   const test::ScratchDir dir("determinism");
-  const auto r = sim::run_scenario(sim::load_scenario(turbulent_with_seed(dir.path(), "7")));
+  const auto r = sim::run_scenario(sim::load_scenario(turbulent_with_seed(dir.path(), "7")),
+                                   sim::SeriesOutput::in_memory());
   const auto& wind = r.series.column("Wind_m_s");
   double lo = wind[0], hi = wind[0];
   for (double w : wind) lo = std::min(lo, w), hi = std::max(hi, w);

@@ -49,7 +49,7 @@ std::filesystem::path row_scenario(const std::filesystem::path& dir, int n, doub
 
 TEST(FarmRow5DerateUpstream, TurbinesBehindGainFromEachDerating) {
   const auto s = sim::load_farm_scenario(test::config("scenarios/farm_row5_derate_upstream.yaml"));
-  const auto r = sim::run_farm_scenario(s);
+  const auto r = sim::run_farm_scenario(s, sim::SeriesOutput::in_memory());
   auto behind = [&](double t0, double t1) {
     double p = 0;
     for (int i = 1; i < 5; ++i) p += mean_over(r.turbines[i], "GenPwr_kW", t0, t1);
@@ -78,7 +78,7 @@ TEST(FarmAdvection, DownstreamWindChangesOnlyAfterTheAdvectionDelay) {
                    "references:\n  turbines:\n    - id: 1\n      power_w: {type: steps, "
                    "initial: 10.0e6, times_s: [50], values: [3.0e6]}\n");
   const auto s = sim::load_farm_scenario(file);
-  const auto r = sim::run_farm_scenario(s);
+  const auto r = sim::run_farm_scenario(s, sim::SeriesOutput::in_memory());
   const auto& t = r.turbines[1].column("Time_s");
   const auto& wind = r.turbines[1].column("Wind_m_s");
   const double delay_s = 1248.8 / 9.0;  // streamwise distance over U_c = U
@@ -106,7 +106,7 @@ TEST(FarmSteadyMode, ReproducesTheSettledPlant) {
   const auto dir = test::temp_dir("steady_vs_time");
   const auto file = row_scenario(dir, 3, 30.0, "");
   const auto s = sim::load_farm_scenario(file);
-  const auto r = sim::run_farm_scenario(s);
+  const auto r = sim::run_farm_scenario(s, sim::SeriesOutput::in_memory());
   const auto rows =
       sim::evaluate_steady_farm(s.farm, {9.0}, {270.0}, 0.06, "", test::config("controllers"));
   ASSERT_EQ(rows.size(), 3u);
@@ -123,8 +123,9 @@ TEST(FarmDeterminism, SameScenarioSameHash) {
   const auto file = row_scenario(
       dir, 3, 60.0, "wind:\n  speed_m_s: {type: turbulent, turbulence_intensity: 0.08}\n");
   const auto s = sim::load_farm_scenario(file);
-  const auto a = sim::run_farm_scenario(s).hash();
-  const auto b = sim::run_farm_scenario(sim::load_farm_scenario(file)).hash();
+  const auto a = sim::run_farm_scenario(s, sim::SeriesOutput::in_memory()).hash();
+  const auto b =
+      sim::run_farm_scenario(sim::load_farm_scenario(file), sim::SeriesOutput::in_memory()).hash();
   EXPECT_EQ(a, b);
   std::filesystem::remove_all(dir);
 }
@@ -132,7 +133,7 @@ TEST(FarmDeterminism, SameScenarioSameHash) {
 TEST(FarmControllerInProcess, RowTracksTheFarmDemand) {
   const auto s = sim::load_farm_scenario(test::config("scenarios/farm_row5_damaged_upstream.yaml"));
   ASSERT_TRUE(s.farm_controller.has_value());
-  const auto r = sim::run_farm_scenario(s);
+  const auto r = sim::run_farm_scenario(s, sim::SeriesOutput::in_memory());
   const auto& farm = r.summary["farm"];
   const double demand_mean_MW = farm["demand_energy_MWh"].get<double>() /
                                 ((s.duration_s - farm["metrics_from_s"].get<double>()) / 3600.0);

@@ -60,7 +60,7 @@ struct FarmRun {
 
 FarmRun run(const std::filesystem::path& file) {
   FarmRun r{sim::load_farm_scenario(file), {}};
-  r.result = sim::run_farm_scenario(r.scenario);
+  r.result = sim::run_farm_scenario(r.scenario, sim::SeriesOutput::in_memory());
   return r;
 }
 

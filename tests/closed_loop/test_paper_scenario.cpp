@@ -16,7 +16,8 @@ const sim::Scenario& paper_scenario() {
   return s;
 }
 const sim::RunResult& paper_run() {
-  static const sim::RunResult r = sim::run_scenario(paper_scenario());
+  static const sim::RunResult r =
+      sim::run_scenario(paper_scenario(), sim::SeriesOutput::in_memory());
   return r;
 }
 constexpr double kFirstTransient_s = 60.0;
@@ -85,7 +86,7 @@ TEST(PaperUniform9ms, PowerTracksTheReferenceWhileTheLimitIsInactive) {
 TEST(PaperUniform9ms, UnconstrainedRunNeverTouchesTheReference) {
   sim::Scenario s = paper_scenario();
   s.thrust_limit_n = core::make_constant(2000e3);  // above any thrust the run reaches
-  const auto r = sim::run_scenario(s);
+  const auto r = sim::run_scenario(s, sim::SeriesOutput::in_memory());
   const auto& u = r.series.column("u_kW");
   const auto& p_ref = r.series.column("PwrRef_kW");
   const auto& p_dem = r.series.column("PwrDem_kW");

@@ -48,7 +48,7 @@ sim::RunResult run(const std::string& wind, const std::string& limit, const std:
   if (!power.empty()) y << "  power_w: " << power << "\n";
   const auto file = dir.path() / "scenario.yaml";
   test::write_file(file, y.str());
-  return sim::run_scenario(sim::load_scenario(file));
+  return sim::run_scenario(sim::load_scenario(file), sim::SeriesOutput::in_memory());
 }
 
 struct Window {

@@ -404,10 +404,13 @@ class Launcher {
     try {
       participant_.emplace(*bus_, identity, signals_ ? &signals_->requested() : nullptr);
       participant_->set_watchdog([this] { check_children(); });
-      out_.run = run_recorder_service(*participant_, s_, o_.settings, [this](long k, long n) {
-        current_step_ = k + 1;
-        if (progress_) progress_(k, n);
-      });
+      out_.run = run_recorder_service(
+          *participant_, s_, o_.settings,
+          [this](long k, long n) {
+            current_step_ = k + 1;
+            if (progress_) progress_(k, n);
+          },
+          o_.series);
     } catch (...) {  // not a failed run (that returns) but an error here: no child outlives it
       terminate_all();
       throw;  // `attached_` detaches the signals before the bus goes

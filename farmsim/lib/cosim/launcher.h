@@ -57,6 +57,9 @@ struct LaunchOptions {
   // folder): the messages that name a child's log name it there. Empty: log_dir.
   std::filesystem::path reported_log_dir;
   std::filesystem::path service_dir;  // where farm_plant, turbine_agent, farm_controller are
+  // Where the recorder puts the series as it records them: farmsim run writes the CSV files in
+  // the run's staging folder (SeriesOutput::to_folder); the default keeps the columns in memory.
+  SeriesOutput series = SeriesOutput::in_memory();
   // DDS Security: the folder of `farmsim security init` (transport/security/security_options.h).
   // Every participant's files are checked before anything starts (a bad one is a
   // core::ConfigError naming the participant), and every process gets --secure --security DIR.
