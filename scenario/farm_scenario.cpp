@@ -28,7 +28,7 @@ FarmScenario load_farm_scenario(const std::filesystem::path& file) {
   FarmScenario s;
   s.file = file;
   apply_run_header(read_run_header(top, file), s);
-  s.farm = core::load_farm_config(top.path("farm"));
+  s.farm = core::load_farm_config(top.path("farm", "a farm file"));
 
   // Controllers: one file for all, or one per turbine type.
   const std::size_t n = s.farm.turbines.size();
@@ -51,9 +51,9 @@ FarmScenario load_farm_scenario(const std::filesystem::path& file) {
       if (!per_type->has(t.type->name)) {
         per_type->fail(t.type->name, "missing controller for turbine type '" + t.type->name + "'");
       }
-      controller_file = per_type->path(t.type->name);
+      controller_file = per_type->path(t.type->name, "a controller file");
     } else {
-      controller_file = top.path("controller");
+      controller_file = top.path("controller", "a controller file");
     }
     s.controllers.push_back(control::load_controller_config(controller_file, *t.type->dynamics));
   }

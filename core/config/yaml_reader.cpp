@@ -79,11 +79,62 @@ std::string Range::describe() const {
   return s.str();
 }
 
+namespace {
+// The files being read on this thread, outermost first, as given and as resolved.
+struct FileBeingRead {
+  std::filesystem::path given, resolved;
+};
+thread_local std::vector<FileBeingRead> files_being_read;
+
+std::filesystem::path resolved_path(const std::filesystem::path& p) {
+  std::error_code ec;
+  std::filesystem::path r = std::filesystem::weakly_canonical(p, ec);
+  return ec ? std::filesystem::absolute(p).lexically_normal() : r;
+}
+}  // namespace
+
+struct YamlMap::Reading {
+  explicit Reading(const std::filesystem::path& file) : resolved(resolved_path(file)) {
+    files_being_read.push_back({file, resolved});
+  }
+  ~Reading() {
+    for (auto it = files_being_read.end(); it != files_being_read.begin();) {
+      --it;
+      if (it->resolved == resolved) {
+        files_being_read.erase(it);
+        break;
+      }
+    }
+  }
+  Reading(const Reading&) = delete;
+  Reading& operator=(const Reading&) = delete;
+  std::filesystem::path resolved;
+};
+
 YamlMap::YamlMap(YAML::Node node, std::filesystem::path file, std::string prefix)
     : node_(std::move(node)), file_(std::move(file)), prefix_(std::move(prefix)) {
   if (!node_.IsMap()) {
     throw ConfigError(file_.string(), prefix_.empty() ? "top level" : prefix_,
                       "expected a mapping of keys to values");
+  }
+  if (prefix_.empty()) reading_ = std::make_shared<Reading>(file_);
+}
+
+void YamlMap::refuse_file_being_read(const std::string& key, const std::filesystem::path& file,
+                                     const std::string& expected) const {
+  const std::filesystem::path target = resolved_path(file);
+  if (target == resolved_path(file_)) {
+    fail(key, "refers to " + printable_excerpt(file_.string(), 200) + " itself (expected " +
+                  expected + ")");
+  }
+  for (std::size_t i = 0; i < files_being_read.size(); ++i) {
+    if (files_being_read[i].resolved != target) continue;
+    std::string chain;
+    for (std::size_t j = i; j < files_being_read.size(); ++j)
+      chain += printable_excerpt(files_being_read[j].given.string(), 200) + " -> ";
+    chain += printable_excerpt(file.string(), 200);
+    fail(key, "refers to " + printable_excerpt(file.string(), 200) +
+                  ", which is being read already (" + chain + "; expected " + expected + ")");
   }
 }
 
@@ -218,10 +269,12 @@ std::vector<double> YamlMap::numbers(const std::string& key, Range range,
   return out;
 }
 
-std::filesystem::path YamlMap::path(const std::string& key) const {
+std::filesystem::path YamlMap::path(const std::string& key, const std::string& expected) const {
   std::filesystem::path p = string(key);
   if (p.is_relative()) p = file_.parent_path() / p;
-  return p.lexically_normal();
+  p = p.lexically_normal();
+  refuse_file_being_read(key, p, expected);
+  return p;
 }
 
 YamlMap YamlMap::map(const std::string& key) const {

@@ -4,10 +4,18 @@
 // A YamlMap wraps one YAML mapping of one file. Reading a key marks it as known; `finish()`
 // then rejects any key that no reader asked for, so typos never pass silently. Every error is a
 // ConfigError naming the file and the full key path (`tower.damping_ratio`).
+//
+// Files that name files: while the top-level YamlMap of a file exists (or a copy of it), the file
+// is "being read" on this thread. A key that names a file being read — the very file it is in,
+// or one further up the chain of files that led here (scenario -> farm -> turbine -> ...) — is
+// refused: "FILE: KEY: refers to FILE itself (expected a controller file)", or "refers to OTHER,
+// which is being read already (A -> B -> OTHER; expected ...)". A file reached twice side by
+// side (two turbines of one type) is not a cycle and is read as before.
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <set>
 #include <string>
@@ -55,8 +63,13 @@ class YamlMap {
                         const std::string& fallback) const;
   std::vector<double> numbers(const std::string& key, Range range = {},
                               std::size_t min_size = 1) const;
-  // A path value, resolved relative to the folder of this file.
-  std::filesystem::path path(const std::string& key) const;
+  // A path value, resolved relative to the folder of this file. `expected` says what the file
+  // should be ("a controller file"), for the error when it is a file being read.
+  std::filesystem::path path(const std::string& key,
+                             const std::string& expected = "another file") const;
+  // Throws ConfigError at `key` if `file` is a file being read (see above).
+  void refuse_file_being_read(const std::string& key, const std::filesystem::path& file,
+                              const std::string& expected) const;
   YamlMap map(const std::string& key) const;
   std::optional<YamlMap> optional_map(const std::string& key) const;
   // The raw node of a key, marked as read (for values parsed elsewhere, e.g. signals).
@@ -73,8 +86,11 @@ class YamlMap {
  private:
   YAML::Node required(const std::string& key) const;
 
+  struct Reading;  // this file's entry in the thread's files being read
+
   YAML::Node node_;
   std::filesystem::path file_;
+  std::shared_ptr<Reading> reading_;  // top-level maps only
   std::string prefix_;
   mutable std::set<std::string> read_;
 };

@@ -260,6 +260,7 @@ class TypeLibrary {
 
  private:
   const LoadedType& load(const fs::path& p, const YamlMap& at, const std::string& key) {
+    at.refuse_file_being_read(key, p, "a turbine file");
     const fs::path canonical = fs::weakly_canonical(p);
     const auto found = by_file_.find(canonical.string());
     if (found != by_file_.end()) return found->second;
@@ -408,7 +409,7 @@ FarmConfig load_project_farm(const YAML::Node& root, const fs::path& file) {
   c.name = top.string("name");
   top.string_or("description", "");  // free text for people
   const fs::path library = top.has("turbine_library")
-                               ? top.path("turbine_library")
+                               ? top.path("turbine_library", "a folder of turbine files")
                                : (file.parent_path() / ".." / "turbines").lexically_normal();
   const std::vector<fs::path> search{library};
   TypeLibrary types;
@@ -709,12 +710,17 @@ FarmConfig load_floris_farm(const YAML::Node& root, const fs::path& file) {
   const fs::path here = file.parent_path();
   // A library the file names must exist: falling back to another folder would load a turbine
   // of the same name from elsewhere, a different answer without a word.
-  if (f.has("turbine_library_path") && !fs::is_directory(f.path("turbine_library_path")))
-    f.fail("turbine_library_path",
-           "expected an existing folder of turbine YAMLs, got " +
-               printable_excerpt(f.path("turbine_library_path").string(), 200));
+  if (f.has("turbine_library_path") &&
+      !fs::is_directory(f.path("turbine_library_path", "a folder of FLORIS turbine files")))
+    f.fail(
+        "turbine_library_path",
+        "expected an existing folder of turbine YAMLs, got " +
+            printable_excerpt(
+                f.path("turbine_library_path", "a folder of FLORIS turbine files").string(), 200));
   const std::vector<fs::path> search{
-      f.has("turbine_library_path") ? f.path("turbine_library_path") : here / "floris_turbines",
+      f.has("turbine_library_path")
+          ? f.path("turbine_library_path", "a folder of FLORIS turbine files")
+          : here / "floris_turbines",
       (here / ".." / "turbines").lexically_normal()};
   const YAML::Node tt = f.node("turbine_type");
   if (!tt.IsSequence() || (tt.size() != 1 && tt.size() != xs.size())) {

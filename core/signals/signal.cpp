@@ -357,7 +357,7 @@ SignalPtr parse_signal(const YamlMap& parent, const std::string& key) {
     require_same_length(m, times_s, values);
     signal = make_ramps(std::move(times_s), std::move(values));
   } else if (type == "csv") {
-    const std::filesystem::path file = m.path("file");
+    const std::filesystem::path file = m.path("file", "a signal CSV file");
     if (!std::filesystem::is_regular_file(file)) {
       m.fail("file", "file '" + file.string() + "' does not exist");
     }
@@ -378,7 +378,7 @@ SignalPtr parse_signal(const YamlMap& parent, const std::string& key) {
     const double time_shift_s = m.number_or("time_shift_s", 0.0);
     std::filesystem::path file;
     if (m.has("file")) {
-      file = m.path("file");
+      file = m.path("file", "a signal CSV file");
       if (!std::filesystem::is_regular_file(file)) {
         m.fail("file", "file '" + file.string() + "' does not exist");
       }

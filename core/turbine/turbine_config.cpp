@@ -97,7 +97,7 @@ TurbineConfig load_turbine_config(const std::filesystem::path& file) {
   c.tower.damping_ratio = tower.number("damping_ratio", {0.0, 1.0});
   tower.finish();
 
-  c.performance_file = top.path("performance_table");
+  c.performance_file = top.path("performance_table", "a performance table CSV file");
   top.finish();
 
   c.performance = std::make_shared<PerformanceSurface>(read_performance_csv(c.performance_file));

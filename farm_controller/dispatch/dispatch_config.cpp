@@ -57,7 +57,7 @@ void check_signal_non_negative(const core::YamlMap& block, const std::string& ke
       require_non_negative(m, "values[" + std::to_string(i) + "]", values[i]);
     }
   } else if (type == "csv") {
-    const auto file = m.path("file");
+    const auto file = m.path("file", "a CSV file of the farm demand");
     const double scale = m.number_or("scale", 1.0);
     const double offset = m.number_or("offset", 0.0);
     const core::CsvSeries s =
@@ -72,7 +72,8 @@ void check_signal_non_negative(const core::YamlMap& block, const std::string& ke
   } else if (type == "agc") {
     const double base = m.number("base");
     const double amplitude = m.number("amplitude");
-    const auto file = m.has("file") ? m.path("file") : core::default_agc_signal_path();
+    const auto file = m.has("file") ? m.path("file", "a CSV file of the farm demand")
+                                    : core::default_agc_signal_path();
     const core::CsvSeries s = core::read_csv_series(file, "time_s", "r");
     for (std::size_t i = 0; i < s.values.size(); ++i) {
       const double v = base + amplitude * s.values[i];

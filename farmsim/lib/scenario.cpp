@@ -13,18 +13,19 @@ Scenario load_scenario(const std::filesystem::path& file) {
   Scenario s;
   s.file = file;
   apply_run_header(read_run_header(top, file), s);
-  s.turbine = core::load_turbine_config(top.path("turbine"));
+  s.turbine = core::load_turbine_config(top.path("turbine", "a turbine file"));
   s.controller_turbine = s.turbine;
   double thrust_bias = 1.0;
   if (const auto model = top.optional_map("controller_model")) {
     if (model->has("turbine"))
-      s.controller_turbine = core::load_turbine_config(model->path("turbine"));
+      s.controller_turbine = core::load_turbine_config(model->path("turbine", "a turbine file"));
     s.controller_turbine.air_density_kg_m3 =
         model->number_or("air_density_kg_m3", s.controller_turbine.air_density_kg_m3, {0.5, 2.0});
     thrust_bias = model->number_or("thrust_bias", 1.0, {0.5, 1.5});
     model->finish();
   }
-  s.controller = control::load_controller_config(top.path("controller"), s.controller_turbine);
+  s.controller = control::load_controller_config(top.path("controller", "a controller file"),
+                                                 s.controller_turbine);
   s.controller.thrust.calibration *= thrust_bias;
   // The scenario may ask the thrust loop for its own margin below the limit (the paper's case
   // tracks the limit itself: 0).

@@ -6,6 +6,7 @@
 
 #include "farmsim_process.h"
 #include "paths.h"
+#include "scratch_dir.h"
 
 namespace fs = std::filesystem;
 using namespace farm;
@@ -220,6 +221,67 @@ TEST_F(ConfigErrors, HostileCsvCellIsShortenedAndStripped) {
   EXPECT_EQ(o.output.find('\x1b'), std::string::npos) << "an escape sequence reached the terminal";
   EXPECT_NE(o.output.find("\\x1b[2J"), std::string::npos) << o.output;
   EXPECT_LT(o.output.size(), 1000u) << "the 5000-character cell was echoed whole";
+}
+
+// A key that names a file names another file: never the file it is in, nor one further up the
+// chain being read (which would otherwise be read as what it is not, or without end).
+TEST_F(ConfigErrors, ControllerNamingTheScenarioItselfIsRefused) {
+  edit("scenario.yaml", "controller: .*", "controller: scenario.yaml");
+  expect_error(
+      "scenario.yaml", "controller",
+      "refers to " + (dir_ / "scenario.yaml").string() + " itself (expected a controller file)");
+}
+
+TEST_F(ConfigErrors, TurbineNamingTheScenarioItselfIsRefused) {
+  edit("scenario.yaml", "turbine: .*", "turbine: ./scenario.yaml");
+  expect_error("scenario.yaml", "turbine", "itself (expected a turbine file)");
+}
+
+TEST_F(ConfigErrors, PerformanceTableNamingItsTurbineFileIsRefused) {
+  edit("turbine.yaml", "performance_table: .*", "performance_table: turbine.yaml");
+  expect_error("turbine.yaml", "performance_table",
+               "turbine.yaml itself (expected a performance table CSV file)");
+}
+
+TEST_F(ConfigErrors, WindSignalNamingTheScenarioItselfIsRefused) {
+  edit("scenario.yaml", "wind:\n(  .*\n)+",
+       "wind: {type: csv, file: scenario.yaml, column: wind_m_s}\n");
+  expect_error("scenario.yaml", "wind.file", "itself (expected a signal CSV file)");
+}
+
+TEST_F(ConfigErrors, FarmChainBackToTheScenarioIsRefused) {
+  // scenario.yaml -> farm.yaml -> (a turbine type given as a path) scenario.yaml.
+  std::string farm = test::read_file(test::config("farms/row3_7d.yaml"));
+  farm = std::regex_replace(farm, std::regex("turbine_library: \\S+"),
+                            "turbine_library: " + test::config("turbines").string());
+  farm = std::regex_replace(farm, std::regex("\\{type: dtu10mw, x_m: 0.0"),
+                            "{type: ./scenario.yaml, x_m: 0.0");
+  test::write_file(dir_ / "farm.yaml", farm);
+  const fs::path scenario = test::scenario_copy("farm_row3_quick.yaml", dir_, "scenario.yaml");
+  edit("scenario.yaml", "farm: .*", "farm: farm.yaml");
+  expect_error("farm.yaml", "turbines[0].type",
+               "refers to " + (dir_ / "scenario.yaml").string() +
+                   ", which is being read already (" + scenario.string() + " -> " +
+                   (dir_ / "farm.yaml").string() + " -> " + (dir_ / "scenario.yaml").string() +
+                   "; expected a turbine file)");
+}
+
+TEST_F(ConfigErrors, FarmNamingTheScenarioItselfIsRefused) {
+  test::scenario_copy("farm_row3_quick.yaml", dir_, "scenario.yaml");
+  edit("scenario.yaml", "farm: .*", "farm: scenario.yaml");
+  expect_error("scenario.yaml", "farm", "itself (expected a farm file)");
+}
+
+TEST_F(ConfigErrors, ControllerNamingTheFarmIsRefusedAsAController) {
+  // Not a cycle, only a wrong file: the controller loader's own error, as before.
+  test::scenario_copy("farm_row3_quick.yaml", dir_, "scenario.yaml");
+  edit("scenario.yaml", "controller: .*",
+       "controller: " + test::config("farms/row3_7d.yaml").string());
+  const Outcome o =
+      run_farmsim("run " + (dir_ / "scenario.yaml").string() +
+                  " --transport inproc --quiet --no-plots --out " + (dir_ / "r").string());
+  EXPECT_EQ(o.exit_code, 2) << o.output;
+  EXPECT_EQ(o.output.find("being read already"), std::string::npos) << o.output;
 }
 
 TEST(StudyRedistribution, WritesBothRunsAndTheComparison) {
