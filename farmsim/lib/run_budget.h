@@ -7,7 +7,8 @@
 // The budget (docs/configuration.md): at most kMaxRunSteps steps and kMaxOutputBytes of CSV. A
 // shipped scenario uses well under a hundredth. Memory is not budgeted: `farmsim run` writes the
 // rows to disk as they come and accumulates the metrics step by step, so what it holds does not
-// grow with the duration.
+// grow with the duration (but for a dispatching farm controller's tracking metrics, 24 B a control
+// step: 2.4 GB at the step budget).
 #include <cstdint>
 #include <string>
 

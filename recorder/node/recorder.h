@@ -4,8 +4,10 @@
 // summary with per-turbine metrics and the farm's tracking metrics). The in-process runner and
 // the DDS recorder feed it the same samples in the same order, so their results are identical.
 // Rows go to the series as they are recorded (SeriesOutput: CSV files written row by row in the
-// run's staging folder, and/or columns kept in memory); the metrics are accumulated step by step,
-// so with CSV files alone the memory does not grow with the run's duration.
+// run's staging folder, and/or columns kept in memory); the metrics are accumulated step by step.
+// With CSV files alone, what it holds does not grow with the run's duration, but for the farm
+// tracking metrics of a dispatching farm controller (farmctl::compute_farm_metrics takes the
+// whole demand, power and redistributed series: 24 B a control step).
 #include <vector>
 
 #include "recorder/results/farm_run_result.h"
