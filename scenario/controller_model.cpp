@@ -18,7 +18,7 @@ bool ControllerModel::applies_to(int turbine_id) const {
 
 ControllerModel read_controller_model(const core::YamlMap& block, bool farm) {
   ControllerModel m;
-  if (block.has("turbine")) m.turbine_file = block.path("turbine");
+  if (block.has("turbine")) m.turbine_file = block.path("turbine", "a turbine file");
   if (block.has("air_density_kg_m3"))
     m.air_density_kg_m3 = block.number("air_density_kg_m3", {0.5, 2.0});
   m.thrust_bias = block.number_or("thrust_bias", 1.0, {0.5, 1.5});

@@ -14,12 +14,13 @@ Scenario load_scenario(const std::filesystem::path& file) {
   Scenario s;
   s.file = file;
   apply_run_header(read_run_header(top, file), s);
-  s.turbine = core::load_turbine_config(top.path("turbine"));
+  s.turbine = core::load_turbine_config(top.path("turbine", "a turbine file"));
   ControllerModel model;
   if (const auto block = top.optional_map("controller_model"))
     model = read_controller_model(*block, false);
   s.controller_turbine = model.controller_turbine(s.turbine);
-  s.controller = control::load_controller_config(top.path("controller"), s.controller_turbine);
+  s.controller = control::load_controller_config(top.path("controller", "a controller file"),
+                                                 s.controller_turbine);
   s.controller.thrust.calibration *= model.thrust_bias;
   // The scenario may ask the thrust loop for its own margin below the limit (the paper's case
   // tracks the limit itself: 0).
