@@ -389,10 +389,11 @@ std::vector<ThrustGainDesignPoint> design_thrust_schedule(
   kps.insert(kps.begin(), 0.0);
   const std::vector<double> kis = log_grid(t.ki_from_w_per_n_s, t.ki_to_w_per_n_s);
   const double gm_need = t.gm_min_db + t.allowance_db, pm_need = t.pm_min_deg + t.allowance_deg;
-  const double wc_max = t.max_crossover_rad_s > 0 ? t.max_crossover_rad_s
-                        : cfg.down_regulator.operating_point_gains
-                            ? cfg.down_regulator.pitch_natural_frequency_rad_s
-                            : std::numeric_limits<double>::infinity();
+  const double wc_max =
+      t.max_crossover_rad_s > 0 ? t.max_crossover_rad_s
+      : cfg.down_regulator.operating_point_gains
+          ? control::PowerDownRegulator(cfg, turbine, dt).placed_pitch_natural_frequency_rad_s()
+          : std::numeric_limits<double>::infinity();
   std::vector<ThrustGainDesignPoint> design;
   for (const double v : winds) {
     // The feed-forward's part of each point's loop does not depend on K_P, K_I: the point's

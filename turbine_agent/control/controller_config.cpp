@@ -101,6 +101,8 @@ ControllerConfig load_controller_config(const std::filesystem::path& file,
     c.down_regulator.pitch_natural_frequency_rad_s =
         pg.number("natural_frequency_rad_s", {0.01, 10.0});
     c.down_regulator.max_gain_factor = pg.number_or("max_gain_factor", 1.0, {0.1, 100.0});
+    c.down_regulator.pitch_min_phase_margin_deg =
+        pg.number_or("min_phase_margin_deg", 30.0, {0.0, 89.0});
     pg.finish();
   }
   dr.finish();

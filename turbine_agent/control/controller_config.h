@@ -47,6 +47,8 @@ struct DownRegulatorConfig {
   double pitch_damping_ratio = 0;            // ROSCO zeta_pc
   double pitch_natural_frequency_rad_s = 0;  // ROSCO omega_pc
   double max_gain_factor = 1;  // caps |K_P|, |K_I| at this times the schedule's largest
+  // w_n lowered until the placed speed loop (speed filter, actuator, step) keeps this margin
+  double pitch_min_phase_margin_deg = 30;
 };
 
 // I&I estimator gains (see ii_wind_speed_estimator.h for the tuning rule).

@@ -19,6 +19,16 @@
 // same gains give a loop of much less damping, which is what the thrust loop then sees.
 // Near fine pitch |b| vanishes (Cp is flat at its optimum); |b| is floored at b_floor, which
 // caps the gains at those of the region-3 schedule's first point.
+//
+// The lags around the loop: the placement above closes the loop on the filtered generator speed
+// through the pitch actuator, one control step later. With the speed filter F(s) (second order,
+// w_f, zeta_f), the actuator A(s) (second order, w_a, zeta_a) and the zero-order hold e^{-s dt/2},
+// the placed loop at a = 0 is
+//   L(s) = (2 zeta w_n s + w_n^2) / s^2  F(s) A(s) e^{-s dt/2}
+// whose phase margin falls as w_n approaches w_f (NREL 5 MW, zeta 0.7, w_n 0.6 rad/s, w_f 1.57
+// rad/s: about 0 deg, the speed loop rings at 0.8 rad/s). The frequency actually placed is the
+// largest w_n' <= w_n at which L keeps min_phase_margin_deg (placed_natural_frequency_rad_s);
+// zeta is kept. A w_f or w_a of 0 leaves that lag out; min_phase_margin_deg 0 places w_n as given.
 #include <memory>
 
 #include "core/performance/performance_surface.h"
@@ -38,6 +48,12 @@ class OperatingPointPitchGains {
     double max_kp_s = 0;                  // |K_P| cap [s], > 0
     double max_ki = 0;                    // |K_I| cap [-], > 0
     std::shared_ptr<const core::PerformanceSurface> performance;
+    double speed_filter_corner_rad_s = 0;         // w_f, 0: no filter in the loop
+    double speed_filter_damping_ratio = 0.7;      // zeta_f
+    double actuator_natural_frequency_rad_s = 0;  // w_a, 0: an ideal actuator
+    double actuator_damping_ratio = 0.8;          // zeta_a
+    double step_s = 0;                            // dt of the control step
+    double min_phase_margin_deg = 0;              // of L(s) above, in [0, 89]
   };
   struct Inputs {
     double wind_m_s = 0;  // rotor-effective wind (the estimate)
@@ -55,10 +71,22 @@ class OperatingPointPitchGains {
   explicit OperatingPointPitchGains(Parameters p);
   Outputs gains(const Inputs& in) const;
   const Parameters& parameters() const { return p_; }
+  // w_n' [rad/s]: the natural frequency the gains place (the configured one, lowered to keep
+  // min_phase_margin_deg with the lags of the loop).
+  double placed_natural_frequency_rad_s() const { return wn_rad_s_; }
+
+  // Phase margin [deg] of L(s) above at a = 0 for a damping ratio and natural frequency; 180 when
+  // |L| never crosses 1 in 1e-4 ... 1e3 rad/s.
+  static double placed_phase_margin_deg(const Parameters& p, double damping_ratio,
+                                        double natural_frequency_rad_s);
+  // The largest w_n' <= p.natural_frequency_rad_s keeping p.min_phase_margin_deg (bisection to
+  // 1e-4 relative); throws std::invalid_argument if even 1 % of w_n does not keep it.
+  static double placed_natural_frequency_rad_s(const Parameters& p);
 
  private:
   Parameters p_;
   double half_rho_area_;
+  double wn_rad_s_ = 0;
 };
 
 }  // namespace farm::control

@@ -40,7 +40,10 @@ PowerDownRegulator::PowerDownRegulator(const ControllerConfig& config,
         turbine.drivetrain.gearbox_ratio, turbine.drivetrain.generator_efficiency,
         config.down_regulator.pitch_damping_ratio,
         config.down_regulator.pitch_natural_frequency_rad_s, f * largest(config.pitch.kp_s),
-        f * largest(config.pitch.ki), turbine.performance});
+        f * largest(config.pitch.ki), turbine.performance,
+        config.speed_filter.corner_frequency_rad_s, config.speed_filter.damping_ratio,
+        turbine.pitch.natural_frequency_rad_s, turbine.pitch.damping_ratio, dt_s,
+        config.down_regulator.pitch_min_phase_margin_deg});
   }
   // P(omega) is strictly increasing from cut-in up to region 3, so sampling it gives the inverse.
   const double w0 = torque_law_.parameters().cut_in_generator_speed_rad_s;

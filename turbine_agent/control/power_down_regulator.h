@@ -83,6 +83,11 @@ class PowerDownRegulator {
   const State& state() const { return state_; }
   double rated_power_w() const { return rated_power_w_; }
   double generator_efficiency() const { return efficiency_; }
+  // w_n the down-regulated pitch gains place (operating_point_pitch_gains.h); NaN without them.
+  double placed_pitch_natural_frequency_rad_s() const {
+    return tracking_gains_ ? tracking_gains_->placed_natural_frequency_rad_s()
+                           : std::numeric_limits<double>::quiet_NaN();
+  }
 
  private:
   ControllerConfig config_;
