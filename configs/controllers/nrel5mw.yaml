@@ -28,10 +28,14 @@ down_regulator:
   # LPF of the APC speed reference omega_ref(P_dem) (ROSCO F_VSRefSpdCornerFreq, 1/30 Hz)
   speed_reference_corner_frequency_rad_s: 0.20944
   # Pitch-PI gains while down-regulated, placed at the operating point with ROSCO's pitch tuning
-  # targets (NREL5MW.yaml of the ROSCO tuning: zeta_pc 0.7, omega_pc 0.6 rad/s).
+  # targets (NREL5MW.yaml of the ROSCO tuning: zeta_pc 0.7, omega_pc 0.6 rad/s). Under the
+  # 1.5708 rad/s speed filter and the 1 Hz actuator 0.6 rad/s leaves the placed loop 0.6 deg of
+  # phase margin (a limit switched on at 9 m/s rang at 0.8 rad/s for 40 s, peak 1.35 F_ref);
+  # the frequency placed is lowered to keep min_phase_margin_deg: 0.33 rad/s.
   pitch_gains:
     damping_ratio: 0.7
     natural_frequency_rad_s: 0.6
+    min_phase_margin_deg: 30
 wind_speed_estimator:
   # I&I with integral correction (Liu et al. 2022). Tuning rule: the linearised estimation error
   # obeys s^2 + (gamma k_v/J) s + beta k_v/J = 0, k_v = d(tau_a)/dv on the greedy curve; choose
@@ -49,9 +53,20 @@ thrust_control:
     b_per_s: 0.625
   damping_ratio: 0.7          # zeta; K_P = 0, w_n = B/(2 zeta), K_I = w_n^2/A
   min_demanded_power_w: 0.5e6  # P_dem floor (anti-windup bound of the thrust loop)
-  thrust_margin: 0.03         # fraction of the limit tracked below it
+  thrust_margin: 0.05         # fraction of the limit tracked below it: covers turbulence. Kaimal
+                              # TI 10 %, 600 s, 224.7 kN (47 % of the greedy 9 m/s thrust), time
+                              # above 1.02 F_ref at 11 m/s: 10.7 % (m 0.03), 6.3 % (0.04), 3.4 %
+                              # (0.05, peak 1.064, 2 % less power than 0.03); 9 m/s: 1.1 % (0.04)
   feedforward: true           # P_dem for the limit at the estimated wind (steady thrust map)
-  # PI on top of the feed-forward, scheduled on the estimated wind. Designed by
+  # PI on top of the feed-forward, scheduled on the estimated wind. On the loop identified with
+  # the pitch gains placed at 0.33 rad/s (`farmsim identify ... --levels 3 --no-chirp --design`)
+  # this schedule keeps GM >= 25.9 dB, PM >= 84.5 deg, Ms <= 1.35 at all 24 points. The design
+  # re-run there (crossover ceiling 0.33 rad/s) gives K_P 1.361, 1.052, 1.052, 0.6283, 0.3753,
+  # 1.361, 0.8131, 2.28 and K_I 0.3162, 0.4217, 0.4217, 0.3162, 0.4217, 0.5623, 1.334, 1.334
+  # (GM >= 9.0 dB, PM >= 55.3 deg, Ms <= 1.65), whose integral is 1.3 to 300 times this one's:
+  # a limit switched on from greedy at 7, 9, 11 m/s then peaks at 1.030, 1.105, 1.088 F_ref
+  # (3.7, 4.75, 2.45 s above 1.02 F_ref; 224.7 kN) against 1.015, 1.020, 1.012 (0 s; 230 kN)
+  # with this schedule, which is therefore kept. It was designed, on the former loop, by
   # `farmsim identify --turbine nrel5mw.yaml --controller nrel5mw.yaml
   #  --from-wind 6 --to-wind 13 --levels 3 --write-schedule FILE`: at each wind
   # the highest crossover with GM >= 9.0 dB, PM >= 50.0 deg, Ms <= 1.70 and

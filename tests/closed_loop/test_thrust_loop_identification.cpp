@@ -35,7 +35,7 @@ TEST(ThrustLoopIdentification, DtuAtNineMetresPerSecondThreeMegawatts) {
   EXPECT_NEAR(r.second_order.gain * 1e3, 156.1, 2.0);  // N/W -> kN/MW
   // The response undershoots its new value by most of the step (a lead in the loop): a first
   // order explains little of it, a second order with a zero nearly all.
-  EXPECT_NEAR(r.step_overshoot, 0.93, 0.05);
+  EXPECT_NEAR(r.step_overshoot, 0.84, 0.05);
   EXPECT_LT(r.first_order.r_squared, 0.4);
   EXPECT_GT(r.second_order.r_squared, 0.94);
   // The chirp and the linearisation agree over the swept band.
@@ -76,8 +76,7 @@ INSTANTIATE_TEST_SUITE_P(ThrustLoopIdentification, ShippedDesign,
                                            ShippedTurbine{"iea15mw", 3}),
                          [](const auto& info) { return std::string(info.param.name); });
 
-// The design on identified responses: at 13 m/s on the NREL 5 MW, where its former single
-// point (K_P 0.1, K_I 0.05) left GM 0.4 dB near rated power, the designed gains hold the
+// The design on identified responses: at 13 m/s on the NREL 5 MW the designed gains hold the
 // targets plus the allowance at every power; asking for more than any PI of the grid gives is
 // an error naming the wind.
 TEST(ThrustLoopIdentification, DesignHoldsTheTargetsOrSaysWhereItCannot) {
@@ -97,18 +96,17 @@ TEST(ThrustLoopIdentification, DesignHoldsTheTargetsOrSaysWhereItCannot) {
   EXPECT_GE(d[0].worst.gain_margin_db, t.gm_min_db + t.allowance_db);
   EXPECT_GE(d[0].worst.phase_margin_deg, t.pm_min_deg + t.allowance_deg);
   EXPECT_GT(d[0].worst.crossover_rad_s, 0.0);
+  // No crossover above the placed pitch loop's natural frequency (0.33 rad/s: ROSCO's 0.6 rad/s
+  // lowered to keep 30 deg with the speed filter).
+  const double wn =
+      control::PowerDownRegulator(cfg, turbine, setup.dt_s).placed_pitch_natural_frequency_rad_s();
+  EXPECT_NEAR(wn, 0.33, 0.01);
+  EXPECT_LE(d[0].worst.crossover_rad_s, wn);
   for (const auto& r : rs) {
     const auto m =
         sim::thrust_loop_margins(turbine, cfg, r, d[0].kp_w_per_n, d[0].ki_w_per_n_s, setup.dt_s);
     EXPECT_GE(m.gain_margin_db, t.gm_min_db + t.allowance_db);
   }
-  // The old single point fails here, the reason for the schedule.
-  double worst_old = 1e9;
-  for (const auto& r : rs) {
-    worst_old = std::min(
-        worst_old, sim::thrust_loop_margins(turbine, cfg, r, 0.1, 0.05, setup.dt_s).gain_margin_db);
-  }
-  EXPECT_LT(worst_old, 6.0);
   sim::ThrustGainDesignTargets impossible;
   impossible.allowance_db = 40.0;  // GM >= 46 dB with K_I >= 1 W/(N s): 20 times the old K_I
   impossible.ki_from_w_per_n_s = 1.0;
