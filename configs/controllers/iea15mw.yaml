@@ -61,20 +61,25 @@ thrust_control:
   feedforward: true           # P_dem for the limit at the estimated wind (steady thrust map)
   # PI on top of the feed-forward, scheduled on the estimated wind. Designed by
   # `farmsim identify --turbine iea15mw.yaml --controller iea15mw.yaml
-  #  --from-wind 6 --to-wind 13 --levels 3 --write-schedule FILE`: at each wind
-  # the highest crossover with GM >= 9.0 dB, PM >= 50.0 deg, Ms <= 1.70 and
+  #  --from-wind 6 --to-wind 13 --levels 3 --no-chirp --max-sensitivity 1.4
+  #  --write-schedule FILE`: at each wind
+  # the highest crossover with GM >= 9.0 dB, PM >= 50.0 deg, Ms <= 1.40 and
   # no crossover above the down-regulated pitch loop's w_n at its 3 powers.
-  # Smallest margins over the grid with this schedule: GM 9.4 dB, PM 52.4 deg,
-  # Ms 1.62. Per wind (GM dB, PM deg, crossover rad/s):
+  # Smallest margins over the grid with this schedule: GM 11.4 dB, PM 52.4 deg,
+  # Ms 1.40. The default ceiling Ms <= 1.7 gave K_P 2.28, K_I 1.0 W/(N s) at 11 m/s (Ms 1.62 near
+  # the available power): a limit switched on there from rated speed undershoots to 0.37 F_ref
+  # while the rotor slows, the integral winds P_dem up meanwhile, and the thrust then peaks at
+  # 1.078 F_ref, 6.9 s above 1.02 F_ref (from derated: 1.039, 5.05 s); with this schedule both
+  # stay within 2 s. Per wind (GM dB, PM deg, crossover rad/s):
   #    6.0 m/s:  38.1,  52.4, 0.159
   #    7.0 m/s:  36.2,  58.1, 0.115
   #    8.0 m/s:  39.3,  61.6, 0.068
   #    9.0 m/s:  41.0,  70.7, 0.056
-  #   10.0 m/s:  19.4,  58.2, 0.065
-  #   11.0 m/s:  10.9,  85.1, 0.115
-  #   12.0 m/s:   9.4,  93.2, 0.098
-  #   13.0 m/s:  13.9,  92.8, 0.111
+  #   10.0 m/s:  23.9,  84.2, 0.049
+  #   11.0 m/s:  15.1,  93.4, 0.060
+  #   12.0 m/s:  11.4,  88.0, 0.071
+  #   13.0 m/s:  13.2,  85.5, 0.107
   schedule:
     wind_m_s: [6.0, 7.0, 8.0, 9.0, 10.0, 11.0, 12.0, 13.0]
-    kp_w_per_n: [2.95, 2.95, 1.762, 1.361, 0.6283, 2.28, 2.95, 3.817]
-    ki_w_per_n_s: [0.3162, 0.4217, 0.4217, 0.4217, 0.5623, 1, 1, 1.334]
+    kp_w_per_n: [2.95, 2.95, 1.762, 1.361, 1.361, 2.28, 2.28, 2.28]
+    ki_w_per_n_s: [0.3162, 0.4217, 0.4217, 0.4217, 0.4217, 0.5623, 0.7499, 1.334]

@@ -20,9 +20,6 @@
 //    action, e_ss = -T(0) x bias), which the margin covers.
 //  * Turbulence (Kaimal, TI 10 %) with the shipped margin: peak at most 1.10 F_ref and at most
 //    5 % of the time above 1.02 F_ref.
-// Known shortfall: the IEA 15 MW switched onto a limit at 11 m/s (from greedy and from derated
-// operation) stays above 1.02 F_ref for more than 2 s; those two cases run and are reported as
-// skipped, with their figures, while they miss (iea_at_eleven below).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -135,32 +132,14 @@ double allowed_moment_swing_n_m(const Shipped& t, double limit_n) {
   return 0.04 * limit_n * hub_height_m;
 }
 
-// A case a shipped turbine does not meet yet: it runs, and while it still misses it is reported
-// as skipped with the figures measured; once met it is checked as any other.
 void expect_held(const Shipped& t, const sim::RunResult& r, double from_s, double to_s,
-                 double limit_n, bool known_shortfall = false) {
+                 double limit_n) {
   const Window w = window(r, from_s, to_s);
-  const bool met =
-      w.band_s >= 0 && w.above_s <= 2.0 &&
-      (to_s - w.band_s <= 60.0 || w.moment_swing_n_m <= allowed_moment_swing_n_m(t, limit_n));
-  if (known_shortfall && !met) {
-    GTEST_SKIP() << t.name << ": known shortfall, peak " << w.peak_ratio << " F_ref, " << w.above_s
-                 << " s above 1.02 F_ref (at most 2 s), moment swing " << w.moment_swing_n_m / 1e3
-                 << " kNm (at most " << allowed_moment_swing_n_m(t, limit_n) / 1e3 << ")";
-  }
   ASSERT_GE(w.band_s, 0.0) << "the thrust never came within 2 % of the limit";
   EXPECT_LE(w.above_s, 2.0) << "peak " << w.peak_ratio << " F_ref";
   if (to_s - w.band_s > 60.0) {
     EXPECT_LE(w.moment_swing_n_m, allowed_moment_swing_n_m(t, limit_n));
   }
-}
-
-// The IEA 15 MW switched onto a limit at 11 m/s, from rated speed: the rotor slows by a fifth
-// to the down-regulated speed, the thrust undershoots to 0.37 F_ref meanwhile, and the schedule's
-// integral (K_I 1.0 W/(N s) there) has wound P_dem up by then (peak 1.078 F_ref, 6.9 s above
-// 1.02 F_ref from greedy; 1.039, 5.05 s from derated).
-bool iea_at_eleven(const Shipped& t, double v) {
-  return std::string(t.name) == "iea15mw" && v == 11.0;
 }
 
 std::string turbine_name(const ::testing::TestParamInfo<Shipped>& info) {
@@ -179,7 +158,7 @@ TEST_P(LimitSwitchedOn, FromGreedyItHoldsWithoutRinging) {
   const auto& [t, v] = GetParam();
   const double limit = limit_n(t, 450e3);
   const auto r = run(t, num(v), limit_step(limit));
-  expect_held(t, r, 100.0, 300.0, limit, iea_at_eleven(t, v));
+  expect_held(t, r, 100.0, 300.0, limit);
 }
 
 TEST_P(LimitSwitchedOn, FromDeratedOperationItHoldsWithoutRinging) {
@@ -188,7 +167,7 @@ TEST_P(LimitSwitchedOn, FromDeratedOperationItHoldsWithoutRinging) {
   const double p_ref = power_w(t, v < 8 ? 2.1e6 : (v < 10 ? 4.5e6 : 8.0e6), v);
   const double limit = limit_n(t, v < 8 ? 380e3 : 450e3);
   const auto r = run(t, num(v), limit_step(limit), num(p_ref));
-  expect_held(t, r, 100.0, 300.0, limit, iea_at_eleven(t, v));
+  expect_held(t, r, 100.0, 300.0, limit);
 }
 
 INSTANTIATE_TEST_SUITE_P(Winds, LimitSwitchedOn,
