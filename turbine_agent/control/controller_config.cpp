@@ -1,8 +1,10 @@
 #include "turbine_agent/control/controller_config.h"
 
+#include <cstdio>
 #include <numbers>
 
 #include "core/config/yaml_reader.h"
+#include "turbine_agent/control/operating_point_pitch_gains.h"
 #include "turbine_agent/control/torque_law.h"
 
 namespace farm::control {
@@ -103,6 +105,24 @@ ControllerConfig load_controller_config(const std::filesystem::path& file,
     c.down_regulator.max_gain_factor = pg.number_or("max_gain_factor", 1.0, {0.1, 100.0});
     c.down_regulator.pitch_min_phase_margin_deg =
         pg.number_or("min_phase_margin_deg", 30.0, {0.0, 89.0});
+    // The most any frequency keeps: the placed loop's margin as w_n -> 0, where the lags vanish
+    // (evaluated at 1 % of w_n, where the placement gives up).
+    OperatingPointPitchGains::Parameters lag;
+    lag.speed_filter_corner_rad_s = c.speed_filter.corner_frequency_rad_s;
+    lag.speed_filter_damping_ratio = c.speed_filter.damping_ratio;
+    lag.actuator_natural_frequency_rad_s = turbine.pitch.natural_frequency_rad_s;
+    lag.actuator_damping_ratio = turbine.pitch.damping_ratio;
+    const double most = OperatingPointPitchGains::placed_phase_margin_deg(
+        lag, c.down_regulator.pitch_damping_ratio,
+        0.01 * c.down_regulator.pitch_natural_frequency_rad_s);
+    if (c.down_regulator.pitch_min_phase_margin_deg >= most - 0.1) {
+      char what[160];
+      std::snprintf(what, sizeof what,
+                    "expected a phase margin below %.1f deg, the most the placed speed loop keeps "
+                    "with damping_ratio %.2f",
+                    most - 0.1, c.down_regulator.pitch_damping_ratio);
+      pg.fail("min_phase_margin_deg", what);
+    }
     pg.finish();
   }
   dr.finish();

@@ -3,8 +3,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <fstream>
+#include <sstream>
+#include <string>
 
+#include "core/config/config_error.h"
 #include "paths.h"
+#include "scratch_dir.h"
 #include "turbine_agent/control/controller_config.h"
 #include "turbine_agent/control/operating_point_pitch_gains.h"
 
@@ -101,4 +106,29 @@ TEST(OperatingPointPitchGains, LowersTheFrequencyToKeepThePhaseMargin) {
   EXPECT_NEAR(std::sqrt(k.b_per_s2 * p.gearbox_ratio * k.ki), wn, 1e-9);
   // A margin that no frequency gives is refused.
   EXPECT_THROW(control::OperatingPointPitchGains(nrel_loop(85.0)), std::invalid_argument);
+}
+
+TEST(OperatingPointPitchGains, AMarginNoFrequencyKeepsIsABadConfigNamingTheKey) {
+  // zeta 0.7 keeps at most 65.2 deg as w_n -> 0; at 1 % of w_n under the lags, 64.5 deg.
+  test::ScratchDir dir("pitch_gains");
+  const auto turbine = core::load_turbine_config(test::config("turbines/nrel5mw.yaml"));
+  std::ifstream in(test::config("controllers/nrel5mw.yaml"));
+  std::stringstream text;
+  text << in.rdbuf();
+  std::string yaml = text.str();
+  const auto at = yaml.find("min_phase_margin_deg: 30");
+  ASSERT_NE(at, std::string::npos);
+  yaml.replace(at, 24, "min_phase_margin_deg: 70");
+  const auto file = dir.path() / "controller.yaml";
+  test::write_file(file, yaml);
+  try {
+    control::load_controller_config(file, turbine);
+    ADD_FAILURE() << "expected a config error";
+  } catch (const core::ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("down_regulator.pitch_gains.min_phase_margin_deg"), std::string::npos)
+        << what;
+    EXPECT_NE(what.find("controller.yaml"), std::string::npos) << what;
+    EXPECT_NE(what.find("below 64.4 deg"), std::string::npos) << what;
+  }
 }
