@@ -52,8 +52,8 @@ thrust_control:
   min_demanded_power_w: 1.0e6  # P_dem floor (anti-windup bound of the thrust loop)
   thrust_margin: 0.05         # fraction of the limit tracked below it: covers turbulence. TI 10 %,
                               # 450 kN, 600 s, 5 seeds (farmsim study thrust-margin): at 13 m/s
-                              # peak <= 1.076 F_ref, 1.4-4.2 % of the time above 1.02 F_ref (0.03:
-                              # up to 10.3 %); at 9-12 m/s <= 1.5 %
+                              # peak <= 1.073 F_ref, 1.7-4.7 % of the time above 1.02 F_ref (0.03:
+                              # up to 11.0 %); at 9-12 m/s <= 1.6 %
   feedforward: true           # P_dem for the limit at the estimated wind (steady thrust map)
   feedforward_corner_frequency_rad_s: 0.20944  # as the speed reference's filter
   # PI on top of the feed-forward, on the estimated wind. One point: the same gains at every wind
