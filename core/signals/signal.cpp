@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <mutex>
 #include <sstream>
@@ -15,6 +16,8 @@
 namespace farm::core {
 
 namespace {
+
+constexpr const char* kDataRootEnvironmentVariable = "FARM_DATA_ROOT";
 
 // Shortest text that reads back as the same double; locale independent, unlike printf.
 std::string num(double v) {
@@ -156,12 +159,27 @@ std::mutex& data_root_mutex() {
   return m;
 }
 
-std::filesystem::path& data_root_storage() {
+std::filesystem::path initial_data_root() {
+  if (const char* env = std::getenv(kDataRootEnvironmentVariable); env != nullptr && *env != '\0')
+    return env;
 #ifdef FARM_DATA_ROOT
-  static std::filesystem::path root = FARM_DATA_ROOT;
+  return FARM_DATA_ROOT;
 #else
-  static std::filesystem::path root;
+  return {};
 #endif
+}
+
+// Where the data root in force came from, for error messages.
+std::string data_root_source() {
+  const char* env = std::getenv(kDataRootEnvironmentVariable);
+  if (env != nullptr && *env != '\0' && data_root() == std::filesystem::path(env))
+    return std::string("from the environment variable ") + kDataRootEnvironmentVariable;
+  return std::string("the compiled-in one; the environment variable ") +
+         kDataRootEnvironmentVariable + " overrides it";
+}
+
+std::filesystem::path& data_root_storage() {
+  static std::filesystem::path root = initial_data_root();
   return root;
 }
 
@@ -392,7 +410,8 @@ SignalPtr parse_signal(const YamlMap& parent, const std::string& key) {
       if (!std::filesystem::is_regular_file(file)) {
         throw ConfigError(m.file().string(), parent.key_path(key),
                           "the default AGC signal file '" + file.string() +
-                              "' does not exist; give `file:` (a CSV with columns time_s,r)");
+                              "' does not exist (data root '" + data_root().string() + "', " +
+                              data_root_source() + "); give `file:` (a CSV with columns time_s,r)");
       }
     }
     CsvSeries s = read_csv_series(file, "time_s", "r");

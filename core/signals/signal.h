@@ -90,8 +90,8 @@ void write_csv_series(const std::filesystem::path& out,
                       const std::string& time_column, const std::string& value_column,
                       const CsvSeries& series);
 
-// Where data shipped with the project lives (the repo root or an install prefix that holds
-// `configs/`). Initially the compile-time FARM_DATA_ROOT if defined, else empty (unknown).
+// Shipped data's root (holds `configs/`): at first use $FARM_DATA_ROOT if set and not empty (a
+// relocated install), else the compile-time FARM_DATA_ROOT if defined, else empty (unknown).
 void set_data_root(std::filesystem::path root);
 std::filesystem::path data_root();
 // <data root>/configs/signals/agc_test_signal_40min.csv, or an empty path when the data root is

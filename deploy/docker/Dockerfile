@@ -13,13 +13,22 @@
 #
 # Build from the project's source tree (BuildKit reads deploy/docker/Dockerfile.dockerignore):
 #   docker build -f deploy/docker/Dockerfile -t farmsim:latest .
+# or with deploy/build-image, which also builds from executables already built on a Debian 12
+# host (`--binaries DIR`, no compiler in the build). podman (buildah) needs BINARIES_STAGE given
+# with --build-arg even for its default: it picks the stages to build from the given values only.
 #
 # Stages: `build` installs the toolchain and every dependency with scripts/setup (Debian 12
-# packages, as on a developer's machine) and builds the four executables; `runtime` is Debian 12
+# packages, as on a developer's machine) and builds the four executables; `prebuilt` takes them
+# from the build context instead (deploy/build-image --binaries lays it out: prebuilt/bin/ the
+# four executables, prebuilt/runtime-packages.txt computed on the host, configs/); `binaries` is
+# the one of the two that BINARIES_STAGE names (the other is not built); `runtime` is Debian 12
 # slim with only the shared libraries they load (found by deploy/docker/runtime-packages.sh), the
 # executables, the project's configs (defaults; deployments mount theirs read-only over them),
 # the entrypoint and the health check, run as the non-root user farm (uid/gid 10001).
+# FARM_DATA_ROOT=/opt/farmsim: executables built elsewhere (their source tree compiled in as the
+# data root) find the image's configs, e.g. the default AGC signal.
 ARG DEBIAN_IMAGE=debian:12-slim
+ARG BINARIES_STAGE=build
 
 FROM ${DEBIAN_IMAGE} AS build
 ENV DEBIAN_FRONTEND=noninteractive
@@ -40,14 +49,21 @@ RUN cmake -S /opt/farmsim -B /tmp/build -G Ninja -DCMAKE_BUILD_TYPE=Release \
  && echo "runtime packages:" $(cat /opt/farmsim/runtime-packages.txt) \
  && rm -rf /tmp/build
 
+FROM scratch AS prebuilt
+COPY prebuilt/runtime-packages.txt /opt/farmsim/runtime-packages.txt
+COPY prebuilt/bin/ /opt/farmsim/bin/
+COPY configs/ /opt/farmsim/configs/
+
+FROM ${BINARIES_STAGE} AS binaries
+
 FROM ${DEBIAN_IMAGE} AS runtime
 ENV DEBIAN_FRONTEND=noninteractive
-COPY --from=build /opt/farmsim/runtime-packages.txt /opt/farmsim/runtime-packages.txt
+COPY --from=binaries /opt/farmsim/runtime-packages.txt /opt/farmsim/runtime-packages.txt
 RUN apt-get update -q \
  && xargs apt-get install -y -q --no-install-recommends < /opt/farmsim/runtime-packages.txt \
  && rm -rf /var/lib/apt/lists/*
-COPY --from=build /opt/farmsim/bin/ /opt/farmsim/bin/
-COPY --from=build /opt/farmsim/configs/ /opt/farmsim/configs/
+COPY --from=binaries /opt/farmsim/bin/ /opt/farmsim/bin/
+COPY --from=binaries /opt/farmsim/configs/ /opt/farmsim/configs/
 COPY deploy/docker/farm-role.sh /opt/farmsim/bin/farm-role
 COPY deploy/docker/farm-healthcheck.sh /opt/farmsim/bin/farm-healthcheck
 RUN chmod 0755 /opt/farmsim/bin/* \
@@ -61,7 +77,8 @@ RUN chmod 0755 /opt/farmsim/bin/* \
         /opt/farmsim/bin/$exe --help > /dev/null || exit 1; \
     done
 ENV PATH=/opt/farmsim/bin:/usr/local/sbin:/usr/local/bin:/usr/sbin:/usr/bin:/sbin:/bin \
-    FARM_SERVICE_DIR=/opt/farmsim/bin
+    FARM_SERVICE_DIR=/opt/farmsim/bin \
+    FARM_DATA_ROOT=/opt/farmsim
 LABEL org.opencontainers.image.title="farmsim" \
       org.opencontainers.image.description="Wind-farm co-simulation over DDS (role by command)" \
       org.opencontainers.image.base.name="debian:12-slim"

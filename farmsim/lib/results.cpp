@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <fstream>
 
+#include "core/signals/signal.h"
 #include "farmsim/lib/output_folder.h"
 
 #ifndef FARM_VERSION
@@ -53,11 +54,8 @@ bool run_python_script(const fs::path& script, const std::vector<std::string>& a
 }
 
 fs::path data_path(const std::string& relative) {
-#ifdef FARM_SOURCE_DIR
-  return fs::path(FARM_SOURCE_DIR) / relative;
-#else
-  return relative;
-#endif
+  const fs::path root = core::data_root();
+  return root.empty() ? fs::path(relative) : root / relative;
 }
 
 fs::path results_folder_path(const fs::path& out_dir) {

@@ -66,7 +66,9 @@ std::filesystem::path plot_script_path();
 // (a path passes as it is), the child with no signal blocked (ShutdownSignals blocks them in
 // this process); true if it exited 0.
 bool run_python_script(const std::filesystem::path& script, const std::vector<std::string>& args);
-// A path inside the project's source tree (configs, scripts), for defaults of the tools.
+// A path under the project's data root (core::data_root(): FARM_DATA_ROOT from the environment,
+// else the source tree compiled in), for defaults of the tools (configs); `relative` itself when
+// the root is unknown.
 std::filesystem::path data_path(const std::string& relative);
 
 }  // namespace farm::sim

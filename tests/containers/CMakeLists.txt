@@ -2,9 +2,12 @@
 # in tests/CMakeLists.txt with add_subdirectory(containers). Driver: containers_test.py.
 #
 #   containers.base_image   deploy/base-image: Debian 12 from Debian packages (kept if present)
-#   containers.image        deploy/build-image: the full Dockerfile, once per run (podman's layer
-#                           cache makes an unchanged tree's rebuild quick); user, entrypoint,
-#                           contents, health check, in-process run = the host's output_hash
+#   containers.image        deploy/build-image --binaries $<TARGET_FILE_DIR:farmsim>: the
+#                           runtime image from this build's executables (no compile in the
+#                           image), once per run; FARM_CONTAINERS_FULL_BUILD=1 in the environment
+#                           builds the full Dockerfile instead (toolchain and compile in the
+#                           build stage, 7-10 min on 2 cores). Then user, entrypoint, contents,
+#                           health check, in-process run = the host's output_hash
 #   containers.farm_<dds>   `farmsim deploy compose` of a 3-turbine farm by podman-compose: six
 #                           containers; output_hash = the in-process run's (cyclone, fast, mixed)
 #   containers.farm_cyclone_secure  the same with --secure: one secret per participant, each
@@ -26,7 +29,8 @@ add_test(NAME containers.base_image COMMAND ${_driver} base-image ${_common} --w
                                             ${CMAKE_CURRENT_BINARY_DIR}/base_image)
 set_tests_properties(containers.base_image PROPERTIES FIXTURES_SETUP containers_base TIMEOUT 1800)
 
-add_test(NAME containers.image COMMAND ${_driver} image ${_common} --work-dir
+add_test(NAME containers.image COMMAND ${_driver} image ${_common} --binaries
+                                       $<TARGET_FILE_DIR:farmsim> --work-dir
                                        ${CMAKE_CURRENT_BINARY_DIR}/image)
 set_tests_properties(
   containers.image PROPERTIES FIXTURES_REQUIRED containers_base FIXTURES_SETUP containers_image

@@ -2,9 +2,12 @@
 """The image and the generated deployments run in real containers (rootful podman).
 
     containers_test.py base-image  ...   deploy/base-image: Debian 12 from Debian packages
-    containers_test.py image       ...   deploy/build-image: the full Dockerfile, then the image's
-                                         user, entrypoint, contents, health check and an
-                                         in-process run in it (same output_hash as the host's)
+    containers_test.py image [--binaries DIR] ...
+                                         deploy/build-image: from the host's executables in DIR
+                                         (--binaries; FARM_CONTAINERS_FULL_BUILD=1 ignores it),
+                                         else the full Dockerfile; then the image's user,
+                                         entrypoint, contents, health check and an in-process run
+                                         in it (same output_hash as the host's)
     containers_test.py farm --dds cyclone|fast|mixed ...
                                          `farmsim deploy compose` of a 3-turbine farm run by the
                                          compose tool: 6 containers on the compose network, DDS
@@ -131,8 +134,15 @@ def case_image(args):
            ENGINE, "--tag", args.image]
     if base:
         cmd += ["--base", base]
+    full = os.environ.get("FARM_CONTAINERS_FULL_BUILD", "") not in ("", "0")
+    if args.binaries and not full:
+        cmd += ["--binaries", args.binaries]
+    print("image: " + ("the full Dockerfile (build stage compiles)" if full or not args.binaries
+                       else f"from the executables in {args.binaries}"), flush=True)
+    t0 = time.monotonic()
     r = sh(cmd, timeout=3300)
     print(r.stdout[-1500:], flush=True)
+    print(f"image built in {time.monotonic() - t0:.0f} s", flush=True)
     info = json.loads(sh([ENGINE, "image", "inspect", args.image]).stdout)[0]
     cfg = info["Config"]
     assert cfg["User"] == "10001:10001", cfg["User"]
@@ -408,6 +418,9 @@ def main():
     ap.add_argument("--work-dir", required=True)
     ap.add_argument("--image", default="localhost/farmsim:ctest")
     ap.add_argument("--base", default="localhost/farm-debian:bookworm")
+    ap.add_argument("--binaries", default=None,
+                    help="image: build it from the executables in this folder (deploy/build-image "
+                         "--binaries) unless FARM_CONTAINERS_FULL_BUILD=1")
     ap.add_argument("--dds", default="cyclone", choices=["cyclone", "fast", "mixed"])
     ap.add_argument("--role", default="agent", choices=["agent", "farm-controller"])
     ap.add_argument("--secure", action="store_true",
