@@ -45,22 +45,53 @@ void check_yaml_tree(const YAML::Node& node, const std::filesystem::path& file,
 
 YAML::Node load_yaml_file(const std::filesystem::path& file) {
   const std::string text = read_input_file(file, "a YAML file");
-  std::vector<YAML::Node> documents;
+  // The number of documents comes from the markers, not from YAML::LoadAll: yaml-cpp 0.7's
+  // LoadAll never returns on a document holding a stray ',' (the fuzzer found it; YAML::Load
+  // returns a null node there).
+  const int documents = count_yaml_documents(text);
+  if (documents != 1)
+    throw ConfigError(file.string(), "top level",
+                      "expected one YAML document, found " + std::to_string(documents) +
+                          (documents > 1 ? " (a '---' starts a second one)" : ""));
+  YAML::Node node;
   try {
-    documents = YAML::LoadAll(text);
+    node = YAML::Load(text);
   } catch (const YAML::Exception& e) {
     throw ConfigError(file.string(), "line " + std::to_string(e.mark.line + 1),
                       "YAML syntax error: " + printable_excerpt(e.msg, 200));
   }
-  if (documents.size() != 1)
-    throw ConfigError(file.string(), "top level",
-                      "expected one YAML document, found " + std::to_string(documents.size()) +
-                          (documents.size() > 1 ? " (a '---' starts a second one)" : ""));
-  YAML::Node node = documents.front();
   if (!node.IsMap()) throw ConfigError(file.string(), "top level", "expected a YAML mapping");
   std::size_t nodes = 0;
   check_yaml_tree(node, file, "", 0, nodes);
   return node;
+}
+
+int count_yaml_documents(const std::string& text) {
+  int documents = 0;
+  bool open = false;  // inside a document, which was counted
+  std::istringstream lines(text);
+  std::string line;
+  auto is_marker = [&line](const char* marker) {
+    return line.compare(0, 3, marker) == 0 &&
+           (line.size() == 3 || line[3] == ' ' || line[3] == '\t' || line[3] == '\r');
+  };
+  while (std::getline(lines, line)) {
+    if (is_marker("---")) {  // always starts a document, explicit even if empty
+      ++documents;
+      open = true;
+    } else if (is_marker("...")) {
+      open = false;
+    } else {
+      const auto first = line.find_first_not_of(" \t\r");
+      const bool blank_or_comment = first == std::string::npos || line[first] == '#';
+      const bool directive = !open && line[0] == '%';
+      if (!blank_or_comment && !directive && !open) {  // a bare document's first content
+        ++documents;
+        open = true;
+      }
+    }
+  }
+  return documents;
 }
 
 bool Range::contains(double v) const {

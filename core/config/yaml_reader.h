@@ -27,6 +27,11 @@ namespace farm::core {
 
 // Loads a YAML file; a missing file or a syntax error is a ConfigError.
 YAML::Node load_yaml_file(const std::filesystem::path& file);
+// The documents of a YAML stream, counted on its markers (YAML 1.2, 9.1: "---" or "..." at the
+// start of a line, followed by white space or the line's end, never inside content): every
+// "---" starts one, and so does the first content line (not blank, a comment or a directive)
+// outside any document; "..." ends one.
+int count_yaml_documents(const std::string& text);
 
 struct Range {
   double min = -std::numeric_limits<double>::infinity();

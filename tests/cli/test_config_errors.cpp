@@ -166,6 +166,14 @@ TEST_F(ConfigErrors, SecondYamlDocumentIsAnError) {
   expect_error("scenario.yaml", "top level", "expected one YAML document, found 2");
 }
 
+TEST_F(ConfigErrors, AStrayCommaBeforeTheMappingIsAnErrorNotAHang) {
+  // yaml-cpp 0.7's YAML::LoadAll never returns on this (found by fuzz_turbine): the loader
+  // counts documents on their markers and parses the one with YAML::Load.
+  const std::string text = test::read_file(dir_ / "turbine.yaml");
+  test::write_file(dir_ / "turbine.yaml", "," + text);
+  expect_error("turbine.yaml", "top level", "expected a YAML mapping");
+}
+
 TEST_F(ConfigErrors, DirectoryGivenAsController) {
   fs::create_directories(dir_ / "controllers");
   edit("scenario.yaml", "controller: .*", "controller: controllers");

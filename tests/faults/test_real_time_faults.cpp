@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <functional>
 #include <optional>
 #include <sstream>
 #include <thread>
@@ -143,6 +144,44 @@ class RealTimeFaults : public ::testing::Test {
     return worst;
   }
 
+  // The kill-and-restart sequence every restart test runs: waits for the Start, kills `victim`
+  // with SIGKILL at simulated kill_at_s, starts the process again with `restart` at
+  // restart_at_s, and waits for the run and the restarted process to end (both exit 0). Fills
+  // the simulated times of the kill and the restart, and the restarted process.
+  struct Restart {
+    double kill_s = 0, restart_s = 0;
+    std::unique_ptr<ChildRun> again;
+  };
+  void kill_and_restart(ChildRun& farmsim, ChildRun& victim, double kill_at_s, double restart_at_s,
+                        const std::function<std::unique_ptr<ChildRun>()>& restart, Restart& r) {
+    wait_started(farmsim);
+    ASSERT_FALSE(HasFatalFailure());
+    const auto started = Clock::now();
+    sleep_until_sim(started, kill_at_s);
+    victim.signal(SIGKILL);
+    const auto killed_at = Clock::now();
+    EXPECT_EQ(victim.wait(std::chrono::seconds(30)), 128 + SIGKILL);
+    sleep_until_sim(started, restart_at_s);
+    const auto restarted_at = Clock::now();
+    r.again = restart();
+    ASSERT_EQ(farmsim.wait(std::chrono::seconds(300)), 0) << farmsim.output();
+    EXPECT_EQ(r.again->wait(std::chrono::seconds(60)), 0) << r.again->output();
+    r.kill_s = sim_time_of(killed_at);
+    r.restart_s = sim_time_of(restarted_at);
+  }
+  // The one spell of local (safe-mode) control of `turbine` in summary.json's real_time block
+  // (from_s, to_s); a second spell fails the test.
+  static std::optional<std::pair<double, double>> local_spell(const nlohmann::json& rt,
+                                                              int turbine) {
+    std::optional<std::pair<double, double>> spell;
+    for (const auto& s : rt["local_control"]) {
+      if (s["turbine"] != turbine) continue;
+      EXPECT_FALSE(spell) << rt.dump();
+      spell = {s["from_s"].get<double>(), s["to_s"].get<double>()};
+    }
+    return spell;
+  }
+
   std::string name_, run_id_;
   fs::path dir_, scenario_;
   std::optional<farm::transport::DomainLease> lease_;
@@ -156,27 +195,19 @@ class RealTimeFaults : public ::testing::Test {
 TEST_F(RealTimeFaults, AgentKilledAndRestartedTheTurbineStaysUnderItsLimitAndIsTakenBack) {
   auto farmsim = start_farmsim("agent:1");
   auto agent = start_service("turbine_agent", {"--turbine-id", "1"}, "agent1_first.log");
-  wait_started(*farmsim);
-  const auto started = Clock::now();
-  sleep_until_sim(started, 20.0);
-  agent->signal(SIGKILL);
-  const auto killed_at = Clock::now();
-  EXPECT_EQ(agent->wait(std::chrono::seconds(30)), 128 + SIGKILL);
-  sleep_until_sim(started, 35.0);
-  const auto restarted_at = Clock::now();
-  auto again = start_service("turbine_agent", {"--turbine-id", "1"}, "agent1_again.log");
-  ASSERT_EQ(farmsim->wait(std::chrono::seconds(300)), 0) << farmsim->output();
-  EXPECT_EQ(again->wait(std::chrono::seconds(60)), 0) << again->output();
-
-  const double t_kill = sim_time_of(killed_at), t_restart = sim_time_of(restarted_at);
+  Restart r;
+  kill_and_restart(
+      *farmsim, *agent, 20.0, 35.0,
+      [&] {
+        return start_service("turbine_agent", {"--turbine-id", "1"}, "agent1_again.log");
+      },
+      r);
+  ASSERT_FALSE(HasFatalFailure());
+  const double t_kill = r.kill_s, t_restart = r.restart_s;
+  const auto& again = r.again;
   const auto rt = summary()["real_time"];
   // One local spell of turbine 1, after the kill, ended after the restart.
-  std::optional<std::pair<double, double>> spell;
-  for (const auto& s : rt["local_control"]) {
-    if (s["turbine"] != 1) continue;
-    EXPECT_FALSE(spell) << rt.dump();
-    spell = {s["from_s"].get<double>(), s["to_s"].get<double>()};
-  }
+  const auto spell = local_spell(rt, 1);
   ASSERT_TRUE(spell) << rt.dump();
   EXPECT_GT(spell->first, t_kill);
   EXPECT_GT(spell->second, t_restart);
@@ -234,28 +265,18 @@ TEST_F(RealTimeFaults, SecuredAgentRestartedWithItsIdentityRejoinsAndTakesTheTur
   std::vector<std::string> agent_args = {"--turbine-id", "1"};
   agent_args.insert(agent_args.end(), secure.begin(), secure.end());
   auto agent = start_service("turbine_agent", agent_args, "agent1_first.log");
-  wait_started(*farmsim);
-  const auto started = Clock::now();
-  sleep_until_sim(started, 20.0);
-  agent->signal(SIGKILL);
-  const auto killed_at = Clock::now();
-  EXPECT_EQ(agent->wait(std::chrono::seconds(30)), 128 + SIGKILL);
-  sleep_until_sim(started, 35.0);
-  const auto restarted_at = Clock::now();
-  auto again = start_service("turbine_agent", agent_args, "agent1_again.log");
-  ASSERT_EQ(farmsim->wait(std::chrono::seconds(300)), 0) << farmsim->output();
-  EXPECT_EQ(again->wait(std::chrono::seconds(60)), 0) << again->output();
-  EXPECT_NE(again->output().find("taking the turbine back"), std::string::npos) << again->output();
+  Restart r;
+  kill_and_restart(
+      *farmsim, *agent, 20.0, 35.0,
+      [&] { return start_service("turbine_agent", agent_args, "agent1_again.log"); }, r);
+  ASSERT_FALSE(HasFatalFailure());
+  EXPECT_NE(r.again->output().find("taking the turbine back"), std::string::npos)
+      << r.again->output();
 
-  const double t_kill = sim_time_of(killed_at), t_restart = sim_time_of(restarted_at);
+  const double t_kill = r.kill_s, t_restart = r.restart_s;
   const auto rt = summary()["real_time"];
   // One local spell of turbine 1: after the kill, ended (taken back) after the restart.
-  std::optional<std::pair<double, double>> spell;
-  for (const auto& s : rt["local_control"]) {
-    if (s["turbine"] != 1) continue;
-    EXPECT_FALSE(spell) << rt.dump();
-    spell = {s["from_s"].get<double>(), s["to_s"].get<double>()};
-  }
+  const auto spell = local_spell(rt, 1);
   ASSERT_TRUE(spell) << rt.dump();
   EXPECT_GT(spell->first, t_kill);
   EXPECT_GT(spell->second, t_restart);
@@ -289,20 +310,14 @@ TEST_F(RealTimeFaults, SecuredAgentRestartedWithItsIdentityRejoinsAndTakesTheTur
 TEST_F(RealTimeFaults, FarmControllerKilledAndRestartedTheFarmKeepsItsDemand) {
   auto farmsim = start_farmsim("farm_controller");
   auto fc = start_service("farm_controller", {}, "fc_first.log");
-  wait_started(*farmsim);
-  const auto started = Clock::now();
-  sleep_until_sim(started, 20.0);
-  fc->signal(SIGKILL);
-  const auto killed_at = Clock::now();
-  EXPECT_EQ(fc->wait(std::chrono::seconds(30)), 128 + SIGKILL);
-  sleep_until_sim(started, 30.0);
-  const auto restarted_at = Clock::now();
-  auto again = start_service("farm_controller", {}, "fc_again.log");
-  ASSERT_EQ(farmsim->wait(std::chrono::seconds(300)), 0) << farmsim->output();
-  EXPECT_EQ(again->wait(std::chrono::seconds(60)), 0) << again->output();
-  EXPECT_NE(again->output().find("resuming"), std::string::npos) << again->output();
+  Restart r;
+  kill_and_restart(
+      *farmsim, *fc, 20.0, 30.0,
+      [&] { return start_service("farm_controller", {}, "fc_again.log"); }, r);
+  ASSERT_FALSE(HasFatalFailure());
+  EXPECT_NE(r.again->output().find("resuming"), std::string::npos) << r.again->output();
 
-  const double t_kill = sim_time_of(killed_at), t_restart = sim_time_of(restarted_at);
+  const double t_kill = r.kill_s, t_restart = r.restart_s;
   const auto rt = summary()["real_time"];
   // The FarmStatus gap covers the absence and nothing after the restart's first dispatch.
   bool gap = false;
