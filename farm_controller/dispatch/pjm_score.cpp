@@ -22,6 +22,16 @@ void check_finite(const std::vector<double>& v, const char* what) {
   }
 }
 
+void check_series(const std::vector<double>& regulation, const std::vector<double>& response) {
+  if (regulation.size() != response.size()) {
+    throw std::invalid_argument("compute_pjm_score: " + std::to_string(regulation.size()) +
+                                " regulation samples but " + std::to_string(response.size()) +
+                                " response samples");
+  }
+  check_finite(regulation, "compute_pjm_score: regulation");
+  check_finite(response, "compute_pjm_score: response");
+}
+
 // Regression slope (per sample) of v[first .. first + count - 1] against the sample index.
 double slope(const std::vector<double>& v, long first, long count) {
   const double mean_x = 0.5 * static_cast<double>(count - 1);
@@ -70,13 +80,7 @@ double correlation(const std::vector<double>& reg, const std::vector<double>& re
 std::optional<PjmScore> compute_pjm_score(const std::vector<double>& regulation,
                                           const std::vector<double>& response,
                                           double sample_period_s, const PjmParameters& p) {
-  if (regulation.size() != response.size()) {
-    throw std::invalid_argument("compute_pjm_score: " + std::to_string(regulation.size()) +
-                                " regulation samples but " + std::to_string(response.size()) +
-                                " response samples");
-  }
-  check_finite(regulation, "compute_pjm_score: regulation");
-  check_finite(response, "compute_pjm_score: response");
+  check_series(regulation, response);
   if (!std::isfinite(sample_period_s) || !(sample_period_s > 0)) {
     throw std::invalid_argument("compute_pjm_score: sample period must be > 0 s");
   }
@@ -85,17 +89,24 @@ std::optional<PjmScore> compute_pjm_score(const std::vector<double>& regulation,
   if (every < 1 || std::abs(ratio - static_cast<double>(every)) > 1e-9 * ratio) {
     throw std::invalid_argument("compute_pjm_score: the sample period must divide 10 s");
   }
+  std::vector<double> reg, resp;
+  for (std::size_t i = 0; i < regulation.size(); i += static_cast<std::size_t>(every)) {
+    reg.push_back(regulation[i]);
+    resp.push_back(response[i]);
+  }
+  return compute_pjm_score_on_grid(reg, resp, p);
+}
+
+std::optional<PjmScore> compute_pjm_score_on_grid(const std::vector<double>& reg,
+                                                  const std::vector<double>& resp,
+                                                  const PjmParameters& p) {
+  check_series(reg, resp);
   if (!std::isfinite(p.latency_allowance_s) || p.latency_allowance_s < 0 ||
       p.latency_allowance_s >= kPjmWindowS || !std::isfinite(p.flat_threshold) ||
       p.flat_threshold < 0) {
     throw std::invalid_argument("compute_pjm_score: invalid parameters");
   }
 
-  std::vector<double> reg, resp;
-  for (std::size_t i = 0; i < regulation.size(); i += static_cast<std::size_t>(every)) {
-    reg.push_back(regulation[i]);
-    resp.push_back(response[i]);
-  }
   const long n = static_cast<long>(reg.size());
   double scale = 0;
   for (double v : reg) scale += std::abs(v);
@@ -141,55 +152,6 @@ std::optional<PjmScore> compute_pjm_score(const std::vector<double>& regulation,
   s.composite = (s.accuracy + s.delay + s.precision) / 3.0;
   s.passed = s.composite >= 0.75;
   return s;
-}
-
-FarmMetrics compute_farm_metrics(const FarmSeries& s, const FarmMetricsOptions& o) {
-  if (!std::isfinite(s.sample_period_s) || !(s.sample_period_s > 0)) {
-    throw std::invalid_argument("compute_farm_metrics: sample period must be > 0 s");
-  }
-  if (s.demand_w.size() != s.power_w.size() ||
-      (!s.redistributed_w.empty() && s.redistributed_w.size() != s.power_w.size())) {
-    throw std::invalid_argument("compute_farm_metrics: series of different lengths");
-  }
-  if (!std::isfinite(o.from_s)) throw std::invalid_argument("compute_farm_metrics: from_s");
-  check_finite(s.demand_w, "compute_farm_metrics: demand");
-  check_finite(s.power_w, "compute_farm_metrics: power");
-  check_finite(s.redistributed_w, "compute_farm_metrics: redistributed power");
-
-  const double dt = s.sample_period_s;
-  std::size_t first = 0;
-  while (first < s.power_w.size() && static_cast<double>(first) * dt < o.from_s) ++first;
-  FarmMetrics m;
-  double demand_j = 0, energy_j = 0, redistributed_j = 0, sq = 0, max_abs = 0;
-  for (std::size_t k = first; k < s.power_w.size(); ++k) {
-    const double e = s.power_w[k] - s.demand_w[k];
-    demand_j += s.demand_w[k] * dt;
-    energy_j += s.power_w[k] * dt;
-    if (!s.redistributed_w.empty()) redistributed_j += s.redistributed_w[k] * dt;
-    sq += e * e;
-    max_abs = std::max(max_abs, std::abs(e));
-  }
-  m.samples = static_cast<long>(s.power_w.size() - first);
-  constexpr double kJoulePerMwh = 3.6e9;
-  m.demand_energy_mwh = demand_j / kJoulePerMwh;
-  m.energy_mwh = energy_j / kJoulePerMwh;
-  m.redistributed_energy_mwh = redistributed_j / kJoulePerMwh;
-  m.power_rmse_mw = m.samples > 0 ? std::sqrt(sq / static_cast<double>(m.samples)) / 1e6 : 0.0;
-  m.max_abs_error_mw = max_abs / 1e6;
-
-  const std::vector<double> demand(s.demand_w.begin() + static_cast<long>(first), s.demand_w.end());
-  const std::vector<double> power(s.power_w.begin() + static_cast<long>(first), s.power_w.end());
-  // The score needs a sample period that divides 10 s and a demand that is not zero on the
-  // 10 s grid; without them there is no score (nullopt), not an error.
-  const double ratio = kPjmIntervalS / dt;
-  const long every = std::lround(ratio);
-  const bool divides = every >= 1 && std::abs(ratio - static_cast<double>(every)) <= 1e-9 * ratio;
-  bool any_demand = false;
-  for (std::size_t k = 0; divides && k < demand.size(); k += static_cast<std::size_t>(every)) {
-    any_demand = any_demand || demand[k] != 0.0;
-  }
-  if (divides && any_demand) m.pjm_score = compute_pjm_score(demand, power, dt, o.pjm);
-  return m;
 }
 
 }  // namespace farm::farmctl

@@ -25,14 +25,6 @@
 //   Scoring instants: every j whose windows fit entirely in the test (j + 30 + 30 <= n - 1), so a
 //   test needs at least 61 samples (600 s). A and D are the means over the instants, and the
 //   composite score S = (A + D + P) / 3; PJM qualifies a resource at S >= 0.75.
-//
-// Farm metrics (summary.json `farm`), from series sampled every dt (rectangle rule: sample
-// k stands for [t_k, t_k + dt), as the controller holds its outputs between steps), over the
-// samples at or after from_s:
-//   demand_energy_MWh = sum D_k dt / 3.6e9,   energy_MWh = sum P_k dt / 3.6e9
-//   power_rmse_MW     = sqrt(mean (P_k - D_k)^2) / 1e6,   max_abs_error_MW = max |P_k - D_k| / 1e6
-//   redistributed_energy_MWh = sum X_k dt / 3.6e9  (X the dispatcher's redistributed power)
-//   pjm_score: the score above with Reg = D, Resp = P, when the window is long enough.
 // Invalid series (sizes differ, non-finite values, sample period not > 0) throw
 // std::invalid_argument.
 #include <optional>
@@ -73,30 +65,10 @@ std::optional<PjmScore> compute_pjm_score(const std::vector<double>& regulation,
                                           const std::vector<double>& response,
                                           double sample_period_s, const PjmParameters& p = {});
 
-struct FarmSeries {
-  double sample_period_s = 0;
-  std::vector<double> demand_w;
-  std::vector<double> power_w;
-  std::vector<double> redistributed_w;  // may be empty (counts as 0)
-};
-
-struct FarmMetricsOptions {
-  double from_s = 0;  // skip the samples before (the initial transient); sample k is at k dt
-  PjmParameters pjm;
-};
-
-struct FarmMetrics {
-  double demand_energy_mwh = 0;
-  double energy_mwh = 0;
-  double power_rmse_mw = 0;
-  double max_abs_error_mw = 0;
-  double redistributed_energy_mwh = 0;
-  // nullopt: window shorter than 600 s, a sample period that does not divide 10 s, or a demand
-  // that is zero on the whole 10 s grid.
-  std::optional<PjmScore> pjm_score;
-  long samples = 0;
-};
-
-FarmMetrics compute_farm_metrics(const FarmSeries& s, const FarmMetricsOptions& o = {});
+// The same score from series already on the 10 s grid (Reg_j, Resp_j above: what
+// compute_pjm_score keeps of its inputs), for callers that down-sample as they go. Same errors.
+std::optional<PjmScore> compute_pjm_score_on_grid(const std::vector<double>& regulation_10s,
+                                                  const std::vector<double>& response_10s,
+                                                  const PjmParameters& p = {});
 
 }  // namespace farm::farmctl

@@ -1,14 +1,18 @@
 // PJM performance score (Manual 12 definitions, pjm_score.h) and the farm metrics.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <numbers>
 #include <random>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "core/signals/signal.h"
+#include "farm_controller/dispatch/farm_metrics.h"
 #include "farm_controller/dispatch/pjm_score.h"
 
 using namespace farm::farmctl;
@@ -177,4 +181,57 @@ TEST(PjmFarmMetrics, EnergiesErrorsAndRedistribution) {
   EXPECT_THROW(compute_farm_metrics(s), std::invalid_argument);
   s.power_w.resize(99);
   EXPECT_THROW(compute_farm_metrics(s), std::invalid_argument);
+}
+
+// The accumulator computes, sample by sample, what the batch formulas give on the whole series,
+// bit for bit, while it holds only the 10 s grid of the PJM score.
+TEST(PjmFarmMetrics, AccumulatedAsTheRunGoesEqualsTheWholeSeriesAndHoldsOnlyTheGrid) {
+  const double dt = 0.05, from_s = 60.0;
+  const long n = 72000;  // 3600 s
+  std::mt19937_64 rng(20261224);
+  std::normal_distribution<double> noise(0.0, 0.3e6);
+  std::vector<double> demand, power, redistributed;
+  FarmMetricsAccumulator acc(dt, {from_s, {}});
+  for (long k = 0; k < n; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    demand.push_back(20e6 + 3e6 * std::sin(2 * std::numbers::pi * t / 400.0));
+    power.push_back(demand.back() + noise(rng));
+    redistributed.push_back(k % 7 == 0 ? 1e6 : 0.0);
+    acc.add(demand.back(), power.back(), redistributed.back());
+  }
+  const long first = 1200;  // 60 s / 0.05 s
+  EXPECT_EQ(acc.held_samples(), static_cast<std::size_t>((n - first) / 200));
+  const auto m = acc.metrics();
+  EXPECT_EQ(m.samples, n - first);
+  double demand_j = 0, sq = 0, max_abs = 0, redistributed_j = 0;
+  for (long k = first; k < n; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    demand_j += demand[i] * dt;
+    redistributed_j += redistributed[i] * dt;
+    sq += (power[i] - demand[i]) * (power[i] - demand[i]);
+    max_abs = std::max(max_abs, std::abs(power[i] - demand[i]));
+  }
+  EXPECT_EQ(m.demand_energy_mwh, demand_j / 3.6e9);
+  EXPECT_EQ(m.redistributed_energy_mwh, redistributed_j / 3.6e9);
+  EXPECT_EQ(m.power_rmse_mw, std::sqrt(sq / static_cast<double>(n - first)) / 1e6);
+  EXPECT_EQ(m.max_abs_error_mw, max_abs / 1e6);
+  const std::vector<double> d_late(demand.begin() + first, demand.end());
+  const std::vector<double> p_late(power.begin() + first, power.end());
+  const auto whole = compute_pjm_score(d_late, p_late, dt);
+  ASSERT_TRUE(whole.has_value());
+  ASSERT_TRUE(m.pjm_score.has_value());
+  EXPECT_EQ(m.pjm_score->accuracy, whole->accuracy);
+  EXPECT_EQ(m.pjm_score->delay, whole->delay);
+  EXPECT_EQ(m.pjm_score->precision, whole->precision);
+  EXPECT_EQ(m.pjm_score->instants, whole->instants);
+  EXPECT_LT(m.pjm_score->precision, 0.995);  // the noise shows: not a trivial perfect score
+  // A non-finite sample is refused with its index; the accumulator keeps what it had.
+  try {
+    acc.add(20e6, std::nan(""), 0.0);
+    ADD_FAILURE() << "a NaN power was accumulated";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("power: sample 72000 is not finite"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(acc.metrics().samples, n - first);
 }

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <numbers>
 
-#include "farm_controller/dispatch/pjm_score.h"
+#include "farm_controller/dispatch/farm_metrics.h"
 #include "plant/wake/wake_model.h"
 #include "recorder/results/turbine_channels.h"
 #include "scenario/farm_references.h"
@@ -32,6 +32,8 @@ Recorder::Recorder(const FarmScenario& s, const SeriesOutput& output)
       metrics_(n_, TurbineMetrics(s.control_step_s)),
       with_limit_(n_),
       final_ct_(n_, 0.0) {
+  if (s.farm_controller)
+    farm_metrics_.emplace(s.control_step_s, farmctl::FarmMetricsOptions{kMetricsFromS, {}});
   for (std::size_t i = 0; i < n_; ++i) {
     with_limit_[i] = static_cast<bool>(s.references[i].thrust_limit_n);
     result_.turbines.emplace_back(turbine_channel_names(with_limit_[i]),
@@ -65,11 +67,7 @@ void Recorder::add(long k, const std::vector<transport::TurbineMeasurement>& m,
     redistributed_w_ = farm_status->redistributed_w;
     available_at_start_w_ = farm_status->available_at_start_w;
   }
-  if (s_.farm_controller) {
-    demand_series_w_.push_back(demand_w_);
-    power_series_w_.push_back(p_farm);
-    redistributed_series_w_.push_back(redistributed_w_);
-  }
+  if (farm_metrics_) farm_metrics_->add(demand_w_, p_farm, redistributed_w_);
   if (k > 0) farm_energy_j_ += 0.5 * (p_farm + last_farm_power_w_) * dt;
   farm_power_sum_w_ += p_farm;
   last_farm_power_w_ = p_farm;
@@ -162,9 +160,8 @@ FarmRunResult Recorder::finish(const std::vector<transport::ParticipantReport>& 
   j["farm"] = {{"turbines", n_},
                {"energy_MWh", farm_energy_j_ / 3.6e6 * 1e-3},
                {"mean_power_MW", mean * 1e-6}};
-  if (s_.farm_controller) {
-    const auto fm = farmctl::compute_farm_metrics(
-        {dt, demand_series_w_, power_series_w_, redistributed_series_w_}, {kMetricsFromS, {}});
+  if (farm_metrics_) {
+    const auto fm = farm_metrics_->metrics();
     j["farm"]["demand_energy_MWh"] = fm.demand_energy_mwh;
     j["farm"]["energy_MWh_after_transient"] = fm.energy_mwh;
     j["farm"]["power_rmse_MW"] = fm.power_rmse_mw;

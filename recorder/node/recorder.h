@@ -5,11 +5,13 @@
 // the DDS recorder feed it the same samples in the same order, so their results are identical.
 // Rows go to the series as they are recorded (SeriesOutput: CSV files written row by row in the
 // run's staging folder, and/or columns kept in memory); the metrics are accumulated step by step.
-// With CSV files alone, what it holds does not grow with the run's duration, but for the farm
-// tracking metrics of a dispatching farm controller (farmctl::compute_farm_metrics takes the
-// whole demand, power and redistributed series: 24 B a control step).
+// With CSV files alone, what it holds does not grow with the run's duration, but for the 10 s
+// grid of farm demand and power that the PJM score of a dispatching farm controller needs
+// (farmctl::FarmMetricsAccumulator: 16 B per 10 s of run).
+#include <optional>
 #include <vector>
 
+#include "farm_controller/dispatch/farm_metrics.h"
 #include "recorder/results/farm_run_result.h"
 #include "recorder/results/summary.h"
 #include "scenario/farm_scenario.h"
@@ -46,7 +48,7 @@ class Recorder {
   std::vector<bool> with_limit_;
   double demand_w_ = 0, redistributed_w_ = 0, available_at_start_w_ = 0;
   double farm_energy_j_ = 0, farm_power_sum_w_ = 0, last_farm_power_w_ = 0;
-  std::vector<double> demand_series_w_, power_series_w_, redistributed_series_w_;
+  std::optional<farmctl::FarmMetricsAccumulator> farm_metrics_;
   std::vector<double> final_ct_;
   std::vector<double> row_;
 };
