@@ -601,10 +601,10 @@ TEST_F(DeployTest, SecuredComposeGivesEachServiceOnlyItsOwnFiles) {
   EXPECT_EQ(test::read_file(out / "compose.yaml").find("ca-private"), std::string::npos);
   // Regenerating reuses the folder and gives the same file.
   const std::string first = test::read_file(out / "compose.yaml");
-  const std::string cert = test::read_file(sec / "plant" / "cert.pem");
+  const std::string cert = test::read_file(sec / "plant" / "cert_fast.pem");
   sim::deploy::write_deployment(sim::deploy::plan_deployment("compose", s, o), o, out);
   EXPECT_EQ(test::read_file(out / "compose.yaml"), first);
-  EXPECT_EQ(test::read_file(sec / "plant" / "cert.pem"), cert);
+  EXPECT_EQ(test::read_file(sec / "plant" / "cert_fast.pem"), cert);
 }
 
 TEST_F(DeployTest, SecuredKubernetesMountsOneSecretPerPod) {
@@ -663,9 +663,13 @@ TEST_F(DeployTest, SecuredKubernetesMountsOneSecretPerPod) {
       EXPECT_EQ(v["secret"]["defaultMode"].as<int>(), 0440);
       std::set<std::string> paths;
       for (const auto& item : v["secret"]["items"]) paths.insert(item["path"].as<std::string>());
-      const std::set<std::string> expected = {
-          "ca/identity_ca.pem",      "ca/permissions_ca.pem",  "governance.p7s",
-          participant + "/cert.pem", participant + "/key.pem", participant + "/permissions.p7s"};
+      const std::set<std::string> expected = {"ca/identity_ca.pem",
+                                              "ca/permissions_ca.pem",
+                                              "governance.p7s",
+                                              participant + "/cert_cyclone.pem",
+                                              participant + "/cert_fast.pem",
+                                              participant + "/key.pem",
+                                              participant + "/permissions.p7s"};
       EXPECT_EQ(paths, expected);
     }
     std::string label = participant;
@@ -707,7 +711,8 @@ TEST_F(DeployTest, SecuredKubernetesMountsOneSecretPerPod) {
         {"identity_ca.pem", sec / "ca" / "identity_ca.pem"},
         {"permissions_ca.pem", sec / "ca" / "permissions_ca.pem"},
         {"governance.p7s", sec / "governance.p7s"},
-        {"cert.pem", sec / participant / "cert.pem"},
+        {"cert_cyclone.pem", sec / participant / "cert_cyclone.pem"},
+        {"cert_fast.pem", sec / participant / "cert_fast.pem"},
         {"key.pem", sec / participant / "key.pem"},
         {"permissions.p7s", sec / participant / "permissions.p7s"}};
     ASSERT_EQ(secret["data"].size(), files.size()) << label;
@@ -717,17 +722,15 @@ TEST_F(DeployTest, SecuredKubernetesMountsOneSecretPerPod) {
   }
 }
 
-TEST_F(DeployTest, SecuredRejectsMixedVendorsAndSecurityWithoutSecure) {
+TEST_F(DeployTest, SecuredTakesMixedVendorsAndRejectsSecurityWithoutSecure) {
   const auto s = scenario(3);
-  DeployOptions mixed;
+  DeployOptions mixed;  // each participant has an identity for either vendor
   mixed.secure = true;
   mixed.plant_vendor = "fast";
-  try {
-    sim::deploy::plan_deployment("compose", s, mixed);
-    ADD_FAILURE() << "a mixed-vendor secured deployment was planned";
-  } catch (const core::ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("one DDS vendor"), std::string::npos) << e.what();
-  }
+  const auto plan = sim::deploy::plan_deployment("compose", s, mixed);
+  std::set<std::string> vendors;
+  for (const auto& q : plan.processes) vendors.insert(q.vendor);
+  EXPECT_EQ(vendors, (std::set<std::string>{"cyclone", "fast"}));
   DeployOptions loose;
   loose.security = dir_;
   try {

@@ -18,7 +18,8 @@
 //     With --security DIR --participant NAME (a secured run, farm.idl "Secured runs"): DDS
 //     Security's builtin plugins with the files of `farmsim security init DIR ...
 //     --observers K`: DIR/ca/identity_ca.pem, DIR/ca/permissions_ca.pem, DIR/governance.p7s,
-//     DIR/NAME/cert.pem, key.pem, permissions.p7s (NAME: observer_<k>).
+//     DIR/NAME/cert_fast.pem (the identity for Fast DDS), key.pem, permissions.p7s (NAME:
+//     observer_<k>).
 //  2. Reads farm/TurbineStatus (RELIABLE, VOLATILE, KEEP_ALL, XCDR1; secured: in the partition
 //     farm.turbine.*, where a secured run's agents write it), farm/Start and farm/Stop
 //     (RELIABLE, TRANSIENT_LOCAL, KEEP_ALL).
@@ -298,7 +299,7 @@ dds::DomainParticipantQos participant_qos(const Options& o) {
     const std::pair<const char*, std::string> properties[] = {
         {"dds.sec.auth.plugin", "builtin.PKI-DH"},
         {"dds.sec.auth.builtin.PKI-DH.identity_ca", "file://" + dir + "/ca/identity_ca.pem"},
-        {"dds.sec.auth.builtin.PKI-DH.identity_certificate", "file://" + own + "/cert.pem"},
+        {"dds.sec.auth.builtin.PKI-DH.identity_certificate", "file://" + own + "/cert_fast.pem"},
         {"dds.sec.auth.builtin.PKI-DH.private_key", "file://" + own + "/key.pem"},
         {"dds.sec.access.plugin", "builtin.Access-Permissions"},
         {"dds.sec.access.builtin.Access-Permissions.permissions_ca",

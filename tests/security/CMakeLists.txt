@@ -5,8 +5,10 @@
 #   participants refused, bad security files refused at start.
 # The runs share the co-simulation runs' resource lock.
 add_executable(security_tests test_foreign_writers.cpp test_dds_security.cpp)
-target_link_libraries(security_tests PRIVATE farmsim_lib transport nlohmann_json::nlohmann_json
-                                             GTest::gtest GTest::gtest_main)
+find_package(OpenSSL REQUIRED)  # the identity certificates' GUID order
+target_link_libraries(security_tests PRIVATE farmsim_lib transport OpenSSL::Crypto
+                                             nlohmann_json::nlohmann_json GTest::gtest
+                                             GTest::gtest_main)
 target_include_directories(security_tests PRIVATE ${CMAKE_SOURCE_DIR}/tests/support
                                                   ${CMAKE_SOURCE_DIR}/tests/multiprocess)
 target_compile_definitions(security_tests PRIVATE FARM_SOURCE_DIR="${CMAKE_SOURCE_DIR}"

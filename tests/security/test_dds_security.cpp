@@ -1,17 +1,23 @@
 // DDS Security on both vendors (docs/security.md, "DDS Security"): a secured run computes the
-// same output bit for bit as a plain one (Cyclone, Fast DDS; mixed is refused); a participant
-// without a
-// certificate gets no data; an agent's certificate cannot make a writer for another turbine, an
-// observer's none at all; bad security files (permissions signed by another CA, an expired
-// certificate, a certificate of another CA) fail the run at start, exit 2, naming the
-// participant, with nothing left running.
+// same output bit for bit as a plain one (Cyclone, Fast DDS and mixed: the Cyclone identities
+// begin every mixed handshake); a participant without a certificate gets no data; an agent's
+// certificate cannot make a writer for another turbine, an observer's none at all; bad security
+// files (permissions signed by another CA, an expired certificate, a certificate of another CA)
+// fail the run at start, exit 2, naming the participant, with nothing left running.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <openssl/pem.h>
+#include <openssl/sha.h>
+#include <openssl/x509.h>
+
+#include <algorithm>
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <functional>
+#include <memory>
 #include <thread>
 
 #include "farmsim/lib/security/security_init.h"
@@ -216,31 +222,97 @@ INSTANTIATE_TEST_SUITE_P(Vendors, SecuredBus, ::testing::Values(Vendor::kCyclone
                            return std::string(farm::transport::to_string(info.param));
                          });
 
-class SecuredRun : public ::testing::TestWithParam<std::string> {};
+struct VendorMix {
+  std::string name;
+  std::vector<std::string> options;
+};
+
+void PrintTo(const VendorMix& mix, std::ostream* os) {
+  *os << mix.name;
+}
+
+class SecuredRun : public ::testing::TestWithParam<VendorMix> {};
 
 // The same output_hash as the plain run: security changes what is on the wire, never the results.
 TEST_P(SecuredRun, BitIdenticalToPlain) {
   const std::string plain = plain_hash();
   ASSERT_FALSE(plain.empty());
-  const RunOutcome r = run_farmsim("secured_" + GetParam(), {"--dds", GetParam(), "--secure",
-                                                             "--security", security().string()});
+  std::vector<std::string> options = GetParam().options;
+  options.insert(options.end(), {"--secure", "--security", security().string()});
+  const RunOutcome r = run_farmsim("secured_" + GetParam().name, options);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(r.hash, plain);
 }
 
-INSTANTIATE_TEST_SUITE_P(Vendors, SecuredRun, ::testing::Values("cyclone", "fast"),
-                         [](const auto& info) { return info.param; });
+// Mixed: processes alternate between the vendors. The plant on Fast DDS among Cyclone processes:
+// with one subject per participant (CN=<participant>,O=farmsim) the plant's GUID was the
+// smallest of the suite's, so it began the handshake with every Cyclone process, and Cyclone 0.10
+// cannot decode Fast DDS 2.9.1's DH+MODP key: that run never started.
+INSTANTIATE_TEST_SUITE_P(
+    Vendors, SecuredRun,
+    ::testing::Values(VendorMix{"cyclone", {"--dds", "cyclone"}},
+                      VendorMix{"fast", {"--dds", "fast"}}, VendorMix{"mixed", {"--dds", "mixed"}},
+                      VendorMix{"fast_plant", {"--dds", "cyclone", "--dds-plant", "fast"}}),
+    [](const auto& info) { return info.param.name; });
 
-// Fast DDS 2.9.1 and Cyclone DDS 0.10 do not complete the security handshake with each other
-// (docs/security.md, "Vendors"): a secured mixed run is refused at once, exit 2, nothing started.
-TEST(SecuredRunVendors, MixedIsRefusedAtStart) {
-  const std::string run_id = "sec-mixed-" + std::to_string(::getpid());
-  const RunOutcome r =
-      run_farmsim("mixed", {"--dds", "mixed", "--secure", "--security", security().string()});
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("one DDS vendor for every process of a secured run"), std::string::npos)
-      << r.output;
-  EXPECT_TRUE(farm::test::processes_with(run_id).empty());
+std::unique_ptr<X509, decltype(&X509_free)> read_certificate(const fs::path& file) {
+  std::unique_ptr<BIO, decltype(&BIO_free)> bio(BIO_new_file(file.c_str(), "r"), BIO_free);
+  std::unique_ptr<X509, decltype(&X509_free)> cert(
+      bio ? PEM_read_bio_X509(bio.get(), nullptr, nullptr, nullptr) : nullptr, X509_free);
+  if (!cert) ADD_FAILURE() << "not a certificate: " << file;
+  return cert;
+}
+
+// A certificate's subject as RFC 2253 text (what a grant's <subject_name> holds).
+std::string subject_rfc2253(const fs::path& certificate) {
+  const auto cert = read_certificate(certificate);
+  if (!cert) return {};
+  std::unique_ptr<BIO, decltype(&BIO_free)> out(BIO_new(BIO_s_mem()), BIO_free);
+  X509_NAME_print_ex(out.get(), X509_get_subject_name(cert.get()), 0, XN_FLAG_RFC2253);
+  char* text = nullptr;
+  const long length = BIO_get_mem_data(out.get(), &text);
+  return std::string(text, static_cast<std::size_t>(length));
+}
+
+// The adjusted participant GUID prefix that DDS Security 1.1 sec. 9.3.3 derives from an identity
+// certificate: bit 0 set, then the first 47 bits of SHA-256 of the subject name's DER.
+std::array<unsigned char, 6> adjusted_guid_prefix(const fs::path& certificate) {
+  const auto cert = read_certificate(certificate);
+  std::array<unsigned char, 6> prefix{};
+  if (!cert) return prefix;
+  unsigned char* der = nullptr;
+  const int length = i2d_X509_NAME(X509_get_subject_name(cert.get()), &der);
+  unsigned char md[SHA256_DIGEST_LENGTH];
+  SHA256(der, static_cast<std::size_t>(length), md);
+  OPENSSL_free(der);
+  prefix[0] = static_cast<unsigned char>(0x80 | (md[0] >> 1));
+  for (int i = 1; i < 6; ++i)
+    prefix[i] = static_cast<unsigned char>((md[i - 1] << 7) | (md[i] >> 1));
+  return prefix;
+}
+
+// Of two participants, the one with the smaller GUID begins the handshake (both vendors). Every
+// Cyclone identity is below every Fast one, so a Cyclone participant begins every mixed pair.
+TEST(SecurityFiles, CycloneIdentitiesAreBelowFastOnesSoCycloneBeginsEveryMixedHandshake) {
+  std::array<unsigned char, 6> highest_cyclone{}, lowest_fast{};
+  lowest_fast.fill(0xff);
+  int participants = 0;
+  for (const auto& e : fs::directory_iterator(security())) {
+    if (!fs::exists(e.path() / "key.pem")) continue;
+    ++participants;
+    highest_cyclone =
+        std::max(highest_cyclone, adjusted_guid_prefix(e.path() / "cert_cyclone.pem"));
+    lowest_fast = std::min(lowest_fast, adjusted_guid_prefix(e.path() / "cert_fast.pem"));
+    // One grant per identity, each naming its certificate's subject.
+    const std::string xml = farm::test::read_file(e.path() / "permissions.xml");
+    for (const char* vendor : {"cyclone", "fast"}) {
+      EXPECT_NE(xml.find("<grant name=\"" + e.path().filename().string() + "." + vendor + "\">"),
+                std::string::npos)
+          << e.path() << " " << vendor;
+    }
+  }
+  EXPECT_EQ(participants, 7);  // plant, farm_controller, recorder, agent_1..3, observer_1
+  EXPECT_LT(highest_cyclone, lowest_fast);
 }
 
 // A bad file fails the run before anything starts: exit 2, the participant and the file named,
@@ -272,23 +344,32 @@ TEST(SecurityFiles, PermissionsSignedByAnotherCaAreRefused) {
 TEST(SecurityFiles, ExpiredCertificateIsRefused) {
   const fs::path dir = copy_of_security("expired");
   const fs::path a = dir / "agent_2";
-  farm::sim::run_openssl(
-      {"req", "-new", "-key", (a / "key.pem").string(), "-subj", "/O=farmsim/CN=agent_2", "-config",
-       (dir / "ca-private" / "openssl.cnf").string(), "-out", (a / "cert.csr").string()});
+  farm::sim::run_openssl({"req", "-new", "-key", (a / "key.pem").string(), "-subj",
+                          "/O=farmsim/OU=cyclone.0/CN=agent_2", "-config",
+                          (dir / "ca-private" / "openssl.cnf").string(), "-out",
+                          (a / "cert.csr").string()});
   farm::sim::run_openssl({"x509", "-req", "-in", (a / "cert.csr").string(), "-CA",
                           (dir / "ca" / "identity_ca.pem").string(), "-CAkey",
                           (dir / "ca-private" / "identity_ca.key").string(), "-set_serial", "7",
-                          "-days", "0", "-out", (a / "cert.pem").string()});
+                          "-days", "0", "-out", (a / "cert_cyclone.pem").string()});
   std::this_thread::sleep_for(std::chrono::seconds(2));  // -days 0: expired a second later
   expect_refused("expired", dir, "certificate has expired");
 }
 
 TEST(SecurityFiles, CertificateOfAnotherCaIsRefused) {
   const fs::path dir = copy_of_security("other_ca_cert");
-  for (const char* f : {"cert.pem", "key.pem"})
+  for (const char* f : {"cert_cyclone.pem", "cert_fast.pem", "key.pem"})
     fs::copy_file(other_ca_security() / "agent_2" / f, dir / "agent_2" / f,
                   fs::copy_options::overwrite_existing);
   expect_refused("other_ca_cert", dir, "does not verify against the identity CA");
+}
+
+// An identity in the other vendor's half is refused at start, naming the file.
+TEST(SecurityFiles, AnIdentityInTheOtherVendorsHalfIsRefused) {
+  const fs::path dir = copy_of_security("swapped");
+  fs::copy_file(dir / "agent_2" / "cert_fast.pem", dir / "agent_2" / "cert_cyclone.pem",
+                fs::copy_options::overwrite_existing);
+  expect_refused("swapped", dir, "half of the GUIDs");
 }
 
 TEST(SecurityFiles, InitLaysOutPrivateKeysPrivately) {
@@ -304,9 +385,14 @@ TEST(SecurityFiles, InitLaysOutPrivateKeysPrivately) {
         << p;
   EXPECT_NE(farm::test::read_file(dir / "ca-private" / "README").find("OFFLINE"),
             std::string::npos);
-  // The plant's grant names its subject and the partitions of every turbine.
+  // The plant's grants name the subjects of its two certificates, as OpenSSL prints them.
   const std::string plant = farm::test::read_file(dir / "plant" / "permissions.xml");
-  EXPECT_NE(plant.find("<subject_name>CN=plant,O=farmsim</subject_name>"), std::string::npos);
+  for (const char* cert : {"cert_cyclone.pem", "cert_fast.pem"}) {
+    const std::string subject = subject_rfc2253(dir / "plant" / cert);
+    EXPECT_EQ(subject.rfind("CN=plant,OU=", 0), 0u) << subject;
+    EXPECT_NE(plant.find("<subject_name>" + subject + "</subject_name>"), std::string::npos)
+        << subject;
+  }
   const std::string agent = farm::test::read_file(dir / "agent_3" / "permissions.xml");
   EXPECT_NE(agent.find("<partition>farm.turbine.3</partition>"), std::string::npos);
   EXPECT_EQ(agent.find("farm.turbine.*"), std::string::npos);

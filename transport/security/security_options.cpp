@@ -2,6 +2,7 @@
 
 #include <openssl/bio.h>
 #include <openssl/err.h>
+#include <openssl/evp.h>
 #include <openssl/pem.h>
 #include <openssl/pkcs7.h>
 #include <openssl/x509.h>
@@ -10,6 +11,7 @@
 
 #include <fstream>
 #include <memory>
+#include <stdexcept>
 
 #include "core/config/config_error.h"
 
@@ -83,7 +85,21 @@ void check_signed(const SecurityOptions& s, const fs::path& file, const char* wh
   }
 }
 
+bool upper_half(const X509* cert) {
+  unsigned char md[EVP_MAX_MD_SIZE];
+  unsigned int length = 0;
+  if (X509_NAME_digest(X509_get_subject_name(cert), EVP_sha256(), md, &length) != 1 || length < 1)
+    throw std::runtime_error("OpenSSL cannot hash a subject name: " + openssl_error());
+  return (md[0] & 0x80) != 0;
+}
+
 }  // namespace
+
+bool in_upper_guid_half(const fs::path& certificate) {
+  SecurityOptions s;
+  s.participant = certificate.parent_path().filename().string();
+  return upper_half(read_certificate(s, certificate, "identity certificate").get());
+}
 
 SecurityOptions security_files(const fs::path& dir, const std::string& participant) {
   SecurityOptions s;
@@ -91,7 +107,8 @@ SecurityOptions security_files(const fs::path& dir, const std::string& participa
   s.identity_ca = dir / "ca" / "identity_ca.pem";
   s.permissions_ca = dir / "ca" / "permissions_ca.pem";
   s.governance = dir / "governance.p7s";
-  s.identity_certificate = dir / participant / "cert.pem";
+  s.identity_certificate_cyclone = dir / participant / "cert_cyclone.pem";
+  s.identity_certificate_fast = dir / participant / "cert_fast.pem";
   s.private_key = dir / participant / "key.pem";
   s.permissions = dir / participant / "permissions.p7s";
   return s;
@@ -115,29 +132,35 @@ std::string security_participant_name(Role role, std::uint16_t turbine_id) {
 
 void check_security_files(const SecurityOptions& s) {
   ERR_clear_error();
-  // The identity: signed by the identity CA, valid now.
   const StorePtr identity_store = store_of(s, s.identity_ca, "identity CA certificate");
-  const X509Ptr cert = read_certificate(s, s.identity_certificate, "identity certificate");
-  StoreCtxPtr ctx(X509_STORE_CTX_new());
-  if (!ctx || X509_STORE_CTX_init(ctx.get(), identity_store.get(), cert.get(), nullptr) != 1)
-    fail(s, s.identity_certificate, "cannot verify the certificate: " + openssl_error());
-  if (X509_verify_cert(ctx.get()) != 1) {
-    const int err = X509_STORE_CTX_get_error(ctx.get());
-    fail(s, s.identity_certificate,
-         std::string("the identity certificate does not verify against the identity CA ") +
-             s.identity_ca.string() + ": " + X509_verify_cert_error_string(err));
-  }
-  // The private key: the certificate's, and private.
-  {
-    BioPtr bio = open_file(s, s.private_key, "private key");
-    KeyPtr key(PEM_read_bio_PrivateKey(bio.get(), nullptr, nullptr, nullptr));
-    if (!key) fail(s, s.private_key, "not a PEM private key: " + openssl_error());
+  BioPtr key_bio = open_file(s, s.private_key, "private key");
+  KeyPtr key(PEM_read_bio_PrivateKey(key_bio.get(), nullptr, nullptr, nullptr));
+  if (!key) fail(s, s.private_key, "not a PEM private key: " + openssl_error());
+  struct stat st {};
+  if (::stat(s.private_key.c_str(), &st) == 0 && (st.st_mode & (S_IRWXG | S_IRWXO)) != 0)
+    fail(s, s.private_key, "the private key is readable by others (expected mode 0600)");
+  // Each identity: signed by the identity CA, valid now, the private key's, in its vendor's
+  // half of the GUIDs.
+  for (const bool fast : {false, true}) {
+    const fs::path& file = fast ? s.identity_certificate_fast : s.identity_certificate_cyclone;
+    const X509Ptr cert = read_certificate(s, file, "identity certificate");
+    StoreCtxPtr ctx(X509_STORE_CTX_new());
+    if (!ctx || X509_STORE_CTX_init(ctx.get(), identity_store.get(), cert.get(), nullptr) != 1)
+      fail(s, file, "cannot verify the certificate: " + openssl_error());
+    if (X509_verify_cert(ctx.get()) != 1) {
+      const int err = X509_STORE_CTX_get_error(ctx.get());
+      fail(s, file,
+           std::string("the identity certificate does not verify against the identity CA ") +
+               s.identity_ca.string() + ": " + X509_verify_cert_error_string(err));
+    }
     if (X509_check_private_key(cert.get(), key.get()) != 1)
-      fail(s, s.private_key,
-           "the private key is not the one of " + s.identity_certificate.string());
-    struct stat st {};
-    if (::stat(s.private_key.c_str(), &st) == 0 && (st.st_mode & (S_IRWXG | S_IRWXO)) != 0)
-      fail(s, s.private_key, "the private key is readable by others (expected mode 0600)");
+      fail(s, s.private_key, "the private key is not the one of " + file.string());
+    if (upper_half(cert.get()) != fast)
+      fail(s, file,
+           std::string("its subject puts the participant in the ") + (fast ? "lower" : "upper") +
+               " half of the GUIDs, where a " + (fast ? "Fast DDS" : "Cyclone DDS") +
+               " identity may not be (mixed-vendor handshakes would fail; make the files anew "
+               "with `farmsim security init`)");
   }
   // Governance and permissions: signed by the permissions CA.
   const StorePtr permissions_store = store_of(s, s.permissions_ca, "permissions CA certificate");

@@ -25,7 +25,7 @@ Properties cyclone_security_properties(const SecurityOptions& s) {
       {"dds.sec.auth.library.init", "init_authentication"},
       {"dds.sec.auth.library.finalize", "finalize_authentication"},
       {"dds.sec.auth.identity_ca", uri(s.identity_ca)},
-      {"dds.sec.auth.identity_certificate", uri(s.identity_certificate)},
+      {"dds.sec.auth.identity_certificate", uri(s.identity_certificate_cyclone)},
       {"dds.sec.auth.private_key", uri(s.private_key)},
       {"dds.sec.access.library.path", cyclone_plugin("dds_security_ac")},
       {"dds.sec.access.library.init", "init_access_control"},
@@ -43,7 +43,7 @@ Properties fast_security_properties(const SecurityOptions& s) {
   return {
       {"dds.sec.auth.plugin", "builtin.PKI-DH"},
       {"dds.sec.auth.builtin.PKI-DH.identity_ca", fast_uri(s.identity_ca)},
-      {"dds.sec.auth.builtin.PKI-DH.identity_certificate", fast_uri(s.identity_certificate)},
+      {"dds.sec.auth.builtin.PKI-DH.identity_certificate", fast_uri(s.identity_certificate_fast)},
       {"dds.sec.auth.builtin.PKI-DH.private_key", fast_uri(s.private_key)},
       {"dds.sec.access.plugin", "builtin.Access-Permissions"},
       {"dds.sec.access.builtin.Access-Permissions.permissions_ca", fast_uri(s.permissions_ca)},

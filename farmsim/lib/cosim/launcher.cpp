@@ -151,27 +151,6 @@ class Launcher {
   // check would fail the run only once the others are up).
   void check_security() const {
     if (!o_.security_dir) return;
-    // One vendor per secured run. Fast DDS 2.9.1, when it begins the PKI-DH handshake, proposes
-    // DH+MODP-2048-256 and sends its public key as raw big-endian bytes; Cyclone DDS 0.10 reads
-    // that key as a DER ASN.1 INTEGER and drops the handshake ("Begin handshake reply failed:
-    // Failed to convert octet sequence to ASN1 integer ... wrong tag"), so a Fast DDS participant
-    // never authenticates with the Cyclone ones it initiates with. (Cyclone, as the initiator,
-    // proposes ECDH+prime256v1-CEUM, which both encode alike; Fast DDS 2.9.1 has no setting to
-    // prefer ECDH.)
-    const std::string first = vendor_for(o_, Role::kRecorder, 0);
-    const std::size_t processes = ids_.size() + 3;
-    for (std::size_t i = 1; i < processes; ++i) {
-      const Role role = i == 1               ? Role::kPlant
-                        : i == processes - 1 ? Role::kFarmController
-                                             : Role::kAgent;
-      if (vendor_for(o_, role, i) != first)
-        throw core::ConfigError(
-            "command line", "--secure",
-            "one DDS vendor for every process of a secured run (got " + first + " and " +
-                vendor_for(o_, role, i) +
-                "): Fast DDS 2.9.1 and Cyclone DDS 0.10 do not complete the DDS Security "
-                "handshake with each other (docs/security.md, \"Vendors\")");
-    }
     // Only the participants started here: an external one (--external) runs elsewhere with its
     // own files and checks them itself; this host may hold no others' keys.
     std::vector<std::string> names = {"recorder"};

@@ -257,7 +257,8 @@ std::vector<SecurityFile> security_files_of(const std::string& participant) {
   return {{"ca/identity_ca.pem", "identity_ca.pem"},
           {"ca/permissions_ca.pem", "permissions_ca.pem"},
           {"governance.p7s", "governance.p7s"},
-          {participant + "/cert.pem", "cert.pem"},
+          {participant + "/cert_cyclone.pem", "cert_cyclone.pem"},
+          {participant + "/cert_fast.pem", "cert_fast.pem"},
           {participant + "/key.pem", "key.pem"},
           {participant + "/permissions.p7s", "permissions.p7s"}};
 }
@@ -493,14 +494,6 @@ DeployPlan plan_deployment(const std::string& kind, const fs::path& scenario_fil
                                                   : q.role;
   }
   if (o.secure) {
-    // Fast DDS 2.9 and Cyclone DDS 0.10 do not complete the handshake with each other
-    // (docs/security.md, "Vendors"), as farmsim run --secure refuses too.
-    for (const auto& q : procs)
-      if (q.vendor != procs.front().vendor)
-        bad_option("--secure", "one DDS vendor for every process of a secured deployment (got " +
-                                   procs.front().vendor + " and " + q.vendor +
-                                   "): Fast DDS 2.9 and Cyclone DDS 0.10 do not complete the DDS "
-                                   "Security handshake with each other");
     p.secure = true;
     if (o.security.empty()) {
       p.generate_security = true;

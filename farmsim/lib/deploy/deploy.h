@@ -142,12 +142,12 @@ std::string readme(const DeployPlan& plan, const DeployOptions& options);
 // folder gets one: OUT/security, made as `farmsim security init` does (private keys 0600 in
 // 0700 folders), or reused when it already holds every participant's valid files.
 //
-// Secured compose: one secret per participant (its folder: cert.pem, key.pem, permissions),
-// plus the shared `ca` (the CA certificates) and `governance`, file sources
+// Secured compose: one secret per participant (its folder: cert_cyclone.pem, cert_fast.pem,
+// key.pem, permissions), plus the shared `ca` (the CA certificates) and `governance`, file sources
 // ${FARM_SECURITY:-<folder>}/..., each service given only its own, mounted read-only under
 // kSecurityMount; the services run as FARM_UID:FARM_GID (.env: the owner of the keys, which
 // compose bind-mounts with their host modes). Secured Kubernetes: one Secret per participant
-// (<name>-security-<participant>, the six files, base64 of their bytes); each pod mounts only
+// (<name>-security-<participant>, the seven files, base64 of their bytes); each pod mounts only
 // its own (read-only, defaultMode 0440: root-owned, readable through fsGroup 10001) in an init
 // container that copies it into an in-memory emptyDir with the key 0600 owned by uid 10001
 // (the services refuse a key readable by group), mounted read-only at kSecurityMount. One

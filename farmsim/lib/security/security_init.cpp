@@ -23,14 +23,21 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The subject of a participant's certificate as `openssl -subj` takes it, and as RFC 2253 (what
-// the permissions' <subject_name> holds: both vendors compare it with the certificate's).
-std::string subject_arg(const std::string& cn) {
-  return "/O=farmsim/CN=" + cn;
+// The subject of a participant's identity for one vendor, as `openssl -subj` takes it and as
+// RFC 2253 (what the permissions' <subject_name> holds: both vendors compare it with the
+// certificate's). `nonce` moves the subject's hash into the vendor's half of the GUIDs
+// (transport/security/security_options.h).
+std::string subject_arg(const std::string& cn, const std::string& vendor, int nonce) {
+  return "/O=farmsim/OU=" + vendor + "." + std::to_string(nonce) + "/CN=" + cn;
 }
-std::string subject_rfc2253(const std::string& cn) {
-  return "CN=" + cn + ",O=farmsim";
+std::string subject_rfc2253(const std::string& cn, const std::string& vendor, int nonce) {
+  return "CN=" + cn + ",OU=" + vendor + "." + std::to_string(nonce) + ",O=farmsim";
 }
+
+struct Identity {
+  std::string vendor;  // "cyclone" or "fast"
+  int nonce = 0;
+};
 
 // The openssl configuration of the requests and extensions (written into DIR/ca-private).
 constexpr const char* kOpensslConfig = R"([req]
@@ -237,23 +244,29 @@ std::vector<std::string> security_participants(const FarmScenario& scenario, int
   return p;
 }
 
-std::string permissions_xml(const std::string& participant, const std::string& not_before,
-                            const std::string& not_after) {
-  return std::string(R"(<?xml version="1.0" encoding="UTF-8"?>
-<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
-  <permissions>
-    <grant name=")") +
-         participant + R"(">
+// One grant per identity of the participant, with the same rules.
+std::string permissions_xml(const std::string& participant, const std::vector<Identity>& ids,
+                            const std::string& not_before, const std::string& not_after) {
+  std::string grants;
+  for (const auto& id : ids) {
+    grants += R"(
+    <grant name=")" +
+              participant + "." + id.vendor + R"(">
       <subject_name>)" +
-         subject_rfc2253(participant) + R"(</subject_name>
+              subject_rfc2253(participant, id.vendor, id.nonce) + R"(</subject_name>
       <validity><not_before>)" +
-         not_before + "</not_before><not_after>" + not_after + R"(</not_after></validity>
+              not_before + "</not_before><not_after>" + not_after + R"(</not_after></validity>
       <allow_rule>
-        )" +
-         domains_xml() + "\n        " + rules_xml(participant) + R"(
+        )" + domains_xml() +
+              "\n        " + rules_xml(participant) + R"(
       </allow_rule>
       <default>DENY</default>
-    </grant>
+    </grant>)";
+  }
+  return std::string(R"(<?xml version="1.0" encoding="UTF-8"?>
+<dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_permissions.xsd">
+  <permissions>)") +
+         grants + R"(
   </permissions>
 </dds>
 )";
@@ -316,15 +329,31 @@ std::vector<std::string> init_security(const FarmScenario& scenario, const Secur
     const fs::path folder = dir / p;
     make_dir(folder, 0700);
     new_key(folder / "key.pem");
-    const fs::path csr = folder / "cert.csr";
-    run_openssl({"req", "-new", "-key", (folder / "key.pem").string(), "-subj", subject_arg(p),
-                 "-config", config.string(), "-out", csr.string()});
-    run_openssl({"x509", "-req", "-in", csr.string(), "-CA", identity_ca.string(), "-CAkey",
-                 identity_key.string(), "-set_serial", serial(), "-days", days, "-sha256",
-                 "-extfile", config.string(), "-extensions", "v3_leaf", "-out",
-                 (folder / "cert.pem").string()});
-    fs::remove(csr, ec);
-    write_file(folder / "permissions.xml", permissions_xml(p, not_before, not_after), 0644);
+    // Both identities share the key. The nonce is the first that puts the subject's hash in the
+    // vendor's half (two tries on average); certificates are made until one lands there.
+    std::vector<Identity> ids;
+    for (const std::string vendor : {"cyclone", "fast"}) {
+      const fs::path cert = folder / ("cert_" + vendor + ".pem");
+      const fs::path csr = folder / ("cert_" + vendor + ".csr");
+      for (int nonce = 0;; ++nonce) {
+        if (nonce == 256)
+          throw core::ConfigError(
+              cert.string(), "security init",
+              "no subject in the " + vendor + " half of the GUIDs in 256 tries");
+        run_openssl({"req", "-new", "-key", (folder / "key.pem").string(), "-subj",
+                     subject_arg(p, vendor, nonce), "-config", config.string(), "-out",
+                     csr.string()});
+        run_openssl({"x509", "-req", "-in", csr.string(), "-CA", identity_ca.string(), "-CAkey",
+                     identity_key.string(), "-set_serial", serial(), "-days", days, "-sha256",
+                     "-extfile", config.string(), "-extensions", "v3_leaf", "-out", cert.string()});
+        if (transport::in_upper_guid_half(cert) == (vendor == "fast")) {
+          ids.push_back({vendor, nonce});
+          break;
+        }
+      }
+      fs::remove(csr, ec);
+    }
+    write_file(folder / "permissions.xml", permissions_xml(p, ids, not_before, not_after), 0644);
     sign(folder / "permissions.xml", folder / "permissions.p7s");
   }
   return participants;

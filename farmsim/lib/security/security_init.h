@@ -3,13 +3,17 @@
 // run (OMG DDS Security builtin plugins), laid out as transport/security/security_options.h says.
 //
 //  * Two CAs, EC prime256v1 keys, self-signed: the identity CA signs each participant's identity
-//    certificate (subject CN=<participant>,O=farmsim), the permissions CA signs the governance
+//    certificates, the permissions CA signs the governance
 //    and every permissions document (S/MIME, `openssl smime -sign -text`). Their private keys
 //    are in DIR/ca-private/ (mode 0700, with a README: keep them offline); DIR/ca/ holds only the
 //    CA certificates.
-//  * One folder per participant, DIR/<participant>/ (mode 0700): cert.pem, key.pem (0600),
-//    permissions.xml and permissions.p7s. Participants: plant, farm_controller, recorder (the
-//    conductor), agent_<id> for every turbine of the scenario, observer_<k> for k = 1..observers.
+//  * One folder per participant, DIR/<participant>/ (mode 0700): key.pem (0600), two identity
+//    certificates with that key, cert_cyclone.pem (subject CN=<participant>,OU=cyclone.<n>,
+//    O=farmsim) and cert_fast.pem (OU=fast.<n>), whose <n> puts each in its vendor's half of the
+//    GUIDs (transport/security/security_options.h: so that Cyclone begins every mixed-vendor
+//    handshake), and permissions.xml and permissions.p7s (one grant per identity). Participants:
+//    plant, farm_controller, recorder (the conductor), agent_<id> for every turbine of the
+//    scenario, observer_<k> for k = 1..observers.
 //  * Governance (DIR/governance.xml, .p7s): unauthenticated participants refused, join access
 //    control on, discovery and liveliness protected (ENCRYPT); data ENCRYPT (payload and
 //    submessage encrypted) or SIGN (the submessage, payload included, signed with GMAC; the
