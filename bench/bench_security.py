@@ -6,13 +6,17 @@ uses), each vendor configuration (cyclone, fast, mixed) and each protection (pla
 payloads signed with GMAC, encrypt: AES-GCM; discovery and liveliness encrypted in both), one
 `farmsim run --transport dds` in lock-step: the step time (the plant's stepping wall time over
 the steps), the real-time factor (simulated time over stepping time), the join time (processes
-started to Start) and whether the output hash equals the plain run's.
+started to Start) and whether the output hash equals the plain run's. With --repeats N the three
+protections run N times, interleaved (plain, sign, encrypt, plain, ...), and the table gives the
+median of each figure, so that a load change on the machine hits all three alike.
 
   bench/bench_security.py --farmsim build/farmsim/farmsim [--turbines 1,10] [--duration-s 30]
+      [--vendors cyclone,fast,mixed] [--repeats 3]
 """
 import argparse
 import json
 import pathlib
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -66,7 +70,8 @@ def main() -> int:
     a = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     a.add_argument("--farmsim", required=True)
     a.add_argument("--turbines", default="1,10")
-    a.add_argument("--vendors", default="cyclone,fast")
+    a.add_argument("--vendors", default="cyclone,fast,mixed")
+    a.add_argument("--repeats", type=int, default=1)
     a.add_argument("--duration-s", type=float, default=30.0)
     a.add_argument("--json", help="write every figure to this file")
     o = a.parse_args()
@@ -83,27 +88,47 @@ def main() -> int:
                                 "--protection", protection], check=True, capture_output=True)
                 sec[protection] = d
             for vendor in o.vendors.split(","):
-                plain_hash = None
-                for protection in ("plain", "sign", "encrypt"):
-                    out = tmp / f"out_{n}_{vendor}_{protection}"
-                    r = run(o.farmsim, scenario, out, vendor, sec.get(protection))
-                    r.update({"turbines": n, "vendor": vendor, "protection": protection})
-                    if r["ok"]:
-                        r["step_ms"] = 1e3 * r["stepping_s"] / steps
-                        if protection == "plain":
-                            plain_hash = r["hash"]
-                        r["same_hash"] = r["hash"] == plain_hash
-                    rows.append(r)
-                    print(json.dumps(r), file=sys.stderr, flush=True)
-    print("| turbines | vendor | protection | step ms | real-time factor | join s | hash = plain |")
-    print("|---:|---|---|---:|---:|---:|---|")
+                runs = {p: [] for p in ("plain", "sign", "encrypt")}
+                for k in range(o.repeats):
+                    for protection in ("plain", "sign", "encrypt"):
+                        out = tmp / f"out_{n}_{vendor}_{protection}_{k}"
+                        r = run(o.farmsim, scenario, out, vendor, sec.get(protection))
+                        if r["ok"]:
+                            r["step_ms"] = 1e3 * r["stepping_s"] / steps
+                        print(json.dumps({"turbines": n, "vendor": vendor,
+                                          "protection": protection, "repeat": k, **r}),
+                              file=sys.stderr, flush=True)
+                        runs[protection].append(r)
+                plain_hashes = {r["hash"] for r in runs["plain"] if r["ok"]}
+                for protection, rs in runs.items():
+                    row = {"turbines": n, "vendor": vendor, "protection": protection,
+                           "runs": len(rs)}
+                    failed = [r for r in rs if not r["ok"]]
+                    if failed:
+                        row.update({"ok": False, "error": failed[0]["error"]})
+                    else:
+                        row.update({"ok": True,
+                                    "step_ms": statistics.median(r["step_ms"] for r in rs),
+                                    "rtf": statistics.median(r["rtf"] for r in rs),
+                                    "join_s": statistics.median(r["join_s"] for r in rs),
+                                    "same_hash": len(plain_hashes) == 1 and
+                                    all(r["hash"] in plain_hashes for r in rs)})
+                    rows.append(row)
+    plain_ms = {(r["turbines"], r["vendor"]): r["step_ms"] for r in rows
+                if r["ok"] and r["protection"] == "plain"}
+    print("| turbines | vendor | protection | step ms | x plain | real-time factor | join s | "
+          "hash = plain |")
+    print("|---:|---|---|---:|---:|---:|---:|---|")
     for r in rows:
         if not r["ok"]:
             print(f"| {r['turbines']} | {r['vendor']} | {r['protection']} | failed: "
-                  f"{r['error'].splitlines()[-1] if r['error'] else ''} | | | |")
+                  f"{r['error'].splitlines()[-1] if r['error'] else ''} | | | | |")
             continue
+        base = plain_ms.get((r["turbines"], r["vendor"]))
+        ratio = f"{r['step_ms'] / base:.2f}" if base else ""
         print(f"| {r['turbines']} | {r['vendor']} | {r['protection']} | {r['step_ms']:.2f} | "
-              f"{r['rtf']:.1f} | {r['join_s']:.2f} | {'yes' if r['same_hash'] else 'NO'} |")
+              f"{ratio} | {r['rtf']:.1f} | {r['join_s']:.2f} | "
+              f"{'yes' if r['same_hash'] else 'NO'} |")
     if o.json:
         pathlib.Path(o.json).write_text(json.dumps(rows, indent=1))
     return 0 if all(r["ok"] for r in rows) else 1

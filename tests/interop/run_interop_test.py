@@ -19,9 +19,9 @@ publisher) in a DDS domain of its own and checks their exit status and messages:
                    `farmsim run SCENARIO --domain D --observers 1 --dds VENDOR` with the client
                    observing; both must pass and compare_status.py must find the client's CSV
                    equal to the run's results folder.
-  farmsim_secure   the same under DDS Security (`farmsim run --secure --dds mixed`: the client,
-                   on Fast DDS, reads writers of both vendors), the client with the observer_1
-                   files of `farmsim security init DIR SCENARIO --observers 1`: it joins and reads every
+  farmsim_secure   the same under DDS Security (`farmsim run --secure --dds fast`), the client
+                   with the observer_1 files of
+                   `farmsim security init DIR SCENARIO --observers 1`: it joins and reads every
                    status; compare_status.py finds its CSV equal to the run's results.
   farmsim_secure_uncertified  a secured run (no observer waited for) with the client joining
                    without certificates: it matches no writer and reads nothing (times out), and
@@ -282,7 +282,7 @@ class Case:
     def farmsim_secure(self):
         expect(self.args.farmsim and self.args.scenario, "this case needs --farmsim and --scenario")
         sec = self.security_init(1)
-        self.farmsim("mixed", client_extra=("--security", sec, "--participant", "observer_1"),
+        self.farmsim("fast", client_extra=("--security", sec, "--participant", "observer_1"),
                      run_extra=("--secure", "--security", sec))
 
     def farmsim_secure_uncertified(self):

@@ -119,15 +119,16 @@ std::string criterion(const char* kind, const std::vector<std::string>& types,
   return s + "</" + kind + ">";
 }
 
-// Encrypt: the payload (data_protection_kind) and the submessage around it (metadata) are
-// encrypted. Sign: the submessage is signed (GMAC over the whole submessage, the serialized
-// payload included) and the payload left as it is: Fast DDS 2.9.1 cannot decode a payload of
-// data_protection_kind SIGN ("Error decoding encoded payload" in decode_serialized_payload, no
-// sample delivered), while submessage signing works on both vendors.
+// The data are protected per RTPS message (rtps_protection_kind): encrypt, AES-GCM over the
+// whole message, or sign, a GMAC over it; either way every submessage of the message (data with
+// its serialized payload, heartbeats, acknacks) is covered by one transformation. Per message
+// rather than per submessage (metadata_protection_kind) and per payload (data_protection_kind)
+// because it is the cheapest on both vendors (bench/README.md, "DDS Security": at 10 turbines
+// encrypted, 1.5x the plain step on Cyclone against 1.9x with submessage and payload both
+// encrypted, 2.1x on Fast DDS against 3.4x), and because Fast DDS 2.9.1 cannot decode a payload
+// of data_protection_kind SIGN ("Error decoding encoded payload", no sample delivered).
 std::string governance_xml(PayloadProtection protection) {
-  const bool encrypt = protection == PayloadProtection::kEncrypt;
-  const char* metadata = encrypt ? "ENCRYPT" : "SIGN";
-  const char* data = encrypt ? "ENCRYPT" : "NONE";
+  const char* rtps = protection == PayloadProtection::kEncrypt ? "ENCRYPT" : "SIGN";
   return std::string(R"(<?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
   <domain_access_rules>
@@ -138,7 +139,8 @@ std::string governance_xml(PayloadProtection protection) {
       <enable_join_access_control>true</enable_join_access_control>
       <discovery_protection_kind>ENCRYPT</discovery_protection_kind>
       <liveliness_protection_kind>ENCRYPT</liveliness_protection_kind>
-      <rtps_protection_kind>NONE</rtps_protection_kind>
+      <rtps_protection_kind>)" +
+         rtps + R"(</rtps_protection_kind>
       <topic_access_rules>
         <topic_rule>
           <topic_expression>*</topic_expression>
@@ -146,10 +148,8 @@ std::string governance_xml(PayloadProtection protection) {
           <enable_liveliness_protection>true</enable_liveliness_protection>
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>)" +
-         metadata + R"(</metadata_protection_kind>
-          <data_protection_kind>)" +
-         data + R"(</data_protection_kind>
+          <metadata_protection_kind>NONE</metadata_protection_kind>
+          <data_protection_kind>NONE</data_protection_kind>
         </topic_rule>
       </topic_access_rules>
     </domain_rule>

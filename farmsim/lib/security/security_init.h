@@ -15,9 +15,10 @@
 //    plant, farm_controller, recorder (the conductor), agent_<id> for every turbine of the
 //    scenario, observer_<k> for k = 1..observers.
 //  * Governance (DIR/governance.xml, .p7s): unauthenticated participants refused, join access
-//    control on, discovery and liveliness protected (ENCRYPT); data ENCRYPT (payload and
-//    submessage encrypted) or SIGN (the submessage, payload included, signed with GMAC; the
-//    payload itself not transformed, which Fast DDS 2.9.1 cannot decode).
+//    control on, discovery and liveliness protected (ENCRYPT); every RTPS message protected as
+//    a whole (rtps_protection_kind): ENCRYPT (AES-GCM) or SIGN (GMAC), which covers each of its
+//    submessages, payloads included (no separate submessage or payload protection: the cheapest
+//    on both vendors, and Fast DDS 2.9.1 cannot decode a signed payload).
 //  * Permissions by role (topics farm/<Type>; P = partition farm.turbine.* , N =
 //  farm.turbine.<id>):
 //      plant           writes TurbineMeasurement, TurbineTrim (P), PlantTruth, PlantRecord; reads
