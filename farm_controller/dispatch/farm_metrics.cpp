@@ -13,9 +13,7 @@ FarmMetricsAccumulator::FarmMetricsAccumulator(double sample_period_s, const Far
     throw std::invalid_argument("compute_farm_metrics: sample period must be > 0 s");
   }
   if (!std::isfinite(o.from_s)) throw std::invalid_argument("compute_farm_metrics: from_s");
-  const double ratio = kPjmIntervalS / dt_s_;
-  const long every = std::lround(ratio);
-  if (every >= 1 && std::abs(ratio - static_cast<double>(every)) <= 1e-9 * ratio) every_ = every;
+  every_ = samples_per_pjm_interval(dt_s_);
 }
 
 void FarmMetricsAccumulator::add(double demand_w, double power_w, double redistributed_w) {

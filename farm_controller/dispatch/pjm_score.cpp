@@ -77,6 +77,12 @@ double correlation(const std::vector<double>& reg, const std::vector<double>& re
 
 }  // namespace
 
+long samples_per_pjm_interval(double sample_period_s) {
+  const double ratio = kPjmIntervalS / sample_period_s;
+  const long every = std::lround(ratio);
+  return every >= 1 && std::abs(ratio - static_cast<double>(every)) <= 1e-9 * ratio ? every : 0;
+}
+
 std::optional<PjmScore> compute_pjm_score(const std::vector<double>& regulation,
                                           const std::vector<double>& response,
                                           double sample_period_s, const PjmParameters& p) {
@@ -84,9 +90,8 @@ std::optional<PjmScore> compute_pjm_score(const std::vector<double>& regulation,
   if (!std::isfinite(sample_period_s) || !(sample_period_s > 0)) {
     throw std::invalid_argument("compute_pjm_score: sample period must be > 0 s");
   }
-  const double ratio = kPjmIntervalS / sample_period_s;
-  const long every = std::lround(ratio);
-  if (every < 1 || std::abs(ratio - static_cast<double>(every)) > 1e-9 * ratio) {
+  const long every = samples_per_pjm_interval(sample_period_s);
+  if (every == 0) {
     throw std::invalid_argument("compute_pjm_score: the sample period must divide 10 s");
   }
   std::vector<double> reg, resp;

@@ -57,6 +57,10 @@ struct PjmScore {
 inline constexpr double kPjmIntervalS = 10.0;
 inline constexpr double kPjmWindowS = 300.0;
 
+// Samples per 10 s interval for a sample period (s) that is finite and > 0: 10 s / period when
+// that is a whole number (to 1e-9), else 0.
+long samples_per_pjm_interval(double sample_period_s);
+
 // The score of `response` against `regulation` (same length, sampled every sample_period_s), or
 // nullopt when the test is too short for one scoring instant. Throws std::invalid_argument for
 // invalid series, a sample period that does not divide 10 s, or a regulation signal that is zero
