@@ -178,7 +178,9 @@ std::string cyclone_config_xml(const BusOptions& o) {
   return "<CycloneDDS><Domain Id=\"any\"><General>" + general + "</General><Discovery>" +
          discovery +
          "</Discovery><Compatibility><ManySocketsMode>none</ManySocketsMode></Compatibility>"
-         "<Internal><WriteBatch>true</WriteBatch><AckDelay>0ms</AckDelay></Internal></Domain>"
+         "<Internal><WriteBatch>true</WriteBatch><AckDelay>0ms</AckDelay><WriterLingerDuration>" +
+         std::to_string(kWriterLinger.count()) +
+         "s</WriterLingerDuration></Internal></Domain>"
          "</CycloneDDS>";
 }
 

@@ -52,6 +52,14 @@ inline constexpr std::chrono::milliseconds kFastStepNackSuppression = kFastStepH
 inline constexpr std::uint32_t kFastHeartbeatBytes = 16384;
 inline constexpr std::uint32_t kSocketReceiveBufferBytes = 4 * 1024 * 1024;
 
+// When a bus is destroyed, its writers wait at most this long in all for their reliable readers
+// to acknowledge what they wrote (Cyclone's WriterLingerDuration, Fast DDS's
+// Publisher::wait_for_acknowledgments), so that a reader that is not part of the lock-step, an
+// observer, gets a run's last samples even when one of their datagrams was lost and waits for a
+// repair: a lock-step writer heartbeats every kFastStepHeartbeatPeriod, and the repair comes
+// after the next heartbeat. A reader that is gone makes a process's exit this much later.
+inline constexpr std::chrono::seconds kWriterLinger{3};
+
 struct TopicQos {
   bool transient_local = false;  // else volatile
   bool writer_keep_all = true;   // else KEEP_LAST writer_depth
