@@ -16,6 +16,7 @@
 #include <array>
 #include <atomic>
 #include <chrono>
+#include <fstream>
 #include <functional>
 #include <memory>
 #include <thread>
@@ -50,15 +51,42 @@ fs::path work_dir() {
   return dir;
 }
 
+// Ten DTU 10 MW on a 2 x 5 grid for 10 s: thirteen processes, whose start is the test.
+fs::path ten_turbine_scenario() {
+  static const fs::path path = [] {
+    const fs::path farm = work_dir() / "grid10.yaml";
+    std::ofstream(farm) << "name: grid10\n"
+                           "description: 2 x 5 DTU 10 MW at 5 D\n"
+                           "turbine_library: "
+                        << farm::test::config("turbines").string()
+                        << "\ngrid: {type: dtu10mw, rows: 2, columns: 5, spacing_x_d: 5.0, "
+                           "spacing_y_d: 5.0, origin_x_m: 0.0, origin_y_m: 0.0}\n"
+                           "ambient: {wind_speed_m_s: 9.0, direction_deg: 270.0, "
+                           "turbulence_intensity: 0.06, shear_exponent: 0.0, "
+                           "reference_height_m: -1, air_density_kg_m3: 1.225}\n"
+                           "wake: {velocity_model: gauss, rotor_points: 3}\n";
+    const fs::path scenario = work_dir() / "grid10_10s.yaml";
+    std::ofstream(scenario) << "name: grid10_10s\n"
+                               "description: 10 turbines, 10 s\n"
+                               "farm: "
+                            << farm.string() << "\ncontroller: "
+                            << farm::test::config("controllers/dtu10mw.yaml").string()
+                            << "\nduration_s: 10\ncontrol_step_s: 0.05\noutput_every: 2\nseed: 1\n"
+                               "wind: {speed_m_s: 9.0, direction_deg: 270.0}\n";
+    return scenario;
+  }();
+  return path;
+}
+
 // One security folder for the whole suite (plant, farm_controller, recorder, agent_1..3,
-// observer_1), and one of another CA.
-fs::path make_security(const std::string& name) {
+// observer_1), one of another CA, and one for the ten-turbine scenario.
+fs::path make_security(const std::string& name, const fs::path& of_scenario = scenario()) {
   const fs::path dir = work_dir() / name;
   if (fs::exists(dir / "governance.p7s")) return dir;
   farm::sim::SecurityInitOptions o;
   o.dir = dir;
   o.observers = 1;
-  farm::sim::init_security(farm::sim::load_farm_scenario(scenario()), o);
+  farm::sim::init_security(farm::sim::load_farm_scenario(of_scenario), o);
   return dir;
 }
 fs::path security() {
@@ -82,10 +110,11 @@ struct RunOutcome {
   std::string hash;
 };
 
-RunOutcome run_farmsim(const std::string& name, std::vector<std::string> extra) {
+RunOutcome run_farmsim(const std::string& name, std::vector<std::string> extra,
+                       const fs::path& of_scenario = scenario()) {
   const fs::path out = work_dir() / ("run_" + name);
   std::vector<std::string> argv = {
-      FARMSIM_EXE, "run",        scenario().string(),
+      FARMSIM_EXE, "run",        of_scenario.string(),
       "--out",     out.string(), "--no-plots",
       "--quiet",   "--run-id",   "sec-" + name + "-" + std::to_string(::getpid())};
   argv.insert(argv.end(), extra.begin(), extra.end());
@@ -254,6 +283,21 @@ INSTANTIATE_TEST_SUITE_P(
                       VendorMix{"fast", {"--dds", "fast"}}, VendorMix{"mixed", {"--dds", "mixed"}},
                       VendorMix{"fast_plant", {"--dds", "cyclone", "--dds-plant", "fast"}}),
     [](const auto& info) { return info.param.name; });
+
+// Mixed vendors at ten turbines: seven Cyclone and six Fast DDS processes, so 42 mixed
+// handshakes at once on two cores. Cyclone's first pre-emptive ACKNACK then often shared a
+// datagram with a handshake's final message, which Fast DDS dropped whole, and the run never
+// started (9 of 15 runs here before the delay in transport/detail/network.cpp).
+TEST(SecuredRunTenTurbines, MixedVendorsStartAndGiveThePlainHash) {
+  const fs::path scenario10 = ten_turbine_scenario();
+  const RunOutcome plain = run_farmsim("plain10", {"--dds", "cyclone"}, scenario10);
+  ASSERT_EQ(plain.exit_code, 0) << plain.output;
+  const fs::path dir = make_security("security10", scenario10);
+  const RunOutcome mixed = run_farmsim(
+      "mixed10", {"--dds", "mixed", "--secure", "--security", dir.string()}, scenario10);
+  ASSERT_EQ(mixed.exit_code, 0) << mixed.output;
+  EXPECT_EQ(mixed.hash, plain.hash);
+}
 
 std::unique_ptr<X509, decltype(&X509_free)> read_certificate(const fs::path& file) {
   std::unique_ptr<BIO, decltype(&BIO_free)> bio(BIO_new_file(file.c_str(), "r"), BIO_free);

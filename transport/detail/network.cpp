@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <stdexcept>
 #include <string>
 
@@ -22,6 +23,20 @@ constexpr long kDomainGain = 250;
 constexpr long kDiscoveryUnicastOffset = 10;
 constexpr long kUserUnicastOffset = 11;
 constexpr long kParticipantGain = 2;
+
+// A secured Cyclone participant sends its first pre-emptive ACKNACK to a newly matched writer
+// this long after matching it (Cyclone's default: 10 ms). The first one a secured participant
+// sends is its volatile secure reader's, protected (SEC_PREFIX), to the remote participant it is
+// finishing the handshake with; Cyclone 0.10 packs it into one datagram with the handshake's
+// final message whenever both wait in its send queue together, as on a loaded machine. Fast DDS
+// 2.9.1 cannot decode that submessage yet (it learns the keys from the final message) and drops
+// the whole datagram (MessageReceiver::processCDRMsg returns on the first undecodable
+// submessage), and with RTPS protection Cyclone never sends the final message again: the pair
+// never matches and the run fails at start (docs/security.md, "Vendors"). The pre-emptive
+// ACKNACK only asks a writer for a HEARTBEAT, and the writers of both vendors send one as soon as
+// they match a reader (Cyclone's writer_add_connection, Fast DDS's matched_reader_add), so
+// sending it later delays nothing.
+constexpr std::chrono::milliseconds kSecuredPreemptiveAckDelay{1000};
 
 std::string resolve_ipv4(const std::string& host) {
   addrinfo hints{};
@@ -175,13 +190,16 @@ std::string cyclone_config_xml(const BusOptions& o) {
                  "s</LeaseDuration><SPDPInterval>" + std::to_string(kCycloneSpdpInterval.count()) +
                  "s</SPDPInterval>";
   }
+  const std::string preemptive_ack =
+      o.security ? "<PreEmptiveAckDelay>" + std::to_string(kSecuredPreemptiveAckDelay.count()) +
+                       "ms</PreEmptiveAckDelay>"
+                 : std::string();
   return "<CycloneDDS><Domain Id=\"any\"><General>" + general + "</General><Discovery>" +
          discovery +
          "</Discovery><Compatibility><ManySocketsMode>none</ManySocketsMode></Compatibility>"
          "<Internal><WriteBatch>true</WriteBatch><AckDelay>0ms</AckDelay><WriterLingerDuration>" +
-         std::to_string(kWriterLinger.count()) +
-         "s</WriterLingerDuration></Internal></Domain>"
-         "</CycloneDDS>";
+         std::to_string(kWriterLinger.count()) + "s</WriterLingerDuration>" + preemptive_ack +
+         "</Internal></Domain></CycloneDDS>";
 }
 
 bool receive_buffer_granted(std::uint32_t bytes) {
