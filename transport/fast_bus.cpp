@@ -459,18 +459,18 @@ class FastBus final : public QueuedBus {
   // Fast DDS discards the unacknowledged samples of a deleted writer.
   void destroy() noexcept {
     if (participant_ == nullptr) return;
-    std::vector<dds::Publisher*> publishers = turbine_publishers_;
-    publishers.push_back(publisher_);
-    publishers.push_back(every_turbine_publisher_);
     const auto linger_end = std::chrono::steady_clock::now() + kWriterLinger;
-    for (dds::Publisher* pub : publishers) {
+    const auto wait_acknowledged = [&](dds::Publisher* pub) {
       const auto left = linger_end - std::chrono::steady_clock::now();
-      if (pub == nullptr || left <= std::chrono::nanoseconds::zero()) continue;
+      if (pub == nullptr || left <= std::chrono::nanoseconds::zero()) return;
       const auto left_ns = std::chrono::duration_cast<std::chrono::nanoseconds>(left).count();
       pub->wait_for_acknowledgments(
           eprosima::fastrtps::Duration_t(static_cast<std::int32_t>(left_ns / 1000000000),
                                          static_cast<std::uint32_t>(left_ns % 1000000000)));
-    }
+    };
+    for (dds::Publisher* pub : turbine_publishers_) wait_acknowledged(pub);
+    wait_acknowledged(publisher_);
+    wait_acknowledged(every_turbine_publisher_);
     participant_->delete_contained_entities();
     dds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
     participant_ = nullptr;
