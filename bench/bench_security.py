@@ -2,13 +2,14 @@
 """bench_security: DDS Security's cost, plain and secured side by side in one run.
 
 For each farm size (near-square grids of DTU 10 MW at 5 D, 9 m/s, the scenario cosim_scaling
-uses), each vendor configuration (cyclone, fast, mixed) and each protection (plain, sign:
-payloads signed with GMAC, encrypt: AES-GCM; discovery and liveliness encrypted in both), one
+uses), each vendor configuration (cyclone, fast, mixed) and each protection (plain, sign: a
+GMAC, encrypt: AES-GCM; discovery and liveliness encrypted in both), one
 `farmsim run --transport dds` in lock-step: the step time (the plant's stepping wall time over
 the steps), the real-time factor (simulated time over stepping time), the join time (processes
 started to Start) and whether the output hash equals the plain run's. With --repeats N the three
 protections run N times, interleaved (plain, sign, encrypt, plain, ...), and the table gives the
-median of each figure, so that a load change on the machine hits all three alike.
+median of each figure, so that a load change on the machine hits all three alike. One vendor:
+each RTPS message protected; mixed: each submessage (`farmsim security init --mixed-vendors`).
 
   bench/bench_security.py --farmsim build/farmsim/farmsim [--turbines 1,10] [--duration-s 30]
       [--vendors cyclone,fast,mixed] [--repeats 3]
@@ -81,18 +82,22 @@ def main() -> int:
         for n in [int(x) for x in o.turbines.split(",")]:
             scenario = write_scenario(tmp, n, o.duration_s)
             steps = round(o.duration_s / 0.05)
-            sec = {}
+            sec = {}  # (protection, both vendors) -> folder
             for protection in ("sign", "encrypt"):
-                d = tmp / f"sec_{n}_{protection}"
-                subprocess.run([o.farmsim, "security", "init", str(d), str(scenario),
-                                "--protection", protection], check=True, capture_output=True)
-                sec[protection] = d
+                for both in (False, True):
+                    d = tmp / f"sec_{n}_{protection}{'_mixed' if both else ''}"
+                    subprocess.run([o.farmsim, "security", "init", str(d), str(scenario),
+                                    "--protection", protection] +
+                                   (["--mixed-vendors"] if both else []),
+                                   check=True, capture_output=True)
+                    sec[(protection, both)] = d
             for vendor in o.vendors.split(","):
                 runs = {p: [] for p in ("plain", "sign", "encrypt")}
                 for k in range(o.repeats):
                     for protection in ("plain", "sign", "encrypt"):
                         out = tmp / f"out_{n}_{vendor}_{protection}_{k}"
-                        r = run(o.farmsim, scenario, out, vendor, sec.get(protection))
+                        r = run(o.farmsim, scenario, out, vendor,
+                                sec.get((protection, vendor == "mixed")))
                         if r["ok"]:
                             r["step_ms"] = 1e3 * r["stepping_s"] / steps
                         print(json.dumps({"turbines": n, "vendor": vendor,

@@ -7,6 +7,7 @@
 #include "core/config/config_error.h"
 #include "farmsim/commands/command.h"
 #include "farmsim/commands/run_modes.h"
+#include "farmsim/lib/cosim/launcher.h"
 #include "farmsim/lib/scenario.h"
 #include "farmsim/lib/security/security_init.h"
 
@@ -87,7 +88,9 @@ class RunCommand final : public Command {
     init.dir = dir / "files";
     init.valid_days = 1;
     init.observers = launch.settings.observers;
-    sim::init_security(sim::load_farm_scenario(scenario_file_), init);
+    const sim::FarmScenario scenario = sim::load_farm_scenario(scenario_file_);
+    init.mixed_vendors = sim::mixes_vendors(launch, scenario.farm.turbines.size());
+    sim::init_security(scenario, init);
     launch.security_dir = init.dir;
     return run_farm_over_dds(scenario_file_, output_, launch);
   }

@@ -34,6 +34,9 @@ class SecurityCommand final : public Command {
                     "payload protection of every topic: encrypt (AES-GCM) or sign (GMAC)")
         ->check(CLI::IsMember({"sign", "encrypt"}))
         ->capture_default_str();
+    init_.add_flag("--mixed-vendors", options_.mixed_vendors,
+                   "the farm has Cyclone DDS and Fast DDS participants: protect each submessage "
+                   "instead of each RTPS message (docs/security.md, \"Vendors\")");
   }
 
   bool selected() const override { return init_.parsed(); }
@@ -43,8 +46,9 @@ class SecurityCommand final : public Command {
         protection_ == "sign" ? sim::PayloadProtection::kSign : sim::PayloadProtection::kEncrypt;
     const sim::FarmScenario scenario = sim::load_farm_scenario(scenario_file_);
     const auto participants = sim::init_security(scenario, options_);
-    std::printf("security: %zu participants in %s (payload %s)\n", participants.size(),
-                fs::absolute(options_.dir).string().c_str(), protection_.c_str());
+    std::printf("security: %zu participants in %s (%s each %s)\n", participants.size(),
+                fs::absolute(options_.dir).string().c_str(), protection_.c_str(),
+                options_.mixed_vendors ? "submessage" : "RTPS message");
     std::printf("the CA private keys are in %s: keep them offline\n",
                 fs::absolute(options_.dir / "ca-private").string().c_str());
     return 0;

@@ -17,6 +17,7 @@
 #include "farmsim/lib/deploy/deploy.h"
 #include "farmsim/lib/deploy/deploy_cli.h"
 #include "farmsim/lib/deploy/yaml_value.h"
+#include "farmsim/lib/security/security_init.h"
 #include "paths.h"
 #include "recorder/results/time_series.h"
 
@@ -731,6 +732,31 @@ TEST_F(DeployTest, SecuredTakesMixedVendorsAndRejectsSecurityWithoutSecure) {
   std::set<std::string> vendors;
   for (const auto& q : plan.processes) vendors.insert(q.vendor);
   EXPECT_EQ(vendors, (std::set<std::string>{"cyclone", "fast"}));
+  // Its own security set protects each submessage, as both vendors need; a folder made for one
+  // vendor (each RTPS message protected) is refused, naming the key and the fix.
+  const fs::path out = dir_ / "secure_mixed";
+  sim::deploy::write_deployment(plan, mixed, out);
+  const std::string governance = test::read_file(out / "security" / "governance.xml");
+  EXPECT_NE(governance.find("<rtps_protection_kind>NONE</rtps_protection_kind>"), std::string::npos)
+      << governance;
+  EXPECT_NE(governance.find("<metadata_protection_kind>ENCRYPT</metadata_protection_kind>"),
+            std::string::npos)
+      << governance;
+  const fs::path one_vendor = dir_ / "one_vendor_security";
+  sim::SecurityInitOptions init;
+  init.dir = one_vendor;
+  init.valid_days = 1;
+  sim::init_security(sim::load_farm_scenario(s), init);
+  DeployOptions mixed_with_one_vendor_files = mixed;
+  mixed_with_one_vendor_files.security = one_vendor;
+  try {
+    sim::deploy::plan_deployment("compose", s, mixed_with_one_vendor_files);
+    ADD_FAILURE() << "a governance with RTPS protection was accepted for both vendors";
+  } catch (const core::ConfigError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("governance.p7s: rtps_protection_kind: NONE"), std::string::npos) << what;
+    EXPECT_NE(what.find("--mixed-vendors"), std::string::npos) << what;
+  }
   DeployOptions loose;
   loose.security = dir_;
   try {

@@ -10,8 +10,9 @@
 #                           health check, in-process run = the host's output_hash
 #   containers.farm_<dds>   `farmsim deploy compose` of a 3-turbine farm by podman-compose: six
 #                           containers; output_hash = the in-process run's (cyclone, fast, mixed)
-#   containers.farm_cyclone_secure  the same with --secure: one secret per participant, each
-#                           service mounting only its own; output_hash = the in-process run's
+#   containers.farm_mixed_secure  the same with mixed vendors and --secure: one secret per
+#                           participant, each service mounting only its own; output_hash = the
+#                           in-process run's
 #   containers.kill_<role>  real time: the agent's / farm controller's container killed at 20 s,
 #                           started again; safe mode and hand-back, every sample recorded
 #   containers.kube_play    `farmsim deploy k8s --pods` through `podman kube play`
@@ -47,21 +48,21 @@ foreach(_role agent farm-controller)
                                                  --work-dir ${CMAKE_CURRENT_BINARY_DIR}/kill_${_name})
   set_tests_properties(containers.kill_${_name} PROPERTIES TIMEOUT 900)
 endforeach()
-# DDS Security: the compose farm (cyclone) with one secret per participant.
-add_test(NAME containers.farm_cyclone_secure COMMAND ${_driver} farm --dds cyclone --secure ${_common}
-                                                    --work-dir ${CMAKE_CURRENT_BINARY_DIR}/farm_cyclone_secure)
-set_tests_properties(containers.farm_cyclone_secure PROPERTIES TIMEOUT 1200)
+# DDS Security: the compose farm (mixed vendors) with one secret per participant.
+add_test(NAME containers.farm_mixed_secure COMMAND ${_driver} farm --dds mixed --secure ${_common}
+                                                    --work-dir ${CMAKE_CURRENT_BINARY_DIR}/farm_mixed_secure)
+set_tests_properties(containers.farm_mixed_secure PROPERTIES TIMEOUT 1200)
 add_test(NAME containers.kube_play COMMAND ${_driver} kube ${_common} --work-dir
                                            ${CMAKE_CURRENT_BINARY_DIR}/kube_play)
 set_tests_properties(containers.kube_play PROPERTIES TIMEOUT 1200)
 
 foreach(_t containers.farm_cyclone containers.farm_fast containers.farm_mixed
-           containers.farm_cyclone_secure containers.kill_agent containers.kill_farm_controller containers.kube_play)
+           containers.farm_mixed_secure containers.kill_agent containers.kill_farm_controller containers.kube_play)
   set_tests_properties(${_t} PROPERTIES FIXTURES_REQUIRED containers_image RESOURCE_LOCK
                                         farm_cosim_runs)
 endforeach()
 set_tests_properties(
   containers.base_image containers.image containers.farm_cyclone containers.farm_fast
-  containers.farm_mixed containers.farm_cyclone_secure containers.kill_agent
+  containers.farm_mixed containers.farm_mixed_secure containers.kill_agent
   containers.kill_farm_controller containers.kube_play
   PROPERTIES SKIP_RETURN_CODE 77 LABELS "containers")

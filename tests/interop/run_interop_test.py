@@ -19,10 +19,11 @@ publisher) in a DDS domain of its own and checks their exit status and messages:
                    `farmsim run SCENARIO --domain D --observers 1 --dds VENDOR` with the client
                    observing; both must pass and compare_status.py must find the client's CSV
                    equal to the run's results folder.
-  farmsim_secure   the same under DDS Security (`farmsim run --secure --dds fast`), the client
-                   with the observer_1 files of
-                   `farmsim security init DIR SCENARIO --observers 1`: it joins and reads every
-                   status; compare_status.py finds its CSV equal to the run's results.
+  farmsim_secure   the same under DDS Security (`farmsim run --secure --dds mixed`: the client,
+                   on Fast DDS, reads writers of both vendors), the client with the observer_1
+                   files of `farmsim security init DIR SCENARIO --observers 1 --mixed-vendors`:
+                   it joins and reads every status; compare_status.py finds its CSV equal to the
+                   run's results.
   farmsim_secure_uncertified  a secured run (no observer waited for) with the client joining
                    without certificates: it matches no writer and reads nothing (times out), and
                    the run's output_hash equals the in-process run's.
@@ -169,11 +170,12 @@ class Case:
                             str(turbines), "--out", self.client_csv, "--timeout-s",
                             str(timeout_s), *extra], self.work)
 
-    def security_init(self, observers):
+    def security_init(self, observers, mixed_vendors=False):
         sec = os.path.join(self.work, "security")
         p = subprocess.run([self.args.farmsim, "security", "init", sec, self.args.scenario,
-                            "--observers", str(observers)], capture_output=True, text=True,
-                           timeout=120)
+                            "--observers", str(observers)] +
+                           (["--mixed-vendors"] if mixed_vendors else []),
+                           capture_output=True, text=True, timeout=120)
         expect(p.returncode == 0, f"farmsim security init failed:\n{p.stdout}{p.stderr}")
         return sec
 
@@ -281,8 +283,8 @@ class Case:
 
     def farmsim_secure(self):
         expect(self.args.farmsim and self.args.scenario, "this case needs --farmsim and --scenario")
-        sec = self.security_init(1)
-        self.farmsim("fast", client_extra=("--security", sec, "--participant", "observer_1"),
+        sec = self.security_init(1, mixed_vendors=True)
+        self.farmsim("mixed", client_extra=("--security", sec, "--participant", "observer_1"),
                      run_extra=("--secure", "--security", sec))
 
     def farmsim_secure_uncertified(self):

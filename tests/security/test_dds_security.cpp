@@ -79,18 +79,24 @@ fs::path ten_turbine_scenario() {
 }
 
 // One security folder for the whole suite (plant, farm_controller, recorder, agent_1..3,
-// observer_1), one of another CA, and one for the ten-turbine scenario.
-fs::path make_security(const std::string& name, const fs::path& of_scenario = scenario()) {
+// observer_1), the same for both vendors (--mixed-vendors), one of another CA, and one for the
+// ten-turbine scenario.
+fs::path make_security(const std::string& name, const fs::path& of_scenario = scenario(),
+                       bool mixed_vendors = false) {
   const fs::path dir = work_dir() / name;
   if (fs::exists(dir / "governance.p7s")) return dir;
   farm::sim::SecurityInitOptions o;
   o.dir = dir;
   o.observers = 1;
+  o.mixed_vendors = mixed_vendors;
   farm::sim::init_security(farm::sim::load_farm_scenario(of_scenario), o);
   return dir;
 }
 fs::path security() {
   return make_security("security");
+}
+fs::path mixed_vendor_security() {
+  return make_security("security_mixed", scenario(), true);
 }
 fs::path other_ca_security() {
   return make_security("other_ca");
@@ -254,6 +260,7 @@ INSTANTIATE_TEST_SUITE_P(Vendors, SecuredBus, ::testing::Values(Vendor::kCyclone
 struct VendorMix {
   std::string name;
   std::vector<std::string> options;
+  bool both_vendors = false;  // with the --mixed-vendors folder
 };
 
 void PrintTo(const VendorMix& mix, std::ostream* os) {
@@ -267,7 +274,8 @@ TEST_P(SecuredRun, BitIdenticalToPlain) {
   const std::string plain = plain_hash();
   ASSERT_FALSE(plain.empty());
   std::vector<std::string> options = GetParam().options;
-  options.insert(options.end(), {"--secure", "--security", security().string()});
+  const fs::path dir = GetParam().both_vendors ? mixed_vendor_security() : security();
+  options.insert(options.end(), {"--secure", "--security", dir.string()});
   const RunOutcome r = run_farmsim("secured_" + GetParam().name, options);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_EQ(r.hash, plain);
@@ -280,23 +288,47 @@ TEST_P(SecuredRun, BitIdenticalToPlain) {
 INSTANTIATE_TEST_SUITE_P(
     Vendors, SecuredRun,
     ::testing::Values(VendorMix{"cyclone", {"--dds", "cyclone"}},
-                      VendorMix{"fast", {"--dds", "fast"}}, VendorMix{"mixed", {"--dds", "mixed"}},
-                      VendorMix{"fast_plant", {"--dds", "cyclone", "--dds-plant", "fast"}}),
+                      VendorMix{"fast", {"--dds", "fast"}},
+                      VendorMix{"mixed", {"--dds", "mixed"}, true},
+                      VendorMix{"fast_plant", {"--dds", "cyclone", "--dds-plant", "fast"}, true}),
     [](const auto& info) { return info.param.name; });
 
 // Mixed vendors at ten turbines: seven Cyclone and six Fast DDS processes, so 42 mixed
-// handshakes at once on two cores. Cyclone's first pre-emptive ACKNACK then often shared a
-// datagram with a handshake's final message, which Fast DDS dropped whole, and the run never
-// started (9 of 15 runs here before the delay in transport/detail/network.cpp).
+// handshakes at once on two cores, with the folder made for both vendors. (With each RTPS
+// message protected, 9 of 15 such runs never started: docs/security.md, "Vendors".)
 TEST(SecuredRunTenTurbines, MixedVendorsStartAndGiveThePlainHash) {
   const fs::path scenario10 = ten_turbine_scenario();
   const RunOutcome plain = run_farmsim("plain10", {"--dds", "cyclone"}, scenario10);
   ASSERT_EQ(plain.exit_code, 0) << plain.output;
-  const fs::path dir = make_security("security10", scenario10);
+  const fs::path dir = make_security("security10", scenario10, true);
   const RunOutcome mixed = run_farmsim(
       "mixed10", {"--dds", "mixed", "--secure", "--security", dir.string()}, scenario10);
   ASSERT_EQ(mixed.exit_code, 0) << mixed.output;
   EXPECT_EQ(mixed.hash, plain.hash);
+}
+
+// A farm of both vendors with a folder made for one (each RTPS message protected) fails at start,
+// exit 2, naming the governance, the key and the fix, before any process starts; the folder made
+// for both protects each submessage instead.
+TEST(SecuredRun, BothVendorsRefuseAGovernanceWithRtpsProtection) {
+  const RunOutcome r = run_farmsim(
+      "mixed_one_vendor_files",
+      {"--dds", "cyclone", "--dds-plant", "fast", "--secure", "--security", security().string()});
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("governance.p7s: rtps_protection_kind: NONE for a farm of both"),
+            std::string::npos)
+      << r.output;
+  EXPECT_NE(r.output.find("farmsim security init --mixed-vendors"), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("started:"), std::string::npos) << r.output;
+  const std::string one = farm::test::read_file(security() / "governance.xml");
+  EXPECT_NE(one.find("<rtps_protection_kind>ENCRYPT</rtps_protection_kind>"), std::string::npos);
+  EXPECT_NE(one.find("<metadata_protection_kind>NONE</metadata_protection_kind>"),
+            std::string::npos);
+  const std::string both = farm::test::read_file(mixed_vendor_security() / "governance.xml");
+  EXPECT_NE(both.find("<rtps_protection_kind>NONE</rtps_protection_kind>"), std::string::npos);
+  EXPECT_NE(both.find("<metadata_protection_kind>ENCRYPT</metadata_protection_kind>"),
+            std::string::npos);
+  EXPECT_NE(both.find("<data_protection_kind>NONE</data_protection_kind>"), std::string::npos);
 }
 
 std::unique_ptr<X509, decltype(&X509_free)> read_certificate(const fs::path& file) {

@@ -10,8 +10,10 @@
 #include <sys/stat.h>
 
 #include <fstream>
+#include <iterator>
 #include <memory>
 #include <stdexcept>
+#include <string>
 
 #include "core/config/config_error.h"
 
@@ -166,6 +168,25 @@ void check_security_files(const SecurityOptions& s) {
   const StorePtr permissions_store = store_of(s, s.permissions_ca, "permissions CA certificate");
   check_signed(s, s.governance, "governance document", permissions_store.get(), s.permissions_ca);
   check_signed(s, s.permissions, "permissions document", permissions_store.get(), s.permissions_ca);
+}
+
+void check_governance_for_mixed_vendors(const fs::path& governance) {
+  std::ifstream in(governance);
+  if (!in) throw core::ConfigError(governance.string(), "file", "a readable governance document");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::string open = "<rtps_protection_kind>", close = "</rtps_protection_kind>";
+  const auto begin = text.find(open);
+  const auto end = begin == std::string::npos ? begin : text.find(close, begin);
+  if (begin == std::string::npos || end == std::string::npos) return;  // absent: NONE
+  std::string kind = text.substr(begin + open.size(), end - begin - open.size());
+  kind.erase(0, kind.find_first_not_of(" \t\r\n"));
+  kind.erase(kind.find_last_not_of(" \t\r\n") + 1);
+  if (kind == "NONE") return;
+  throw core::ConfigError(
+      governance.string(), "rtps_protection_kind",
+      "NONE for a farm of both Cyclone DDS and Fast DDS participants, got " + kind +
+          " (with RTPS protection their handshakes can fail and the run never starts; make the "
+          "folder with `farmsim security init --mixed-vendors`)");
 }
 
 }  // namespace farm::transport

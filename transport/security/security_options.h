@@ -68,4 +68,11 @@ std::string security_participant_name(Role role, std::uint16_t turbine_id);
 // core::ConfigError (file, the participant, what is wrong).
 void check_security_files(const SecurityOptions& security);
 
+// For a farm with participants of both vendors: the governance must protect each submessage, not
+// each RTPS message (rtps_protection_kind NONE), because with RTPS protection Cyclone 0.10 and
+// Fast DDS 2.9.1 participants can fail to authenticate each other (docs/security.md, "Vendors";
+// `farmsim security init --mixed-vendors` makes such a governance). Throws core::ConfigError
+// naming the file, the key and the fix otherwise, or if the file cannot be read.
+void check_governance_for_mixed_vendors(const std::filesystem::path& governance);
+
 }  // namespace farm::transport

@@ -97,6 +97,15 @@ void check_vendor(const std::string& v, const char* what) {
 
 }  // namespace
 
+bool mixes_vendors(const LaunchOptions& o, std::size_t turbines) {
+  // Process indices as plan_children gives them: recorder 0, plant 1, agents 2.., farm controller.
+  std::set<std::string> vendors = {vendor_for(o, Role::kRecorder, 0),
+                                   vendor_for(o, Role::kPlant, 1),
+                                   vendor_for(o, Role::kFarmController, 2 + turbines)};
+  for (std::size_t i = 0; i < turbines; ++i) vendors.insert(vendor_for(o, Role::kAgent, 2 + i));
+  return vendors.size() > 1;
+}
+
 ParticipantSlots participant_slots(std::size_t turbines, int observers) {
   const std::size_t processes = turbines + 3 + static_cast<std::size_t>(std::max(observers, 0));
   if (processes > static_cast<std::size_t>(transport::kMaxParticipantsPerHost)) {
@@ -161,6 +170,9 @@ class Launcher {
         names.push_back("agent_" + std::to_string(id));
     for (const auto& n : names)
       transport::check_security_files(transport::security_files(*o_.security_dir, n));
+    if (mixes_vendors(o_, ids_.size()))
+      transport::check_governance_for_mixed_vendors(
+          transport::security_files(*o_.security_dir, "recorder").governance);
   }
 
   // The domain given, or one leased for the run; the run id; the recorder's vendor; the logs.

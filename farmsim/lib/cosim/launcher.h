@@ -120,6 +120,11 @@ struct ParticipantSlots {
 // host's port block (more than 117 turbines).
 ParticipantSlots participant_slots(std::size_t turbines, int observers);
 
+// True if the processes of a run of `turbines` agents (the recorder, the plant, the agents and
+// the farm controller, started here or not) are of both vendors under these options: a secured
+// run then needs a governance for both (transport::check_governance_for_mixed_vendors).
+bool mixes_vendors(const LaunchOptions& options, std::size_t turbines);
+
 // The directory of the running executable (where the services are installed beside farmsim);
 // FARM_SERVICE_DIR overrides it.
 std::filesystem::path default_service_dir();

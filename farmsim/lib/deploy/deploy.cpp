@@ -31,6 +31,14 @@ using core::ConfigError;
 
 namespace {
 
+// The deployment has processes of both vendors: a secured one needs a governance for both
+// (transport::check_governance_for_mixed_vendors).
+bool mixes_vendors(const std::vector<DeployedProcess>& processes) {
+  for (const auto& q : processes)
+    if (q.vendor != processes.front().vendor) return true;
+  return false;
+}
+
 // The scenario's key in the ConfigMap: Kubernetes allows only letters, digits, '-', '_' and
 // '.' in a key, so a file named with spaces or other letters gets a valid key.
 std::string config_map_key(const DeployPlan& p) {
@@ -505,6 +513,9 @@ DeployPlan plan_deployment(const std::string& kind, const fs::path& scenario_fil
                        p.security_dir.string());
       for (const auto& q : procs)
         transport::check_security_files(transport::security_files(p.security_dir, q.participant));
+      if (mixes_vendors(procs))
+        transport::check_governance_for_mixed_vendors(
+            transport::security_files(p.security_dir, "recorder").governance);
     }
     for (auto& q : procs) {
       q.command.push_back("--secure");
@@ -1035,9 +1046,13 @@ std::vector<fs::path> write_deployment(const DeployPlan& plan, const DeployOptio
       // valid files (else the error names the file and what is wrong).
       for (const auto& q : p.processes)
         transport::check_security_files(transport::security_files(p.security_dir, q.participant));
+      if (mixes_vendors(p.processes))
+        transport::check_governance_for_mixed_vendors(
+            transport::security_files(p.security_dir, "recorder").governance);
     } else {
       SecurityInitOptions init;
       init.dir = p.security_dir;
+      init.mixed_vendors = mixes_vendors(p.processes);
       init_security(load_farm_scenario(p.scenario_file), init);
     }
   }

@@ -119,16 +119,21 @@ std::string criterion(const char* kind, const std::vector<std::string>& types,
   return s + "</" + kind + ">";
 }
 
-// The data are protected per RTPS message (rtps_protection_kind): encrypt, AES-GCM over the
-// whole message, or sign, a GMAC over it; either way every submessage of the message (data with
-// its serialized payload, heartbeats, acknacks) is covered by one transformation. Per message
-// rather than per submessage (metadata_protection_kind) and per payload (data_protection_kind)
-// because it is the cheapest on both vendors (bench/README.md, "DDS Security": at 10 turbines
-// encrypted, 1.5x the plain step on Cyclone against 1.9x with submessage and payload both
-// encrypted, 2.1x on Fast DDS against 3.4x), and because Fast DDS 2.9.1 cannot decode a payload
-// of data_protection_kind SIGN ("Error decoding encoded payload", no sample delivered).
-std::string governance_xml(PayloadProtection protection) {
-  const char* rtps = protection == PayloadProtection::kEncrypt ? "ENCRYPT" : "SIGN";
+// One vendor: the data are protected per RTPS message (rtps_protection_kind): encrypt, AES-GCM
+// over the whole message, or sign, a GMAC over it; either way every submessage of the message
+// (data with its serialized payload, heartbeats, acknacks) is covered by one transformation, the
+// cheapest on both vendors (bench/README.md, "DDS Security": at 10 turbines encrypted, 1.5x the
+// plain step on Cyclone against 1.7x per submessage, 2.2x on Fast DDS against 2.8x).
+// Both vendors (mixed_vendors): per submessage (metadata_protection_kind), which covers a data
+// submessage's serialized payload too. With RTPS protection Cyclone 0.10 ends its side of a
+// handshake without waiting for the remote's crypto tokens, so a lost final message is never
+// sent again, and Fast DDS 2.9.1 loses some (docs/security.md, "Vendors"): farms of both
+// vendors then fail at start. Never per payload (data_protection_kind): Fast DDS 2.9.1 cannot
+// decode a payload of SIGN ("Error decoding encoded payload", no sample delivered).
+std::string governance_xml(PayloadProtection protection, bool mixed_vendors) {
+  const char* kind = protection == PayloadProtection::kEncrypt ? "ENCRYPT" : "SIGN";
+  const char* rtps = mixed_vendors ? "NONE" : kind;
+  const char* metadata = mixed_vendors ? kind : "NONE";
   return std::string(R"(<?xml version="1.0" encoding="UTF-8"?>
 <dds xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://www.omg.org/spec/DDS-SECURITY/20170901/omg_shared_ca_governance.xsd">
   <domain_access_rules>
@@ -148,7 +153,8 @@ std::string governance_xml(PayloadProtection protection) {
           <enable_liveliness_protection>true</enable_liveliness_protection>
           <enable_read_access_control>true</enable_read_access_control>
           <enable_write_access_control>true</enable_write_access_control>
-          <metadata_protection_kind>NONE</metadata_protection_kind>
+          <metadata_protection_kind>)" +
+         metadata + R"(</metadata_protection_kind>
           <data_protection_kind>NONE</data_protection_kind>
         </topic_rule>
       </topic_access_rules>
@@ -318,7 +324,7 @@ std::vector<std::string> init_security(const FarmScenario& scenario, const Secur
                  permissions_ca.string(), "-inkey", permissions_key.string()});
   };
 
-  write_file(dir / "governance.xml", governance_xml(o.protection), 0644);
+  write_file(dir / "governance.xml", governance_xml(o.protection, o.mixed_vendors), 0644);
   sign(dir / "governance.xml", dir / "governance.p7s");
 
   const auto now = std::chrono::system_clock::now();

@@ -17,8 +17,11 @@
 //  * Governance (DIR/governance.xml, .p7s): unauthenticated participants refused, join access
 //    control on, discovery and liveliness protected (ENCRYPT); every RTPS message protected as
 //    a whole (rtps_protection_kind): ENCRYPT (AES-GCM) or SIGN (GMAC), which covers each of its
-//    submessages, payloads included (no separate submessage or payload protection: the cheapest
-//    on both vendors, and Fast DDS 2.9.1 cannot decode a signed payload).
+//    submessages, payloads included (the cheapest on both vendors). With mixed_vendors, for
+//    farms of both Cyclone DDS and Fast DDS participants: every submessage protected instead
+//    (metadata_protection_kind), since with RTPS protection their handshakes can fail
+//    (docs/security.md, "Vendors"). Never a separate payload protection (Fast DDS 2.9.1 cannot
+//    decode a signed payload).
 //  * Permissions by role (topics farm/<Type>; P = partition farm.turbine.* , N =
 //  farm.turbine.<id>):
 //      plant           writes TurbineMeasurement, TurbineTrim (P), PlantTruth, PlantRecord; reads
@@ -51,6 +54,9 @@ struct SecurityInitOptions {
   int observers = 0;     // 0..64
   int valid_days = 365;  // >= 1
   PayloadProtection protection = PayloadProtection::kEncrypt;
+  // The farm has participants of both vendors (processes or observers): protection per
+  // submessage rather than per RTPS message (above).
+  bool mixed_vendors = false;
 };
 
 // The participants of a scenario's run, in the order their files are made.
