@@ -16,7 +16,6 @@
 #include <array>
 #include <atomic>
 #include <chrono>
-#include <fstream>
 #include <functional>
 #include <memory>
 #include <thread>
@@ -55,24 +54,24 @@ fs::path work_dir() {
 fs::path ten_turbine_scenario() {
   static const fs::path path = [] {
     const fs::path farm = work_dir() / "grid10.yaml";
-    std::ofstream(farm) << "name: grid10\n"
+    farm::test::write_file(farm,
+                           "name: grid10\n"
                            "description: 2 x 5 DTU 10 MW at 5 D\n"
-                           "turbine_library: "
-                        << farm::test::config("turbines").string()
-                        << "\ngrid: {type: dtu10mw, rows: 2, columns: 5, spacing_x_d: 5.0, "
-                           "spacing_y_d: 5.0, origin_x_m: 0.0, origin_y_m: 0.0}\n"
-                           "ambient: {wind_speed_m_s: 9.0, direction_deg: 270.0, "
-                           "turbulence_intensity: 0.06, shear_exponent: 0.0, "
-                           "reference_height_m: -1, air_density_kg_m3: 1.225}\n"
-                           "wake: {velocity_model: gauss, rotor_points: 3}\n";
+                           "turbine_library: " +
+                               farm::test::config("turbines").string() +
+                               "\ngrid: {type: dtu10mw, rows: 2, columns: 5, spacing_x_d: "
+                               "5.0, spacing_y_d: 5.0, origin_x_m: 0.0, origin_y_m: 0.0}\n"
+                               "ambient: {wind_speed_m_s: 9.0, direction_deg: 270.0, "
+                               "turbulence_intensity: 0.06, shear_exponent: 0.0, "
+                               "reference_height_m: -1, air_density_kg_m3: 1.225}\n"
+                               "wake: {velocity_model: gauss, rotor_points: 3}\n");
     const fs::path scenario = work_dir() / "grid10_10s.yaml";
-    std::ofstream(scenario) << "name: grid10_10s\n"
-                               "description: 10 turbines, 10 s\n"
-                               "farm: "
-                            << farm.string() << "\ncontroller: "
-                            << farm::test::config("controllers/dtu10mw.yaml").string()
-                            << "\nduration_s: 10\ncontrol_step_s: 0.05\noutput_every: 2\nseed: 1\n"
-                               "wind: {speed_m_s: 9.0, direction_deg: 270.0}\n";
+    farm::test::write_file(
+        scenario, "name: grid10_10s\ndescription: 10 turbines, 10 s\nfarm: " + farm.string() +
+                      "\ncontroller: " + farm::test::config("controllers/dtu10mw.yaml").string() +
+                      "\nduration_s: 10\ncontrol_step_s: 0.05\noutput_every: "
+                      "2\nseed: 1\nwind: {speed_m_s: 9.0, direction_deg: "
+                      "270.0}\n");
     return scenario;
   }();
   return path;
