@@ -131,6 +131,12 @@ class RunCommand final : public Command {
                    "made for this run and removed after it");
     app_->add_option("--security", security_dir_,
                      "the folder of `farmsim security init DIR SCENARIO` (with --secure)");
+    app_->add_option("--agent-nice", launch_.agent_nice,
+                     "how much lower the agents' CPU priority is than the plant's, the farm "
+                     "controller's and the recorder's (nice increment, 0: the same; default " +
+                         std::to_string(sim::kDefaultAgentNice) +
+                         ", or 0 in a secured run with a Fast DDS process and RTPS protection)")
+        ->check(CLI::Range(0, 19));
     app_->add_option("--external", external_,
                      "participants not started here (started elsewhere): plant, "
                      "farm_controller, agents, agent:N")
@@ -158,7 +164,8 @@ class RunCommand final : public Command {
     for (const char* option :
          {"--dds", "--dds-plant", "--dds-agents", "--dds-farm-controller", "--dds-recorder",
           "--domain", "--network", "--peers", "--observers", "--external", "--inject-agent-crash",
-          "--start-timeout-s", "--step-timeout-s", "--real-time", "--secure", "--security"}) {
+          "--start-timeout-s", "--step-timeout-s", "--real-time", "--secure", "--security",
+          "--agent-nice"}) {
       if (app_->count(option) > 0)
         throw core::ConfigError("command line", option,
                                 std::string("an option of farm runs over DDS; this run is ") +

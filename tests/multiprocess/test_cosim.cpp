@@ -3,9 +3,13 @@
 // orphan, bad samples rejected and counted, and two runs at once. Every farmsim run leases its
 // own DDS domain; each test uses its own run id and results folders.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <thread>
 
@@ -255,6 +259,98 @@ TEST_F(Cosim, ServicesInheritNoSocketOfTheLauncher) {
     ++logs;
   }
   EXPECT_EQ(logs, 7u) << "plant, 5 agents, farm controller";
+}
+
+namespace {
+
+// Services that print their niceness and exit, for the tests of --agent-nice; FARM_SERVICE_DIR
+// points farmsim at them.
+fs::path services_printing_their_nice(const fs::path& dir) {
+  const fs::path services = dir / "services";
+  fs::create_directories(services);
+  for (const char* name : {"farm_plant", "turbine_agent", "farm_controller"}) {
+    farm::test::write_file(services / name, "#!/bin/sh\necho \"nice $(nice)\"\nexit 3\n");
+    fs::permissions(services / name, fs::perms::owner_all, fs::perm_options::add);
+  }
+  return services;
+}
+
+// Log file name -> the first line of that log ("nice N").
+std::map<std::string, std::string> niceness_in_logs(const fs::path& out) {
+  std::map<std::string, std::string> nice_of;
+  for (const auto& e : fs::directory_iterator(out / "logs")) {
+    const std::string text = farm::test::read_file(e.path());
+    nice_of[e.path().filename().string()] = text.substr(0, text.find('\n'));
+  }
+  return nice_of;
+}
+
+std::string nice_text(int increment) {
+  errno = 0;
+  const int own = ::getpriority(PRIO_PROCESS, 0);
+  EXPECT_EQ(errno, 0);
+  return "nice " + std::to_string(std::min(own + increment, 19));
+}
+
+bool is_agent_log(const std::string& log) {
+  return log.rfind("agent", 0) == 0;
+}
+
+}  // namespace
+
+// The agents run below the CPU priority of the plant and the farm controller (and of the
+// recorder, farmsim itself), by --agent-nice (default kDefaultAgentNice); 0 keeps them equal.
+TEST_F(Cosim, AgentsRunAtALowerCpuPriorityThanTheServicesTheyShare) {
+  const fs::path services = services_printing_their_nice(dir_);
+  ::setenv("FARM_SERVICE_DIR", services.c_str(), 1);
+  const fs::path row = short_row(dir_, 60, 30);
+  const RunOutcome lowered = run_farmsim(row, dir_ / "lowered", {}, run_id_);
+  const RunOutcome equal = run_farmsim(row, dir_ / "equal", {"--agent-nice", "0"}, run_id_);
+  const RunOutcome refused = run_farmsim(row, dir_ / "refused", {"--agent-nice", "20"}, run_id_);
+  ::unsetenv("FARM_SERVICE_DIR");
+  EXPECT_EQ(lowered.exit_code, 1) << lowered.output;
+  EXPECT_EQ(equal.exit_code, 1) << equal.output;
+  EXPECT_EQ(refused.exit_code, 2) << refused.output;
+  EXPECT_NE(refused.output.find("--agent-nice"), std::string::npos) << refused.output;
+
+  const auto lowered_nice = niceness_in_logs(dir_ / "lowered");
+  ASSERT_EQ(lowered_nice.size(), 7u) << "plant, 5 agents, farm controller";
+  for (const auto& [log, nice] : lowered_nice)
+    EXPECT_EQ(nice, nice_text(is_agent_log(log) ? farm::sim::kDefaultAgentNice : 0)) << log;
+  const auto equal_nice = niceness_in_logs(dir_ / "equal");
+  ASSERT_EQ(equal_nice.size(), 7u);
+  for (const auto& [log, nice] : equal_nice) EXPECT_EQ(nice, nice_text(0)) << log;
+}
+
+// Secured with each RTPS message protected (security init's default), a farm with Fast DDS
+// processes keeps the agents at the hubs' priority unless --agent-nice says otherwise (Fast DDS
+// 2.9.1's flaw, docs/security.md, "Vendors"); a Cyclone farm lowers them.
+TEST_F(Cosim, SecuredFastDdsFarmsKeepTheAgentsAtTheHubsPriorityUnlessAsked) {
+  const fs::path row = short_row(dir_, 60, 30);
+  ChildRun init({farmsim(), "security", "init", (dir_ / "sec").string(), row.string()},
+                (dir_ / "init.out").string());
+  ASSERT_EQ(init.wait(std::chrono::seconds(120)), 0) << init.output();
+  const fs::path services = services_printing_their_nice(dir_);
+  ::setenv("FARM_SERVICE_DIR", services.c_str(), 1);
+  const auto secured = [&](const char* name, std::vector<std::string> options) {
+    for (const char* o : {"--secure", "--security"}) options.emplace_back(o);
+    options.push_back((dir_ / "sec").string());
+    const RunOutcome r = run_farmsim(row, dir_ / name, options, run_id_);
+    EXPECT_EQ(r.exit_code, 1) << name << ": " << r.output;
+    return niceness_in_logs(dir_ / name);
+  };
+  const auto fast = secured("fast", {"--dds", "fast"});
+  const auto asked = secured("asked", {"--dds", "fast", "--agent-nice", "3"});
+  const auto cyclone = secured("cyclone", {"--dds", "cyclone"});
+  ::unsetenv("FARM_SERVICE_DIR");
+  EXPECT_EQ(fast.size(), 7u);
+  for (const auto& [log, nice] : fast) EXPECT_EQ(nice, nice_text(0)) << log;
+  EXPECT_EQ(asked.size(), 7u);
+  for (const auto& [log, nice] : asked)
+    EXPECT_EQ(nice, nice_text(is_agent_log(log) ? 3 : 0)) << log;
+  EXPECT_EQ(cyclone.size(), 7u);
+  for (const auto& [log, nice] : cyclone)
+    EXPECT_EQ(nice, nice_text(is_agent_log(log) ? farm::sim::kDefaultAgentNice : 0)) << log;
 }
 
 // The services log into a fresh folder of farmsim's while the run goes on, never into a user's

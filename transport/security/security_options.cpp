@@ -170,17 +170,22 @@ void check_security_files(const SecurityOptions& s) {
   check_signed(s, s.permissions, "permissions document", permissions_store.get(), s.permissions_ca);
 }
 
-void check_governance_for_mixed_vendors(const fs::path& governance) {
+std::string rtps_protection_kind(const fs::path& governance) {
   std::ifstream in(governance);
   if (!in) throw core::ConfigError(governance.string(), "file", "a readable governance document");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   const std::string open = "<rtps_protection_kind>", close = "</rtps_protection_kind>";
   const auto begin = text.find(open);
   const auto end = begin == std::string::npos ? begin : text.find(close, begin);
-  if (begin == std::string::npos || end == std::string::npos) return;  // absent: NONE
+  if (begin == std::string::npos || end == std::string::npos) return "NONE";  // the default
   std::string kind = text.substr(begin + open.size(), end - begin - open.size());
   kind.erase(0, kind.find_first_not_of(" \t\r\n"));
   kind.erase(kind.find_last_not_of(" \t\r\n") + 1);
+  return kind;
+}
+
+void check_governance_for_mixed_vendors(const fs::path& governance) {
+  const std::string kind = rtps_protection_kind(governance);
   if (kind == "NONE") return;
   throw core::ConfigError(
       governance.string(), "rtps_protection_kind",

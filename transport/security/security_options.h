@@ -68,6 +68,10 @@ std::string security_participant_name(Role role, std::uint16_t turbine_id);
 // core::ConfigError (file, the participant, what is wrong).
 void check_security_files(const SecurityOptions& security);
 
+// The governance's rtps_protection_kind as written (NONE, SIGN, ENCRYPT, ...), "NONE" where it has
+// none. Throws core::ConfigError naming the file if it cannot be read.
+std::string rtps_protection_kind(const std::filesystem::path& governance);
+
 // For a farm with participants of both vendors: the governance must protect each submessage, not
 // each RTPS message (rtps_protection_kind NONE), because with RTPS protection Cyclone 0.10 and
 // Fast DDS 2.9.1 participants can fail to authenticate each other (docs/security.md, "Vendors";

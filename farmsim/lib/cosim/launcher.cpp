@@ -43,8 +43,10 @@ std::string describe_status(int status) {
   return "status " + std::to_string(status);
 }
 
-// fork + exec with the child's output in `log`, tied to this process's life.
-int spawn(const fs::path& exe, const std::vector<std::string>& args, const fs::path& log) {
+// fork + exec with the child's output in `log`, tied to this process's life, `nice` below this
+// process's CPU priority.
+int spawn(const fs::path& exe, const std::vector<std::string>& args, const fs::path& log,
+          int nice) {
   std::vector<char*> argv;
   std::string exe_s = exe.string();
   argv.push_back(exe_s.data());
@@ -71,6 +73,10 @@ int spawn(const fs::path& exe, const std::vector<std::string>& args, const fs::p
     // before the children start, and a hundred services holding them open would keep its ports
     // bound after it is gone. (Best effort: a kernel older than 5.11 refuses the flag.)
     ::close_range(3, ~0U, CLOSE_RANGE_CLOEXEC);
+    // Lowering one's own priority needs no privilege; nice(2) cannot fail for it.
+    if (nice > 0) {
+      [[maybe_unused]] const int now = ::nice(nice);
+    }
     ::execv(exe_s.c_str(), argv.data());
     std::fprintf(stderr, "cannot start %s: %s\n", exe_s.c_str(), std::strerror(errno));
     ::_exit(127);
@@ -97,13 +103,25 @@ void check_vendor(const std::string& v, const char* what) {
 
 }  // namespace
 
-bool mixes_vendors(const LaunchOptions& o, std::size_t turbines) {
+namespace {
+
+std::set<std::string> vendors_of(const LaunchOptions& o, std::size_t turbines) {
   // Process indices as plan_children gives them: recorder 0, plant 1, agents 2.., farm controller.
   std::set<std::string> vendors = {vendor_for(o, Role::kRecorder, 0),
                                    vendor_for(o, Role::kPlant, 1),
                                    vendor_for(o, Role::kFarmController, 2 + turbines)};
   for (std::size_t i = 0; i < turbines; ++i) vendors.insert(vendor_for(o, Role::kAgent, 2 + i));
-  return vendors.size() > 1;
+  return vendors;
+}
+
+}  // namespace
+
+bool mixes_vendors(const LaunchOptions& o, std::size_t turbines) {
+  return vendors_of(o, turbines).size() > 1;
+}
+
+bool uses_vendor(const LaunchOptions& o, std::size_t turbines, const std::string& vendor) {
+  return vendors_of(o, turbines).count(vendor) > 0;
 }
 
 ParticipantSlots participant_slots(std::size_t turbines, int observers) {
@@ -148,6 +166,9 @@ class Launcher {
  private:
   void check_options() const {
     check_vendor(o_.vendor, "--dds");
+    if (o_.agent_nice && (*o_.agent_nice < 0 || *o_.agent_nice > 19))
+      throw std::invalid_argument("--agent-nice: expected 0..19, got " +
+                                  std::to_string(*o_.agent_nice));
     for (const auto* v :
          {&o_.plant_vendor, &o_.agents_vendor, &o_.farm_controller_vendor, &o_.recorder_vendor})
       if (*v && **v == "mixed")
@@ -158,7 +179,7 @@ class Launcher {
 
   // Every participant's security files, before anything starts (a child refused by its own
   // check would fail the run only once the others are up).
-  void check_security() const {
+  void check_security() {
     if (!o_.security_dir) return;
     // Only the participants started here: an external one (--external) runs elsewhere with its
     // own files and checks them itself; this host may hold no others' keys.
@@ -170,9 +191,11 @@ class Launcher {
         names.push_back("agent_" + std::to_string(id));
     for (const auto& n : names)
       transport::check_security_files(transport::security_files(*o_.security_dir, n));
-    if (mixes_vendors(o_, ids_.size()))
-      transport::check_governance_for_mixed_vendors(
-          transport::security_files(*o_.security_dir, "recorder").governance);
+    const fs::path governance = transport::security_files(*o_.security_dir, "recorder").governance;
+    if (mixes_vendors(o_, ids_.size())) transport::check_governance_for_mixed_vendors(governance);
+    if (!o_.agent_nice && uses_vendor(o_, ids_.size(), "fast") &&
+        transport::rtps_protection_kind(governance) != "NONE")
+      agent_nice_ = 0;
   }
 
   // The domain given, or one leased for the run; the run id; the recorder's vendor; the logs.
@@ -356,7 +379,7 @@ class Launcher {
           throw std::runtime_error("service executable not found: " + path.string() +
                                    " (build the project, or set FARM_SERVICE_DIR)");
         c.log = o_.log_dir / (c.name + ".log");
-        c.pid = spawn(path, args, c.log);
+        c.pid = spawn(path, args, c.log, c.role == Role::kAgent ? agent_nice_ : 0);
         out_.children.push_back(c);
       }
     } catch (...) {
@@ -447,6 +470,8 @@ class Launcher {
   const std::function<void(long, long)>& progress_;
   transport::lockstep::ShutdownSignals* signals_;
   const std::vector<std::uint16_t> ids_;
+  // The agents' nice increment (LaunchOptions::agent_nice; check_security may keep it 0).
+  int agent_nice_ = o_.agent_nice.value_or(kDefaultAgentNice);
   ParticipantSlots slots_;
   bool fixed_slots_ = false;
   // Destroyed in reverse: the participant, then the signals detached, then the bus, the lease

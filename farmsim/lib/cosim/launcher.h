@@ -33,12 +33,25 @@ inline std::chrono::nanoseconds default_start_timeout(std::size_t turbines) {
   return std::chrono::seconds(std::max<long>(120, 4 * static_cast<long>(turbines)));
 }
 
+// The agents' nice increment by default (LaunchOptions::agent_nice).
+inline constexpr int kDefaultAgentNice = 10;
+
 struct LaunchOptions {
   // "fast" | "cyclone" | "mixed" (alternate between processes: recorder, plant, agents in turbine
   // order, farm controller, starting with Cyclone); the per-role vendors override it.
   std::string vendor = "cyclone";
   std::optional<std::string> plant_vendor, agents_vendor, farm_controller_vendor, recorder_vendor;
   std::optional<int> domain_id;  // leased from the run range when empty
+  // How much lower than the launcher's the agents' CPU priority is (the nice increment,
+  // setpriority(2); 0..19). The plant, the farm controller and the recorder (this process) each
+  // serve every agent, and when the agents outnumber the cores they must get the CPU first: at
+  // equal priority a hundred agents starve them, their sockets overflow, and discovery and the
+  // DDS Security handshakes resend for long (bench/README.md, "Co-simulation scaling"). Unset:
+  // kDefaultAgentNice, except in a secured run where a Fast DDS process protects each RTPS
+  // message: Fast DDS 2.9.1 can then abort on a message that nearly fills its maximum size, and
+  // with the agents lowered it did so more often (docs/security.md, "Vendors"), so they keep
+  // the hubs' priority.
+  std::optional<int> agent_nice;
   // DDS discovery of every process of the run (the children get the same): loopback (default),
   // peers (unicast to `peers`, e.g. other hosts or network namespaces) or multicast.
   transport::Network network = transport::Network::kLoopback;
@@ -124,6 +137,8 @@ ParticipantSlots participant_slots(std::size_t turbines, int observers);
 // the farm controller, started here or not) are of both vendors under these options: a secured
 // run then needs a governance for both (transport::check_governance_for_mixed_vendors).
 bool mixes_vendors(const LaunchOptions& options, std::size_t turbines);
+// Whether some process of the run (all but the external ones counted) runs on this vendor.
+bool uses_vendor(const LaunchOptions& options, std::size_t turbines, const std::string& vendor);
 
 // The directory of the running executable (where the services are installed beside farmsim);
 // FARM_SERVICE_DIR overrides it.
