@@ -101,10 +101,6 @@ void check_vendor(const std::string& v, const char* what) {
                                 "'");
 }
 
-}  // namespace
-
-namespace {
-
 std::set<std::string> vendors_of(const LaunchOptions& o, std::size_t turbines) {
   // Process indices as plan_children gives them: recorder 0, plant 1, agents 2.., farm controller.
   std::set<std::string> vendors = {vendor_for(o, Role::kRecorder, 0),

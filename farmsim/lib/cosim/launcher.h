@@ -42,8 +42,8 @@ struct LaunchOptions {
   std::string vendor = "cyclone";
   std::optional<std::string> plant_vendor, agents_vendor, farm_controller_vendor, recorder_vendor;
   std::optional<int> domain_id;  // leased from the run range when empty
-  // How much lower than the launcher's the agents' CPU priority is (the nice increment,
-  // setpriority(2); 0..19). The plant, the farm controller and the recorder (this process) each
+  // How much lower than the launcher's the agents' CPU priority is (the nice(2) increment,
+  // 0..19). The plant, the farm controller and the recorder (this process) each
   // serve every agent, and when the agents outnumber the cores they must get the CPU first: at
   // equal priority a hundred agents starve them, their sockets overflow, and discovery and the
   // DDS Security handshakes resend for long (bench/README.md, "Co-simulation scaling"). Unset:
@@ -137,7 +137,7 @@ ParticipantSlots participant_slots(std::size_t turbines, int observers);
 // the farm controller, started here or not) are of both vendors under these options: a secured
 // run then needs a governance for both (transport::check_governance_for_mixed_vendors).
 bool mixes_vendors(const LaunchOptions& options, std::size_t turbines);
-// Whether some process of the run (all but the external ones counted) runs on this vendor.
+// Whether some process of the run (started here or not) runs on this vendor.
 bool uses_vendor(const LaunchOptions& options, std::size_t turbines, const std::string& vendor);
 
 // The directory of the running executable (where the services are installed beside farmsim);
