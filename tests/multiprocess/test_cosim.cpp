@@ -73,6 +73,18 @@ fs::path short_row(const fs::path& dir, double duration_s, double limit_from_s) 
   return p;
 }
 
+// Shell scripts in dir/services standing in for the three services: each runs `command` and
+// exits 3. FARM_SERVICE_DIR points farmsim at them.
+fs::path stand_in_services(const fs::path& dir, const std::string& command) {
+  const fs::path services = dir / "services";
+  fs::create_directories(services);
+  for (const char* name : {"farm_plant", "turbine_agent", "farm_controller"}) {
+    farm::test::write_file(services / name, "#!/bin/sh\n" + command + "\nexit 3\n");
+    fs::permissions(services / name, fs::perms::owner_all, fs::perm_options::add);
+  }
+  return services;
+}
+
 class Cosim : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -230,12 +242,7 @@ TEST_F(Cosim, AnAgentThatNeverStartsFailsTheRunNamingIt) {
 // sockets (the recorder's bus exists before the children start). Stand-in services list their
 // open descriptors and exit, which fails the run at once.
 TEST_F(Cosim, ServicesInheritNoSocketOfTheLauncher) {
-  const fs::path services = dir_ / "services";
-  fs::create_directories(services);
-  for (const char* name : {"farm_plant", "turbine_agent", "farm_controller"}) {
-    farm::test::write_file(services / name, "#!/bin/sh\nls -l /proc/$$/fd\nexit 3\n");
-    fs::permissions(services / name, fs::perms::owner_all, fs::perm_options::add);
-  }
+  const fs::path services = stand_in_services(dir_, "ls -l /proc/$$/fd");
   ::setenv("FARM_SERVICE_DIR", services.c_str(), 1);
   const RunOutcome r = run_farmsim(short_row(dir_, 60, 30), dir_ / "out", {}, run_id_);
   ::unsetenv("FARM_SERVICE_DIR");
@@ -266,13 +273,7 @@ namespace {
 // Services that print their niceness and exit, for the tests of --agent-nice; FARM_SERVICE_DIR
 // points farmsim at them.
 fs::path services_printing_their_nice(const fs::path& dir) {
-  const fs::path services = dir / "services";
-  fs::create_directories(services);
-  for (const char* name : {"farm_plant", "turbine_agent", "farm_controller"}) {
-    farm::test::write_file(services / name, "#!/bin/sh\necho \"nice $(nice)\"\nexit 3\n");
-    fs::permissions(services / name, fs::perms::owner_all, fs::perm_options::add);
-  }
-  return services;
+  return stand_in_services(dir, "echo \"nice $(nice)\"");
 }
 
 // Log file name -> the first line of that log ("nice N").
