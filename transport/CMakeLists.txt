@@ -23,6 +23,7 @@ add_library(transport STATIC
   detail/network.cpp
   detail/queued_bus.cpp
   detail/thread_id_cache.cpp
+  security/identity.cpp
   security/security_options.cpp
   security/vendor_security.cpp
   lockstep/participant.cpp

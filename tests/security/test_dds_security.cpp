@@ -11,6 +11,9 @@
 #include <openssl/pem.h>
 #include <openssl/sha.h>
 #include <openssl/x509.h>
+#include <signal.h>
+#include <spdlog/sinks/ostream_sink.h>
+#include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <array>
@@ -18,6 +21,7 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <sstream>
 #include <thread>
 
 #include "farmsim/lib/security/security_init.h"
@@ -25,6 +29,9 @@
 #include "scenario/farm_scenario.h"
 #include "transport/bus.h"
 #include "transport/domain_lease.h"
+#include "transport/lockstep/participant.h"
+#include "transport/lockstep/roster.h"
+#include "transport/security/identity.h"
 
 namespace fs = std::filesystem;
 using farm::test::ChildRun;
@@ -173,6 +180,41 @@ int wait_child(int pid) {
   return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
 }
 
+// A participant with `participant`'s files that announces itself as turbine 1's agent of run
+// `run_id` every 100 ms for 5 min at most, once `go` (if not -1) has a byte; it writes a byte to
+// `made` (if not -1) once its bus is made.
+int announce_as_agent_1(Vendor vendor, int domain, const std::string& participant,
+                        std::uint16_t own_turbine, const std::string& run_id, int go, int made) {
+  namespace tr = farm::transport;
+  char c = 0;
+  if (go >= 0 && ::read(go, &c, 1) != 1) return 5;
+  auto bus = tr::make_bus(secured(vendor, domain, participant, {own_turbine}));
+  bus->advertise(tr::Topic::kAnnounce);
+  if (made >= 0 && ::write(made, "m", 1) != 1) return 6;
+  tr::Announce a;
+  a.role = tr::Role::kAgent;
+  a.turbine_id = 1;
+  a.state = tr::ParticipantState::kJoining;
+  a.protocol_version = tr::lockstep::kProtocolVersion;
+  a.vendor = std::string(tr::to_string(vendor));
+  a.pid = static_cast<std::uint32_t>(::getpid());
+  a.run_id = run_id;
+  for (int i = 0; i < 3000; ++i) {  // killed when the test has its answer
+    bus->publish(a);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return 0;
+}
+
+// Kills and reaps the children it holds when it goes.
+struct Reap {
+  std::vector<int> pids;
+  ~Reap() {
+    for (int pid : pids) ::kill(pid, SIGKILL);
+    for (int pid : pids) wait_child(pid);
+  }
+};
+
 class SecuredBus : public ::testing::TestWithParam<Vendor> {};
 
 // The plant publishes turbine 1's measurement; a reader without a certificate never matches it
@@ -251,6 +293,88 @@ TEST_P(SecuredBus, AccessControlRefusesAnotherTurbinesWriter) {
   }
 }
 
+// Both vendors derive a secured participant's GUID from its certificate's subject, so the GUID
+// says which identity a participant has: agent 1's, and not agent 2's.
+TEST_P(SecuredBus, GuidDerivesFromTheIdentity) {
+  auto lease = farm::transport::DomainLease::acquire(farm::transport::kTestDomainFirst,
+                                                     farm::transport::kTestDomainLast, ::getpid());
+  const Vendor vendor = GetParam();
+  auto bus = farm::transport::make_bus(secured(vendor, lease.id(), "agent_1", {1}));
+  const farm::transport::ParticipantId guid = bus->local_participant();
+  const auto head = farm::transport::identity_guid_head("agent_1", vendor);
+  EXPECT_TRUE(std::equal(head.begin(), head.end(), guid.begin()))
+      << farm::transport::to_string(guid);
+  EXPECT_TRUE(farm::transport::guid_names_identity(guid, "agent_1"));
+  EXPECT_FALSE(farm::transport::guid_names_identity(guid, "agent_2"));
+  EXPECT_FALSE(farm::transport::guid_names_identity(guid, "plant"));
+}
+
+// A participant with agent 2's certificate announces itself as turbine 1's agent before the
+// genuine agent 1 does. The plant's roster refuses it the role (counted, logged with its GUID and
+// the identity it lacks) and gives the role to agent 1 once that one announces; without the
+// identity check the first announcement would have taken the role.
+TEST_P(SecuredBus, ARoleIsTakenOnlyByTheIdentityThatNamesIt) {
+  namespace tr = farm::transport;
+  security();
+  auto lease = tr::DomainLease::acquire(tr::kTestDomainFirst, tr::kTestDomainLast, ::getpid());
+  const int domain = lease.id();
+  const Vendor vendor = GetParam();
+  const std::string run_id = "impostor-" + std::to_string(::getpid());
+  const auto announcer = [=](const std::string& participant, std::uint16_t own, int go) {
+    return [=] { return announce_as_agent_1(vendor, domain, participant, own, run_id, go, -1); };
+  };
+  int go[2];
+  ASSERT_EQ(::pipe(go), 0);
+  const int impostor = in_child(announcer("agent_2", 2, -1));
+  const int genuine = in_child(announcer("agent_1", 1, go[0]));
+  ::close(go[0]);
+  const Reap reap{{impostor, genuine}};
+
+  std::ostringstream log;
+  auto sink = std::make_shared<spdlog::sinks::ostream_sink_mt>(log);
+  spdlog::default_logger()->sinks().push_back(sink);
+  struct Unsink {
+    ~Unsink() { spdlog::default_logger()->sinks().pop_back(); }
+  } unsink;
+
+  auto plant = tr::make_bus(secured(vendor, domain, "plant", {1, 2, 3}));
+  plant->subscribe(tr::Topic::kAnnounce);
+  tr::lockstep::RejectionCounts counts;
+  tr::lockstep::Roster roster("plant", run_id, *plant, counts);
+  std::optional<tr::WriterId> impostor_writer, genuine_writer;
+  const tr::lockstep::RoleKey agent1{tr::Role::kAgent, 1};
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(240);
+  std::vector<tr::Received<tr::Announce>> announces;
+  while (std::chrono::steady_clock::now() < deadline && !roster.holder(agent1)) {
+    plant->wait(std::chrono::milliseconds(100));
+    announces.clear();
+    plant->take_received_into(announces);
+    for (const auto& r : announces) {
+      const bool from_impostor = static_cast<int>(r.sample.pid) == impostor;
+      if (from_impostor && !impostor_writer) {
+        impostor_writer = r.writer;
+        ASSERT_EQ(::write(go[1], "g", 1), 1);  // now the genuine agent may announce itself
+      }
+      if (static_cast<int>(r.sample.pid) == genuine) genuine_writer = r.writer;
+      roster.offer(r);
+    }
+  }
+  ::close(go[1]);
+  ASSERT_TRUE(impostor_writer) << "the impostor's Announce never arrived";
+  ASSERT_TRUE(roster.holder(agent1)) << "no one took turbine 1's agent role";
+  ASSERT_TRUE(genuine_writer);
+  EXPECT_EQ(*roster.holder(agent1), genuine_writer->participant);
+  EXPECT_GE(counts.foreign_writer, 1u);
+  EXPECT_TRUE(roster.check(agent1, *impostor_writer).has_value());
+  EXPECT_FALSE(roster.check(agent1, *genuine_writer).has_value());
+  const std::string text = log.str();
+  EXPECT_NE(text.find("rejected Announce of agent of turbine 1 from participant " +
+                      tr::to_string(impostor_writer->participant)),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("its certificate is not agent_1's"), std::string::npos) << text;
+}
+
 INSTANTIATE_TEST_SUITE_P(Vendors, SecuredBus, ::testing::Values(Vendor::kCyclone, Vendor::kFast),
                          [](const auto& info) {
                            return std::string(farm::transport::to_string(info.param));
@@ -291,6 +415,42 @@ INSTANTIATE_TEST_SUITE_P(
                       VendorMix{"mixed", {"--dds", "mixed"}, true},
                       VendorMix{"fast_plant", {"--dds", "cyclone", "--dds-plant", "fast"}, true}),
     [](const auto& info) { return info.param.name; });
+
+// A whole secured run with an admitted participant (agent 2's certificate) that announced itself
+// as turbine 1's agent before the run's processes started: each process that hears it refuses it
+// the role and logs why, the genuine agent 1 takes the role, and the run gives the plain hash.
+// (A plain roster would have given the role to the first announcement, and the run would have
+// waited for the impostor's READY until it timed out.)
+TEST(SecuredRun, AnAdmittedParticipantCannotTakeAnotherRole) {
+  const std::string plain = plain_hash();
+  ASSERT_FALSE(plain.empty());
+  const fs::path dir = security();
+  auto lease = farm::transport::DomainLease::acquire(farm::transport::kTestDomainFirst,
+                                                     farm::transport::kTestDomainLast, ::getpid());
+  const std::string name = "impostor_run";
+  const std::string run_id = "sec-" + name + "-" + std::to_string(::getpid());
+  int made[2];
+  ASSERT_EQ(::pipe(made), 0);
+  const int impostor = in_child([&] {
+    return announce_as_agent_1(Vendor::kCyclone, lease.id(), "agent_2", 2, run_id, -1, made[1]);
+  });
+  const Reap reap{{impostor}};
+  ::close(made[1]);
+  char c = 0;
+  ASSERT_EQ(::read(made[0], &c, 1), 1) << "the impostor could not make its bus";
+  ::close(made[0]);
+  const RunOutcome r =
+      run_farmsim(name, {"--dds", "cyclone", "--domain", std::to_string(lease.id()), "--secure",
+                         "--security", dir.string()});
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_EQ(r.hash, plain);
+  const fs::path logs = work_dir() / ("run_" + name) / "logs";
+  const std::string plant = farm::test::read_file(logs / "plant.log");
+  EXPECT_NE(plant.find("rejected Announce of agent of turbine 1 from participant"),
+            std::string::npos)
+      << plant;
+  EXPECT_NE(plant.find("its certificate is not agent_1's"), std::string::npos) << plant;
+}
 
 // Mixed vendors at ten turbines: seven Cyclone and six Fast DDS processes, so 42 mixed
 // handshakes at once on two cores, with the folder made for both vendors. (With each RTPS
@@ -390,6 +550,25 @@ TEST(SecurityFiles, CycloneIdentitiesAreBelowFastOnesSoCycloneBeginsEveryMixedHa
   EXPECT_LT(highest_cyclone, lowest_fast);
 }
 
+// Every certificate of the folder is its participant's identity (transport/security/identity.h):
+// the GUID its subject gives is the one the rosters expect of that participant.
+TEST(SecurityFiles, EachCertificateIsItsParticipantsIdentity) {
+  int participants = 0;
+  for (const auto& e : fs::directory_iterator(security())) {
+    if (!fs::exists(e.path() / "key.pem")) continue;
+    ++participants;
+    const std::string name = e.path().filename().string();
+    for (const Vendor vendor : {Vendor::kCyclone, Vendor::kFast}) {
+      const auto from_cert = adjusted_guid_prefix(
+          e.path() / ("cert_" + std::string(farm::transport::to_string(vendor)) + ".pem"));
+      const auto expected = farm::transport::identity_guid_head(name, vendor);
+      EXPECT_TRUE(std::equal(expected.begin(), expected.end(), from_cert.begin()))
+          << name << " " << farm::transport::to_string(vendor);
+    }
+  }
+  EXPECT_EQ(participants, 7);
+}
+
 // A bad file fails the run before anything starts: exit 2, the participant and the file named,
 // no process of the run left.
 void expect_refused(const std::string& name, const fs::path& dir, const std::string& what) {
@@ -445,6 +624,14 @@ TEST(SecurityFiles, AnIdentityInTheOtherVendorsHalfIsRefused) {
   fs::copy_file(dir / "agent_2" / "cert_fast.pem", dir / "agent_2" / "cert_cyclone.pem",
                 fs::copy_options::overwrite_existing);
   expect_refused("swapped", dir, "half of the GUIDs");
+}
+
+// A certificate of another participant (another agent's folder copied in) is refused at start.
+TEST(SecurityFiles, AnotherParticipantsCertificateIsRefused) {
+  const fs::path dir = copy_of_security("another_identity");
+  for (const char* f : {"cert_cyclone.pem", "cert_fast.pem", "key.pem", "permissions.p7s"})
+    fs::copy_file(dir / "agent_1" / f, dir / "agent_2" / f, fs::copy_options::overwrite_existing);
+  expect_refused("another_identity", dir, "is not the identity of 'agent_2'");
 }
 
 TEST(SecurityFiles, InitLaysOutPrivateKeysPrivately) {

@@ -7,11 +7,23 @@
 #include <utility>
 
 #include "transport/lockstep/participant.h"
+#include "transport/security/identity.h"
+#include "transport/security/security_options.h"
 
 namespace farm::transport::lockstep {
 
 namespace {
 constexpr auto kRefreshPeriod = std::chrono::milliseconds(500);
+
+std::string hex(const GuidPrefixHead& head) {
+  static constexpr char kDigits[] = "0123456789abcdef";
+  std::string s;
+  for (const auto b : head) {
+    s += kDigits[b >> 4];
+    s += kDigits[b & 0xf];
+  }
+  return s;
+}
 }  // namespace
 
 std::string role_key_name(const RoleKey& key) {
@@ -21,7 +33,25 @@ std::string role_key_name(const RoleKey& key) {
 }
 
 Roster::Roster(std::string owner, std::string run_id, const Bus& bus, RejectionCounts& counts)
-    : owner_(std::move(owner)), run_id_(std::move(run_id)), bus_(bus), counts_(counts) {}
+    : owner_(std::move(owner)),
+      run_id_(std::move(run_id)),
+      bus_(bus),
+      secured_(bus.options().security.has_value() && bus.options().vendor != Vendor::kInProcess),
+      counts_(counts) {}
+
+bool Roster::identity_names_locked(const RoleKey& key, const ParticipantId& participant) {
+  auto it = identity_heads_.find(key);
+  if (it == identity_heads_.end()) {
+    const std::string name = security_participant_name(key.role, key.turbine_id);
+    it = identity_heads_
+             .emplace(key, std::array{identity_guid_head(name, Vendor::kCyclone),
+                                      identity_guid_head(name, Vendor::kFast)})
+             .first;
+  }
+  for (const auto& head : it->second)
+    if (std::equal(head.begin(), head.end(), participant.begin())) return true;
+  return false;
+}
 
 bool Roster::offer(const Received<Announce>& r) {
   const Announce& a = r.sample;
@@ -32,6 +62,22 @@ bool Roster::offer(const Received<Announce>& r) {
   const RoleKey key{a.role, a.role == Role::kAgent ? a.turbine_id : std::uint16_t{0}};
   std::lock_guard lock(mutex_);
   announced_[r.writer.participant] = key;
+  if (secured_ && !identity_names_locked(key, r.writer.participant)) {
+    // A participant the CAs admitted under another identity: it never holds the role nor
+    // contends for it.
+    counts_.count(Rejection::kForeignWriter);
+    if (impostors_.insert({r.writer.participant, key}).second) {
+      const auto& heads = identity_heads_.at(key);
+      spdlog::warn(
+          "{}: rejected Announce of {} from participant {} (pid {}, {}): its certificate is not "
+          "{}'s (a secured participant's GUID derives from its certificate's subject; {}'s "
+          "begins {} on Cyclone DDS, {} on Fast DDS)",
+          owner_, role_key_name(key), to_string(r.writer.participant), a.pid, a.vendor,
+          security_participant_name(key.role, key.turbine_id),
+          security_participant_name(key.role, key.turbine_id), hex(heads[0]), hex(heads[1]));
+    }
+    return false;
+  }
   auto it = held_.find(key);
   if (it == held_.end()) {
     held_[key] = {r.writer.participant, a.state};

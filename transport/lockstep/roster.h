@@ -12,6 +12,11 @@
 //    only once the holder is gone: it announced LEAVING or FAILED, or discovery no longer knows
 //    it (Bus::participant_alive; a killed process is forgotten when its lease runs out). That is
 //    how a real-time agent or farm controller restarted after a crash gets its turbine back;
+//  * on a secured bus (BusOptions::security, DDS Security), a role is taken only by the identity
+//    that names it: an announcement from a participant whose GUID does not derive from the
+//    role's identity (security/identity.h: "agent_3" for (kAgent, 3)) is rejected (counted as
+//    kForeignWriter, logged once with its prefix and the identity's), and the participant never
+//    holds nor contends for that role;
 //  * observers (kObserver) hold no role: every one is passed on;
 //  * announcements of another run (run_id) are ignored, not counted.
 // A sample of role R must then come from a writer of R's holder (same GUID prefix): check() and
@@ -19,22 +24,28 @@
 // learnt about fails the check, so every participant waits in its join until it knows the
 // holders of what it reads (Participant::join's RoleNeed).
 //
-// Trust: the GUID prefix is not authenticated without DDS Security (writer_id.h). The roster
-// stops a participant that joins the domain after the genuine holders announced from being
-// taken for one of them; one that announces a role before its genuine holder does is taken for
-// it here, and the genuine one is rejected (the run then times out, naming what is missing).
+// Trust: the GUID prefix is not authenticated without DDS Security (writer_id.h). A plain
+// roster stops a participant that joins the domain after the genuine holders announced from
+// being taken for one of them; one that announces a role before its genuine holder does is
+// taken for it here, and the genuine one is rejected (the run then times out, naming what is
+// missing). With DDS Security the handshake binds each GUID to a certificate of the run's
+// identity CA, and no one but the role's identity can take the role, first or not.
 //
 // Thread safety: every member may be called from any thread.
+#include <array>
 #include <chrono>
 #include <cstdint>
 #include <map>
 #include <mutex>
 #include <optional>
+#include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "transport/bus.h"
 #include "transport/lockstep/step_inbox.h"
+#include "transport/security/identity.h"
 
 namespace farm::transport::lockstep {
 
@@ -87,16 +98,21 @@ class Roster {
   std::optional<ParticipantId> holder_locked(const RoleKey& key) const;
   std::string describe_locked(const WriterId& writer) const;
   void promote_locked(const RoleKey& key, const Contender& c);
+  // Secured runs: whether `participant`'s GUID derives from the identity of `key`'s role.
+  bool identity_names_locked(const RoleKey& key, const ParticipantId& participant);
 
   const std::string owner_;
   const std::string run_id_;
   const Bus& bus_;
+  const bool secured_;  // a DDS bus with DDS Security: roles are bound to identities
   mutable std::mutex mutex_;
   RejectionCounts& counts_;  // guarded by mutex_ (the owner reads it after the run)
   std::map<RoleKey, Holding> held_;
   std::map<RoleKey, std::vector<Contender>> contenders_;  // in announcement order
   std::map<ParticipantId, RoleKey> announced_;            // the last role each participant claimed
   std::chrono::steady_clock::time_point last_refresh_{};
+  std::map<RoleKey, std::array<GuidPrefixHead, 2>> identity_heads_;  // Cyclone's, Fast DDS's
+  std::set<std::pair<ParticipantId, RoleKey>> impostors_;            // logged once each
 };
 
 }  // namespace farm::transport::lockstep

@@ -9,6 +9,7 @@
 #include <openssl/x509_vfy.h>
 #include <sys/stat.h>
 
+#include <array>
 #include <fstream>
 #include <iterator>
 #include <memory>
@@ -16,6 +17,8 @@
 #include <string>
 
 #include "core/config/config_error.h"
+#include "transport/bus.h"
+#include "transport/security/identity.h"
 
 namespace farm::transport {
 namespace {
@@ -87,12 +90,30 @@ void check_signed(const SecurityOptions& s, const fs::path& file, const char* wh
   }
 }
 
-bool upper_half(const X509* cert) {
-  unsigned char md[EVP_MAX_MD_SIZE];
+std::array<unsigned char, EVP_MAX_MD_SIZE> subject_digest(const X509* cert) {
+  std::array<unsigned char, EVP_MAX_MD_SIZE> md{};
   unsigned int length = 0;
-  if (X509_NAME_digest(X509_get_subject_name(cert), EVP_sha256(), md, &length) != 1 || length < 1)
+  if (X509_NAME_digest(X509_get_subject_name(cert), EVP_sha256(), md.data(), &length) != 1 ||
+      length < 6)
     throw std::runtime_error("OpenSSL cannot hash a subject name: " + openssl_error());
-  return (md[0] & 0x80) != 0;
+  return md;
+}
+
+bool upper_half(const X509* cert) {
+  return (subject_digest(cert)[0] & 0x80) != 0;
+}
+
+// Whether the certificate's subject gives the GUID of `head` (identity.h).
+bool gives_guid_head(const X509* cert, const GuidPrefixHead& head) {
+  return guid_head_of_subject_hash(subject_digest(cert).data()) == head;
+}
+
+std::string subject_of(const X509* cert) {
+  BioPtr out(BIO_new(BIO_s_mem()));
+  X509_NAME_print_ex(out.get(), X509_get_subject_name(cert), 0, XN_FLAG_RFC2253);
+  char* data = nullptr;
+  const long n = BIO_get_mem_data(out.get(), &data);
+  return n > 0 ? std::string(data, static_cast<std::size_t>(n)) : std::string();
 }
 
 }  // namespace
@@ -142,7 +163,8 @@ void check_security_files(const SecurityOptions& s) {
   if (::stat(s.private_key.c_str(), &st) == 0 && (st.st_mode & (S_IRWXG | S_IRWXO)) != 0)
     fail(s, s.private_key, "the private key is readable by others (expected mode 0600)");
   // Each identity: signed by the identity CA, valid now, the private key's, in its vendor's
-  // half of the GUIDs.
+  // half of the GUIDs, and the participant's (identity.h: the rosters of the others take a
+  // role only from its identity).
   for (const bool fast : {false, true}) {
     const fs::path& file = fast ? s.identity_certificate_fast : s.identity_certificate_cyclone;
     const X509Ptr cert = read_certificate(s, file, "identity certificate");
@@ -163,6 +185,14 @@ void check_security_files(const SecurityOptions& s) {
                " half of the GUIDs, where a " + (fast ? "Fast DDS" : "Cyclone DDS") +
                " identity may not be (mixed-vendor handshakes would fail; make the files anew "
                "with `farmsim security init`)");
+    const Vendor vendor = fast ? Vendor::kFast : Vendor::kCyclone;
+    if (!gives_guid_head(cert.get(), identity_guid_head(s.participant, vendor)))
+      fail(s, file,
+           "its subject " + subject_of(cert.get()) + " is not the identity of '" + s.participant +
+               "' (" +
+               identity_subject_rfc2253(s.participant, vendor,
+                                        identity_nonce(s.participant, vendor)) +
+               "): every other participant would refuse it its role");
   }
   // Governance and permissions: signed by the permissions CA.
   const StorePtr permissions_store = store_of(s, s.permissions_ca, "permissions CA certificate");

@@ -16,6 +16,7 @@
 #include "core/config/config_error.h"
 #include "scenario/farm_references.h"
 #include "transport/bus.h"
+#include "transport/security/identity.h"
 
 namespace farm::sim {
 
@@ -23,21 +24,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The subject of a participant's identity for one vendor, as `openssl -subj` takes it and as
-// RFC 2253 (what the permissions' <subject_name> holds: both vendors compare it with the
-// certificate's). `nonce` moves the subject's hash into the vendor's half of the GUIDs
-// (transport/security/security_options.h).
-std::string subject_arg(const std::string& cn, const std::string& vendor, int nonce) {
-  return "/O=farmsim/OU=" + vendor + "." + std::to_string(nonce) + "/CN=" + cn;
-}
-std::string subject_rfc2253(const std::string& cn, const std::string& vendor, int nonce) {
-  return "CN=" + cn + ",OU=" + vendor + "." + std::to_string(nonce) + ",O=farmsim";
-}
-
-struct Identity {
-  std::string vendor;  // "cyclone" or "fast"
-  int nonce = 0;
-};
+constexpr transport::Vendor kIdentityVendors[] = {transport::Vendor::kCyclone,
+                                                  transport::Vendor::kFast};
 
 // The openssl configuration of the requests and extensions (written into DIR/ca-private).
 constexpr const char* kOpensslConfig = R"([req]
@@ -251,15 +239,17 @@ std::vector<std::string> security_participants(const FarmScenario& scenario, int
 }
 
 // One grant per identity of the participant, with the same rules.
-std::string permissions_xml(const std::string& participant, const std::vector<Identity>& ids,
-                            const std::string& not_before, const std::string& not_after) {
+std::string permissions_xml(const std::string& participant, const std::string& not_before,
+                            const std::string& not_after) {
   std::string grants;
-  for (const auto& id : ids) {
+  for (const auto vendor : kIdentityVendors) {
     grants += R"(
     <grant name=")" +
-              participant + "." + id.vendor + R"(">
+              participant + "." + std::string(transport::to_string(vendor)) + R"(">
       <subject_name>)" +
-              subject_rfc2253(participant, id.vendor, id.nonce) + R"(</subject_name>
+              transport::identity_subject_rfc2253(participant, vendor,
+                                                  transport::identity_nonce(participant, vendor)) +
+              R"(</subject_name>
       <validity><not_before>)" +
               not_before + "</not_before><not_after>" + not_after + R"(</not_after></validity>
       <allow_rule>
@@ -335,31 +325,27 @@ std::vector<std::string> init_security(const FarmScenario& scenario, const Secur
     const fs::path folder = dir / p;
     make_dir(folder, 0700);
     new_key(folder / "key.pem");
-    // Both identities share the key. The nonce is the first that puts the subject's hash in the
-    // vendor's half (two tries on average); certificates are made until one lands there.
-    std::vector<Identity> ids;
-    for (const std::string vendor : {"cyclone", "fast"}) {
-      const fs::path cert = folder / ("cert_" + vendor + ".pem");
-      const fs::path csr = folder / ("cert_" + vendor + ".csr");
-      for (int nonce = 0;; ++nonce) {
-        if (nonce == 256)
-          throw core::ConfigError(
-              cert.string(), "security init",
-              "no subject in the " + vendor + " half of the GUIDs in 256 tries");
-        run_openssl({"req", "-new", "-key", (folder / "key.pem").string(), "-subj",
-                     subject_arg(p, vendor, nonce), "-config", config.string(), "-out",
-                     csr.string()});
-        run_openssl({"x509", "-req", "-in", csr.string(), "-CA", identity_ca.string(), "-CAkey",
-                     identity_key.string(), "-set_serial", serial(), "-days", days, "-sha256",
-                     "-extfile", config.string(), "-extensions", "v3_leaf", "-out", cert.string()});
-        if (transport::in_upper_guid_half(cert) == (vendor == "fast")) {
-          ids.push_back({vendor, nonce});
-          break;
-        }
-      }
+    // Both identities share the key. The certificate of each must land in its vendor's half
+    // of the GUIDs: it does unless this OpenSSL encodes the subject otherwise than
+    // transport::identity_nonce assumes, which the roster's check would then refuse too.
+    for (const auto vendor : kIdentityVendors) {
+      const std::string v(transport::to_string(vendor));
+      const fs::path cert = folder / ("cert_" + v + ".pem");
+      const fs::path csr = folder / ("cert_" + v + ".csr");
+      run_openssl({"req", "-new", "-key", (folder / "key.pem").string(), "-subj",
+                   transport::identity_subject_arg(p, vendor, transport::identity_nonce(p, vendor)),
+                   "-config", config.string(), "-out", csr.string()});
+      run_openssl({"x509", "-req", "-in", csr.string(), "-CA", identity_ca.string(), "-CAkey",
+                   identity_key.string(), "-set_serial", serial(), "-days", days, "-sha256",
+                   "-extfile", config.string(), "-extensions", "v3_leaf", "-out", cert.string()});
       fs::remove(csr, ec);
+      if (transport::in_upper_guid_half(cert) != (vendor == transport::Vendor::kFast))
+        throw core::ConfigError(cert.string(), "security init",
+                                "a subject in the " + v +
+                                    " half of the GUIDs; this OpenSSL encodes the subject "
+                                    "otherwise than farmsim expects");
     }
-    write_file(folder / "permissions.xml", permissions_xml(p, ids, not_before, not_after), 0644);
+    write_file(folder / "permissions.xml", permissions_xml(p, not_before, not_after), 0644);
     sign(folder / "permissions.xml", folder / "permissions.p7s");
   }
   return participants;

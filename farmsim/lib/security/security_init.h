@@ -9,11 +9,12 @@
 //    CA certificates.
 //  * One folder per participant, DIR/<participant>/ (mode 0700): key.pem (0600), two identity
 //    certificates with that key, cert_cyclone.pem (subject CN=<participant>,OU=cyclone.<n>,
-//    O=farmsim) and cert_fast.pem (OU=fast.<n>), whose <n> puts each in its vendor's half of the
-//    GUIDs (transport/security/security_options.h: so that Cyclone begins every mixed-vendor
-//    handshake), and permissions.xml and permissions.p7s (one grant per identity). Participants:
-//    plant, farm_controller, recorder (the conductor), agent_<id> for every turbine of the
-//    scenario, observer_<k> for k = 1..observers.
+//    O=farmsim) and cert_fast.pem (OU=fast.<n>), whose <n> is the smallest that puts each in its
+//    vendor's half of the GUIDs (transport/security/security_options.h: so that Cyclone begins
+//    every mixed-vendor handshake; transport/security/identity.h: how every process knows each
+//    role's GUID from that), and permissions.xml and permissions.p7s (one grant per identity).
+//    Participants: plant, farm_controller, recorder (the conductor), agent_<id> for every
+//    turbine of the scenario, observer_<k> for k = 1..observers.
 //  * Governance (DIR/governance.xml, .p7s): unauthenticated participants refused, join access
 //    control on, discovery and liveliness protected (ENCRYPT); every RTPS message protected as
 //    a whole (rtps_protection_kind): ENCRYPT (AES-GCM) or SIGN (GMAC), which covers each of its
