@@ -28,7 +28,17 @@ void check_yaml_tree(const YAML::Node& node, const std::filesystem::path& file,
   if (node.IsMap()) {
     std::set<std::string> seen;
     for (const auto& kv : node) {
-      const std::string key = kv.first.IsScalar() ? kv.first.Scalar() : std::string("?");
+      // Every reader takes keys as strings: a complex key ('? ' followed by a mapping or a
+      // sequence) is refused here, where the file and the place can still be named.
+      if (!kv.first.IsScalar())
+        throw ConfigError(file.string(), path.empty() ? "top level" : printable_excerpt(path),
+                          "expected plain keys, found a " +
+                              std::string(kv.first.IsMap()        ? "mapping"
+                                          : kv.first.IsSequence() ? "sequence"
+                                                                  : "null") +
+                              " used as a key (a '? ' complex key, line " +
+                              std::to_string(kv.first.Mark().line + 1) + ")");
+      const std::string key = kv.first.Scalar();
       const std::string where = path.empty() ? key : path + "." + key;
       if (!seen.insert(key).second)
         throw ConfigError(file.string(), printable_excerpt(where),

@@ -161,6 +161,13 @@ TEST_F(ConfigErrors, RepeatedNestedKeyIsAnError) {
   expect_error("turbine.yaml", "rotor.radius_m", "a repeated key");
 }
 
+TEST_F(ConfigErrors, AComplexKeyIsAnErrorNamingWhere) {
+  // A '? ' key holding a mapping made yaml-cpp's string conversion throw past the loaders
+  // (found by fuzz_floris); the tree check names the file and the mapping instead.
+  edit("turbine.yaml", "radius_m: (.*)", "radius_m: $1\n  ? {a: 1}\n  : 2");
+  expect_error("turbine.yaml", "rotor", "expected plain keys, found a mapping used as a key");
+}
+
 TEST_F(ConfigErrors, SecondYamlDocumentIsAnError) {
   edit("scenario.yaml", "seed: .*", "seed: 1\n---\nseed: 2");
   expect_error("scenario.yaml", "top level", "expected one YAML document, found 2");
