@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <memory>
 #include <stdexcept>
+#include <utility>
 
 namespace farm::transport {
 namespace {
@@ -41,15 +42,23 @@ std::array<unsigned char, EVP_MAX_MD_SIZE> subject_digest(const std::string& par
   return md;
 }
 
+// The smallest nonce whose subject lands in the vendor's half, and that subject's hash.
+std::pair<int, std::array<unsigned char, EVP_MAX_MD_SIZE>> fitting_subject(
+    const std::string& participant, Vendor vendor) {
+  const std::string v = vendor_text(vendor);
+  const bool upper = vendor == Vendor::kFast;
+  for (int nonce = 0; nonce < kIdentityNonces; ++nonce) {
+    const auto md = subject_digest(participant, v, nonce);
+    if (((md[0] & 0x80) != 0) == upper) return {nonce, md};
+  }
+  throw std::runtime_error("no subject of identity " + participant + " in the " + v +
+                           " half of the GUIDs in " + std::to_string(kIdentityNonces) + " tries");
+}
+
 }  // namespace
 
 int identity_nonce(const std::string& participant, Vendor vendor) {
-  const std::string v = vendor_text(vendor);
-  const bool upper = vendor == Vendor::kFast;
-  for (int nonce = 0; nonce < kIdentityNonces; ++nonce)
-    if (((subject_digest(participant, v, nonce)[0] & 0x80) != 0) == upper) return nonce;
-  throw std::runtime_error("no subject of identity " + participant + " in the " + v +
-                           " half of the GUIDs in " + std::to_string(kIdentityNonces) + " tries");
+  return fitting_subject(participant, vendor).first;
 }
 
 std::string identity_subject_arg(const std::string& participant, Vendor vendor, int nonce) {
@@ -63,8 +72,7 @@ std::string identity_subject_rfc2253(const std::string& participant, Vendor vend
 }
 
 GuidPrefixHead identity_guid_head(const std::string& participant, Vendor vendor) {
-  return guid_head_of_subject_hash(
-      subject_digest(participant, vendor_text(vendor), identity_nonce(participant, vendor)).data());
+  return guid_head_of_subject_hash(fitting_subject(participant, vendor).second.data());
 }
 
 GuidPrefixHead guid_head_of_subject_hash(const unsigned char* md) {
