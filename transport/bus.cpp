@@ -26,7 +26,6 @@ std::string turbine_partition(std::uint16_t turbine_id) {
   return "farm.turbine." + std::to_string(turbine_id);
 }
 
-namespace {
 void append_hex(std::string& out, const std::uint8_t* bytes, std::size_t n) {
   static constexpr char kDigits[] = "0123456789abcdef";
   for (std::size_t i = 0; i < n; ++i) {
@@ -34,7 +33,6 @@ void append_hex(std::string& out, const std::uint8_t* bytes, std::size_t n) {
     out += kDigits[bytes[i] & 0xf];
   }
 }
-}  // namespace
 
 std::string to_string(const ParticipantId& participant) {
   std::string out;

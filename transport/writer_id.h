@@ -16,6 +16,7 @@
 // it is not an authenticated identity (docs/security.md). With DDS Security the prefix is bound
 // to the participant's certificate at authentication, and the same value becomes one.
 #include <array>
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -34,6 +35,8 @@ struct WriterId {
   bool operator==(const WriterId&) const = default;
 };
 
+// Appends n bytes as lower-case hex, two digits each.
+void append_hex(std::string& out, const std::uint8_t* bytes, std::size_t n);
 // Lower-case hex, "0110a3f2.5e000000.01000000" (prefix in three words of four bytes).
 std::string to_string(const ParticipantId& participant);
 // The prefix as above, then ":" and the entity id in hex.

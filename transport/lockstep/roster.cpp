@@ -16,12 +16,8 @@ namespace {
 constexpr auto kRefreshPeriod = std::chrono::milliseconds(500);
 
 std::string hex(const GuidPrefixHead& head) {
-  static constexpr char kDigits[] = "0123456789abcdef";
   std::string s;
-  for (const auto b : head) {
-    s += kDigits[b >> 4];
-    s += kDigits[b & 0xf];
-  }
+  append_hex(s, head.data(), head.size());
   return s;
 }
 }  // namespace
@@ -41,16 +37,11 @@ Roster::Roster(std::string owner, std::string run_id, const Bus& bus, RejectionC
 
 bool Roster::identity_names_locked(const RoleKey& key, const ParticipantId& participant) {
   auto it = identity_heads_.find(key);
-  if (it == identity_heads_.end()) {
-    const std::string name = security_participant_name(key.role, key.turbine_id);
+  if (it == identity_heads_.end())
     it = identity_heads_
-             .emplace(key, std::array{identity_guid_head(name, Vendor::kCyclone),
-                                      identity_guid_head(name, Vendor::kFast)})
+             .emplace(key, identity_guid_heads(security_participant_name(key.role, key.turbine_id)))
              .first;
-  }
-  for (const auto& head : it->second)
-    if (std::equal(head.begin(), head.end(), participant.begin())) return true;
-  return false;
+  return guid_names_identity(participant, it->second);
 }
 
 bool Roster::offer(const Received<Announce>& r) {

@@ -32,7 +32,6 @@
 // identity CA, and no one but the role's identity can take the role, first or not.
 //
 // Thread safety: every member may be called from any thread.
-#include <array>
 #include <chrono>
 #include <cstdint>
 #include <map>
@@ -111,8 +110,8 @@ class Roster {
   std::map<RoleKey, std::vector<Contender>> contenders_;  // in announcement order
   std::map<ParticipantId, RoleKey> announced_;            // the last role each participant claimed
   std::chrono::steady_clock::time_point last_refresh_{};
-  std::map<RoleKey, std::array<GuidPrefixHead, 2>> identity_heads_;  // Cyclone's, Fast DDS's
-  std::set<std::pair<ParticipantId, RoleKey>> impostors_;            // logged once each
+  std::map<RoleKey, IdentityGuidHeads> identity_heads_;
+  std::set<std::pair<ParticipantId, RoleKey>> impostors_;  // logged once each
 };
 
 }  // namespace farm::transport::lockstep

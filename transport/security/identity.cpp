@@ -83,11 +83,14 @@ GuidPrefixHead guid_head_of_subject_hash(const unsigned char* md) {
   return head;
 }
 
-bool guid_names_identity(const ParticipantId& guid, const std::string& participant) {
-  for (const Vendor vendor : {Vendor::kCyclone, Vendor::kFast}) {
-    const GuidPrefixHead head = identity_guid_head(participant, vendor);
+IdentityGuidHeads identity_guid_heads(const std::string& participant) {
+  return {identity_guid_head(participant, Vendor::kCyclone),
+          identity_guid_head(participant, Vendor::kFast)};
+}
+
+bool guid_names_identity(const ParticipantId& guid, const IdentityGuidHeads& heads) {
+  for (const auto& head : heads)
     if (std::equal(head.begin(), head.end(), guid.begin())) return true;
-  }
   return false;
 }
 

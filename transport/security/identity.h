@@ -41,7 +41,14 @@ GuidPrefixHead identity_guid_head(const std::string& participant, Vendor vendor)
 // The same from the SHA-256 of a subject's DER (its first six bytes are read).
 GuidPrefixHead guid_head_of_subject_hash(const unsigned char* sha256);
 
-// Whether `guid` is that of a secured participant with participant's identity of either vendor.
-bool guid_names_identity(const ParticipantId& guid, const std::string& participant);
+// The heads of participant's two identities: Cyclone DDS's, then Fast DDS's.
+using IdentityGuidHeads = std::array<GuidPrefixHead, 2>;
+IdentityGuidHeads identity_guid_heads(const std::string& participant);
+
+// Whether `guid` is that of a secured participant with one of these identities.
+bool guid_names_identity(const ParticipantId& guid, const IdentityGuidHeads& heads);
+inline bool guid_names_identity(const ParticipantId& guid, const std::string& participant) {
+  return guid_names_identity(guid, identity_guid_heads(participant));
+}
 
 }  // namespace farm::transport
