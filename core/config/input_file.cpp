@@ -13,7 +13,9 @@ namespace farm::core {
 void check_input_file(const fs::path& file, std::string_view expected) {
   std::error_code ec;
   const fs::file_status st = fs::status(file, ec);
-  if (ec || !fs::exists(st)) throw ConfigError(file.string(), "file", "does not exist");
+  if (ec && ec != std::errc::no_such_file_or_directory && ec != std::errc::not_a_directory)
+    throw ConfigError(file.string(), "file", "cannot be looked up: " + ec.message());
+  if (!fs::exists(st)) throw ConfigError(file.string(), "file", "does not exist");
   if (fs::is_directory(st))
     throw ConfigError(file.string(), "file", "is a directory, expected " + std::string(expected));
   if (!fs::is_regular_file(st))
@@ -26,6 +28,16 @@ void check_input_file(const fs::path& file, std::string_view expected) {
     throw ConfigError(file.string(), "file",
                       "is " + std::to_string(bytes >> 20) + " MiB, larger than the " +
                           std::to_string(kMaxInputFileBytes >> 20) + " MiB an input file may be");
+}
+
+bool is_existing_file(const fs::path& path) noexcept {
+  std::error_code ec;
+  return fs::is_regular_file(path, ec) && !ec;
+}
+
+bool is_existing_folder(const fs::path& path) noexcept {
+  std::error_code ec;
+  return fs::is_directory(path, ec) && !ec;
 }
 
 std::string read_input_file(const fs::path& file, std::string_view expected) {

@@ -19,6 +19,12 @@ inline constexpr std::uintmax_t kMaxInputFileBytes = 64u << 20;
 // kMaxInputFileBytes; `expected` says what it should be ("a YAML file", "a table file").
 void check_input_file(const std::filesystem::path& file, std::string_view expected);
 
+// Whether `path` names an existing regular file, or folder (symlinks followed). Never throws: a
+// name the system refuses to look up (longer than NAME_MAX, a file used as a folder) is simply
+// not there, so a hostile config gets "does not exist" instead of a filesystem_error.
+bool is_existing_file(const std::filesystem::path& path) noexcept;
+bool is_existing_folder(const std::filesystem::path& path) noexcept;
+
 // The whole file, after check_input_file.
 std::string read_input_file(const std::filesystem::path& file, std::string_view expected);
 

@@ -236,16 +236,16 @@ class TypeLibrary {
       fs::path p(value);
       if (p.is_relative()) p = at.file().parent_path() / p;
       p = p.lexically_normal();
-      if (!fs::is_regular_file(p)) {
-        at.fail(key, "expected a turbine type name or an existing turbine YAML; " + p.string() +
-                         " does not exist");
+      if (!is_existing_file(p)) {
+        at.fail(key, "expected a turbine type name or an existing turbine YAML; " +
+                         printable_excerpt(p.string(), 200) + " does not exist");
       }
       return load(p, at, key);
     }
     std::vector<std::string> looked;
     for (const fs::path& dir : search) {
       const fs::path p = (dir / (value + ".yaml")).lexically_normal();
-      if (fs::is_regular_file(p)) return load(p, at, key);
+      if (is_existing_file(p)) return load(p, at, key);
       looked.push_back(dir.lexically_normal().string());
     }
     at.fail(key, "unknown turbine type '" + value + "': no " + value + ".yaml in " +
@@ -261,7 +261,9 @@ class TypeLibrary {
  private:
   const LoadedType& load(const fs::path& p, const YamlMap& at, const std::string& key) {
     at.refuse_file_being_read(key, p, "a turbine file");
-    const fs::path canonical = fs::weakly_canonical(p);
+    std::error_code ec;  // should canonicalising fail, p itself keys the cache
+    fs::path canonical = fs::weakly_canonical(p, ec);
+    if (ec) canonical = p;
     const auto found = by_file_.find(canonical.string());
     if (found != by_file_.end()) return found->second;
 
@@ -711,7 +713,7 @@ FarmConfig load_floris_farm(const YAML::Node& root, const fs::path& file) {
   // A library the file names must exist: falling back to another folder would load a turbine
   // of the same name from elsewhere, a different answer without a word.
   if (f.has("turbine_library_path") &&
-      !fs::is_directory(f.path("turbine_library_path", "a folder of FLORIS turbine files")))
+      !is_existing_folder(f.path("turbine_library_path", "a folder of FLORIS turbine files")))
     f.fail(
         "turbine_library_path",
         "expected an existing folder of turbine YAMLs, got " +

@@ -376,8 +376,8 @@ SignalPtr parse_signal(const YamlMap& parent, const std::string& key) {
     signal = make_ramps(std::move(times_s), std::move(values));
   } else if (type == "csv") {
     const std::filesystem::path file = m.path("file", "a signal CSV file");
-    if (!std::filesystem::is_regular_file(file)) {
-      m.fail("file", "file '" + file.string() + "' does not exist");
+    if (!is_existing_file(file)) {
+      m.fail("file", "file '" + printable_excerpt(file.string(), 200) + "' does not exist");
     }
     const std::string time_column = m.string_or("time_column", "time_s");
     const std::string column = m.string("column");
@@ -397,8 +397,8 @@ SignalPtr parse_signal(const YamlMap& parent, const std::string& key) {
     std::filesystem::path file;
     if (m.has("file")) {
       file = m.path("file", "a signal CSV file");
-      if (!std::filesystem::is_regular_file(file)) {
-        m.fail("file", "file '" + file.string() + "' does not exist");
+      if (!is_existing_file(file)) {
+        m.fail("file", "file '" + printable_excerpt(file.string(), 200) + "' does not exist");
       }
     } else {
       file = default_agc_signal_path();
@@ -407,7 +407,7 @@ SignalPtr parse_signal(const YamlMap& parent, const std::string& key) {
                           "type agc without `file:` needs the project's data folder, which this "
                           "program does not know; give `file:` (a CSV with columns time_s,r)");
       }
-      if (!std::filesystem::is_regular_file(file)) {
+      if (!is_existing_file(file)) {
         throw ConfigError(m.file().string(), parent.key_path(key),
                           "the default AGC signal file '" + file.string() +
                               "' does not exist (data root '" + data_root().string() + "', " +

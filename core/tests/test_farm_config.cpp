@@ -533,6 +533,25 @@ TEST(FarmConfigErrors, UnknownTurbineTypeNamesTypeAndWhereLooked) {
       p, {"turbines[1].type", (dir / "missing" / "x.yaml").string(), "does not exist"});
 }
 
+TEST(FarmConfigErrors, ANameTooLongForTheSystemIsUnknownNotACrash) {
+  // A 300-byte type name makes NAME.yaml longer than NAME_MAX: looking it up fails with
+  // ENAMETOOLONG, which the throwing std::filesystem calls turned into a filesystem_error that
+  // escaped the loader (found by fuzz_floris).
+  const test::ScratchDir scratch("farmcfg");
+  const fs::path& dir = scratch.path();
+  const std::string long_name(300, 'V');
+  const fs::path f = write(dir / "f.yaml", edit(floris_farm(), "turbine_type: [dtu10mw]",
+                                                "turbine_type: [" + long_name + "]"));
+  expect_config_error(f, {"farm.turbine_type[0]", "unknown turbine type '" + long_name + "'"});
+  const fs::path p = write(dir / "p.yaml", edit(project_farm(), "{type: dtu10mw, x_m: 1248.8",
+                                                "{type: x/" + long_name + ".yaml, x_m: 1248.8"));
+  expect_config_error(p, {"turbines[1].type", "does not exist"});
+  const fs::path l = write(
+      dir / "l.yaml", edit(floris_farm(), "turbine_library_path: " + floris_turbines().string(),
+                           "turbine_library_path: " + long_name));
+  expect_config_error(l, {"farm.turbine_library_path", "expected an existing folder"});
+}
+
 TEST(FarmConfigErrors, UnknownFlorisTurbineListsBothFolders) {
   const test::ScratchDir scratch("farmcfg");
   const fs::path& dir = scratch.path();

@@ -239,6 +239,11 @@ TEST_F(SignalFiles, YamlErrorsNameFileAndKeyPath) {
       {"wind: {type: agc, base: 1, amplitude: 1, file: none.csv}\n", "wind.file", "does not exist"},
       {"wind: {type: agc, base: 1, amplitude: 1, time_shift: 114}\n", "wind.time_shift",
        "unknown key"},
+      // Names longer than NAME_MAX: not there, rather than a filesystem_error.
+      {"wind: {type: csv, file: " + std::string(300, 'c') + ".csv, column: u}\n", "wind.file",
+       "does not exist"},
+      {"wind: {type: agc, base: 1, amplitude: 1, file: " + std::string(300, 'a') + "}\n",
+       "wind.file", "does not exist"},
   };
   write("x.csv", "time_s,u\n0,1\n");
   for (const Case& c : cases) {

@@ -6,6 +6,7 @@
 #include <limits>
 #include <utility>
 
+#include "core/config/input_file.h"
 #include "core/signals/signal.h"
 
 namespace farm::farmctl {
@@ -87,7 +88,7 @@ void check_signal_non_negative(const core::YamlMap& block, const std::string& ke
 
 core::SignalPtr default_regulation(const core::YamlMap& m) {
   const auto file = core::default_agc_signal_path();
-  if (file.empty() || !std::filesystem::is_regular_file(file)) {
+  if (file.empty() || !core::is_existing_file(file)) {
     m.fail("regulation",
            "missing, and the default AGC test signal is not available here; give `regulation:` "
            "(a signal of r(t), e.g. {type: csv, file: my_agc.csv, column: r})");

@@ -192,6 +192,12 @@ TEST_F(ConfigErrors, DeviceGivenAsPerformanceTable) {
   expect_error("/dev/zero", "file", "is not a regular file");
 }
 
+TEST_F(ConfigErrors, AControllerNameTooLongForTheSystemSaysSo) {
+  const std::string name(300, 'c');
+  edit("scenario.yaml", "controller: .*", "controller: " + name + ".yaml");
+  expect_error(name, "file", "cannot be looked up: File name too long");
+}
+
 TEST_F(ConfigErrors, NegativeWindInASingleTurbineScenario) {
   edit("scenario.yaml", "values: .*", "values: [-13.0, 10.0]");
   expect_error("scenario.yaml", "wind", "expected a wind speed in [0, 50] m/s at every time");
