@@ -20,10 +20,9 @@ std::string vendor_text(Vendor vendor) {
   return std::string(to_string(vendor));
 }
 
-// SHA-256 of the subject's DER, built as `openssl req -subj` builds it: the entries in order,
-// MBSTRING_ASC under OpenSSL's default string mask (UTF8String).
-std::array<unsigned char, EVP_MAX_MD_SIZE> subject_digest(const std::string& participant,
-                                                          const std::string& vendor, int nonce) {
+// The hash of the subject as `openssl req -subj` builds it: the entries in order, MBSTRING_ASC
+// under OpenSSL's default string mask (UTF8String).
+SubjectHash subject_hash_of(const std::string& participant, const std::string& vendor, int nonce) {
   NamePtr name(X509_NAME_new(), &X509_NAME_free);
   const std::string unit = vendor + "." + std::to_string(nonce);
   const auto add = [&](const char* field, const std::string& value) {
@@ -35,27 +34,32 @@ std::array<unsigned char, EVP_MAX_MD_SIZE> subject_digest(const std::string& par
   add("O", "farmsim");
   add("OU", unit);
   add("CN", participant);
-  std::array<unsigned char, EVP_MAX_MD_SIZE> md{};
-  unsigned int length = 0;
-  if (X509_NAME_digest(name.get(), EVP_sha256(), md.data(), &length) != 1 || length < 6)
-    throw std::runtime_error("OpenSSL cannot hash the subject of identity " + participant);
-  return md;
+  return subject_hash(name.get());
 }
 
 // The smallest nonce whose subject lands in the vendor's half, and that subject's hash.
-std::pair<int, std::array<unsigned char, EVP_MAX_MD_SIZE>> fitting_subject(
-    const std::string& participant, Vendor vendor) {
+std::pair<int, SubjectHash> fitting_subject(const std::string& participant, Vendor vendor) {
   const std::string v = vendor_text(vendor);
   const bool upper = vendor == Vendor::kFast;
   for (int nonce = 0; nonce < kIdentityNonces; ++nonce) {
-    const auto md = subject_digest(participant, v, nonce);
-    if (((md[0] & 0x80) != 0) == upper) return {nonce, md};
+    const SubjectHash hash = subject_hash_of(participant, v, nonce);
+    if (in_upper_guid_half(hash) == upper) return {nonce, hash};
   }
   throw std::runtime_error("no subject of identity " + participant + " in the " + v +
                            " half of the GUIDs in " + std::to_string(kIdentityNonces) + " tries");
 }
 
 }  // namespace
+
+SubjectHash subject_hash(const X509_NAME* subject) {
+  SubjectHash hash{};
+  unsigned char md[EVP_MAX_MD_SIZE];
+  unsigned int length = 0;
+  if (X509_NAME_digest(subject, EVP_sha256(), md, &length) != 1 || length != hash.size())
+    throw std::runtime_error("OpenSSL cannot hash a subject name");
+  std::copy(md, md + hash.size(), hash.begin());
+  return hash;
+}
 
 int identity_nonce(const std::string& participant, Vendor vendor) {
   return fitting_subject(participant, vendor).first;
@@ -72,10 +76,10 @@ std::string identity_subject_rfc2253(const std::string& participant, Vendor vend
 }
 
 GuidPrefixHead identity_guid_head(const std::string& participant, Vendor vendor) {
-  return guid_head_of_subject_hash(fitting_subject(participant, vendor).second.data());
+  return guid_head_of_subject_hash(fitting_subject(participant, vendor).second);
 }
 
-GuidPrefixHead guid_head_of_subject_hash(const unsigned char* md) {
+GuidPrefixHead guid_head_of_subject_hash(const SubjectHash& md) {
   GuidPrefixHead head{};
   head[0] = static_cast<std::uint8_t>(0x80 | (md[0] >> 1));
   for (std::size_t i = 1; i < head.size(); ++i)

@@ -13,6 +13,8 @@
 // the certificate it presents. So in a secured run the GUID prefix of a writer says which
 // identity the identity CA gave it, and the roster takes a role only from the identity that
 // names it (lockstep/roster.h).
+#include <openssl/types.h>
+
 #include <array>
 #include <cstdint>
 #include <string>
@@ -38,8 +40,17 @@ std::string identity_subject_rfc2253(const std::string& participant, Vendor vend
 using GuidPrefixHead = std::array<std::uint8_t, 6>;
 GuidPrefixHead identity_guid_head(const std::string& participant, Vendor vendor);
 
-// The same from the SHA-256 of a subject's DER (its first six bytes are read).
-GuidPrefixHead guid_head_of_subject_hash(const unsigned char* sha256);
+// SHA-256 of a subject name's DER, the hash both vendors derive the GUID from. Throws
+// std::runtime_error if OpenSSL cannot compute it.
+using SubjectHash = std::array<unsigned char, 32>;
+SubjectHash subject_hash(const X509_NAME* subject);
+
+// The GUID head a subject of that hash gives; `in_upper_guid_half(hash)`: whether it lies in
+// Fast DDS's half of the GUIDs (security_options.h).
+GuidPrefixHead guid_head_of_subject_hash(const SubjectHash& hash);
+inline bool in_upper_guid_half(const SubjectHash& hash) {
+  return (hash[0] & 0x80) != 0;
+}
 
 // The heads of participant's two identities: Cyclone DDS's, then Fast DDS's.
 using IdentityGuidHeads = std::array<GuidPrefixHead, 2>;

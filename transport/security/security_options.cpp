@@ -9,7 +9,6 @@
 #include <openssl/x509_vfy.h>
 #include <sys/stat.h>
 
-#include <array>
 #include <fstream>
 #include <iterator>
 #include <memory>
@@ -90,22 +89,13 @@ void check_signed(const SecurityOptions& s, const fs::path& file, const char* wh
   }
 }
 
-std::array<unsigned char, EVP_MAX_MD_SIZE> subject_digest(const X509* cert) {
-  std::array<unsigned char, EVP_MAX_MD_SIZE> md{};
-  unsigned int length = 0;
-  if (X509_NAME_digest(X509_get_subject_name(cert), EVP_sha256(), md.data(), &length) != 1 ||
-      length < 6)
-    throw std::runtime_error("OpenSSL cannot hash a subject name: " + openssl_error());
-  return md;
-}
-
 bool upper_half(const X509* cert) {
-  return (subject_digest(cert)[0] & 0x80) != 0;
+  return in_upper_guid_half(subject_hash(X509_get_subject_name(cert)));
 }
 
 // Whether the certificate's subject gives the GUID of `head` (identity.h).
 bool gives_guid_head(const X509* cert, const GuidPrefixHead& head) {
-  return guid_head_of_subject_hash(subject_digest(cert).data()) == head;
+  return guid_head_of_subject_hash(subject_hash(X509_get_subject_name(cert))) == head;
 }
 
 std::string subject_of(const X509* cert) {
